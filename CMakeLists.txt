@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.22)
+project(aofield VERSION 0.1.0 LANGUAGES C CXX)
+
+option(AOF_BUILD_TESTS "Build the test suite" ON)
+option(AOF_BUILD_BENCH "Build the benchmarks" ON)
+option(AOF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+if(AOF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Every dependency comes from Debian's packages (scripts/setup.sh); nothing is fetched.
+find_package(OpenCLHeaders REQUIRED)
+find_package(OpenCLHeadersCpp REQUIRED)
+find_package(OpenCL REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(Qhull REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+# ---- Kernels: embedded into the library at build time, with #line markers ----
+add_executable(aof_embed_kernels cmake/embed_kernels.cpp)
+set(AOF_KERNEL_FILES coverage.cl fit.cl)
+set(AOF_KERNEL_DEPENDS kernels/aof_types.h kernels/aof_math.h kernels/aof_device.h kernels/coverage.cl kernels/fit.cl)
+set(AOF_KERNEL_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/aof_kernel_source.cpp)
+add_custom_command(
+  OUTPUT ${AOF_KERNEL_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+  COMMAND aof_embed_kernels ${AOF_KERNEL_SOURCE} kKernelSource ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${AOF_KERNEL_FILES}
+  DEPENDS aof_embed_kernels ${AOF_KERNEL_DEPENDS}
+  COMMENT "Embedding OpenCL kernels"
+  VERBATIM)
+
+# ---- The library core ----
+add_library(aof STATIC
+  host/src/atomic_file.cpp
+  host/src/bake.cpp
+  host/src/cli.cpp
+  host/src/cmd_bake.cpp
+  host/src/cmd_demo.cpp
+  host/src/cmd_devices.cpp
+  host/src/cmd_info.cpp
+  host/src/cmd_query.cpp
+  host/src/cube_map.cpp
+  host/src/evaluate.cpp
+  host/src/field_frame.cpp
+  host/src/field_io.cpp
+  host/src/log.cpp
+  host/src/mesh_hash.cpp
+  host/src/mesh_io.cpp
+  host/src/opencl_backend.cpp
+  host/src/opencl_device.cpp
+  host/src/points_csv.cpp
+  host/src/primitives.cpp
+  host/src/reference_backend.cpp
+  host/src/triangle_bvh.cpp
+  ${AOF_KERNEL_SOURCE})
+target_include_directories(aof PUBLIC host/include kernels)
+target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
+target_link_libraries(aof
+  PUBLIC glm::glm
+  PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL OpenMeshCore Qhull::qhull_r
+          nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::XXHASH)
+find_package(Threads REQUIRED)
+target_link_libraries(aof PRIVATE Threads::Threads)
+
+add_executable(aof_cli host/cli/main.cpp)
+set_target_properties(aof_cli PROPERTIES OUTPUT_NAME aof)
+target_link_libraries(aof_cli PRIVATE aof)
+
+if(AOF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AOF_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

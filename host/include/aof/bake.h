@@ -1,0 +1,84 @@
+// The bake (METHOD.md, "Precomputation"): from a mesh to a field, through a backend that
+// computes coverage at sample points and fits texels: OpenCL kernels, or the plain C++
+// double-precision reference path.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <aof/cube_map.h>
+#include <aof/field.h>
+#include <aof/mesh.h>
+
+namespace aof {
+
+struct BakeSettings {
+  std::uint32_t faceSize = 16;  // stored cube map face
+  BakeParameters sampling;      // supersampling, radial samples, depth cube, filter
+  float rFar = 8.0f;            // field's outer radius, bounding radii
+  float rNear = 6.0f;           // fade starts, bounding radii
+  float p = 2.0f;               // inside-hull blend exponent
+  // Sample points computed per batch: bounds device and host memory for any resolution.
+  std::uint64_t maxBatchPoints = 1u << 18;
+
+  void validate() const;  // throws aof::Error (Usage) naming the absurd parameter
+};
+
+struct BakeStats {
+  std::string device;
+  std::uint32_t storedTexels = 0, fineTexels = 0, batches = 0;
+  std::uint64_t samplePoints = 0, triangles = 0;
+  std::uint32_t emptyTexels = 0, fallbackTexels = 0, clampedTexels = 0;
+  double seconds = 0.0, coverageSeconds = 0.0, fitSeconds = 0.0;
+};
+
+// Called with (sample points done, total sample points).
+using BakeProgress = std::function<void(std::uint64_t done, std::uint64_t total)>;
+
+// The fit problem of one batch; arrays hold doubles, the backend converts as it needs.
+struct FitProblem {
+  struct Task {
+    std::uint32_t neighbourBegin, neighbourEnd;
+    double rMin, rMax;
+  };
+  std::vector<Task> tasks;
+  std::vector<std::uint32_t> fineIndex;  // batch-local fine texel per neighbour
+  std::vector<double> fineWeight;
+  std::uint32_t radialCount = 0;
+  const std::vector<double>* points = nullptr;    // 4 per sample: x, y, z, r
+  const std::vector<double>* coverage = nullptr;  // 4 per sample: Omega, integral of w
+};
+
+struct TexelModel {
+  double a = 0, b = 0, c = 0;
+  double C0[3] = {0, 0, 0};
+  double omegaRms = 0;
+  std::uint32_t flags = 0;
+};
+
+class BakeBackend {
+ public:
+  virtual ~BakeBackend() = default;
+  virtual std::string deviceName() const = 0;
+  // Triangles in the field frame, 9 doubles each; the depth-cube texel table.
+  virtual void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table) = 0;
+  // points: 4 doubles each (x, y, z, r); writes 4 doubles each (Omega, integral of w dw).
+  virtual void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage,
+                               const std::function<void(std::uint64_t)>& pointsDone) = 0;
+  virtual void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) = 0;
+};
+
+// OpenCL device chosen by `deviceSpec` (see opencl_device.h); throws aof::Error (Device).
+std::unique_ptr<BakeBackend> makeOpenClBackend(const std::string& deviceSpec);
+std::unique_ptr<BakeBackend> makeReferenceBackend();
+
+Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& backend,
+                BakeStats* stats = nullptr, const BakeProgress& progress = {});
+
+// Process peak resident memory so far, bytes.
+std::uint64_t peakMemoryBytes();
+
+}  // namespace aof

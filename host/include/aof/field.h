@@ -1,0 +1,42 @@
+// An ambient occlusion field in memory: the field frame, the run-time parameters, the bake
+// parameters that produced it, and the payload (METHOD.md, "Storing the field").
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace aof {
+
+enum class PayloadFormat : std::uint32_t { Float32 = 0, Float16 = 1 };
+
+// How a field was baked; stored in the file for provenance and cache keys.
+struct BakeParameters {
+  std::uint32_t supersampling = 2;      // fine texels per stored texel, per axis
+  std::uint32_t radialSamples = 8;      // sample points per fine texel
+  std::uint32_t coverageFaceSize = 32;  // depth-cube face size at each sample point
+  float nearestDistance = 0.02f;        // first sample's distance outside the hull (bounding radii)
+  float filterWidth = 0.5f;             // Gaussian sigma of the low-pass filter, in stored texels
+};
+
+struct Field {
+  std::uint32_t faceSize = 0;  // stored cube map: 6 x faceSize^2 texels
+  glm::dvec3 centre{0.0};      // o, in the mesh's own (world) units
+  double boundingRadius = 1.0; // world units; lengths below are in bounding radii
+  float rNear = 6.0f;          // fade starts
+  float rFar = 8.0f;           // field ends: no occlusion at or beyond
+  float A0 = 1.0f;             // occlusion deep inside the hull
+  float p = 2.0f;              // inside-hull blend exponent
+  BakeParameters bake;
+  std::uint64_t meshHash = 0;
+  std::uint32_t meshTriangles = 0;
+  // Texel-major, texel = face * faceSize^2 + row * faceSize + column (GL order and orientation).
+  std::vector<float> abcr0;  // a, b, c, r0 per texel (one RGBA cube map)
+  std::vector<float> C0;     // C0x, C0y, C0z per texel (one RGB cube map)
+
+  std::uint32_t texelCount() const { return 6u * faceSize * faceSize; }
+};
+
+}  // namespace aof

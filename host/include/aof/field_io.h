@@ -1,0 +1,32 @@
+// The .aof field file (docs/FORMAT.md): little-endian header, payload, XXH3-64 checksum.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <aof/field.h>
+
+namespace aof {
+
+constexpr std::uint32_t kFieldFormatVersion = 1;
+constexpr std::uint32_t kFieldHeaderBytes = 128;
+constexpr std::uint32_t kMaxFieldFaceSize = 1024;
+
+// Serialises a field; fp16 rounds every payload value to the nearest half (throws
+// aof::Error (Usage) if one is not representable).
+std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format);
+
+// Parses and validates a field file's bytes; `name` is used in messages. Throws aof::Error
+// (Input) naming the problem: magic, version, sizes, truncation, checksum, non-finite values.
+Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& name,
+                  PayloadFormat* format = nullptr);
+
+// Writes atomically: a temporary file beside the target, then rename.
+void writeField(const std::string& path, const Field& field, PayloadFormat format);
+Field readField(const std::string& path, PayloadFormat* format = nullptr);
+
+// Writes `bytes` to `path` through a temporary file and rename (throws Output errors).
+void writeFileAtomically(const std::string& path, const std::string& bytes);
+
+}  // namespace aof

@@ -1,0 +1,47 @@
+// The kernels' shared math (kernels/aof_math.h) on the host, once per precision:
+// aof::mathf matches the device (float) and the GLSL runtime; aof::mathd is the
+// double-precision reference path.
+#pragma once
+
+#include <cmath>
+
+#include "aof_types.h"
+
+namespace aof {
+
+namespace mathf {
+using std::acos;
+using std::atan2;
+using std::fabs;
+using std::floor;
+using std::pow;
+using std::sqrt;
+typedef float aof_real;
+#define AOF_FN inline
+#define AOF_GLOBAL
+#define AOF_R(x) (static_cast<aof_real>(x))
+#include "aof_math.h"
+}  // namespace mathf
+
+namespace mathd {
+using std::acos;
+using std::atan2;
+using std::fabs;
+using std::floor;
+using std::pow;
+using std::sqrt;
+typedef double aof_real;
+#include "aof_math.h"
+}  // namespace mathd
+
+#undef AOF_FN
+#undef AOF_GLOBAL
+#undef AOF_R
+
+static_assert(sizeof(AofCubeTexel) == 16, "AofCubeTexel layout");
+static_assert(sizeof(AofSamplePoint) == 16, "AofSamplePoint layout");
+static_assert(sizeof(AofCoverage) == 16, "AofCoverage layout");
+static_assert(sizeof(AofFitTask) == 16, "AofFitTask layout");
+static_assert(sizeof(AofTexelFit) == 32, "AofTexelFit layout");
+
+}  // namespace aof

@@ -1,0 +1,34 @@
+// Occluder meshes: a triangle soup in the mesh's own coordinates, read through OpenMesh
+// (OBJ, PLY, STL, OFF) after validating the file, or generated (built-in primitives).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace aof {
+
+struct Mesh {
+  std::string source;  // file path or "builtin:..." spec, for messages
+  std::vector<glm::dvec3> positions;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+};
+
+// Reads a mesh file, or makes a built-in primitive when `source` starts with "builtin:".
+// Throws aof::Error (Input) with a one-line message naming the file on any problem.
+Mesh loadMesh(const std::string& source);
+
+// Built-in primitives, in a unit-ish size around the origin:
+//   builtin:sphere[:subdivisions=N]  icosphere of radius 1 (default N = 4: 5120 triangles)
+//   builtin:torus[:major=R,minor=r,segments=N]
+//   builtin:box[:x=X,y=Y,z=Z]        axis-aligned box centred on the origin
+Mesh makeBuiltinMesh(const std::string& spec);
+bool isBuiltinMesh(const std::string& source);
+
+// A content hash of the triangles (positions and indices as read), for field provenance.
+std::uint64_t meshHash(const Mesh& mesh);
+
+}  // namespace aof

@@ -1,0 +1,261 @@
+#include <aof/bake.h>
+#include <aof/error.h>
+#include <aof/field_frame.h>
+#include <aof/kernel_math.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <sys/resource.h>
+
+namespace aof {
+namespace {
+
+constexpr double kFourPi = 12.566370614359172;
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Radii of a fine texel's samples: from nearestDistance outside the hull to rFar, spaced
+// logarithmically in the distance from the hull (dense near the surface, sparse far away).
+void radialSamples(double r0, const BakeSettings& settings, double* radii) {
+  const std::uint32_t count = settings.sampling.radialSamples;
+  const double nearest = settings.sampling.nearestDistance;
+  const double farthest = std::max(static_cast<double>(settings.rFar) - r0, nearest);
+  for (std::uint32_t k = 0; k < count; ++k) {
+    const double fraction = count > 1 ? static_cast<double>(k) / (count - 1) : 0.0;
+    radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);
+  }
+}
+
+struct Neighbourhood {
+  std::vector<std::uint32_t> fine;  // global fine texel indices
+  std::vector<double> weight;
+};
+
+// Fine texels within the Gaussian footprint of a stored texel, with weights
+// exp(-angle^2 / 2 sigma^2) * fine solid angle (sigma = filterWidth stored texel widths).
+// Candidates come from a grid on the stored face's plane extended past its edges, so
+// footprints continue across cube edges and corners.
+Neighbourhood footprint(std::uint32_t texel, const BakeSettings& settings, const CubeTexelTable& fine,
+                        std::uint32_t fineSize) {
+  const std::uint32_t size = settings.faceSize;
+  const std::uint32_t face = texel / (size * size), inFace = texel % (size * size);
+  const double uc = mathd::aofTexelCentreCoord(inFace % size, size);
+  const double vc = mathd::aofTexelCentreCoord(inFace / size, size);
+  const glm::dvec3 centre = texelDirection(texel, size);
+  const double texelAngle = std::sqrt(texelSolidAngle(texel, size));
+  const double sigma = settings.sampling.filterWidth * texelAngle;
+  const double rho2 = 1.0 + uc * uc + vc * vc;  // plane distance per radian grows with rho^2
+  const double reach = std::max(3.0 * sigma, 0.75 * texelAngle) * rho2;
+  const double step = 1.0 / fineSize;  // half a fine texel in face coordinates
+  const int steps = static_cast<int>(std::ceil(reach / step)) + 1;
+  Neighbourhood result;
+  for (int b = -steps; b <= steps; ++b) {
+    for (int a = -steps; a <= steps; ++a) {
+      glm::dvec3 d;
+      mathd::aofFaceDirection(face, uc + a * step, vc + b * step, &d.x, &d.y, &d.z);
+      result.fine.push_back(directionToTexel(d, fineSize));
+    }
+  }
+  std::sort(result.fine.begin(), result.fine.end());
+  result.fine.erase(std::unique(result.fine.begin(), result.fine.end()), result.fine.end());
+  std::vector<std::uint32_t> kept;
+  for (const std::uint32_t f : result.fine) {
+    double weight;
+    if (sigma > 0.0) {
+      const double angle = std::acos(std::clamp(glm::dot(centre, fine.centreDirection[f]), -1.0, 1.0));
+      weight = angle <= 3.0 * sigma ? std::exp(-0.5 * angle * angle / (sigma * sigma)) : 0.0;
+    } else {  // box filter: the fine texels inside the stored one
+      weight = directionToTexel(fine.centreDirection[f], size) == texel ? 1.0 : 0.0;
+    }
+    if (weight > 0.0) {
+      kept.push_back(f);
+      result.weight.push_back(weight * fine.solidAngle[f]);
+    }
+  }
+  result.fine.swap(kept);
+  AOF_CHECK(!result.fine.empty());
+  return result;
+}
+
+}  // namespace
+
+void BakeSettings::validate() const {
+  auto check = [](bool ok, const char* what, double value, const char* range) {
+    if (!ok) fail(ErrorKind::Usage, what, " = ", value, " is outside ", range);
+  };
+  check(faceSize >= 1 && faceSize <= 256, "face size", faceSize, "[1, 256]");
+  check(sampling.supersampling >= 1 && sampling.supersampling <= 8, "supersampling", sampling.supersampling, "[1, 8]");
+  check(faceSize * sampling.supersampling <= 1024, "face size x supersampling", faceSize * sampling.supersampling, "[1, 1024]");
+  check(sampling.radialSamples >= 3 && sampling.radialSamples <= 64, "radial samples", sampling.radialSamples, "[3, 64]");
+  check(sampling.coverageFaceSize >= 4 && sampling.coverageFaceSize <= AOF_MAX_COVERAGE_FACE, "depth-cube face size",
+        sampling.coverageFaceSize, "[4, 64]");
+  check(std::isfinite(rFar) && rFar >= 1.5f && rFar <= 1000.0f, "r_far", rFar, "[1.5, 1000] bounding radii");
+  check(std::isfinite(rNear) && rNear >= 1.0f && rNear <= rFar, "r_near", rNear, "[1, r_far] bounding radii");
+  check(std::isfinite(sampling.nearestDistance) && sampling.nearestDistance >= 1e-4f && sampling.nearestDistance <= 0.5f,
+        "nearest sample distance", sampling.nearestDistance, "[1e-4, 0.5] bounding radii");
+  check(std::isfinite(sampling.filterWidth) && sampling.filterWidth >= 0.0f && sampling.filterWidth <= 4.0f,
+        "filter width", sampling.filterWidth, "[0, 4] texels");
+  check(std::isfinite(p) && p > 0.0f && p <= 100.0f, "inside exponent p", p, "(0, 100]");
+  check(maxBatchPoints >= 1024, "batch size", static_cast<double>(maxBatchPoints), "[1024, ...)");
+}
+
+Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& backend, BakeStats* statsOut,
+                const BakeProgress& progress) {
+  settings.validate();
+  const auto start = Clock::now();
+  BakeStats stats;
+  stats.device = backend.deviceName();
+
+  // 1. Field frame: centre, bounding radius, convex hull (field units).
+  const FieldFrame frame = computeFieldFrame(mesh);
+
+  // 2. The occluder in the field frame; exact solid angles of the depth cube's texels.
+  std::vector<double> triangles;
+  triangles.reserve(mesh.triangles.size() * 9);
+  for (const auto& tri : mesh.triangles) {
+    for (const std::uint32_t vertex : tri) {
+      const glm::dvec3 p = frame.toField(mesh.positions[vertex]);
+      triangles.insert(triangles.end(), {p.x, p.y, p.z});
+    }
+  }
+  backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize));
+  stats.triangles = mesh.triangles.size();
+
+  // 3. Stored texels: r0 along each texel direction.
+  const std::uint32_t size = settings.faceSize;
+  const std::uint32_t storedCount = cubeTexelCount(size);
+  std::vector<double> r0(storedCount);
+  for (std::uint32_t t = 0; t < storedCount; ++t) r0[t] = frame.r0(texelDirection(t, size));
+
+  // 4. Fine texels (the finer angular resolution of step 5) and their radial samples.
+  const std::uint32_t fineSize = size * settings.sampling.supersampling;
+  const CubeTexelTable fine = makeCubeTexelTable(fineSize);
+  const std::uint32_t fineCount = cubeTexelCount(fineSize);
+  const std::uint32_t radialCount = settings.sampling.radialSamples;
+  std::vector<double> fineRadii(static_cast<std::size_t>(fineCount) * radialCount);
+  for (std::uint32_t f = 0; f < fineCount; ++f)
+    radialSamples(frame.r0(fine.centreDirection[f]), settings, &fineRadii[static_cast<std::size_t>(f) * radialCount]);
+
+  // 5. Low-pass footprints of the stored texels.
+  std::vector<Neighbourhood> footprints(storedCount);
+  for (std::uint32_t t = 0; t < storedCount; ++t) footprints[t] = footprint(t, settings, fine, fineSize);
+
+  // 6. Batches of stored texels, sized so that their fine texels' samples fit the bound.
+  std::vector<TexelModel> models(storedCount);
+  std::vector<std::uint32_t> localIndex(fineCount, UINT32_MAX);
+  std::uint64_t estimatedTotal = static_cast<std::uint64_t>(fineCount) * radialCount;
+  std::uint64_t pointsDone = 0;
+  std::uint32_t batchBegin = 0;
+  while (batchBegin < storedCount) {
+    std::vector<std::uint32_t> fineList;
+    std::uint32_t batchEnd = batchBegin;
+    while (batchEnd < storedCount) {
+      std::size_t added = 0;
+      for (const std::uint32_t f : footprints[batchEnd].fine) added += localIndex[f] == UINT32_MAX;
+      if (batchEnd > batchBegin && (fineList.size() + added) * radialCount > settings.maxBatchPoints) break;
+      for (const std::uint32_t f : footprints[batchEnd].fine) {
+        if (localIndex[f] == UINT32_MAX) {
+          localIndex[f] = static_cast<std::uint32_t>(fineList.size());
+          fineList.push_back(f);
+        }
+      }
+      ++batchEnd;
+    }
+    std::vector<double> points;
+    points.reserve(fineList.size() * radialCount * 4);
+    for (const std::uint32_t f : fineList) {
+      for (std::uint32_t k = 0; k < radialCount; ++k) {
+        const double r = fineRadii[static_cast<std::size_t>(f) * radialCount + k];
+        const glm::dvec3 x = r * fine.centreDirection[f];
+        points.insert(points.end(), {x.x, x.y, x.z, r});
+      }
+    }
+    std::vector<double> coverage;
+    const auto coverageStart = Clock::now();
+    backend.computeCoverage(points, coverage, [&](std::uint64_t done) {
+      pointsDone += done;
+      estimatedTotal = std::max(estimatedTotal, pointsDone);
+      if (progress) progress(pointsDone, estimatedTotal);
+    });
+    stats.coverageSeconds += secondsSince(coverageStart);
+    stats.samplePoints += points.size() / 4;
+
+    FitProblem problem;
+    problem.radialCount = radialCount;
+    problem.points = &points;
+    problem.coverage = &coverage;
+    for (std::uint32_t t = batchBegin; t < batchEnd; ++t) {
+      FitProblem::Task task;
+      task.neighbourBegin = static_cast<std::uint32_t>(problem.fineIndex.size());
+      double rMin = r0[t];
+      for (std::size_t n = 0; n < footprints[t].fine.size(); ++n) {
+        const std::uint32_t f = footprints[t].fine[n];
+        problem.fineIndex.push_back(localIndex[f]);
+        problem.fineWeight.push_back(footprints[t].weight[n]);
+        rMin = std::min(rMin, fineRadii[static_cast<std::size_t>(f) * radialCount]);
+      }
+      task.neighbourEnd = static_cast<std::uint32_t>(problem.fineIndex.size());
+      task.rMin = rMin;
+      task.rMax = settings.rFar;
+      problem.tasks.push_back(task);
+    }
+    std::vector<TexelModel> batchModels;
+    const auto fitStart = Clock::now();
+    backend.fitTexels(problem, batchModels);
+    stats.fitSeconds += secondsSince(fitStart);
+    AOF_CHECK(batchModels.size() == batchEnd - batchBegin);
+    std::copy(batchModels.begin(), batchModels.end(), models.begin() + batchBegin);
+    for (const std::uint32_t f : fineList) localIndex[f] = UINT32_MAX;
+    ++stats.batches;
+    batchBegin = batchEnd;
+  }
+
+  // 7. A0: the occlusion at o averaged over all normals, Omega(o) / 4 pi.
+  std::vector<double> centreCoverage;
+  backend.computeCoverage({0.0, 0.0, 0.0, 0.0}, centreCoverage, {});
+  const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);
+
+  // 8. The field.
+  Field field;
+  field.faceSize = size;
+  field.centre = frame.centre;
+  field.boundingRadius = frame.boundingRadius;
+  field.rNear = settings.rNear;
+  field.rFar = settings.rFar;
+  field.A0 = static_cast<float>(A0);
+  field.p = settings.p;
+  field.bake = settings.sampling;
+  field.meshHash = meshHash(mesh);
+  field.meshTriangles = static_cast<std::uint32_t>(mesh.triangles.size());
+  field.abcr0.resize(4ull * storedCount);
+  field.C0.resize(3ull * storedCount);
+  for (std::uint32_t t = 0; t < storedCount; ++t) {
+    const TexelModel& m = models[t];
+    const double values[7] = {m.a, m.b, m.c, r0[t], m.C0[0], m.C0[1], m.C0[2]};
+    for (double v : values) AOF_CHECK(std::isfinite(v));
+    for (int i = 0; i < 4; ++i) field.abcr0[4 * t + i] = static_cast<float>(values[i]);
+    for (int i = 0; i < 3; ++i) field.C0[3 * t + i] = static_cast<float>(values[4 + i]);
+    stats.emptyTexels += (m.flags & AOF_FIT_EMPTY) != 0;
+    stats.fallbackTexels += (m.flags & AOF_FIT_OMEGA_FALLBACK) != 0;
+    stats.clampedTexels += (m.flags & AOF_FIT_C0_CLAMPED) != 0;
+  }
+  stats.storedTexels = storedCount;
+  stats.fineTexels = fineCount;
+  stats.seconds = secondsSince(start);
+  if (statsOut) *statsOut = stats;
+  return field;
+}
+
+std::uint64_t peakMemoryBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024u;  // Linux reports KiB
+}
+
+}  // namespace aof

@@ -1,0 +1,94 @@
+#include <aof/cli.h>
+#include <aof/error.h>
+#include <aof/log.h>
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "commands.h"
+
+namespace aof {
+
+namespace {
+
+void addBakeOptions(CLI::App& command, BakeCommand& bake) {
+  auto& s = bake.settings;
+  command.add_option("mesh", bake.mesh, "Occluder mesh (OBJ, PLY, STL, OFF) or builtin:sphere|torus|box")->required();
+  command.add_option("-o,--output", bake.output, "Field file to write (.aof)")->required();
+  command.add_option("--face-size", s.faceSize, "Stored cube-map face size")->capture_default_str();
+  command.add_option("--supersampling", s.sampling.supersampling, "Fine texels per stored texel, per axis")->capture_default_str();
+  command.add_option("--radial-samples", s.sampling.radialSamples, "Sample points per fine texel")->capture_default_str();
+  command.add_option("--depth-cube", s.sampling.coverageFaceSize, "Depth-cube face size at each sample point")->capture_default_str();
+  command.add_option("--r-far", s.rFar, "Field's outer radius, bounding radii")->capture_default_str();
+  command.add_option("--r-near", s.rNear, "Fade start, bounding radii")->capture_default_str();
+  command.add_option("--nearest", s.sampling.nearestDistance, "First sample's distance outside the hull, bounding radii")
+      ->capture_default_str();
+  command.add_option("--filter-width", s.sampling.filterWidth, "Low-pass Gaussian sigma, stored texels")->capture_default_str();
+  command.add_option("--inside-exponent", s.p, "Inside-hull blend exponent p")->capture_default_str();
+  command.add_option("--batch-points", s.maxBatchPoints, "Sample points per batch (bounds memory)")->capture_default_str();
+  command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
+  command.add_option("--device", bake.device, "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
+  command.add_option("--backend", bake.backend, "opencl, or reference (plain C++ double precision)")
+      ->check(CLI::IsMember({"opencl", "reference"}))
+      ->capture_default_str();
+}
+
+}  // namespace
+
+int runCli(int argc, char** argv) {
+  CLI::App app{"aofield: bake and evaluate ambient occlusion fields (Kontkanen & Laine 2005)", "aof"};
+  app.require_subcommand(1);
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "No progress or summary on stderr");
+
+  BakeCommand bake;
+  auto* bakeCommand = app.add_subcommand("bake", "Bake a mesh's ambient occlusion field");
+  addBakeOptions(*bakeCommand, bake);
+
+  std::string infoPath;
+  bool infoJson = false;
+  auto* infoCommand = app.add_subcommand("info", "Describe a field file");
+  infoCommand->add_option("field", infoPath, "Field file")->required();
+  infoCommand->add_flag("--json", infoJson, "Print JSON");
+
+  QueryCommand query;
+  auto* queryCommand = app.add_subcommand("query", "Evaluate a field at receiver points (CSV x,y,z,nx,ny,nz)");
+  queryCommand->add_option("field", query.field, "Field file")->required();
+  queryCommand->add_option("--points", query.points, "Receiver points CSV, mesh coordinates")->required();
+  queryCommand->add_option("-o,--output", query.output, "Output CSV (default: stdout)");
+
+  auto* devicesCommand = app.add_subcommand("devices", "List OpenCL platforms and devices");
+
+  std::string demoDirectory = "aof-demo", demoDevice;
+  auto* demoCommand = app.add_subcommand("demo", "Bake the built-in demo occluders and summarise them");
+  demoCommand->add_option("-o,--output-dir", demoDirectory, "Folder for the demo's files")->capture_default_str();
+  demoCommand->add_option("--device", demoDevice, "OpenCL device (see bake --device)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : static_cast<int>(ErrorKind::Usage);
+  }
+  setQuiet(quiet);
+  try {
+    if (*bakeCommand) runBake(bake);
+    if (*infoCommand) runInfo(infoPath, infoJson);
+    if (*queryCommand) runQuery(query);
+    if (*devicesCommand) runDevices();
+    if (*demoCommand) runDemo(demoDirectory, demoDevice);
+  } catch (const Error& error) {
+    std::fprintf(stderr, "aof: error: %s\n", error.what());
+    return static_cast<int>(error.kind());
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "aof: error: out of memory\n");
+    return static_cast<int>(ErrorKind::Input);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "aof: internal error: %s\n", error.what());
+    return 70;
+  }
+  return 0;
+}
+
+}  // namespace aof

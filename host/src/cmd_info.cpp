@@ -1,0 +1,67 @@
+#include <aof/field_io.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+
+namespace aof {
+
+void runInfo(const std::string& fieldPath, bool json) {
+  PayloadFormat format;
+  const Field field = readField(fieldPath, &format);
+  std::uint32_t empty = 0;
+  float r0Min = INFINITY, r0Max = 0.0f;
+  for (std::uint32_t t = 0; t < field.texelCount(); ++t) {
+    const float* v = &field.abcr0[4 * t];
+    empty += v[0] == 0.0f && v[1] == 0.0f && v[2] >= 1e4f * 0.999f;
+    r0Min = std::min(r0Min, v[3]);
+    r0Max = std::max(r0Max, v[3]);
+  }
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(field.meshHash));
+  nlohmann::ordered_json info = {
+      {"file", fieldPath},
+      {"bytes", std::filesystem::file_size(fieldPath)},
+      {"payload", format == PayloadFormat::Float16 ? "fp16" : "fp32"},
+      {"faceSize", field.faceSize},
+      {"texels", field.texelCount()},
+      {"centre", {field.centre.x, field.centre.y, field.centre.z}},
+      {"boundingRadius", field.boundingRadius},
+      {"rNear", field.rNear},
+      {"rFar", field.rFar},
+      {"A0", field.A0},
+      {"p", field.p},
+      {"r0Range", {r0Min, r0Max}},
+      {"emptyTexels", empty},
+      {"bake",
+       {{"supersampling", field.bake.supersampling},
+        {"radialSamples", field.bake.radialSamples},
+        {"depthCubeFaceSize", field.bake.coverageFaceSize},
+        {"nearestDistance", field.bake.nearestDistance},
+        {"filterWidth", field.bake.filterWidth}}},
+      {"mesh", {{"triangles", field.meshTriangles}, {"hash", hash}}},
+  };
+  if (json) {
+    std::printf("%s\n", info.dump(2).c_str());
+    return;
+  }
+  std::printf("%s: aofield v1, %s payload, %llu bytes\n", fieldPath.c_str(), format == PayloadFormat::Float16 ? "fp16" : "fp32",
+              static_cast<unsigned long long>(std::filesystem::file_size(fieldPath)));
+  std::printf("  cube map      %u x %u x 6 (%u texels, %u see nothing)\n", field.faceSize, field.faceSize, field.texelCount(), empty);
+  std::printf("  centre o      (%.9g, %.9g, %.9g), bounding radius %.9g (mesh units)\n", field.centre.x, field.centre.y,
+              field.centre.z, field.boundingRadius);
+  std::printf("  radii         r0 %.3f..%.3f, fade from r_near %.3g to r_far %.3g (bounding radii)\n", r0Min, r0Max,
+              field.rNear, field.rFar);
+  std::printf("  inside hull   A0 %.4f, p %.3g\n", field.A0, field.p);
+  std::printf("  bake          supersampling %u, %u radial samples, depth cube %u, nearest %.3g, filter %.3g\n",
+              field.bake.supersampling, field.bake.radialSamples, field.bake.coverageFaceSize, field.bake.nearestDistance,
+              field.bake.filterWidth);
+  std::printf("  mesh          %u triangles, hash %s\n", field.meshTriangles, hash);
+}
+
+}  // namespace aof

@@ -1,0 +1,30 @@
+// Internal: the CLI's subcommands, each a function of its parsed options.
+#pragma once
+
+#include <string>
+
+#include <aof/bake.h>
+#include <aof/field.h>
+
+namespace aof {
+
+struct BakeCommand {
+  std::string mesh, output, device, backend = "opencl";
+  BakeSettings settings;
+  bool fp16 = false;
+};
+struct QueryCommand {
+  std::string field, points, output;
+};
+
+void runBake(const BakeCommand& command);
+void runInfo(const std::string& fieldPath, bool json);
+void runQuery(const QueryCommand& command);
+void runDevices();
+void runDemo(const std::string& outputDirectory, const std::string& device);
+
+// One-line bake summary: what was baked, where, how big, how long.
+std::string bakeSummary(const std::string& source, const std::string& output, const BakeStats& stats,
+                        std::uint64_t fileBytes);
+
+}  // namespace aof

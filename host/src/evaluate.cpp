@@ -1,0 +1,67 @@
+#include <aof/evaluate.h>
+#include <aof/kernel_math.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace aof {
+
+FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {}
+
+void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values[7]) const {
+  const int size = static_cast<int>(field_.faceSize);
+  const bool columnInside = column >= 0 && column < size, rowInside = row >= 0 && row < size;
+  std::uint32_t index;
+  if (columnInside && rowInside) {
+    index = face * field_.faceSize * field_.faceSize + static_cast<std::uint32_t>(row * size + column);
+  } else if (columnInside || rowInside) {
+    // Past one edge: the texel centre extended over the face's plane lands in the adjacent
+    // face's edge texel at the same position along the edge.
+    const float u = (2.0f * column + 1.0f) / size - 1.0f, v = (2.0f * row + 1.0f) / size - 1.0f;
+    float x, y, z;
+    mathf::aofFaceDirection(face, u, v, &x, &y, &z);
+    index = mathf::aofDirectionToTexel(x, y, z, field_.faceSize);
+  } else {
+    float a[7], b[7], c[7];
+    const int clampedColumn = std::clamp(column, 0, size - 1), clampedRow = std::clamp(row, 0, size - 1);
+    texel(face, clampedColumn, clampedRow, a);
+    texel(face, column, clampedRow, b);
+    texel(face, clampedColumn, row, c);
+    for (int k = 0; k < 7; ++k) values[k] = (a[k] + b[k] + c[k]) / 3.0f;
+    return;
+  }
+  std::copy(&field_.abcr0[4 * index], &field_.abcr0[4 * index] + 4, values);
+  std::copy(&field_.C0[3 * index], &field_.C0[3 * index] + 3, values + 4);
+}
+
+void FieldEvaluator::sample(const glm::vec3& direction, float values[7]) const {
+  std::uint32_t face;
+  float u, v;
+  mathf::aofFaceCoords(direction.x, direction.y, direction.z, &face, &u, &v);
+  const float size = static_cast<float>(field_.faceSize);
+  const float x = (u + 1.0f) * 0.5f * size - 0.5f, y = (v + 1.0f) * 0.5f * size - 0.5f;
+  const float column = std::floor(x), row = std::floor(y);
+  const float fx = x - column, fy = y - row;
+  float corner[4][7];
+  texel(face, static_cast<int>(column), static_cast<int>(row), corner[0]);
+  texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);
+  texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[2]);
+  texel(face, static_cast<int>(column) + 1, static_cast<int>(row) + 1, corner[3]);
+  for (int k = 0; k < 7; ++k) {
+    values[k] = (1.0f - fy) * ((1.0f - fx) * corner[0][k] + fx * corner[1][k]) +
+                fy * ((1.0f - fx) * corner[2][k] + fx * corner[3][k]);
+  }
+}
+
+float FieldEvaluator::occlusion(const glm::dvec3& pointWorld, const glm::dvec3& normal) const {
+  const glm::dvec3 local = (pointWorld - field_.centre) / field_.boundingRadius;
+  const glm::vec3 x(local);
+  const float r = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
+  if (!(r < field_.rFar)) return 0.0f;
+  float values[7];
+  sample(r > 0.0f ? x : glm::vec3(0.0f, 0.0f, 1.0f), values);
+  const glm::vec3 n(normal);
+  return mathf::aofFieldOcclusion(values, field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z);
+}
+
+}  // namespace aof

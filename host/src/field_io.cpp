@@ -1,0 +1,191 @@
+#include <aof/error.h>
+#include <aof/field_io.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <glm/gtc/packing.hpp>
+#include <xxhash.h>
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the field format is little-endian");
+
+namespace aof {
+namespace {
+
+constexpr char kMagic[8] = {'A', 'O', 'F', 'I', 'E', 'L', 'D', '\x1a'};
+constexpr std::size_t kChecksumBytes = 8;
+
+std::uint64_t payloadBytesFor(std::uint32_t faceSize, PayloadFormat format) {
+  const std::uint64_t values = 7ull * 6ull * faceSize * faceSize;
+  return values * (format == PayloadFormat::Float16 ? 2u : 4u);
+}
+
+class ByteWriter {
+ public:
+  template <typename T>
+  void put(T value) {
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(&value);
+    data.insert(data.end(), bytes, bytes + sizeof(T));
+  }
+  std::vector<std::uint8_t> data;
+};
+
+class ByteReader {
+ public:
+  ByteReader(const std::vector<std::uint8_t>& bytes, std::size_t offset) : bytes_(bytes), at_(offset) {}
+  template <typename T>
+  T get() {
+    T value;
+    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return value;
+  }
+
+ private:
+  const std::vector<std::uint8_t>& bytes_;
+  std::size_t at_;
+};
+
+}  // namespace
+
+std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) {
+  AOF_CHECK(field.faceSize >= 1 && field.faceSize <= kMaxFieldFaceSize);
+  AOF_CHECK(field.abcr0.size() == 4ull * field.texelCount());
+  AOF_CHECK(field.C0.size() == 3ull * field.texelCount());
+  ByteWriter out;
+  out.data.insert(out.data.end(), kMagic, kMagic + sizeof kMagic);
+  out.put<std::uint32_t>(kFieldFormatVersion);
+  out.put<std::uint32_t>(kFieldHeaderBytes);
+  out.put<std::uint32_t>(field.faceSize);
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(format));
+  out.put<double>(field.centre.x);
+  out.put<double>(field.centre.y);
+  out.put<double>(field.centre.z);
+  out.put<double>(field.boundingRadius);
+  out.put<float>(field.rNear);
+  out.put<float>(field.rFar);
+  out.put<float>(field.A0);
+  out.put<float>(field.p);
+  out.put<std::uint32_t>(field.bake.supersampling);
+  out.put<std::uint32_t>(field.bake.radialSamples);
+  out.put<std::uint32_t>(field.bake.coverageFaceSize);
+  out.put<float>(field.bake.nearestDistance);
+  out.put<float>(field.bake.filterWidth);
+  out.put<std::uint32_t>(field.meshTriangles);
+  out.put<std::uint64_t>(field.meshHash);
+  out.put<std::uint64_t>(payloadBytesFor(field.faceSize, format));
+  out.data.resize(kFieldHeaderBytes, 0);  // reserved, zero
+  auto putValue = [&](float value, const char* what, std::size_t index) {
+    if (format == PayloadFormat::Float16) {
+      const std::uint16_t half = glm::packHalf1x16(value);
+      if (!std::isfinite(glm::unpackHalf1x16(half)))
+        fail(ErrorKind::Usage, what, "[", index, "] = ", value, " is not representable in fp16");
+      out.put<std::uint16_t>(half);
+    } else {
+      out.put<float>(value);
+    }
+  };
+  for (std::size_t i = 0; i < field.abcr0.size(); ++i) putValue(field.abcr0[i], "a,b,c,r0", i);
+  for (std::size_t i = 0; i < field.C0.size(); ++i) putValue(field.C0[i], "C0", i);
+  out.put<std::uint64_t>(XXH3_64bits(out.data.data(), out.data.size()));
+  return std::move(out.data);
+}
+
+Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& name, PayloadFormat* formatOut) {
+  const std::size_t minimum = kFieldHeaderBytes + kChecksumBytes;
+  if (bytes.size() < minimum)
+    fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; header and checksum need ", minimum, ")");
+  if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    fail(ErrorKind::Input, name, ": not an aofield file (bad magic)");
+  ByteReader in(bytes, sizeof kMagic);
+  const auto version = in.get<std::uint32_t>();
+  if (version != kFieldFormatVersion)
+    fail(ErrorKind::Input, name, ": unsupported field format version ", version, " (this build reads ", kFieldFormatVersion, ")");
+  const auto headerBytes = in.get<std::uint32_t>();
+  if (headerBytes != kFieldHeaderBytes)
+    fail(ErrorKind::Input, name, ": header size ", headerBytes, " (expected ", kFieldHeaderBytes, ")");
+  Field field;
+  field.faceSize = in.get<std::uint32_t>();
+  if (field.faceSize < 1 || field.faceSize > kMaxFieldFaceSize)
+    fail(ErrorKind::Input, name, ": face size ", field.faceSize, " outside [1, ", kMaxFieldFaceSize, "]");
+  const auto formatCode = in.get<std::uint32_t>();
+  if (formatCode > 1) fail(ErrorKind::Input, name, ": unknown payload format ", formatCode);
+  const auto format = static_cast<PayloadFormat>(formatCode);
+  field.centre.x = in.get<double>();
+  field.centre.y = in.get<double>();
+  field.centre.z = in.get<double>();
+  field.boundingRadius = in.get<double>();
+  field.rNear = in.get<float>();
+  field.rFar = in.get<float>();
+  field.A0 = in.get<float>();
+  field.p = in.get<float>();
+  field.bake.supersampling = in.get<std::uint32_t>();
+  field.bake.radialSamples = in.get<std::uint32_t>();
+  field.bake.coverageFaceSize = in.get<std::uint32_t>();
+  field.bake.nearestDistance = in.get<float>();
+  field.bake.filterWidth = in.get<float>();
+  field.meshTriangles = in.get<std::uint32_t>();
+  field.meshHash = in.get<std::uint64_t>();
+  const auto payloadBytes = in.get<std::uint64_t>();
+  const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format);
+  if (payloadBytes != expectedPayload)
+    fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (", expectedPayload, ")");
+  const std::uint64_t expectedSize = kFieldHeaderBytes + expectedPayload + kChecksumBytes;
+  if (bytes.size() != expectedSize)
+    fail(ErrorKind::Input, name, bytes.size() < expectedSize ? ": truncated field file (" : ": trailing bytes in field file (",
+         bytes.size(), " bytes, expected ", expectedSize, ")");
+  std::uint64_t storedChecksum;
+  std::memcpy(&storedChecksum, bytes.data() + bytes.size() - kChecksumBytes, kChecksumBytes);
+  if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)
+    fail(ErrorKind::Input, name, ": checksum mismatch (file corrupted)");
+  // Header values a writer of this format could not have produced.
+  const bool frameOk = std::isfinite(field.centre.x) && std::isfinite(field.centre.y) && std::isfinite(field.centre.z) &&
+                       std::isfinite(field.boundingRadius) && field.boundingRadius > 0.0;
+  if (!frameOk) fail(ErrorKind::Input, name, ": invalid field frame (centre or bounding radius)");
+  if (!(field.rFar > 0.0f && field.rFar <= 1e4f && field.rNear >= 0.0f && field.rNear <= field.rFar))
+    fail(ErrorKind::Input, name, ": invalid radii r_near ", field.rNear, ", r_far ", field.rFar);
+  if (!(field.A0 >= 0.0f && field.A0 <= 1.0f) || !(field.p > 0.0f && field.p <= 1e3f))
+    fail(ErrorKind::Input, name, ": invalid inside-hull parameters A0 ", field.A0, ", p ", field.p);
+
+  const std::size_t texels = field.texelCount();
+  ByteReader payload(bytes, kFieldHeaderBytes);
+  field.abcr0.resize(4 * texels);
+  field.C0.resize(3 * texels);
+  auto getValue = [&]() -> float {
+    return format == PayloadFormat::Float16 ? glm::unpackHalf1x16(payload.get<std::uint16_t>()) : payload.get<float>();
+  };
+  for (std::size_t i = 0; i < field.abcr0.size(); ++i) {
+    field.abcr0[i] = getValue();
+    if (!std::isfinite(field.abcr0[i]) || (i % 4 == 3 && field.abcr0[i] < 0.0f))
+      fail(ErrorKind::Input, name, ": invalid payload value a,b,c,r0[", i, "] = ", field.abcr0[i]);
+  }
+  for (std::size_t i = 0; i < field.C0.size(); ++i) {
+    field.C0[i] = getValue();
+    if (!std::isfinite(field.C0[i])) fail(ErrorKind::Input, name, ": invalid payload value C0[", i, "] = ", field.C0[i]);
+  }
+  if (formatOut) *formatOut = format;
+  return field;
+}
+
+void writeField(const std::string& path, const Field& field, PayloadFormat format) {
+  const auto bytes = encodeField(field, format);
+  writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+}
+
+Field readField(const std::string& path, PayloadFormat* format) {
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path, error);
+  if (error) fail(ErrorKind::Input, path, ": cannot read field file (", error.message(), ")");
+  const std::uint64_t largest = kFieldHeaderBytes + payloadBytesFor(kMaxFieldFaceSize, PayloadFormat::Float32) + kChecksumBytes;
+  if (size > largest) fail(ErrorKind::Input, path, ": ", size, " bytes is larger than any valid field file");
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint8_t> bytes(size);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+    fail(ErrorKind::Input, path, ": cannot read field file");
+  return decodeField(bytes, path, format);
+}
+
+}  // namespace aof

@@ -1,0 +1,307 @@
+// Mesh input through OpenMesh, guarded: OpenMesh drops bad faces silently, throws bad_alloc on
+// huge declared counts and can take quadratic time on truncated files (PITFALLS.md), so every
+// file is checked against its own size before OpenMesh sees it, and the result after.
+#include <aof/error.h>
+#include <aof/log.h>
+#include <aof/mesh.h>
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace aof {
+namespace {
+
+struct DoubleTraits : OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+};
+using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+
+constexpr std::uint64_t kMaxElements = 100'000'000;  // per declared count
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool parseUnsigned(const std::string& token, std::uint64_t& value) {
+  if (token.empty() || token.size() > 19) return false;
+  for (char c : token)
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  value = std::stoull(token);
+  return true;
+}
+
+void checkDeclared(const std::string& path, const char* what, std::uint64_t count,
+                   std::uint64_t minBytesEach, std::uint64_t available) {
+  if (count > kMaxElements || count * minBytesEach > available)
+    fail(ErrorKind::Input, path, ": declares ", count, " ", what, " but the file holds only ",
+         available, " bytes");
+}
+
+// OBJ has no declared counts: scan it once for what OpenMesh would silently drop.
+std::uint64_t prescanObj(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::uint64_t lineNumber = 0, vertices = 0, triangles = 0;
+  std::int64_t maxIndex = 0;
+  std::uint64_t maxIndexLine = 0;
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
+    std::istringstream fields(line.substr(2));
+    if (line[0] == 'v') {
+      double xyz[3];
+      for (double& c : xyz) {
+        std::string token;
+        char* end = nullptr;
+        if (!(fields >> token) || (c = std::strtod(token.c_str(), &end), *end != '\0') ||
+            !std::isfinite(c) || std::fabs(c) > 1e30)
+          fail(ErrorKind::Input, path, ":", lineNumber, ": vertex has a missing or non-finite coordinate");
+      }
+      ++vertices;
+    } else if (line[0] == 'f') {
+      std::string token;
+      std::uint64_t corners = 0;
+      while (fields >> token) {
+        const std::string first = token.substr(0, token.find('/'));
+        char* end = nullptr;
+        const long long index = std::strtoll(first.c_str(), &end, 10);
+        if (first.empty() || *end != '\0' || index == 0)
+          fail(ErrorKind::Input, path, ":", lineNumber, ": bad vertex index '", token, "'");
+        const long long absolute = index > 0 ? index : static_cast<long long>(vertices) + 1 + index;
+        if (absolute < 1)
+          fail(ErrorKind::Input, path, ":", lineNumber, ": vertex index ", index, " out of range (",
+               vertices, " vertices so far)");
+        if (absolute > maxIndex) {
+          maxIndex = absolute;
+          maxIndexLine = lineNumber;
+        }
+        ++corners;
+      }
+      if (corners < 3)
+        fail(ErrorKind::Input, path, ":", lineNumber, ": face with ", corners, " vertices");
+      triangles += corners - 2;
+    }
+  }
+  if (maxIndex > static_cast<std::int64_t>(vertices))
+    fail(ErrorKind::Input, path, ":", maxIndexLine, ": vertex index ", maxIndex, " out of range (",
+         vertices, " vertices)");
+  if (triangles == 0) fail(ErrorKind::Input, path, ": no faces");
+  return triangles;
+}
+
+void prescanOff(const std::string& path, std::uint64_t fileSize) {
+  std::ifstream in(path, std::ios::binary);
+  std::string header;
+  std::getline(in, header);
+  std::istringstream headerFields(header);
+  std::string magic;
+  headerFields >> magic;
+  if (magic.find("OFF") == std::string::npos)
+    fail(ErrorKind::Input, path, ": not an OFF file (first line '", header.substr(0, 40), "')");
+  const bool binary = header.find("BINARY") != std::string::npos;
+  std::vector<std::string> tokens;
+  std::string token;
+  while (headerFields >> token) tokens.push_back(token);
+  std::string line;
+  for (int guard = 0; tokens.size() < 2 && guard < 1000 && std::getline(in, line); ++guard) {
+    const std::string content = line.substr(0, line.find('#'));
+    std::istringstream fields(content);
+    while (fields >> token) tokens.push_back(token);
+  }
+  std::uint64_t vertices = 0, faces = 0;
+  if (tokens.size() < 2 || !parseUnsigned(tokens[0], vertices) || !parseUnsigned(tokens[1], faces))
+    fail(ErrorKind::Input, path, ": OFF header has no vertex and face counts");
+  // Smallest records: "0 0 0\n" and "3 0 0 0\n" in ASCII; 3 floats and 4 ints in binary.
+  checkDeclared(path, "vertices", vertices, binary ? 12 : 6, fileSize);
+  checkDeclared(path, "faces", faces, binary ? 16 : 8, fileSize - std::min(fileSize, vertices * (binary ? 12 : 6)));
+  if (faces == 0) fail(ErrorKind::Input, path, ": no faces");
+}
+
+std::uint64_t plyTypeSize(const std::string& type) {
+  static const std::pair<const char*, std::uint64_t> sizes[] = {
+      {"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},   {"ushort", 2},
+      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},   {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  for (const auto& [name, size] : sizes)
+    if (type == name) return size;
+  return 0;
+}
+
+void prescanPly(const std::string& path, std::uint64_t fileSize) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("ply", 0) != 0) fail(ErrorKind::Input, path, ": not a PLY file (no 'ply' magic)");
+  bool ascii = false, sawEnd = false;
+  std::string element;
+  std::uint64_t vertices = 0, faces = 0, vertexBytes = 0, faceBytes = 0;
+  for (int guard = 0; guard < 10000 && std::getline(in, line); ++guard) {
+    std::istringstream fields(line);
+    std::string keyword;
+    fields >> keyword;
+    if (keyword == "format") {
+      std::string format;
+      fields >> format;
+      ascii = format == "ascii";
+    } else if (keyword == "element") {
+      std::string countText;
+      fields >> element >> countText;
+      std::uint64_t count = 0;
+      if (!parseUnsigned(countText, count))
+        fail(ErrorKind::Input, path, ": element '", element, "' has bad count '", countText, "'");
+      if (element == "vertex") vertices = count;
+      if (element == "face") faces = count;
+    } else if (keyword == "property") {
+      std::string type;
+      fields >> type;
+      if (type == "list") {
+        std::string countType, indexType;
+        fields >> countType >> indexType;
+        if (element == "face") faceBytes += plyTypeSize(countType) + 3 * plyTypeSize(indexType);
+      } else if (element == "vertex") {
+        vertexBytes += plyTypeSize(type);
+      }
+    } else if (keyword == "end_header") {
+      sawEnd = true;
+      break;
+    }
+  }
+  if (!sawEnd) fail(ErrorKind::Input, path, ": PLY header has no end_header");
+  if (ascii) {
+    vertexBytes = 6;
+    faceBytes = 8;
+  }
+  checkDeclared(path, "vertices", vertices, std::max<std::uint64_t>(vertexBytes, 1), fileSize);
+  checkDeclared(path, "faces", faces, std::max<std::uint64_t>(faceBytes, 1), fileSize);
+  if (faces == 0) fail(ErrorKind::Input, path, ": no faces");
+}
+
+void prescanStl(const std::string& path, std::uint64_t fileSize) {
+  std::ifstream in(path, std::ios::binary);
+  char header[84] = {};
+  in.read(header, sizeof header);
+  const bool looksAscii = std::strncmp(header, "solid", 5) == 0;
+  if (fileSize >= 84) {
+    std::uint32_t count = 0;
+    std::memcpy(&count, header + 80, 4);
+    if (84 + 50ull * count == fileSize) {
+      if (count == 0) fail(ErrorKind::Input, path, ": binary STL with no triangles");
+      return;
+    }
+    if (!looksAscii)
+      fail(ErrorKind::Input, path, ": binary STL declares ", count, " triangles (", 84 + 50ull * count,
+           " bytes) but the file holds ", fileSize, " bytes");
+  } else if (!looksAscii) {
+    fail(ErrorKind::Input, path, ": too short for an STL file (", fileSize, " bytes)");
+  }
+}
+
+// Collects OpenMesh's error stream during one read, so its messages can join ours.
+class OpenMeshErrorCapture {
+ public:
+  OpenMeshErrorCapture() {
+    omerr().disconnect(std::cerr);
+    omerr().connect(captured_);
+    omlog().disable();
+    omout().disable();
+  }
+  ~OpenMeshErrorCapture() {
+    omerr().flush();
+    omerr().disconnect(captured_);
+    omerr().connect(std::cerr);
+  }
+  std::string firstLine() {
+    omerr().flush();
+    std::string line;
+    std::istringstream lines(captured_.str());
+    std::getline(lines, line);
+    return line;
+  }
+
+ private:
+  std::ostringstream captured_;
+};
+
+Mesh readWithOpenMesh(const std::string& path, std::uint64_t expectedTriangles) {
+  OmMesh om;
+  OpenMeshErrorCapture errors;
+  OpenMesh::IO::Options options;
+  bool ok = false;
+  try {
+    ok = OpenMesh::IO::read_mesh(om, path, options);
+  } catch (const std::bad_alloc&) {
+    fail(ErrorKind::Input, path, ": out of memory while reading (corrupt counts?)");
+  } catch (const std::exception& e) {
+    fail(ErrorKind::Input, path, ": ", e.what());
+  }
+  if (!ok) {
+    const std::string detail = errors.firstLine();
+    fail(ErrorKind::Input, path, ": cannot read mesh", detail.empty() ? "" : " (", detail,
+         detail.empty() ? "" : ")");
+  }
+  Mesh mesh;
+  mesh.source = path;
+  mesh.positions.reserve(om.n_vertices());
+  for (const auto vh : om.vertices()) {
+    const auto& p = om.point(vh);
+    const glm::dvec3 position(p[0], p[1], p[2]);
+    if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z) ||
+        std::fabs(position.x) > 1e30 || std::fabs(position.y) > 1e30 || std::fabs(position.z) > 1e30)
+      fail(ErrorKind::Input, path, ": vertex ", vh.idx(), " has a non-finite or huge coordinate");
+    mesh.positions.push_back(position);
+  }
+  mesh.triangles.reserve(om.n_faces());
+  for (const auto fh : om.faces()) {
+    std::array<std::uint32_t, 3> tri{};
+    int corner = 0;
+    for (const auto vh : om.fv_range(fh)) {
+      if (corner < 3) tri[corner] = static_cast<std::uint32_t>(vh.idx());
+      ++corner;
+    }
+    if (corner == 3) mesh.triangles.push_back(tri);
+  }
+  if (mesh.triangles.empty()) fail(ErrorKind::Input, path, ": no faces could be read");
+  if (expectedTriangles > mesh.triangles.size()) {
+    logWarning(path + ": " + std::to_string(expectedTriangles - mesh.triangles.size()) + " of " +
+               std::to_string(expectedTriangles) + " triangles dropped by the reader (degenerate faces)");
+  }
+  return mesh;
+}
+
+}  // namespace
+
+Mesh loadMesh(const std::string& source) {
+  if (isBuiltinMesh(source)) return makeBuiltinMesh(source);
+  std::error_code error;
+  const auto status = std::filesystem::status(source, error);
+  if (error || !std::filesystem::exists(status)) fail(ErrorKind::Input, source, ": no such file");
+  if (!std::filesystem::is_regular_file(status)) fail(ErrorKind::Input, source, ": not a regular file");
+  const std::uint64_t fileSize = std::filesystem::file_size(source, error);
+  if (error || fileSize == 0) fail(ErrorKind::Input, source, ": empty file");
+  const std::string ext = lowerExtension(source);
+  std::uint64_t expectedTriangles = 0;
+  if (ext == ".obj") {
+    expectedTriangles = prescanObj(source);
+  } else if (ext == ".off") {
+    prescanOff(source, fileSize);
+  } else if (ext == ".ply") {
+    prescanPly(source, fileSize);
+  } else if (ext == ".stl") {
+    prescanStl(source, fileSize);
+  } else {
+    fail(ErrorKind::Input, source, ": unsupported mesh format '", ext, "' (OBJ, PLY, STL, OFF)");
+  }
+  return readWithOpenMesh(source, expectedTriangles);
+}
+
+}  // namespace aof

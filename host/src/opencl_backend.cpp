@@ -1,0 +1,153 @@
+// The bake's OpenCL backend: coverage (kernels/coverage.cl) and fit (kernels/fit.cl).
+#include "opencl.h"
+
+#include <aof/bake.h>
+#include <aof/error.h>
+#include <aof/kernel_math.h>
+
+#include <algorithm>
+
+namespace aof {
+namespace {
+
+// Points per enqueue: keeps each launch short (GPU watchdogs, progress updates) while
+// amortising launch overhead.
+constexpr std::size_t kPointsPerLaunch = 4096;
+
+std::size_t roundUp(std::size_t value, std::size_t multiple) { return (value + multiple - 1) / multiple * multiple; }
+
+template <typename T>
+cl::Buffer upload(cl::Context& context, const std::vector<T>& data) {
+  return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, std::max<std::size_t>(data.size(), 1) * sizeof(T),
+                    const_cast<T*>(data.data()));
+}
+
+class OpenClBackend final : public BakeBackend {
+ public:
+  explicit OpenClBackend(const std::string& spec) : runtime_(openClRuntime(spec)) {
+    try {
+      coverageKernel_ = cl::Kernel(runtime_.program, "aofRenderCoverage");
+      fitKernel_ = cl::Kernel(runtime_.program, "aofFitTexels");
+    } catch (const cl::Error& error) {
+      rethrowOpenCl(error, runtime_.deviceName);
+    }
+  }
+
+  std::string deviceName() const override { return runtime_.deviceName; }
+
+  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table) override {
+    std::vector<float> trianglesF(triangles.begin(), triangles.end());
+    std::vector<AofCubeTexel> texels(table.solidAngle.size());
+    for (std::size_t t = 0; t < texels.size(); ++t) {
+      texels[t] = {static_cast<float>(table.meanDirection[t].x), static_cast<float>(table.meanDirection[t].y),
+                   static_cast<float>(table.meanDirection[t].z), static_cast<float>(table.solidAngle[t])};
+    }
+    triangleCount_ = static_cast<cl_uint>(triangles.size() / 9);
+    coverageFaceSize_ = table.faceSize;
+    try {
+      triangles_ = upload(runtime_.context, trianglesF);
+      cubeTexels_ = upload(runtime_.context, texels);
+    } catch (const cl::Error& error) {
+      rethrowOpenCl(error, runtime_.deviceName);
+    }
+  }
+
+  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage,
+                       const std::function<void(std::uint64_t)>& pointsDone) override {
+    const std::size_t count = points.size() / 4;
+    std::vector<AofSamplePoint> pointsF(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      pointsF[i] = {static_cast<float>(points[4 * i]), static_cast<float>(points[4 * i + 1]),
+                    static_cast<float>(points[4 * i + 2]), static_cast<float>(points[4 * i + 3])};
+    }
+    std::vector<AofCoverage> result(count);
+    try {
+      cl::Buffer pointBuffer = upload(runtime_.context, pointsF);
+      cl::Buffer coverageBuffer(runtime_.context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
+      coverageKernel_.setArg(0, triangles_);
+      coverageKernel_.setArg(1, triangleCount_);
+      coverageKernel_.setArg(2, pointBuffer);
+      coverageKernel_.setArg(3, static_cast<cl_uint>(count));
+      coverageKernel_.setArg(4, cubeTexels_);
+      coverageKernel_.setArg(5, coverageFaceSize_);
+      coverageKernel_.setArg(6, coverageBuffer);
+      for (std::size_t offset = 0; offset < count; offset += kPointsPerLaunch) {
+        const std::size_t launch = std::min(kPointsPerLaunch, count - offset);
+        runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset), cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
+                                            cl::NDRange(AOF_LOCAL_SIZE));
+        runtime_.queue.finish();
+        if (pointsDone) pointsDone(launch);
+      }
+      runtime_.queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, count * sizeof(AofCoverage), result.data());
+    } catch (const cl::Error& error) {
+      rethrowOpenCl(error, runtime_.deviceName);
+    }
+    coverage.resize(4 * count);
+    for (std::size_t i = 0; i < count; ++i) {
+      coverage[4 * i] = result[i].Omega;
+      coverage[4 * i + 1] = result[i].upsilonX;
+      coverage[4 * i + 2] = result[i].upsilonY;
+      coverage[4 * i + 3] = result[i].upsilonZ;
+    }
+  }
+
+  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
+    const std::size_t taskCount = problem.tasks.size();
+    std::vector<AofFitTask> tasks(taskCount);
+    for (std::size_t i = 0; i < taskCount; ++i) {
+      const auto& t = problem.tasks[i];
+      tasks[i] = {t.neighbourBegin, t.neighbourEnd, static_cast<float>(t.rMin), static_cast<float>(t.rMax)};
+    }
+    const std::vector<float> weights(problem.fineWeight.begin(), problem.fineWeight.end());
+    const std::vector<float> points(problem.points->begin(), problem.points->end());
+    const std::vector<float> coverage(problem.coverage->begin(), problem.coverage->end());
+    std::vector<AofTexelFit> fits(taskCount);
+    try {
+      cl::Buffer taskBuffer = upload(runtime_.context, tasks);
+      cl::Buffer indexBuffer = upload(runtime_.context, problem.fineIndex);
+      cl::Buffer weightBuffer = upload(runtime_.context, weights);
+      cl::Buffer pointBuffer = upload(runtime_.context, points);
+      cl::Buffer coverageBuffer = upload(runtime_.context, coverage);
+      cl::Buffer fitBuffer(runtime_.context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
+      fitKernel_.setArg(0, taskBuffer);
+      fitKernel_.setArg(1, static_cast<cl_uint>(taskCount));
+      fitKernel_.setArg(2, indexBuffer);
+      fitKernel_.setArg(3, weightBuffer);
+      fitKernel_.setArg(4, static_cast<cl_uint>(problem.radialCount));
+      fitKernel_.setArg(5, pointBuffer);
+      fitKernel_.setArg(6, coverageBuffer);
+      fitKernel_.setArg(7, fitBuffer);
+      runtime_.queue.enqueueNDRangeKernel(fitKernel_, cl::NullRange, cl::NDRange(roundUp(taskCount, AOF_LOCAL_SIZE)),
+                                          cl::NDRange(AOF_LOCAL_SIZE));
+      runtime_.queue.enqueueReadBuffer(fitBuffer, CL_TRUE, 0, taskCount * sizeof(AofTexelFit), fits.data());
+    } catch (const cl::Error& error) {
+      rethrowOpenCl(error, runtime_.deviceName);
+    }
+    models.resize(taskCount);
+    for (std::size_t i = 0; i < taskCount; ++i) {
+      const auto& f = fits[i];
+      models[i].a = f.a;
+      models[i].b = f.b;
+      models[i].c = f.c;
+      models[i].C0[0] = f.C0x;
+      models[i].C0[1] = f.C0y;
+      models[i].C0[2] = f.C0z;
+      models[i].omegaRms = f.omegaRms;
+      models[i].flags = f.flags;
+    }
+  }
+
+ private:
+  OpenClRuntime& runtime_;
+  cl::Kernel coverageKernel_, fitKernel_;
+  cl::Buffer triangles_, cubeTexels_;
+  cl_uint triangleCount_ = 0, coverageFaceSize_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<BakeBackend> makeOpenClBackend(const std::string& deviceSpec) {
+  return std::make_unique<OpenClBackend>(deviceSpec);
+}
+
+}  // namespace aof

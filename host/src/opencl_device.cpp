@@ -1,0 +1,186 @@
+#include "opencl.h"
+
+#include <aof/error.h>
+#include <aof/kernel_math.h>
+#include <aof/log.h>
+#include <aof/opencl_device.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace aof {
+namespace detail {
+extern const char* const kKernelSource;
+}
+
+namespace {
+
+// Fixed for every device: one build (and one PoCL cache entry) per device. Constants are
+// float so the kernels stay single precision on devices without fp64.
+constexpr const char* kBuildOptions = "-cl-std=CL1.2 -cl-single-precision-constant";
+
+std::string lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  return text;
+}
+
+std::string typeName(cl_device_type type) {
+  if (type & CL_DEVICE_TYPE_GPU) return "gpu";
+  if (type & CL_DEVICE_TYPE_ACCELERATOR) return "accelerator";
+  if (type & CL_DEVICE_TYPE_CPU) return "cpu";
+  return "other";
+}
+
+struct FoundDevice {
+  DeviceDescription description;
+  cl::Device device;
+};
+
+std::vector<FoundDevice> allDevices() {
+  std::vector<FoundDevice> found;
+  std::vector<cl::Platform> platforms;
+  try {
+    cl::Platform::get(&platforms);
+  } catch (const cl::Error&) {
+    return found;  // no ICD installed, or none loads: no devices
+  }
+  for (auto& platform : platforms) {
+    std::vector<cl::Device> devices;
+    try {
+      platform.getDevices(CL_DEVICE_TYPE_ALL, &devices);
+    } catch (const cl::Error&) {
+      continue;
+    }
+    for (auto& device : devices) {
+      FoundDevice d;
+      d.device = device;
+      d.description.platform = platform.getInfo<CL_PLATFORM_NAME>();
+      d.description.name = device.getInfo<CL_DEVICE_NAME>();
+      d.description.type = typeName(device.getInfo<CL_DEVICE_TYPE>());
+      d.description.version = device.getInfo<CL_DEVICE_VERSION>();
+      d.description.computeUnits = device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>();
+      d.description.globalMemoryBytes = device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
+      found.push_back(d);
+    }
+  }
+  return found;
+}
+
+FoundDevice findDevice(const std::string& requested) {
+  std::string spec = requested;
+  if (spec.empty()) {
+    const char* env = std::getenv("AOF_DEVICE");
+    spec = env ? env : "";
+  }
+  const auto devices = allDevices();
+  if (devices.empty())
+    fail(ErrorKind::Device, "no OpenCL platform found (install an OpenCL driver, e.g. pocl-opencl-icd)");
+  if (spec.empty() || lower(spec) == "default") {
+    for (const char* type : {"gpu", "accelerator", "cpu"})
+      for (const auto& d : devices)
+        if (d.description.type == type) return d;
+    return devices.front();
+  }
+  const std::string wanted = lower(spec);
+  for (const auto& d : devices)
+    if (d.description.type == wanted) return d;
+  for (const auto& d : devices)
+    if (lower(d.description.platform + ": " + d.description.name).find(wanted) != std::string::npos) return d;
+  std::ostringstream available;
+  for (const auto& d : devices) available << (available.tellp() > 0 ? "; " : "") << d.description.platform << ": " << d.description.name;
+  fail(ErrorKind::Device, "no OpenCL device matches '", spec, "' (available: ", available.str(), ")");
+}
+
+void checkLayouts(OpenClRuntime& runtime) {
+  cl::Buffer sizes(runtime.context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * 5);
+  cl::Kernel probe(runtime.program, "aofLayoutProbe");
+  probe.setArg(0, sizes);
+  runtime.queue.enqueueNDRangeKernel(probe, cl::NullRange, cl::NDRange(1), cl::NullRange);
+  cl_uint device[5];
+  runtime.queue.enqueueReadBuffer(sizes, CL_TRUE, 0, sizeof device, device);
+  const cl_uint host[5] = {sizeof(AofCubeTexel), sizeof(AofSamplePoint), sizeof(AofCoverage), sizeof(AofFitTask),
+                           sizeof(AofTexelFit)};
+  for (int i = 0; i < 5; ++i)
+    if (device[i] != host[i])
+      fail(ErrorKind::Device, runtime.deviceName, ": struct layout ", i, " is ", device[i], " bytes on the device but ",
+           host[i], " on the host");
+}
+
+}  // namespace
+
+const char* openClErrorName(int code) {
+  switch (code) {
+#define AOF_CL_ERROR(name) \
+  case name:               \
+    return #name;
+    AOF_CL_ERROR(CL_DEVICE_NOT_FOUND) AOF_CL_ERROR(CL_DEVICE_NOT_AVAILABLE) AOF_CL_ERROR(CL_COMPILER_NOT_AVAILABLE)
+    AOF_CL_ERROR(CL_MEM_OBJECT_ALLOCATION_FAILURE) AOF_CL_ERROR(CL_OUT_OF_RESOURCES) AOF_CL_ERROR(CL_OUT_OF_HOST_MEMORY)
+    AOF_CL_ERROR(CL_BUILD_PROGRAM_FAILURE) AOF_CL_ERROR(CL_INVALID_VALUE) AOF_CL_ERROR(CL_INVALID_DEVICE)
+    AOF_CL_ERROR(CL_INVALID_CONTEXT) AOF_CL_ERROR(CL_INVALID_COMMAND_QUEUE) AOF_CL_ERROR(CL_INVALID_MEM_OBJECT)
+    AOF_CL_ERROR(CL_INVALID_BUILD_OPTIONS) AOF_CL_ERROR(CL_INVALID_PROGRAM) AOF_CL_ERROR(CL_INVALID_PROGRAM_EXECUTABLE)
+    AOF_CL_ERROR(CL_INVALID_KERNEL_NAME) AOF_CL_ERROR(CL_INVALID_KERNEL) AOF_CL_ERROR(CL_INVALID_ARG_INDEX)
+    AOF_CL_ERROR(CL_INVALID_ARG_VALUE) AOF_CL_ERROR(CL_INVALID_ARG_SIZE) AOF_CL_ERROR(CL_INVALID_KERNEL_ARGS)
+    AOF_CL_ERROR(CL_INVALID_WORK_DIMENSION) AOF_CL_ERROR(CL_INVALID_WORK_GROUP_SIZE)
+    AOF_CL_ERROR(CL_INVALID_WORK_ITEM_SIZE) AOF_CL_ERROR(CL_INVALID_GLOBAL_OFFSET) AOF_CL_ERROR(CL_INVALID_BUFFER_SIZE)
+    AOF_CL_ERROR(CL_INVALID_GLOBAL_WORK_SIZE) AOF_CL_ERROR(CL_INVALID_OPERATION) AOF_CL_ERROR(CL_INVALID_PLATFORM)
+    AOF_CL_ERROR(CL_MAP_FAILURE) AOF_CL_ERROR(CL_EXEC_STATUS_ERROR_FOR_EVENTS_IN_WAIT_LIST)
+#undef AOF_CL_ERROR
+    default:
+      return "unknown OpenCL error";
+  }
+}
+
+void rethrowOpenCl(const cl::Error& error, const std::string& deviceName) {
+  fail(ErrorKind::Device, deviceName, ": ", error.what(), " failed: ", openClErrorName(error.err()), " (", error.err(), ")");
+}
+
+std::vector<DeviceDescription> listOpenClDevices() {
+  std::vector<DeviceDescription> result;
+  for (const auto& d : allDevices()) result.push_back(d.description);
+  return result;
+}
+
+DeviceDescription selectOpenClDevice(const std::string& spec) { return findDevice(spec).description; }
+
+OpenClRuntime& openClRuntime(const std::string& spec) {
+  static std::mutex mutex;
+  static std::map<cl_device_id, std::unique_ptr<OpenClRuntime>> runtimes;
+  const FoundDevice found = findDevice(spec);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = runtimes[found.device()];
+  if (slot) return *slot;
+  auto runtime = std::make_unique<OpenClRuntime>();
+  runtime->device = found.device;
+  runtime->deviceName = found.description.platform + ": " + found.description.name;
+  try {
+    runtime->context = cl::Context(runtime->device);
+    runtime->queue = cl::CommandQueue(runtime->context, runtime->device);
+    runtime->program = cl::Program(runtime->context, std::string(detail::kKernelSource));
+    try {
+      runtime->program.build({runtime->device}, kBuildOptions);
+    } catch (const cl::Error& error) {
+      const std::string log = runtime->program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(runtime->device);
+      std::istringstream lines(log);
+      std::string first, line;
+      while (std::getline(lines, line))
+        if (line.find("error") != std::string::npos) {
+          first = line;
+          break;
+        }
+      if (!log.empty()) logWarning("kernel build log for " + runtime->deviceName + ":\n" + log);
+      fail(ErrorKind::Device, runtime->deviceName, ": kernel build failed: ", openClErrorName(error.err()),
+           first.empty() ? "" : ": ", first);
+    }
+    checkLayouts(*runtime);
+  } catch (const cl::Error& error) {
+    rethrowOpenCl(error, runtime->deviceName);
+  }
+  slot = std::move(runtime);
+  return *slot;
+}
+
+}  // namespace aof

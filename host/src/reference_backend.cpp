@@ -1,0 +1,76 @@
+// The plain C++ double-precision reference path: coverage by ray casting every depth-cube
+// texel centre against a BVH (an independent algorithm computing the same quantity as the
+// rasteriser), and the fit through aof_math.h in double precision.
+#include "triangle_bvh.h"
+
+#include <aof/bake.h>
+#include <aof/kernel_math.h>
+
+#include <algorithm>
+#include <memory>
+#include <thread>
+
+namespace aof {
+namespace {
+
+class ReferenceBackend final : public BakeBackend {
+ public:
+  std::string deviceName() const override { return "reference (C++ double precision)"; }
+
+  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table) override {
+    bvh_ = std::make_unique<TriangleBvh>(triangles);
+    table_ = table;
+  }
+
+  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage,
+                       const std::function<void(std::uint64_t)>& pointsDone) override {
+    const std::size_t count = points.size() / 4;
+    coverage.assign(4 * count, 0.0);
+    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> workers;
+    for (unsigned w = 0; w < threads; ++w) {
+      workers.emplace_back([&, w] {
+        for (std::size_t i = w; i < count; i += threads) {
+          const glm::dvec3 origin(points[4 * i], points[4 * i + 1], points[4 * i + 2]);
+          double sum[4] = {0, 0, 0, 0};
+          for (std::size_t t = 0; t < table_.solidAngle.size(); ++t) {
+            if (!bvh_->occluded(origin, table_.centreDirection[t])) continue;
+            sum[0] += table_.solidAngle[t];
+            for (int k = 0; k < 3; ++k) sum[1 + k] += table_.solidAngle[t] * table_.meanDirection[t][k];
+          }
+          std::copy(sum, sum + 4, coverage.begin() + 4 * i);
+        }
+      });
+    }
+    for (auto& worker : workers) worker.join();
+    if (pointsDone) pointsDone(count);
+  }
+
+  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
+    models.resize(problem.tasks.size());
+    for (std::size_t i = 0; i < problem.tasks.size(); ++i) {
+      const auto& task = problem.tasks[i];
+      double model[6];
+      TexelModel& out = models[i];
+      out.flags = mathd::aofFitTexel(task.rMin, task.rMax, model, &out.omegaRms,
+                                     problem.fineIndex.data() + task.neighbourBegin,
+                                     problem.fineWeight.data() + task.neighbourBegin,
+                                     task.neighbourEnd - task.neighbourBegin, problem.radialCount,
+                                     problem.points->data(), problem.coverage->data());
+      out.a = model[0];
+      out.b = model[1];
+      out.c = model[2];
+      std::copy(model + 3, model + 6, out.C0);
+    }
+  }
+
+ private:
+  std::unique_ptr<TriangleBvh> bvh_;
+  CubeTexelTable table_;
+};
+
+}  // namespace
+
+std::unique_ptr<BakeBackend> makeReferenceBackend() { return std::make_unique<ReferenceBackend>(); }
+
+}  // namespace aof

@@ -1,0 +1,63 @@
+/* Struct layouts and limits shared by the OpenCL kernels and the C++ host.
+ * Compiles as OpenCL C 1.2 and as C++17. Scalar fields only: a float3 is 16 bytes on the
+ * device and 12 on the host. The host checks every size with static_assert and against the
+ * device with the aofLayoutProbe kernel. */
+#ifndef AOF_TYPES_H
+#define AOF_TYPES_H
+
+#ifdef __OPENCL_C_VERSION__
+typedef uint aof_u32;
+#else
+#include <cstdint>
+typedef std::uint32_t aof_u32;
+#endif
+
+/* Largest depth-cube face the coverage kernel supports; fixes its private bit mask size so
+ * that one program (one option string) serves every resolution. */
+#define AOF_MAX_COVERAGE_FACE 64
+#define AOF_COVERAGE_WORDS(face) ((6u * (face) * (face) + 31u) / 32u)
+#define AOF_MAX_COVERAGE_WORDS AOF_COVERAGE_WORDS(AOF_MAX_COVERAGE_FACE)
+
+/* The local size every kernel is enqueued with (global sizes are padded to it): one work-group
+ * function per kernel on PoCL. */
+#define AOF_LOCAL_SIZE 64
+
+/* One depth-cube texel: its solid-angle-weighted mean direction (unit) and exact solid angle. */
+typedef struct {
+  float dirX, dirY, dirZ, solidAngle;
+} AofCubeTexel;
+
+/* A sample point in the field frame (bounding radii, relative to the centre o). */
+typedef struct {
+  float x, y, z, r;
+} AofSamplePoint;
+
+/* Omega and the unnormalised integral of V(x, w) w dw at one sample point. */
+typedef struct {
+  float Omega, upsilonX, upsilonY, upsilonZ;
+} AofCoverage;
+
+/* A fine texel contributing to a stored texel's fit, with its low-pass filter weight. */
+typedef struct {
+  aof_u32 fineTexel; /* index into the batch's fine texels */
+  float weight;
+} AofNeighbour;
+
+/* What the fit of one stored texel needs besides the samples. */
+typedef struct {
+  aof_u32 neighbourBegin, neighbourEnd;
+  float rMin, rMax; /* radial range the model must be valid on */
+} AofFitTask;
+
+/* The fitted radial model of one stored texel, plus fit diagnostics. */
+typedef struct {
+  float a, b, c, C0x, C0y, C0z;
+  float omegaRms;   /* weighted RMS of Omega residuals */
+  aof_u32 flags;    /* AOF_FIT_* bits */
+} AofTexelFit;
+
+#define AOF_FIT_EMPTY 1u          /* no sample saw the occluder */
+#define AOF_FIT_OMEGA_FALLBACK 2u /* quadratic rejected, monotone fallback used */
+#define AOF_FIT_C0_CLAMPED 4u     /* C0 left the allowed ball and was projected back */
+
+#endif

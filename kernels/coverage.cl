@@ -1,0 +1,181 @@
+/* Depth-cube rendering and reduction (METHOD.md, Precomputation step 3).
+ * One work-item per sample point: every triangle of the occluder is rasterised into a small
+ * cube map around the point, texel centres sampled (a texel is covered when the ray through
+ * its centre hits a triangle), and the covered texels are reduced to Omega and the
+ * solid-angle-weighted sum of their directions. Visibility is binary, so the cube keeps
+ * coverage bits only: no depth test is needed for Omega and Upsilon. */
+#include "aof_device.h"
+
+#define AOF_MAX_POLYGON 8 /* a triangle clipped by a face's four planes has at most 7 vertices */
+
+/* Lexicographic order of two points; makes the shared edge of two triangles evaluate with
+ * bitwise-identical arithmetic in both, so adjacent triangles leave no gaps. */
+static inline bool aofPointBefore(float ax, float ay, float bx, float by) {
+  return ax < bx || (ax == bx && ay < by);
+}
+
+/* Twice the signed distance-like edge function of (px, py) against the edge a -> b. */
+static inline float aofEdgeFunction(float ax, float ay, float bx, float by, float px,
+                                    float py) {
+  if (aofPointBefore(ax, ay, bx, by)) {
+    return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+  }
+  return -((ax - bx) * (py - by) - (ay - by) * (px - bx));
+}
+
+/* Sets the coverage bit of every texel centre of `face` inside the convex polygon (u, v). */
+static void aofRasterisePolygon(uint* mask, uint face, const float* pu, const float* pv,
+                                int count, uint size) {
+  float umin = pu[0], umax = pu[0], vmin = pv[0], vmax = pv[0];
+  float twiceArea = 0.0f;
+  for (int k = 0; k < count; ++k) {
+    int next = k + 1 == count ? 0 : k + 1;
+    umin = fmin(umin, pu[k]);
+    umax = fmax(umax, pu[k]);
+    vmin = fmin(vmin, pv[k]);
+    vmax = fmax(vmax, pv[k]);
+    twiceArea += pu[k] * pv[next] - pu[next] * pv[k];
+  }
+  if (twiceArea == 0.0f) return;
+  float halfSize = 0.5f * (float)size;
+  int i0 = max((int)ceil((umin + 1.0f) * halfSize - 0.5f), 0);
+  int i1 = min((int)floor((umax + 1.0f) * halfSize - 0.5f), (int)size - 1);
+  int j0 = max((int)ceil((vmin + 1.0f) * halfSize - 0.5f), 0);
+  int j1 = min((int)floor((vmax + 1.0f) * halfSize - 0.5f), (int)size - 1);
+  float orientation = twiceArea > 0.0f ? 1.0f : -1.0f;
+  for (int j = j0; j <= j1; ++j) {
+    float v = aofTexelCentreCoord((uint)j, size);
+    for (int i = i0; i <= i1; ++i) {
+      float u = aofTexelCentreCoord((uint)i, size);
+      bool inside = true;
+      for (int k = 0; k < count && inside; ++k) {
+        int next = k + 1 == count ? 0 : k + 1;
+        inside = orientation * aofEdgeFunction(pu[k], pv[k], pu[next], pv[next], u, v) >= 0.0f;
+      }
+      if (inside) {
+        uint texel = face * size * size + (uint)j * size + (uint)i;
+        mask[texel >> 5] |= 1u << (texel & 31u);
+      }
+    }
+  }
+}
+
+/* Projects a polygon lying inside face's frustum onto that face and rasterises it. */
+static void aofProjectAndRasterise(uint* mask, uint face, const float* px, const float* py,
+                                   const float* pz, int count, uint size) {
+  float pu[AOF_MAX_POLYGON], pv[AOF_MAX_POLYGON];
+  for (int k = 0; k < count; ++k) {
+    uint vertexFace;
+    aofFaceCoords(px[k], py[k], pz[k], &vertexFace, &pu[k], &pv[k]);
+    if (vertexFace != face) {
+      /* A vertex on the frustum's boundary may classify to the neighbour face: recompute its
+       * coordinates on this face from the face's own major axis. */
+      float dx, dy, dz;
+      aofFaceDirection(face, 0.0f, 0.0f, &dx, &dy, &dz);
+      float ma = px[k] * dx + py[k] * dy + pz[k] * dz;
+      if (!(ma > 0.0f)) return;
+      float ux, uy, uz, vx, vy, vz;
+      aofFaceDirection(face, 1.0f, 0.0f, &ux, &uy, &uz);
+      aofFaceDirection(face, 0.0f, 1.0f, &vx, &vy, &vz);
+      pu[k] = (px[k] * (ux - dx) + py[k] * (uy - dy) + pz[k] * (uz - dz)) / ma;
+      pv[k] = (px[k] * (vx - dx) + py[k] * (vy - dy) + pz[k] * (vz - dz)) / ma;
+    }
+  }
+  aofRasterisePolygon(mask, face, pu, pv, count, size);
+}
+
+/* Clips the polygon against the plane dot(n, p) >= 0 (n = sign * e_axis + e_major, through
+ * the origin). Intersections are computed from the lexicographically smaller endpoint. */
+static int aofClipPolygon(float* px, float* py, float* pz, int count, int major, float majorSign,
+                          int axis, float axisSign) {
+  float qx[AOF_MAX_POLYGON], qy[AOF_MAX_POLYGON], qz[AOF_MAX_POLYGON];
+  int out = 0;
+  for (int k = 0; k < count; ++k) {
+    int next = k + 1 == count ? 0 : k + 1;
+    float a[3] = {px[k], py[k], pz[k]};
+    float b[3] = {px[next], py[next], pz[next]};
+    float da = majorSign * a[major] + axisSign * a[axis];
+    float db = majorSign * b[major] + axisSign * b[axis];
+    if (da >= 0.0f && out < AOF_MAX_POLYGON) {
+      qx[out] = a[0]; qy[out] = a[1]; qz[out] = a[2]; ++out;
+    }
+    if ((da >= 0.0f) != (db >= 0.0f) && out < AOF_MAX_POLYGON) {
+      bool aFirst = a[0] < b[0] || (a[0] == b[0] && (a[1] < b[1] || (a[1] == b[1] && a[2] < b[2])));
+      float t = aFirst ? da / (da - db) : db / (db - da);
+      const float* from = aFirst ? a : b;
+      const float* to = aFirst ? b : a;
+      qx[out] = from[0] + t * (to[0] - from[0]);
+      qy[out] = from[1] + t * (to[1] - from[1]);
+      qz[out] = from[2] + t * (to[2] - from[2]);
+      ++out;
+    }
+  }
+  for (int k = 0; k < out; ++k) { px[k] = qx[k]; py[k] = qy[k]; pz[k] = qz[k]; }
+  return out;
+}
+
+/* Rasterises triangle (a, b, c), given relative to the cube's centre, into all six faces. */
+static void aofRasteriseTriangle(uint* mask, float3 a, float3 b, float3 c, uint size) {
+  uint faceA, faceB, faceC;
+  float pu[3], pv[3];
+  aofFaceCoords(a.x, a.y, a.z, &faceA, &pu[0], &pv[0]);
+  aofFaceCoords(b.x, b.y, b.z, &faceB, &pu[1], &pv[1]);
+  aofFaceCoords(c.x, c.y, c.z, &faceC, &pu[2], &pv[2]);
+  if (faceA == faceB && faceA == faceC) {
+    /* Common case: the face's frustum is convex, so the whole triangle is inside it. */
+    aofRasterisePolygon(mask, faceA, pu, pv, 3, size);
+    return;
+  }
+  for (uint face = 0u; face < 6u; ++face) {
+    float px[AOF_MAX_POLYGON] = {a.x, b.x, c.x}, py[AOF_MAX_POLYGON] = {a.y, b.y, c.y},
+          pz[AOF_MAX_POLYGON] = {a.z, b.z, c.z};
+    int major = (int)(face >> 1);
+    float majorSign = (face & 1u) ? -1.0f : 1.0f;
+    int count = 3;
+    for (int other = 1; other <= 2 && count >= 3; ++other) {
+      int axis = (major + other) % 3;
+      count = aofClipPolygon(px, py, pz, count, major, majorSign, axis, 1.0f);
+      if (count >= 3) count = aofClipPolygon(px, py, pz, count, major, majorSign, axis, -1.0f);
+    }
+    if (count >= 3) aofProjectAndRasterise(mask, face, px, py, pz, count, size);
+  }
+}
+
+__kernel void aofRenderCoverage(__global const float* triangles, uint triangleCount,
+                                __global const AofSamplePoint* points, uint pointCount,
+                                __global const AofCubeTexel* cubeTexels, uint cubeSize,
+                                __global AofCoverage* coverage) {
+  uint id = (uint)get_global_id(0);
+  if (id >= pointCount) return;
+  uint mask[AOF_MAX_COVERAGE_WORDS];
+  uint words = AOF_COVERAGE_WORDS(cubeSize);
+  for (uint k = 0u; k < words; ++k) mask[k] = 0u;
+  float3 p = (float3)(points[id].x, points[id].y, points[id].z);
+  for (uint t = 0u; t < triangleCount; ++t) {
+    __global const float* v = triangles + 9u * t;
+    float3 a = (float3)(v[0], v[1], v[2]) - p;
+    float3 b = (float3)(v[3], v[4], v[5]) - p;
+    float3 c = (float3)(v[6], v[7], v[8]) - p;
+    aofRasteriseTriangle(mask, a, b, c, cubeSize);
+  }
+  /* Reduce in texel order: deterministic for a given device. */
+  float Omega = 0.0f, ux = 0.0f, uy = 0.0f, uz = 0.0f;
+  for (uint k = 0u; k < words; ++k) {
+    uint bits = mask[k];
+    while (bits != 0u) {
+      uint bit = 31u - clz(bits & (0u - bits));
+      bits &= bits - 1u;
+      AofCubeTexel texel = cubeTexels[32u * k + bit];
+      Omega += texel.solidAngle;
+      ux += texel.solidAngle * texel.dirX;
+      uy += texel.solidAngle * texel.dirY;
+      uz += texel.solidAngle * texel.dirZ;
+    }
+  }
+  AofCoverage result;
+  result.Omega = Omega;
+  result.upsilonX = ux;
+  result.upsilonY = uy;
+  result.upsilonZ = uz;
+  coverage[id] = result;
+}

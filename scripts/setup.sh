@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs every build and run-time dependency from Debian 12's archive (idempotent).
+# Run as root on a fresh machine; nothing is downloaded at build time.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config ninja-build git
+  pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo
+  libglm-dev libopenmesh-dev libqhull-dev libxxhash-dev
+  nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  clang-15
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all packages present"
+fi

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(aof_tests
+  acap_test.cpp
+  bake_sphere_test.cpp
+  cli_test.cpp
+  cube_map_test.cpp
+  evaluate_test.cpp
+  field_frame_test.cpp
+  field_io_test.cpp
+  kernel_reference_test.cpp
+  mesh_io_test.cpp
+  test_support.cpp)
+target_link_libraries(aof_tests PRIVATE aof GTest::gtest_main)
+target_compile_definitions(aof_tests PRIVATE
+  AOF_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
+  AOF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  AOF_CLI_PATH="$<TARGET_FILE:aof_cli>")
+add_dependencies(aof_tests aof_cli)
+
+# PoCL keeps compiled kernels in this cache: the first test builds, later ones reuse.
+gtest_discover_tests(aof_tests
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_DEVICE=cpu")

@@ -1,0 +1,79 @@
+// A sphere occluder has exact answers: Omega = 2 pi (1 - sqrt(1 - R^2/d^2)) and Upsilon
+// pointing at its centre, so the cap model is exact and every error is the bake's.
+#include <aof/bake.h>
+#include <aof/evaluate.h>
+#include <aof/field_io.h>
+#include <aof/kernel_math.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "test_support.h"
+
+namespace aof {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+struct ErrorSummary {
+  double maxError = 0, meanError = 0, meanAo = 0;
+  std::size_t points = 0;
+};
+
+// Receivers at several distances d (in sphere radii) with random directions and normals.
+ErrorSummary compareWithAnalytic(const FieldEvaluator& evaluator, double sphereRadius, const glm::dvec3& centre) {
+  std::mt19937 random(1234);
+  std::normal_distribution<double> gaussian;
+  auto randomUnit = [&] { return glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random))); };
+  ErrorSummary summary;
+  for (double d : {1.02, 1.1, 1.3, 1.6, 2.0, 3.0, 4.5, 7.0}) {
+    for (int i = 0; i < 400; ++i) {
+      const glm::dvec3 w = randomUnit(), n = randomUnit();
+      const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
+      // The field's lengths are in bounding radii; the icosphere's bounding radius is R.
+      const double expected = mathd::aofAcap(Omega, glm::dot(n, -w)) *
+                              mathd::aofFade(d, evaluator.field().rNear, evaluator.field().rFar);
+      const double got = evaluator.occlusion(centre + d * sphereRadius * w, n);
+      const double error = std::fabs(got - expected);
+      summary.maxError = std::max(summary.maxError, error);
+      summary.meanError += error;
+      summary.meanAo += expected;
+      ++summary.points;
+    }
+  }
+  summary.meanError /= summary.points;
+  summary.meanAo /= summary.points;
+  return summary;
+}
+
+TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
+  Mesh sphere = loadMesh("builtin:sphere");
+  const glm::dvec3 centre(3.0, -2.0, 5.0);
+  const double radius = 2.5;
+  for (auto& p : sphere.positions) p = centre + radius * p;
+  auto backend = makeOpenClBackend("");
+  BakeStats stats;
+  const Field field = bakeField(sphere, BakeSettings{}, *backend, &stats);
+  EXPECT_EQ(stats.emptyTexels, 0u);
+  EXPECT_NEAR(field.A0, 1.0, 1e-3) << "the centre of a closed sphere sees it all around";
+
+  const ErrorSummary fp32 = compareWithAnalytic(FieldEvaluator(field), radius, centre);
+  const ErrorSummary fp16 =
+      compareWithAnalytic(FieldEvaluator(decodeField(encodeField(field, PayloadFormat::Float16), "fp16")), radius, centre);
+  std::printf("sphere, %zu receivers (mean analytic AO %.4f): fp32 max error %.4f, mean %.5f; fp16 max %.4f, mean %.5f\n",
+              fp32.points, fp32.meanAo, fp32.maxError, fp32.meanError, fp16.maxError, fp16.meanError);
+  // Bounds: the quadratic 1/Omega model cannot follow the sphere's 1/Omega exactly close to
+  // the surface (its Omega -> 2 pi with infinite slope), which sets the maximum; the
+  // mean is dominated by the far receivers, where the model is near exact.
+  EXPECT_LT(fp32.maxError, 0.06);
+  EXPECT_LT(fp32.meanError, 0.01);
+  EXPECT_LT(std::fabs(fp16.meanError - fp32.meanError), 0.002);
+  EXPECT_LT(fp16.maxError, fp32.maxError + 0.01);
+}
+
+}  // namespace
+}  // namespace aof

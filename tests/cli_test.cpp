@@ -1,0 +1,90 @@
+// The aof command line end to end: results, one-line errors and exit codes per category.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <sstream>
+
+#include "test_support.h"
+
+namespace aof {
+namespace {
+
+using test::runAof;
+
+std::size_t countLines(const std::string& text) {
+  std::size_t lines = 0;
+  for (char c : text) lines += c == '\n';
+  return lines;
+}
+
+void expectOneLineError(const test::CommandResult& result, int exitCode, const std::string& fragment) {
+  EXPECT_EQ(result.exitCode, exitCode) << result.err;
+  EXPECT_EQ(countLines(result.err), 1u) << result.err;
+  EXPECT_EQ(result.err.rfind("aof: error: ", 0), 0u) << result.err;
+  EXPECT_NE(result.err.find(fragment), std::string::npos) << result.err;
+}
+
+TEST(Cli, BakeInfoQuery) {
+  test::TempDir dir;
+  const auto bake = runAof("bake builtin:box -o " + dir.path("box.aof") + " --face-size 4 --radial-samples 4 --depth-cube 16 --fp16");
+  ASSERT_EQ(bake.exitCode, 0) << bake.err;
+  EXPECT_NE(bake.err.find("baked builtin:box on "), std::string::npos) << bake.err;
+  EXPECT_NE(bake.err.find("96 texels"), std::string::npos) << bake.err;
+
+  const auto info = runAof("info --json " + dir.path("box.aof"));
+  ASSERT_EQ(info.exitCode, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_EQ(json["faceSize"], 4);
+  EXPECT_EQ(json["payload"], "fp16");
+  EXPECT_EQ(json["mesh"]["triangles"], 12);
+
+  // Under the box (its bottom at y = -0.5), facing up, then far away.
+  test::writeText(dir.path("points.csv"), "x,y,z,nx,ny,nz\n0,-0.55,0,0,1,0\n0,-0.55,0,0,-1,0\n0.1,-40,0,0,2,0\n");
+  const auto query = runAof("query " + dir.path("box.aof") + " --points " + dir.path("points.csv") + " -o " + dir.path("ao.csv"));
+  ASSERT_EQ(query.exitCode, 0) << query.err;
+  std::istringstream rows(test::readText(dir.path("ao.csv")));
+  std::string header, under, away, far;
+  std::getline(rows, header);
+  std::getline(rows, under);
+  std::getline(rows, away);
+  std::getline(rows, far);
+  EXPECT_EQ(header, "x,y,z,nx,ny,nz,ao");
+  EXPECT_EQ(under.rfind("0,-0.55,0,0,1,0,", 0), 0u) << under;
+  const double aoUnder = std::stod(under.substr(under.rfind(',') + 1));
+  EXPECT_GT(aoUnder, 0.5) << "just below a box, facing it";
+  EXPECT_EQ(std::stod(away.substr(away.rfind(',') + 1)), 0.0) << "facing away";
+  EXPECT_EQ(std::stod(far.substr(far.rfind(',') + 1)), 0.0) << "beyond r_far";
+}
+
+TEST(Cli, ErrorsAreOneLineWithAnExitCodePerCategory) {
+  test::TempDir dir;
+  test::writeText(dir.path("bad.obj"), "v 0 0 0\nf 1 2 3\n");
+  expectOneLineError(runAof("bake " + dir.path("bad.obj") + " -o " + dir.path("x.aof")), 2, "bad.obj:2: vertex index 3 out of range");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --face-size 0"), 1, "face size = 0");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --r-far nan"), 1, "r_far");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --device no-such-device"), 3, "no OpenCL device matches");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("missing/x.aof") + " --face-size 2 --radial-samples 3 --depth-cube 8"),
+                     4, "missing/x.aof");
+  test::writeText(dir.path("garbage.aof"), "not a field at all");
+  expectOneLineError(runAof("info " + dir.path("garbage.aof")), 2, "truncated field file");
+  ASSERT_EQ(runAof("bake builtin:box -o " + dir.path("box.aof") + " --face-size 2 --radial-samples 3 --depth-cube 8").exitCode, 0);
+  test::writeText(dir.path("bad.csv"), "x,y,z,nx,ny,nz\n1,2,3,0,0,0\n");
+  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("bad.csv")), 2, "bad.csv:2: zero-length normal");
+  test::writeText(dir.path("header.csv"), "x,y,z\n1,2,3\n");
+  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("header.csv")), 2, "header.csv:1: header");
+  test::writeText(dir.path("word.csv"), "x,y,z,nx,ny,nz\n1,2,three,0,0,1\n");
+  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("word.csv")), 2, "word.csv:2: field 3");
+  EXPECT_EQ(runAof("frobnicate").exitCode, 1);
+  EXPECT_EQ(runAof("--help").exitCode, 0);
+}
+
+TEST(Cli, DevicesListsPoclAndTheDefault) {
+  const auto devices = runAof("devices");
+  ASSERT_EQ(devices.exitCode, 0) << devices.err;
+  EXPECT_NE(devices.out.find("Portable Computing Language"), std::string::npos) << devices.out;
+  EXPECT_NE(devices.out.find("default: "), std::string::npos) << devices.out;
+}
+
+}  // namespace
+}  // namespace aof

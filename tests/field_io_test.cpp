@@ -1,0 +1,169 @@
+// The .aof format: pinned byte for byte, and every corruption rejected with a clear error.
+#include <aof/error.h>
+#include <aof/field_io.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+#include <xxhash.h>
+
+#include "test_support.h"
+
+namespace aof {
+namespace {
+
+// A small field whose values are exact in fp16, so both encodings are pinned exactly.
+Field goldenField() {
+  Field field;
+  field.faceSize = 1;
+  field.centre = {1.5, -2.25, 1e6};
+  field.boundingRadius = 0.75;
+  field.rNear = 6.0f;
+  field.rFar = 8.0f;
+  field.A0 = 0.5f;
+  field.p = 2.0f;
+  field.meshHash = 0x0123456789abcdefull;
+  field.meshTriangles = 12;
+  for (int i = 0; i < 24; ++i) field.abcr0.push_back((i + 1) * 0.125f - 1.0f);
+  for (int i = 0; i < 18; ++i) field.C0.push_back(i * 0.0625f - 0.5f);
+  for (int t = 0; t < 6; ++t) field.abcr0[4 * t + 3] = 0.25f * t;  // r0 >= 0
+  return field;
+}
+
+std::vector<std::uint8_t> readBytes(const std::string& path) {
+  const std::string text = test::readText(path);
+  return {text.begin(), text.end()};
+}
+
+void expectRejected(const std::vector<std::uint8_t>& bytes, const std::string& fragment) {
+  try {
+    decodeField(bytes, "bad.aof");
+    ADD_FAILURE() << "accepted a field that should fail with '" << fragment << "'";
+  } catch (const Error& error) {
+    EXPECT_EQ(error.kind(), ErrorKind::Input);
+    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+    EXPECT_EQ(std::string(error.what()).rfind("bad.aof: ", 0), 0u) << error.what();
+  }
+}
+
+// Re-seals a modified file so the checksum passes and the field checks are reached.
+void reseal(std::vector<std::uint8_t>& bytes) {
+  const std::uint64_t checksum = XXH3_64bits(bytes.data(), bytes.size() - 8);
+  std::memcpy(bytes.data() + bytes.size() - 8, &checksum, 8);
+}
+
+template <typename T>
+void poke(std::vector<std::uint8_t>& bytes, std::size_t offset, T value) {
+  std::memcpy(bytes.data() + offset, &value, sizeof(T));
+  reseal(bytes);
+}
+
+TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
+  for (const auto& [format, name] : {std::pair{PayloadFormat::Float32, "golden_face1_fp32.aof"},
+                                     std::pair{PayloadFormat::Float16, "golden_face1_fp16.aof"}}) {
+    const auto encoded = encodeField(goldenField(), format);
+    if (std::getenv("AOF_UPDATE_GOLDEN")) writeFileAtomically(test::testData(name), std::string(encoded.begin(), encoded.end()));
+    EXPECT_EQ(encoded, readBytes(test::testData(name))) << name << " differs: the format changed (bump its version)";
+    const Field decoded = decodeField(readBytes(test::testData(name)), name);
+    EXPECT_EQ(decoded.abcr0, goldenField().abcr0);
+    EXPECT_EQ(decoded.C0, goldenField().C0);
+    EXPECT_EQ(decoded.centre, goldenField().centre);
+    EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
+  }
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 128u + 42u * 4u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 128u + 42u * 2u + 8u);
+}
+
+TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {
+  Field field = goldenField();
+  for (std::size_t i = 0; i < field.abcr0.size(); ++i) field.abcr0[i] = 0.1f + 0.37f * static_cast<float>(i);
+  for (std::size_t i = 0; i < field.C0.size(); ++i) field.C0[i] = -1.3f + 0.11f * static_cast<float>(i);
+  PayloadFormat format;
+  const Field decoded = decodeField(encodeField(field, PayloadFormat::Float16), "f16.aof", &format);
+  EXPECT_EQ(format, PayloadFormat::Float16);
+  for (std::size_t i = 0; i < field.abcr0.size(); ++i)
+    EXPECT_NEAR(decoded.abcr0[i], field.abcr0[i], std::ldexp(std::fabs(field.abcr0[i]), -11));
+  for (std::size_t i = 0; i < field.C0.size(); ++i) EXPECT_NEAR(decoded.C0[i], field.C0[i], std::ldexp(std::fabs(field.C0[i]), -11));
+  field.abcr0[2] = 1e6f;  // beyond fp16's range
+  EXPECT_THROW(encodeField(field, PayloadFormat::Float16), Error);
+}
+
+TEST(FieldFormat, RejectsEveryTruncation) {
+  const auto bytes = encodeField(goldenField(), PayloadFormat::Float32);
+  for (std::size_t size = 0; size < bytes.size(); ++size) {
+    try {
+      decodeField(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + size), "cut.aof");
+      ADD_FAILURE() << "accepted a file truncated to " << size << " bytes";
+    } catch (const Error& error) {
+      EXPECT_EQ(error.kind(), ErrorKind::Input);
+    }
+  }
+  auto longer = bytes;
+  longer.push_back(0);
+  expectRejected(longer, "trailing bytes");
+}
+
+TEST(FieldFormat, RejectsCorruptHeaderFields) {
+  const auto good = encodeField(goldenField(), PayloadFormat::Float32);
+  auto bytes = good;
+  bytes[0] = 'X';
+  expectRejected(bytes, "bad magic");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 2);
+  expectRejected(bytes, "unsupported field format version 2");
+  bytes = good, poke<std::uint32_t>(bytes, 12, 64);
+  expectRejected(bytes, "header size");
+  bytes = good, poke<std::uint32_t>(bytes, 16, 0);
+  expectRejected(bytes, "face size 0");
+  bytes = good, poke<std::uint32_t>(bytes, 16, 100000);  // absurd: rejected before allocating
+  expectRejected(bytes, "face size 100000");
+  bytes = good, poke<std::uint32_t>(bytes, 16, 2);
+  expectRejected(bytes, "payload size");
+  bytes = good, poke<std::uint32_t>(bytes, 20, 7);
+  expectRejected(bytes, "unknown payload format 7");
+  bytes = good, poke<double>(bytes, 24, NAN);
+  expectRejected(bytes, "invalid field frame");
+  bytes = good, poke<double>(bytes, 48, -1.0);
+  expectRejected(bytes, "invalid field frame");
+  bytes = good, poke<float>(bytes, 60, -8.0f);
+  expectRejected(bytes, "invalid radii");
+  bytes = good, poke<float>(bytes, 64, 1.5f);
+  expectRejected(bytes, "inside-hull");
+  bytes = good, poke<std::uint64_t>(bytes, 104, 1ull << 40);
+  expectRejected(bytes, "payload size");
+}
+
+TEST(FieldFormat, RejectsChecksumMismatchAndNonFinitePayload) {
+  const auto good = encodeField(goldenField(), PayloadFormat::Float32);
+  auto bytes = good;
+  bytes[140] ^= 0x01;
+  expectRejected(bytes, "checksum mismatch");
+  bytes = good, poke<float>(bytes, 128 + 4 * 5, INFINITY);
+  expectRejected(bytes, "invalid payload value a,b,c,r0[5]");
+  bytes = good, poke<float>(bytes, 128 + 4 * 3, -0.5f);  // negative r0
+  expectRejected(bytes, "invalid payload value a,b,c,r0[3]");
+  bytes = good, poke<float>(bytes, 128 + 4 * 24, NAN);
+  expectRejected(bytes, "invalid payload value C0[0]");
+}
+
+TEST(FieldFormat, WritesAtomically) {
+  test::TempDir dir;
+  writeField(dir.path("field.aof"), goldenField(), PayloadFormat::Float16);
+  EXPECT_EQ(readField(dir.path("field.aof")).C0, goldenField().C0);
+  std::size_t entries = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.root())) entries += !entry.path().empty();
+  EXPECT_EQ(entries, 1u) << "a temporary file was left behind";
+  try {
+    writeField(dir.path("missing/field.aof"), goldenField(), PayloadFormat::Float32);
+    ADD_FAILURE() << "wrote into a missing folder";
+  } catch (const Error& error) {
+    EXPECT_EQ(error.kind(), ErrorKind::Output);
+  }
+  EXPECT_THROW(readField(dir.path("absent.aof")), Error);
+}
+
+}  // namespace
+}  // namespace aof

@@ -1,0 +1,117 @@
+// The OpenCL kernels against the plain C++ double-precision reference path, on real meshes.
+#include <aof/bake.h>
+#include <aof/cube_map.h>
+#include <aof/evaluate.h>
+#include <aof/field_frame.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "test_support.h"
+
+namespace aof {
+namespace {
+
+// Small settings: the reference casts a ray per depth-cube texel per sample point.
+BakeSettings smallSettings() {
+  BakeSettings settings;
+  settings.faceSize = 4;
+  settings.sampling.radialSamples = 4;
+  settings.sampling.coverageFaceSize = 16;
+  return settings;
+}
+
+std::vector<double> fieldFrameTriangles(const Mesh& mesh, const FieldFrame& frame) {
+  std::vector<double> triangles;
+  for (const auto& tri : mesh.triangles)
+    for (auto v : tri) {
+      const glm::dvec3 p = frame.toField(mesh.positions[v]);
+      triangles.insert(triangles.end(), {p.x, p.y, p.z});
+    }
+  return triangles;
+}
+
+class KernelVsReference : public ::testing::TestWithParam<const char*> {};
+
+// Coverage: both compute "the ray through the texel centre hits a triangle"; they may differ
+// only where a texel centre lies within rounding of a triangle edge.
+TEST_P(KernelVsReference, CoverageAgrees) {
+  const Mesh mesh = loadMesh(test::sharedMesh(GetParam()));
+  const FieldFrame frame = computeFieldFrame(mesh);
+  const auto triangles = fieldFrameTriangles(mesh, frame);
+  const std::uint32_t cubeSize = 16;
+  const CubeTexelTable table = makeCubeTexelTable(cubeSize);
+  auto opencl = makeOpenClBackend("");
+  auto reference = makeReferenceBackend();
+  opencl->setOccluder(triangles, table);
+  reference->setOccluder(triangles, table);
+  std::mt19937 random(7);
+  std::normal_distribution<double> gaussian;
+  std::vector<double> points;
+  for (int i = 0; i < 400; ++i) {
+    const glm::dvec3 w = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const double r = frame.r0(w) + 0.02 * std::pow(300.0, (i % 8) / 7.0);
+    points.insert(points.end(), {r * w.x, r * w.y, r * w.z, r});
+  }
+  std::vector<double> got, expected;
+  opencl->computeCoverage(points, got, {});
+  reference->computeCoverage(points, expected, {});
+  const double texelSolidAngleMax = texelSolidAngle(cubeSize * cubeSize / 2 + cubeSize / 2, cubeSize);
+  double maxDifference = 0, meanDifference = 0, meanOmega = 0;
+  std::size_t identical = 0;
+  for (std::size_t i = 0; i < points.size() / 4; ++i) {
+    const double difference = std::fabs(got[4 * i] - expected[4 * i]);
+    maxDifference = std::max(maxDifference, difference);
+    meanDifference += difference;
+    meanOmega += expected[4 * i];
+    identical += difference < 1e-4;
+  }
+  const std::size_t count = points.size() / 4;
+  std::printf("%s: Omega differs by max %.5f sr, mean %.6f sr (mean Omega %.4f, %zu of %zu identical, texel %.5f sr)\n",
+              GetParam(), maxDifference, meanDifference / count, meanOmega / count, identical, count, texelSolidAngleMax);
+  EXPECT_LE(maxDifference, 4.0 * texelSolidAngleMax);
+  EXPECT_LE(meanDifference / count, 0.05 * texelSolidAngleMax);
+  EXPECT_GE(identical, count * 95 / 100);
+}
+
+// The whole bake: fields from both paths predict the same occlusion near the occluder.
+TEST_P(KernelVsReference, FieldsAgree) {
+  const Mesh mesh = loadMesh(test::sharedMesh(GetParam()));
+  auto opencl = makeOpenClBackend("");
+  auto reference = makeReferenceBackend();
+  const FieldEvaluator a(bakeField(mesh, smallSettings(), *opencl));
+  const FieldEvaluator b(bakeField(mesh, smallSettings(), *reference));
+  const FieldFrame frame = computeFieldFrame(mesh);
+  std::mt19937 random(11);
+  std::normal_distribution<double> gaussian;
+  double maxDifference = 0, meanDifference = 0, meanAo = 0;
+  const int count = 2000;
+  for (int i = 0; i < count; ++i) {
+    const glm::dvec3 w = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const glm::dvec3 n = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const double r = frame.r0(w) + 0.05 + 2.0 * (i % 10) / 10.0;
+    const glm::dvec3 x = frame.centre + frame.boundingRadius * r * w;
+    const double difference = std::fabs(a.occlusion(x, n) - b.occlusion(x, n));
+    maxDifference = std::max(maxDifference, difference);
+    meanDifference += difference;
+    meanAo += b.occlusion(x, n);
+  }
+  std::printf("%s: A differs by max %.5f, mean %.6f (mean A %.4f)\n", GetParam(), maxDifference, meanDifference / count,
+              meanAo / count);
+  EXPECT_LT(maxDifference, 0.02);
+  EXPECT_LT(meanDifference / count, 0.001);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedMeshes, KernelVsReference,
+                         ::testing::Values("spot.obj", "beetle.obj", "woody.obj", "suzanne.obj", "teapot.obj"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           return name.substr(0, name.find('.'));
+                         });
+
+}  // namespace
+}  // namespace aof

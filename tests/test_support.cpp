@@ -1,0 +1,56 @@
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace aof::test {
+
+std::string sharedMesh(const std::string& name) {
+  const std::string path = std::string(AOF_SHARED_MESHES) + "/" + name;
+  if (!std::filesystem::exists(path)) ADD_FAILURE() << "test mesh missing: " << path;
+  return path;
+}
+
+std::string testData(const std::string& name) { return std::string(AOF_TEST_DATA) + "/" + name; }
+
+TempDir::TempDir() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "aof-test-XXXXXX").string();
+  root_ = mkdtemp(pattern.data());
+}
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(root_, ignored);
+}
+std::string TempDir::path(const std::string& name) const { return root_ + "/" + name; }
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+CommandResult runAof(const std::string& arguments) {
+  TempDir dir;
+  const std::string command = std::string(AOF_CLI_PATH) + " " + arguments + " >" + dir.path("out") + " 2>" + dir.path("err");
+  const int status = std::system(command.c_str());
+  CommandResult result;
+  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.out = readText(dir.path("out"));
+  result.err = readText(dir.path("err"));
+  return result;
+}
+
+}  // namespace aof::test

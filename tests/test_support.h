@@ -1,0 +1,35 @@
+// Shared helpers for the tests: where test data lives, temporary folders, running the CLI.
+#pragma once
+
+#include <string>
+
+namespace aof::test {
+
+// ../shared/meshes/NAME beside the project (CI provides it); fails the test if missing.
+std::string sharedMesh(const std::string& name);
+// tests/data/NAME
+std::string testData(const std::string& name);
+
+// A fresh folder under the system temp dir, removed with the object.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  std::string path(const std::string& name) const;
+  const std::string& root() const { return root_; }
+
+ private:
+  std::string root_;
+};
+
+struct CommandResult {
+  int exitCode = -1;
+  std::string out, err;
+};
+// Runs the aof binary with `arguments` (a shell-quoted string).
+CommandResult runAof(const std::string& arguments);
+
+std::string readText(const std::string& path);
+void writeText(const std::string& path, const std::string& text);
+
+}  // namespace aof::test
