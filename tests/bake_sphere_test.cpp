@@ -67,10 +67,11 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   std::printf("sphere, %zu receivers (mean analytic AO %.4f): fp32 max error %.4f, mean %.5f; fp16 max %.4f, mean %.5f\n",
               fp32.points, fp32.meanAo, fp32.maxError, fp32.meanError, fp16.maxError, fp16.meanError);
   // Bounds: the quadratic 1/Omega model cannot follow the sphere's 1/Omega exactly close to
-  // the surface (its Omega -> 2 pi with infinite slope), which sets the maximum; the
-  // mean is dominated by the far receivers, where the model is near exact.
-  EXPECT_LT(fp32.maxError, 0.06);
-  EXPECT_LT(fp32.meanError, 0.01);
+  // the surface (Omega -> 2 pi with infinite slope), which sets the maximum; depth-cube
+  // texel quantisation and the low-pass filter add the rest.
+  // Measured on PoCL: max 0.011, mean 0.0029 (mean AO 0.139).
+  EXPECT_LT(fp32.maxError, 0.02);
+  EXPECT_LT(fp32.meanError, 0.005);
   EXPECT_LT(std::fabs(fp16.meanError - fp32.meanError), 0.002);
   EXPECT_LT(fp16.maxError, fp32.maxError + 0.01);
 }

@@ -73,9 +73,11 @@ TEST_P(KernelVsReference, CoverageAgrees) {
   const std::size_t count = points.size() / 4;
   std::printf("%s: Omega differs by max %.5f sr, mean %.6f sr (mean Omega %.4f, %zu of %zu identical, texel %.5f sr)\n",
               GetParam(), maxDifference, meanDifference / count, meanOmega / count, identical, count, texelSolidAngleMax);
-  EXPECT_LE(maxDifference, 4.0 * texelSolidAngleMax);
-  EXPECT_LE(meanDifference / count, 0.05 * texelSolidAngleMax);
-  EXPECT_GE(identical, count * 95 / 100);
+  // At most one texel centre on a triangle edge may round the other way; float sums of
+  // ~1000 texel solid angles differ from double ones by ~1e-5 sr.
+  EXPECT_LE(maxDifference, 1.01 * texelSolidAngleMax);
+  EXPECT_LE(meanDifference / count, 0.01 * texelSolidAngleMax);
+  EXPECT_GE(identical, count * 98 / 100);
 }
 
 // The whole bake: fields from both paths predict the same occlusion near the occluder.
@@ -102,8 +104,9 @@ TEST_P(KernelVsReference, FieldsAgree) {
   }
   std::printf("%s: A differs by max %.5f, mean %.6f (mean A %.4f)\n", GetParam(), maxDifference, meanDifference / count,
               meanAo / count);
-  EXPECT_LT(maxDifference, 0.02);
-  EXPECT_LT(meanDifference / count, 0.001);
+  // Same samples to ~1e-5 sr, fitted in float vs double: measured max 1.1e-4, mean 3e-6.
+  EXPECT_LT(maxDifference, 1e-3);
+  EXPECT_LT(meanDifference / count, 1e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, KernelVsReference,
