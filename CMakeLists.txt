@@ -60,6 +60,7 @@ add_library(aof STATIC
   host/src/log.cpp
   host/src/mesh_hash.cpp
   host/src/mesh_io.cpp
+  host/src/mesh_topology.cpp
   host/src/opencl_backend.cpp
   host/src/opencl_device.cpp
   host/src/points_csv.cpp

@@ -27,6 +27,13 @@ typedef struct {
   float dirX, dirY, dirZ, solidAngle;
 } AofCubeTexel;
 
+/* An occluder triangle in the field frame, with a bounding sphere (centre, radius) that lets
+ * the rasteriser reject sub-texel triangles after one projection instead of three. */
+typedef struct {
+  float v0x, v0y, v0z, v1x, v1y, v1z, v2x, v2y, v2z;
+  float centreX, centreY, centreZ, radius;
+} AofTriangle;
+
 /* A sample point in the field frame (bounding radii, relative to the centre o). */
 typedef struct {
   float x, y, z, r;

@@ -8,22 +8,14 @@
 
 #define AOF_MAX_POLYGON 8 /* a triangle clipped by a face's four planes has at most 7 vertices */
 
-/* Lexicographic order of two points; makes the shared edge of two triangles evaluate with
- * bitwise-identical arithmetic in both, so adjacent triangles leave no gaps. */
+/* Lexicographic order of two points; makes the shared edge of two triangles set up with
+ * bitwise-identical (negated) coefficients in both, so adjacent triangles leave no gaps. */
 static inline bool aofPointBefore(float ax, float ay, float bx, float by) {
   return ax < bx || (ax == bx && ay < by);
 }
 
-/* Twice the signed distance-like edge function of (px, py) against the edge a -> b. */
-static inline float aofEdgeFunction(float ax, float ay, float bx, float by, float px,
-                                    float py) {
-  if (aofPointBefore(ax, ay, bx, by)) {
-    return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
-  }
-  return -((ax - bx) * (py - by) - (ay - by) * (px - bx));
-}
-
-/* Sets the coverage bit of every texel centre of `face` inside the convex polygon (u, v). */
+/* Sets the coverage bit of every texel centre of `face` inside the convex polygon (u, v).
+ * Edge k is E_k(u, v) = A_k u + B_k v + C_k >= 0 inside (edges inclusive). */
 static void aofRasterisePolygon(uint* mask, uint face, const float* pu, const float* pv,
                                 int count, uint size) {
   float umin = pu[0], umax = pu[0], vmin = pv[0], vmax = pv[0];
@@ -42,18 +34,30 @@ static void aofRasterisePolygon(uint* mask, uint face, const float* pu, const fl
   int i1 = min((int)floor((umax + 1.0f) * halfSize - 0.5f), (int)size - 1);
   int j0 = max((int)ceil((vmin + 1.0f) * halfSize - 0.5f), 0);
   int j1 = min((int)floor((vmax + 1.0f) * halfSize - 0.5f), (int)size - 1);
+  if (i0 > i1 || j0 > j1) return;
   float orientation = twiceArea > 0.0f ? 1.0f : -1.0f;
+  float edgeA[AOF_MAX_POLYGON], edgeB[AOF_MAX_POLYGON], edgeC[AOF_MAX_POLYGON];
+  for (int k = 0; k < count; ++k) {
+    int next = k + 1 == count ? 0 : k + 1;
+    bool forward = aofPointBefore(pu[k], pv[k], pu[next], pv[next]);
+    float fromU = forward ? pu[k] : pu[next], fromV = forward ? pv[k] : pv[next];
+    float toU = forward ? pu[next] : pu[k], toV = forward ? pv[next] : pv[k];
+    float sign = forward ? orientation : -orientation;
+    /* (to - from) x (p - from) = A u + B v + C */
+    float A = -(toV - fromV), B = toU - fromU;
+    edgeA[k] = sign * A;
+    edgeB[k] = sign * B;
+    edgeC[k] = -sign * (A * fromU + B * fromV);
+  }
   for (int j = j0; j <= j1; ++j) {
     float v = aofTexelCentreCoord((uint)j, size);
+    uint rowBase = face * size * size + (uint)j * size;
     for (int i = i0; i <= i1; ++i) {
       float u = aofTexelCentreCoord((uint)i, size);
       bool inside = true;
-      for (int k = 0; k < count && inside; ++k) {
-        int next = k + 1 == count ? 0 : k + 1;
-        inside = orientation * aofEdgeFunction(pu[k], pv[k], pu[next], pv[next], u, v) >= 0.0f;
-      }
+      for (int k = 0; k < count; ++k) inside = inside && edgeA[k] * u + edgeB[k] * v + edgeC[k] >= 0.0f;
       if (inside) {
-        uint texel = face * size * size + (uint)j * size + (uint)i;
+        uint texel = rowBase + (uint)i;
         mask[texel >> 5] |= 1u << (texel & 31u);
       }
     }
@@ -141,22 +145,74 @@ static void aofRasteriseTriangle(uint* mask, float3 a, float3 b, float3 c, uint 
   }
 }
 
-__kernel void aofRenderCoverage(__global const float* triangles, uint triangleCount,
-                                __global const AofSamplePoint* points, uint pointCount,
-                                __global const AofCubeTexel* cubeTexels, uint cubeSize,
-                                __global AofCoverage* coverage) {
+/* True when the triangle bounded by the sphere (q relative to the cube's centre, radius
+ * rho) covers no texel centre: its cap of directions projects inside one face and the
+ * square that bounds the projection holds no texel centre. Conservative: false when unsure.
+ * The gnomonic projection stretches arc length by at most 1 / cos^2 of the angle to the
+ * face axis, so the cap (angular radius theta around q, axis angle phi) projects within
+ * theta / cos^2(phi + theta) of q's projection. This is the hot path of the bake: no
+ * sqrt, floor or ceil, one reciprocal square root and two divisions. */
+static inline bool aofSphereMissesTexelCentres(float3 q, float rho, uint size) {
+  float distance2 = dot(q, q);
+  if (!(distance2 > 400.0f * rho * rho)) return false; /* theta >= 0.05: not a small cap */
+  float3 aq = fabs(q);
+  float major = fmax(aq.x, fmax(aq.y, aq.z));
+  float invDistance = rsqrt(distance2);
+  float theta = 1.001f * rho * invDistance; /* >= asin(rho / |q|) for theta < 0.05 */
+  /* cos(phi + theta) >= cos(phi) (1 - theta^2 / 2) - theta, using sin(phi) <= 1 */
+  float cosBound = major * invDistance * (1.0f - 0.5f * theta * theta) - theta;
+  if (!(cosBound > 0.3f)) return false;
+  uint face;
+  float u, v;
+  aofFaceCoords(q.x, q.y, q.z, &face, &u, &v);
+  /* An absolute margin covers the rounding of u and v, as computed here and per vertex. */
+  float reach = theta / (cosBound * cosBound) + 1.0e-6f;
+  if (!(fabs(u) + reach < 1.0f && fabs(v) + reach < 1.0f)) return false;
+  /* In texel units (centres at integers) the square is [x - R, x + R]: it holds no centre
+   * when the nearest integer is farther than R. x + 1 > 0, so truncation is floor. */
+  float halfSize = 0.5f * (float)size;
+  float reachTexels = reach * halfSize;
+  float x = (u + 1.0f) * halfSize - 0.5f, y = (v + 1.0f) * halfSize - 0.5f;
+  float fx = x + 1.0f - (float)(int)(x + 1.0f), fy = y + 1.0f - (float)(int)(y + 1.0f);
+  return fmin(fx, 1.0f - fx) > reachTexels || fmin(fy, 1.0f - fy) > reachTexels;
+}
+
+/* cullOneFacing: the occluder is a closed oriented surface and the points lie outside its
+ * convex hull, so triangles of one facing cover everything (isClosedOrientedSurface). */
+__kernel void aofRenderCoverage(__global const AofTriangle* triangles, uint triangleCount,
+                                uint cullOneFacing, __global const AofSamplePoint* points,
+                                uint pointCount, __global const AofCubeTexel* cubeTexels,
+                                uint cubeSize, __global AofCoverage* coverage) {
   uint id = (uint)get_global_id(0);
   if (id >= pointCount) return;
   uint mask[AOF_MAX_COVERAGE_WORDS];
   uint words = AOF_COVERAGE_WORDS(cubeSize);
   for (uint k = 0u; k < words; ++k) mask[k] = 0u;
   float3 p = (float3)(points[id].x, points[id].y, points[id].z);
-  for (uint t = 0u; t < triangleCount; ++t) {
-    __global const float* v = triangles + 9u * t;
-    float3 a = (float3)(v[0], v[1], v[2]) - p;
-    float3 b = (float3)(v[3], v[4], v[5]) - p;
-    float3 c = (float3)(v[6], v[7], v[8]) - p;
-    aofRasteriseTriangle(mask, a, b, c, cubeSize);
+  /* Blocks of 32 triangles: a branch-free pass flags the ones that may cover a texel
+   * centre (a loop the compiler can vectorise), then only those are rasterised. */
+  for (uint base = 0u; base < triangleCount; base += 32u) {
+    uint count = min(32u, triangleCount - base);
+    uint candidates = 0u;
+    for (uint k = 0u; k < count; ++k) {
+      __global const AofTriangle* tri = triangles + base + k;
+      float3 a = (float3)(tri->v0x, tri->v0y, tri->v0z) - p;
+      float3 b = (float3)(tri->v1x, tri->v1y, tri->v1z) - p;
+      float3 c = (float3)(tri->v2x, tri->v2y, tri->v2z) - p;
+      bool culled = cullOneFacing != 0u && dot(a, cross(b, c)) <= 0.0f;
+      float3 centre = (float3)(tri->centreX, tri->centreY, tri->centreZ) - p;
+      bool missed = aofSphereMissesTexelCentres(centre, tri->radius, cubeSize);
+      candidates |= (culled || missed) ? 0u : (1u << k);
+    }
+    while (candidates != 0u) {
+      uint k = 31u - clz(candidates & (0u - candidates));
+      candidates &= candidates - 1u;
+      __global const AofTriangle* tri = triangles + base + k;
+      float3 a = (float3)(tri->v0x, tri->v0y, tri->v0z) - p;
+      float3 b = (float3)(tri->v1x, tri->v1y, tri->v1z) - p;
+      float3 c = (float3)(tri->v2x, tri->v2y, tri->v2z) - p;
+      aofRasteriseTriangle(mask, a, b, c, cubeSize);
+    }
   }
   /* Reduce in texel order: deterministic for a given device. */
   float Omega = 0.0f, ux = 0.0f, uy = 0.0f, uz = 0.0f;

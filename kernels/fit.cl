@@ -35,4 +35,5 @@ __kernel void aofLayoutProbe(__global uint* sizes) {
   sizes[2] = (uint)sizeof(AofCoverage);
   sizes[3] = (uint)sizeof(AofFitTask);
   sizes[4] = (uint)sizeof(AofTexelFit);
+  sizes[5] = (uint)sizeof(AofTriangle);
 }

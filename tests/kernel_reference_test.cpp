@@ -47,8 +47,8 @@ TEST_P(KernelVsReference, CoverageAgrees) {
   const CubeTexelTable table = makeCubeTexelTable(cubeSize);
   auto opencl = makeOpenClBackend("");
   auto reference = makeReferenceBackend();
-  opencl->setOccluder(triangles, table);
-  reference->setOccluder(triangles, table);
+  opencl->setOccluder(triangles, table, isClosedOrientedSurface(mesh));
+  reference->setOccluder(triangles, table, false);
   std::mt19937 random(7);
   std::normal_distribution<double> gaussian;
   std::vector<double> points;
@@ -58,8 +58,8 @@ TEST_P(KernelVsReference, CoverageAgrees) {
     points.insert(points.end(), {r * w.x, r * w.y, r * w.z, r});
   }
   std::vector<double> got, expected;
-  opencl->computeCoverage(points, got, {});
-  reference->computeCoverage(points, expected, {});
+  opencl->computeCoverage(points, got, true, {});
+  reference->computeCoverage(points, expected, true, {});
   const double texelSolidAngleMax = texelSolidAngle(cubeSize * cubeSize / 2 + cubeSize / 2, cubeSize);
   double maxDifference = 0, meanDifference = 0, meanOmega = 0;
   std::size_t identical = 0;
@@ -110,7 +110,7 @@ TEST_P(KernelVsReference, FieldsAgree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, KernelVsReference,
-                         ::testing::Values("spot.obj", "beetle.obj", "woody.obj", "suzanne.obj", "teapot.obj"),
+                         ::testing::Values("spot.obj", "beetle.obj", "woody.obj", "suzanne.obj", "teapot.obj", "homer.obj"),
                          [](const auto& info) {
                            std::string name = info.param;
                            return name.substr(0, name.find('.'));

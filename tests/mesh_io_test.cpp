@@ -116,3 +116,24 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
 
 }  // namespace
 }  // namespace aof
+
+namespace aof {
+namespace {
+
+TEST(MeshTopology, ClosedOrientedSurfaces) {
+  EXPECT_TRUE(isClosedOrientedSurface(loadMesh("builtin:sphere")));
+  EXPECT_TRUE(isClosedOrientedSurface(loadMesh("builtin:torus")));
+  EXPECT_TRUE(isClosedOrientedSurface(loadMesh(test::sharedMesh("spot.obj"))));
+  EXPECT_FALSE(isClosedOrientedSurface(loadMesh(test::sharedMesh("teapot.obj"))));          // open patches
+  EXPECT_FALSE(isClosedOrientedSurface(loadMesh(test::sharedMesh("stanford-bunny.obj"))));  // holes in the base
+  Mesh box = loadMesh("builtin:box");
+  ASSERT_TRUE(isClosedOrientedSurface(box));
+  std::swap(box.triangles[3][0], box.triangles[3][1]);  // one face flipped: orientation inconsistent
+  EXPECT_FALSE(isClosedOrientedSurface(box));
+  box = loadMesh("builtin:box");
+  box.triangles.pop_back();  // a hole
+  EXPECT_FALSE(isClosedOrientedSurface(box));
+}
+
+}  // namespace
+}  // namespace aof

@@ -124,7 +124,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
       triangles.insert(triangles.end(), {p.x, p.y, p.z});
     }
   }
-  backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize));
+  backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize), isClosedOrientedSurface(mesh));
   stats.triangles = mesh.triangles.size();
 
   // 3. Stored texels: r0 along each texel direction.
@@ -178,7 +178,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
     }
     std::vector<double> coverage;
     const auto coverageStart = Clock::now();
-    backend.computeCoverage(points, coverage, [&](std::uint64_t done) {
+    backend.computeCoverage(points, coverage, true, [&](std::uint64_t done) {
       pointsDone += done;
       estimatedTotal = std::max(estimatedTotal, pointsDone);
       if (progress) progress(pointsDone, estimatedTotal);
@@ -218,7 +218,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
 
   // 7. A0: the occlusion at o averaged over all normals, Omega(o) / 4 pi.
   std::vector<double> centreCoverage;
-  backend.computeCoverage({0.0, 0.0, 0.0, 0.0}, centreCoverage, {});
+  backend.computeCoverage({0.0, 0.0, 0.0, 0.0}, centreCoverage, false, {});
   const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);
 
   // 8. The field.

@@ -6,6 +6,7 @@
 #include <aof/kernel_math.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace aof {
 namespace {
@@ -22,6 +23,26 @@ cl::Buffer upload(cl::Context& context, const std::vector<T>& data) {
                     const_cast<T*>(data.data()));
 }
 
+// The device triangle: float vertices and a bounding sphere that contains them as rounded.
+AofTriangle boundedTriangle(const double* v) {
+  AofTriangle t;
+  float* out = &t.v0x;
+  for (int i = 0; i < 9; ++i) out[i] = static_cast<float>(v[i]);
+  double centre[3];
+  for (int k = 0; k < 3; ++k) centre[k] = (double(out[k]) + out[3 + k] + out[6 + k]) / 3.0;
+  t.centreX = static_cast<float>(centre[0]);
+  t.centreY = static_cast<float>(centre[1]);
+  t.centreZ = static_cast<float>(centre[2]);
+  double radius2 = 0.0;
+  for (int corner = 0; corner < 3; ++corner) {
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) d2 += std::pow(double(out[3 * corner + k]) - double((&t.centreX)[k]), 2);
+    radius2 = std::max(radius2, d2);
+  }
+  t.radius = static_cast<float>(std::sqrt(radius2) * (1.0 + 1e-5) + 1e-7);
+  return t;
+}
+
 class OpenClBackend final : public BakeBackend {
  public:
   explicit OpenClBackend(const std::string& spec) : runtime_(openClRuntime(spec)) {
@@ -35,14 +56,16 @@ class OpenClBackend final : public BakeBackend {
 
   std::string deviceName() const override { return runtime_.deviceName; }
 
-  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table) override {
-    std::vector<float> trianglesF(triangles.begin(), triangles.end());
+  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table, bool closedSurface) override {
+    std::vector<AofTriangle> trianglesF(triangles.size() / 9);
+    for (std::size_t t = 0; t < trianglesF.size(); ++t) trianglesF[t] = boundedTriangle(&triangles[9 * t]);
+    closedSurface_ = closedSurface;
     std::vector<AofCubeTexel> texels(table.solidAngle.size());
     for (std::size_t t = 0; t < texels.size(); ++t) {
       texels[t] = {static_cast<float>(table.meanDirection[t].x), static_cast<float>(table.meanDirection[t].y),
                    static_cast<float>(table.meanDirection[t].z), static_cast<float>(table.solidAngle[t])};
     }
-    triangleCount_ = static_cast<cl_uint>(triangles.size() / 9);
+    triangleCount_ = static_cast<cl_uint>(trianglesF.size());
     coverageFaceSize_ = table.faceSize;
     try {
       triangles_ = upload(runtime_.context, trianglesF);
@@ -52,7 +75,7 @@ class OpenClBackend final : public BakeBackend {
     }
   }
 
-  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage,
+  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool outsideHull,
                        const std::function<void(std::uint64_t)>& pointsDone) override {
     const std::size_t count = points.size() / 4;
     std::vector<AofSamplePoint> pointsF(count);
@@ -66,11 +89,12 @@ class OpenClBackend final : public BakeBackend {
       cl::Buffer coverageBuffer(runtime_.context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
       coverageKernel_.setArg(0, triangles_);
       coverageKernel_.setArg(1, triangleCount_);
-      coverageKernel_.setArg(2, pointBuffer);
-      coverageKernel_.setArg(3, static_cast<cl_uint>(count));
-      coverageKernel_.setArg(4, cubeTexels_);
-      coverageKernel_.setArg(5, coverageFaceSize_);
-      coverageKernel_.setArg(6, coverageBuffer);
+      coverageKernel_.setArg(2, static_cast<cl_uint>(closedSurface_ && outsideHull));
+      coverageKernel_.setArg(3, pointBuffer);
+      coverageKernel_.setArg(4, static_cast<cl_uint>(count));
+      coverageKernel_.setArg(5, cubeTexels_);
+      coverageKernel_.setArg(6, coverageFaceSize_);
+      coverageKernel_.setArg(7, coverageBuffer);
       for (std::size_t offset = 0; offset < count; offset += kPointsPerLaunch) {
         const std::size_t launch = std::min(kPointsPerLaunch, count - offset);
         runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset), cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
@@ -142,6 +166,7 @@ class OpenClBackend final : public BakeBackend {
   cl::Kernel coverageKernel_, fitKernel_;
   cl::Buffer triangles_, cubeTexels_;
   cl_uint triangleCount_ = 0, coverageFaceSize_ = 0;
+  bool closedSurface_ = false;
 };
 
 }  // namespace

@@ -96,15 +96,16 @@ FoundDevice findDevice(const std::string& requested) {
 }
 
 void checkLayouts(OpenClRuntime& runtime) {
-  cl::Buffer sizes(runtime.context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * 5);
+  constexpr int kStructs = 6;
+  cl::Buffer sizes(runtime.context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * kStructs);
   cl::Kernel probe(runtime.program, "aofLayoutProbe");
   probe.setArg(0, sizes);
   runtime.queue.enqueueNDRangeKernel(probe, cl::NullRange, cl::NDRange(1), cl::NullRange);
-  cl_uint device[5];
+  cl_uint device[kStructs];
   runtime.queue.enqueueReadBuffer(sizes, CL_TRUE, 0, sizeof device, device);
-  const cl_uint host[5] = {sizeof(AofCubeTexel), sizeof(AofSamplePoint), sizeof(AofCoverage), sizeof(AofFitTask),
-                           sizeof(AofTexelFit)};
-  for (int i = 0; i < 5; ++i)
+  const cl_uint host[kStructs] = {sizeof(AofCubeTexel), sizeof(AofSamplePoint), sizeof(AofCoverage),
+                                  sizeof(AofFitTask),   sizeof(AofTexelFit),    sizeof(AofTriangle)};
+  for (int i = 0; i < kStructs; ++i)
     if (device[i] != host[i])
       fail(ErrorKind::Device, runtime.deviceName, ": struct layout ", i, " is ", device[i], " bytes on the device but ",
            host[i], " on the host");

@@ -17,12 +17,14 @@ class ReferenceBackend final : public BakeBackend {
  public:
   std::string deviceName() const override { return "reference (C++ double precision)"; }
 
-  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table) override {
+  // Ray casting needs no culling: closedSurface and outsideHull are ignored, which keeps this
+  // path an independent check of the kernels' use of them.
+  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table, bool) override {
     bvh_ = std::make_unique<TriangleBvh>(triangles);
     table_ = table;
   }
 
-  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage,
+  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool,
                        const std::function<void(std::uint64_t)>& pointsDone) override {
     const std::size_t count = points.size() / 4;
     coverage.assign(4 * count, 0.0);

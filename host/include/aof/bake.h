@@ -63,10 +63,14 @@ class BakeBackend {
  public:
   virtual ~BakeBackend() = default;
   virtual std::string deviceName() const = 0;
-  // Triangles in the field frame, 9 doubles each; the depth-cube texel table.
-  virtual void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table) = 0;
+  // Triangles in the field frame, 9 doubles each; the depth-cube texel table; whether the
+  // triangles form a closed oriented surface (isClosedOrientedSurface).
+  virtual void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table,
+                           bool closedSurface) = 0;
   // points: 4 doubles each (x, y, z, r); writes 4 doubles each (Omega, integral of w dw).
-  virtual void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage,
+  // outsideHull: every point lies outside the occluder's convex hull, so a backend may use
+  // what that implies (one facing of a closed surface covers all).
+  virtual void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool outsideHull,
                                const std::function<void(std::uint64_t)>& pointsDone) = 0;
   virtual void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) = 0;
 };

@@ -38,6 +38,7 @@ typedef double aof_real;
 #undef AOF_GLOBAL
 #undef AOF_R
 
+static_assert(sizeof(AofTriangle) == 52, "AofTriangle layout");
 static_assert(sizeof(AofCubeTexel) == 16, "AofCubeTexel layout");
 static_assert(sizeof(AofSamplePoint) == 16, "AofSamplePoint layout");
 static_assert(sizeof(AofCoverage) == 16, "AofCoverage layout");

@@ -28,6 +28,12 @@ Mesh loadMesh(const std::string& source);
 Mesh makeBuiltinMesh(const std::string& spec);
 bool isBuiltinMesh(const std::string& source);
 
+// True when every directed edge (a, b) occurs exactly once and (b, a) exactly once: a closed,
+// consistently oriented surface. From any point outside its convex hull, every ray that hits
+// such a surface crosses it both ways (the winding number is 0 at both ends), so the
+// triangles of one facing alone cover everything the whole mesh covers.
+bool isClosedOrientedSurface(const Mesh& mesh);
+
 // A content hash of the triangles (positions and indices as read), for field provenance.
 std::uint64_t meshHash(const Mesh& mesh);
 
