@@ -229,6 +229,41 @@ AOF_FN int aofSolveSpd3(const aof_real* m, const aof_real* rhs, aof_real* x) {
   return 1;
 }
 
+/* One Levenberg-Marquardt step: solves (JtJ + mu diag(JtJ) + floor I) step = rhs. */
+AOF_FN int aofDampedStep(const aof_real* jtj, const aof_real* rhs, aof_real mu, aof_real floor, aof_real* step) {
+  aof_real damped[9];
+  for (int i = 0; i < 9; ++i) damped[i] = jtj[i];
+  for (int i = 0; i < 3; ++i) damped[4 * i] += mu * jtj[4 * i] + floor;
+  return aofSolveSpd3(damped, rhs, step);
+}
+
+/* Adds one weighted residual's Gauss-Newton terms: jtj += w jac jac^T, jtr += w jac r. */
+AOF_FN void aofAccumulateNormal(aof_real* jtj, aof_real* jtr, const aof_real* jac, aof_real w, aof_real residual) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) jtj[3 * i + j] += w * jac[i] * jac[j];
+    jtr[i] += w * jac[i] * residual;
+  }
+}
+
+/* Takes the candidate when it lowers the objective: returns 1 (improved), -1 (improved by
+ * less than 1e-7 relative: converged) or 0 (rejected). */
+AOF_FN int aofAcceptIfBetter(aof_real* params, const aof_real* candidate, aof_real candidateObjective,
+                             aof_real* objective) {
+  if (!(candidateObjective < *objective)) return 0;
+  for (int i = 0; i < 3; ++i) params[i] = candidate[i];
+  const int improved = *objective - candidateObjective > AOF_R(1.0e-7) * *objective ? 1 : -1;
+  *objective = candidateObjective;
+  return improved;
+}
+
+/* After a step (accepted: 1 improved, -1 converged, 0 rejected), adapts the damping mu.
+ * Returns 0 when the iteration should stop. */
+AOF_FN int aofAdaptDamping(int accepted, aof_real* mu) {
+  if (accepted < 0) return 0;
+  *mu = accepted ? *mu * AOF_R(0.3) : *mu * AOF_R(10.0);
+  return *mu <= AOF_R(1.0e8);
+}
+
 /* q(t) = a t^2 + b t + c with theta = (a, b, c); t is r / rMax. */
 AOF_FN aof_real aofQuadratic(const aof_real* theta, aof_real t) {
   return (theta[0] * t + theta[1]) * t + theta[2];
@@ -316,32 +351,16 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
       aof_real residual = coverage[s] - AOF_R(1.0) / q;
       aof_real inv2 = AOF_R(1.0) / (q * q); /* d(1/q)/dtheta = -phi / q^2 */
       aof_real jac[3] = {-t * t * inv2, -t * inv2, -inv2};
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) jtj[3 * i + j] += w * jac[i] * jac[j];
-        jtr[i] += w * jac[i] * residual;
-      }
+      aofAccumulateNormal(jtj, jtr, jac, w, residual);
     }
-    aof_real damped[9];
-    for (int i = 0; i < 9; ++i) damped[i] = jtj[i];
-    for (int i = 0; i < 3; ++i) damped[4 * i] += mu * jtj[4 * i] + AOF_R(1.0e-12);
     aof_real step[3];
     int accepted = 0;
-    if (aofSolveSpd3(damped, jtr, step)) {
+    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step)) {
       aof_real candidate[3] = {theta[0] + step[0], theta[1] + step[1], theta[2] + step[2]};
-      if (aofQuadraticValid(candidate, tMin)) {
-        aof_real candidateObjective = aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS);
-        if (candidateObjective < objective) {
-          theta[0] = candidate[0];
-          theta[1] = candidate[1];
-          theta[2] = candidate[2];
-          accepted = objective - candidateObjective > AOF_R(1.0e-7) * objective ? 1 : -1;
-          objective = candidateObjective;
-        }
-      }
+      if (aofQuadraticValid(candidate, tMin))
+        accepted = aofAcceptIfBetter(theta, candidate, aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS), &objective);
     }
-    if (accepted < 0) break; /* converged */
-    mu = accepted ? mu * AOF_R(0.3) : mu * AOF_R(10.0);
-    if (mu > AOF_R(1.0e8)) break;
+    if (!aofAdaptDamping(accepted, &mu)) break;
   }
   *rms = sqrt(objective / weightSum);
   return flags;
@@ -426,32 +445,17 @@ AOF_FN aof_u32 aofFitC0(aof_real* C0, AOF_SAMPLE_ARGS) {
         /* d(residual)/dC0 = -(u - (u.d) d) / |C0 - x| */
         aof_real jac[3];
         for (int i = 0; i < 3; ++i) jac[i] = -(u[i] - cosine * d[i]) / dlen;
-        for (int i = 0; i < 3; ++i) {
-          for (int j = 0; j < 3; ++j) jtj[3 * i + j] += w * jac[i] * jac[j];
-          jtr[i] -= w * jac[i] * residual;
-        }
+        aofAccumulateNormal(jtj, jtr, jac, w, -residual); /* residual of the model, not the data */
       }
     }
-    aof_real damped[9];
-    for (int i = 0; i < 9; ++i) damped[i] = jtj[i];
     aof_real scale = (jtj[0] + jtj[4] + jtj[8]) / AOF_R(3.0) + AOF_R(1.0e-20);
-    for (int i = 0; i < 3; ++i) damped[4 * i] += mu * jtj[4 * i] + AOF_R(1.0e-9) * scale;
     aof_real step[3];
     int accepted = 0;
-    if (aofSolveSpd3(damped, jtr, step)) {
+    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-9) * scale, step)) {
       aof_real candidate[3] = {C0[0] + step[0], C0[1] + step[1], C0[2] + step[2]};
-      aof_real candidateObjective = aofC0Objective(candidate, AOF_SAMPLE_PASS);
-      if (candidateObjective < objective) {
-        C0[0] = candidate[0];
-        C0[1] = candidate[1];
-        C0[2] = candidate[2];
-        accepted = objective - candidateObjective > AOF_R(1.0e-7) * objective ? 1 : -1;
-        objective = candidateObjective;
-      }
+      accepted = aofAcceptIfBetter(C0, candidate, aofC0Objective(candidate, AOF_SAMPLE_PASS), &objective);
     }
-    if (accepted < 0) break;
-    mu = accepted ? mu * AOF_R(0.3) : mu * AOF_R(10.0);
-    if (mu > AOF_R(1.0e8)) break;
+    if (!aofAdaptDamping(accepted, &mu)) break;
   }
   aof_real len = sqrt(C0[0] * C0[0] + C0[1] * C0[1] + C0[2] * C0[2]);
   if (!(len <= AOF_C0_MAX_RADIUS)) {

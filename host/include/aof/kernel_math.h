@@ -9,13 +9,18 @@
 
 namespace aof {
 
-namespace mathf {
+// The OpenCL C built-ins aof_math.h calls, as their <cmath> overloads.
+namespace kernel_builtins {
 using std::acos;
 using std::atan2;
 using std::fabs;
 using std::floor;
 using std::pow;
 using std::sqrt;
+}  // namespace kernel_builtins
+
+namespace mathf {
+using namespace kernel_builtins;
 typedef float aof_real;
 #define AOF_FN inline
 #define AOF_GLOBAL
@@ -24,12 +29,7 @@ typedef float aof_real;
 }  // namespace mathf
 
 namespace mathd {
-using std::acos;
-using std::atan2;
-using std::fabs;
-using std::floor;
-using std::pow;
-using std::sqrt;
+using namespace kernel_builtins;
 typedef double aof_real;
 #include "aof_math.h"
 }  // namespace mathd
