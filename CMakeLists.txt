@@ -33,7 +33,7 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 # ---- Kernels: embedded into the library at build time, with #line markers ----
 add_executable(aof_embed_kernels cmake/embed_kernels.cpp)
 set(AOF_KERNEL_FILES coverage.cl fit.cl)
-set(AOF_KERNEL_DEPENDS kernels/aof_types.h kernels/aof_math.h kernels/aof_device.h kernels/coverage.cl kernels/fit.cl)
+set(AOF_KERNEL_DEPENDS kernels/aof_types.h kernels/aof_math.h kernels/aof_runtime.h kernels/aof_device.h kernels/coverage.cl kernels/fit.cl)
 set(AOF_KERNEL_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/aof_kernel_source.cpp)
 add_custom_command(
   OUTPUT ${AOF_KERNEL_SOURCE}
@@ -66,6 +66,7 @@ add_library(aof STATIC
   host/src/points_csv.cpp
   host/src/primitives.cpp
   host/src/reference_backend.cpp
+  host/src/scene.cpp
   host/src/triangle_bvh.cpp
   ${AOF_KERNEL_SOURCE})
 target_include_directories(aof PUBLIC host/include kernels)

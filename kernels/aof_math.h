@@ -8,10 +8,6 @@
  * The includer defines: aof_real, AOF_FN (function qualifiers), AOF_GLOBAL (address space of
  * sample arrays), AOF_R(x) (a literal of type aof_real), and provides aof_u32. */
 
-#define AOF_PI AOF_R(3.14159265358979323846)
-#define AOF_TWO_PI AOF_R(6.28318530717958647692)
-/* 1/Omega at Omega = 2 pi: the largest solid angle a point outside the convex hull can see. */
-#define AOF_Q_FLOOR (AOF_R(1.0) / AOF_TWO_PI)
 /* 1/Omega stored for texels that never see the occluder (Omega = 1e-4 sr, A < 4e-5). */
 #define AOF_Q_EMPTY AOF_R(1.0e4)
 /* C0 is a point near the occluder (bounding radius 1); bound it so fp16 stays safe. */
@@ -108,80 +104,7 @@ AOF_FN aof_real aofTexelSolidAngle(aof_u32 column, aof_u32 row, aof_u32 size) {
          aofFaceAreaElement(u1, v0) + aofFaceAreaElement(u0, v0);
 }
 
-/* ---- The cap model ---- */
-
-/* Cosine-weighted integral / pi of a spherical cap of solid angle Omega whose axis makes
- * cos(beta) = cb with the normal (METHOD.md, "The spherical-cap model"). Inputs are clamped
- * to the model's domain (0 <= Omega <= 2 pi, |cb| <= 1); the result lies in [0, 1]. */
-AOF_FN aof_real aofAcap(aof_real Omega, aof_real cb) {
-  aof_real h = Omega / AOF_TWO_PI; /* 1 - cos(alpha) */
-  h = h < AOF_R(0.0) ? AOF_R(0.0) : (h > AOF_R(1.0) ? AOF_R(1.0) : h);
-  cb = cb < AOF_R(-1.0) ? AOF_R(-1.0) : (cb > AOF_R(1.0) ? AOF_R(1.0) : cb);
-  aof_real s2 = h * (AOF_R(2.0) - h); /* sin^2(alpha) without cancellation for small caps */
-  if (!(s2 > AOF_R(0.0))) {
-    return AOF_R(0.0);
-  }
-  if (cb * cb >= s2) {
-    return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);
-  }
-  aof_real sb = sqrt(AOF_R(1.0) - cb * cb); /* > 0: cb^2 < s2 <= 1 */
-  aof_real x = (AOF_R(1.0) - h) / sqrt(s2); /* cot(alpha) = sqrt(1/s2 - 1) */
-  aof_real y = -x * cb / sb;
-  y = y < AOF_R(-1.0) ? AOF_R(-1.0) : (y > AOF_R(1.0) ? AOF_R(1.0) : y);
-  aof_real q = sb * sqrt(AOF_R(1.0) - y * y);
-  aof_real A = ((cb * acos(y) - x * q) * s2 + atan2(q, x)) / AOF_PI;
-  return A < AOF_R(0.0) ? AOF_R(0.0) : (A > AOF_R(1.0) ? AOF_R(1.0) : A);
-}
-
-/* 1 at r <= rNear, 0 at r >= rFar, smooth in between (GLSL's smoothstep is undefined for
- * edge0 > edge1, so the fade is written as 1 - smoothstep(rNear, rFar, r)). */
-AOF_FN aof_real aofFade(aof_real r, aof_real rNear, aof_real rFar) {
-  if (r >= rFar) return AOF_R(0.0);
-  if (r <= rNear) return AOF_R(1.0);
-  aof_real t = (r - rNear) / (rFar - rNear);
-  return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);
-}
-
-/* Omega of the radial model at rc, clamped to the valid range (0, 2 pi]. */
-AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real rc) {
-  aof_real q = (a * rc + b) * rc + c;
-  return q > AOF_Q_FLOOR ? AOF_R(1.0) / q : AOF_TWO_PI;
-}
-
-/* METHOD.md's run-time formula for one receiver. texel = (a, b, c, r0, C0x, C0y, C0z), the
- * filtered cube-map values at x's direction; x in the field frame (bounding radii, relative
- * to o); n a unit normal. Returns A in [0, 1]; 0 beyond rFar. */
-AOF_FN aof_real aofFieldOcclusion(const aof_real* texel, aof_real A0, aof_real p, aof_real rNear,
-                                  aof_real rFar, aof_real x, aof_real y, aof_real z, aof_real nx,
-                                  aof_real ny, aof_real nz) {
-  aof_real r = sqrt(x * x + y * y + z * z);
-  if (!(r < rFar)) {
-    return AOF_R(0.0);
-  }
-  aof_real r0 = texel[3];
-  aof_real wx = AOF_R(0.0), wy = AOF_R(0.0), wz = AOF_R(1.0);
-  if (r > AOF_R(0.0)) {
-    wx = x / r;
-    wy = y / r;
-    wz = z / r;
-  }
-  aof_real rc = r > r0 ? r : r0;
-  aof_real Omega = aofModelOmega(texel[0], texel[1], texel[2], rc);
-  aof_real ux = texel[4] - rc * wx, uy = texel[5] - rc * wy, uz = texel[6] - rc * wz;
-  aof_real len = sqrt(ux * ux + uy * uy + uz * uz);
-  aof_real cb;
-  if (len > AOF_R(1.0e-6)) {
-    cb = (nx * ux + ny * uy + nz * uz) / len;
-  } else { /* C0 on the receiver: occlusion comes from the centre's side */
-    cb = -(nx * wx + ny * wy + nz * wz);
-  }
-  aof_real A = aofAcap(Omega, cb);
-  if (r < r0) {
-    aof_real t = pow(r / r0, p);
-    A = t * A + (AOF_R(1.0) - t) * A0;
-  }
-  return A * aofFade(r, rNear, rFar);
-}
+#include "aof_runtime.h"
 
 /* ---- The per-texel fit (METHOD.md, Precomputation step 4) ----
  * A stored texel is fitted to the samples of the fine texels around it, each weighted by a

@@ -1,0 +1,67 @@
+// Test scenes (docs/SCENES.md): a camera, lights, a ground plane and objects placed by a
+// rigid transform with uniform scale, each casting and/or receiving occlusion.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include <aof/bake.h>
+#include <aof/evaluate.h>
+#include <aof/field.h>
+#include <aof/mesh.h>
+
+namespace aof {
+
+struct SceneObject {
+  std::string name;
+  std::string mesh;  // resolved path, or builtin:...
+  glm::dvec3 translation{0.0};
+  glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+  double scale = 1.0;
+  bool casts = true, receives = true;
+  glm::vec3 colour{0.8f, 0.8f, 0.8f};
+  std::string fieldPath;  // empty: bake with `bake` when the scene is prepared
+  BakeSettings bake;
+
+  glm::dvec3 toWorld(const glm::dvec3& p) const { return translation + scale * (rotation * p); }
+  glm::dvec3 toMesh(const glm::dvec3& p) const { return glm::inverse(rotation) * ((p - translation) / scale); }
+};
+
+struct Scene {
+  std::string path;  // for messages
+  int width = 640, height = 480;
+  glm::dvec3 eye{3.0, 2.0, 4.0}, target{0.0}, up{0.0, 1.0, 0.0};
+  double fovYDegrees = 45.0;
+  glm::vec3 ambient{0.9f, 0.92f, 1.0f};
+  std::optional<glm::vec3> lightDirection;  // towards the light, unit
+  glm::vec3 lightColour{0.0f};
+  glm::vec3 background{0.55f, 0.62f, 0.72f};
+  bool hasGround = true;
+  double groundHeight = 0.0, groundSize = 20.0;
+  glm::vec3 groundColour{0.75f, 0.75f, 0.72f};
+  std::vector<SceneObject> objects;
+};
+
+// Parses a scene file; paths are resolved relative to it. Throws aof::Error (Input) with a
+// one-line message naming the file and the key (`objects[2].scale: ...`).
+Scene loadScene(const std::string& path);
+Scene parseScene(const std::string& json, const std::string& path);
+
+// A scene with its meshes read and the casters' fields loaded or baked.
+struct PreparedScene {
+  Scene scene;
+  std::vector<Mesh> meshes;                // per object
+  std::vector<std::optional<FieldEvaluator>> fields;  // per object: set for casters
+};
+PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress = {});
+
+// The CPU evaluation of the scene's occlusion at a world-space receiver: 1 - prod (1 - A_k)
+// over casting objects k other than `receiver` (an object index, or -1 for the ground).
+float sceneOcclusion(const PreparedScene& prepared, const glm::dvec3& pointWorld, const glm::dvec3& normalWorld,
+                     int receiver);
+
+}  // namespace aof

@@ -1,0 +1,232 @@
+#include <aof/error.h>
+#include <aof/evaluate.h>
+#include <aof/field_io.h>
+#include <aof/scene.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+namespace aof {
+namespace {
+
+using Json = nlohmann::json;
+
+// Reads typed values from a JSON object, naming the key path in every error.
+class Reader {
+ public:
+  Reader(const Json& node, std::string path, std::string file) : node_(node), path_(std::move(path)), file_(std::move(file)) {}
+
+  [[noreturn]] void error(const std::string& key, const std::string& what) const {
+    fail(ErrorKind::Input, file_, ": ", key.empty() ? path_ : join(key), ": ", what);
+  }
+  bool has(const std::string& key) const { return node_.contains(key); }
+  Reader child(const std::string& key) const {
+    if (!node_.at(key).is_object()) error(key, "expected an object");
+    return Reader(node_.at(key), join(key), file_);
+  }
+  double number(const std::string& key, double fallback, double low, double high) const {
+    if (!has(key)) return fallback;
+    const Json& value = node_.at(key);
+    if (!value.is_number()) error(key, "expected a number");
+    const double x = value.get<double>();
+    if (!(x >= low && x <= high)) error(key, "value " + std::to_string(x) + " outside [" + format(low) + ", " + format(high) + "]");
+    return x;
+  }
+  bool boolean(const std::string& key, bool fallback) const {
+    if (!has(key)) return fallback;
+    if (!node_.at(key).is_boolean()) error(key, "expected true or false");
+    return node_.at(key).get<bool>();
+  }
+  std::string text(const std::string& key) const {
+    if (!has(key) || !node_.at(key).is_string() || node_.at(key).get<std::string>().empty()) error(key, "expected a non-empty string");
+    return node_.at(key).get<std::string>();
+  }
+  glm::dvec3 vector(const std::string& key, const glm::dvec3& fallback, double limit = 1e7) const {
+    if (!has(key)) return fallback;
+    const Json& value = node_.at(key);
+    if (!value.is_array() || value.size() != 3) error(key, "expected an array of 3 numbers");
+    glm::dvec3 v;
+    for (int i = 0; i < 3; ++i) {
+      if (!value[i].is_number() || !std::isfinite(value[i].get<double>()) || std::fabs(value[i].get<double>()) > limit)
+        error(key, "expected an array of 3 finite numbers");
+      v[i] = value[i].get<double>();
+    }
+    return v;
+  }
+  glm::vec3 colour(const std::string& key, const glm::vec3& fallback) const {
+    const glm::dvec3 c = vector(key, glm::dvec3(fallback), 100.0);
+    if (c.x < 0 || c.y < 0 || c.z < 0) error(key, "colours are not negative");
+    return glm::vec3(c);
+  }
+  void onlyKeys(std::initializer_list<const char*> allowed) const {
+    for (const auto& item : node_.items()) {
+      bool known = false;
+      for (const char* key : allowed) known = known || item.key() == key;
+      if (!known) error(item.key(), "unknown key");
+    }
+  }
+  const Json& node() const { return node_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  static std::string format(double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  }
+  const Json& node_;
+  std::string path_, file_;
+};
+
+BakeSettings readBakeSettings(const Reader& r) {
+  r.onlyKeys({"faceSize", "supersampling", "radialSamples", "depthCube", "rFar", "rNear"});
+  BakeSettings s;
+  s.faceSize = static_cast<std::uint32_t>(r.number("faceSize", s.faceSize, 1, 256));
+  s.sampling.supersampling = static_cast<std::uint32_t>(r.number("supersampling", s.sampling.supersampling, 1, 8));
+  s.sampling.radialSamples = static_cast<std::uint32_t>(r.number("radialSamples", s.sampling.radialSamples, 3, 64));
+  s.sampling.coverageFaceSize = static_cast<std::uint32_t>(r.number("depthCube", s.sampling.coverageFaceSize, 4, 64));
+  s.rFar = static_cast<float>(r.number("rFar", s.rFar, 1.5, 1000));
+  s.rNear = static_cast<float>(r.number("rNear", std::min<double>(s.rNear, 0.75 * s.rFar), 1, s.rFar));
+  return s;
+}
+
+std::string resolvePath(const std::string& base, const std::string& path) {
+  if (isBuiltinMesh(path) || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(base).parent_path() / path).lexically_normal().string();
+}
+
+SceneObject readObject(const Reader& r, const std::string& scenePath) {
+  r.onlyKeys({"name", "mesh", "translation", "rotation", "scale", "casts", "receives", "colour", "field", "bake"});
+  SceneObject o;
+  o.name = r.has("name") ? r.text("name") : r.path();
+  o.mesh = resolvePath(scenePath, r.text("mesh"));
+  o.translation = r.vector("translation", o.translation);
+  if (r.has("rotation")) {
+    const Reader rotation = r.child("rotation");
+    rotation.onlyKeys({"axis", "degrees"});
+    const glm::dvec3 axis = rotation.vector("axis", {0, 1, 0});
+    if (!(glm::length(axis) > 1e-9)) rotation.error("axis", "zero-length axis");
+    o.rotation = glm::angleAxis(glm::radians(rotation.number("degrees", 0, -36000, 36000)), glm::normalize(axis));
+  }
+  o.scale = r.number("scale", 1.0, 1e-6, 1e6);
+  if (!(o.scale > 0)) r.error("scale", "expected a number > 0");
+  o.casts = r.boolean("casts", true);
+  o.receives = r.boolean("receives", true);
+  o.colour = r.colour("colour", o.colour);
+  if (r.has("field")) o.fieldPath = resolvePath(scenePath, r.text("field"));
+  if (r.has("bake")) o.bake = readBakeSettings(r.child("bake"));
+  return o;
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& text, const std::string& path) {
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    fail(ErrorKind::Input, path, ": not valid JSON (byte ", e.byte, ")");
+  }
+  if (!root.is_object()) fail(ErrorKind::Input, path, ": expected a JSON object");
+  const Reader r(root, "", path);
+  r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground", "objects"});
+  Scene scene;
+  scene.path = path;
+  if (r.has("image")) {
+    const Reader image = r.child("image");
+    image.onlyKeys({"width", "height"});
+    scene.width = static_cast<int>(image.number("width", scene.width, 1, 8192));
+    scene.height = static_cast<int>(image.number("height", scene.height, 1, 8192));
+  }
+  if (r.has("camera")) {
+    const Reader camera = r.child("camera");
+    camera.onlyKeys({"eye", "target", "up", "fovY"});
+    scene.eye = camera.vector("eye", scene.eye);
+    scene.target = camera.vector("target", scene.target);
+    scene.up = camera.vector("up", scene.up);
+    scene.fovYDegrees = camera.number("fovY", scene.fovYDegrees, 1, 170);
+    if (!(glm::length(scene.eye - scene.target) > 0)) camera.error("target", "equals the eye");
+    if (!(glm::length(glm::cross(scene.eye - scene.target, scene.up)) > 1e-9)) camera.error("up", "parallel to the view direction");
+  }
+  scene.ambient = r.colour("ambient", scene.ambient);
+  scene.background = r.colour("background", scene.background);
+  if (r.has("light")) {
+    const Reader light = r.child("light");
+    light.onlyKeys({"direction", "colour"});
+    const glm::dvec3 direction = light.vector("direction", {0, -1, 0});
+    if (!(glm::length(direction) > 1e-9)) light.error("direction", "zero-length direction");
+    scene.lightDirection = glm::vec3(-glm::normalize(direction));
+    scene.lightColour = light.colour("colour", {1, 1, 1});
+  }
+  if (r.has("ground")) {
+    if (root["ground"].is_boolean()) {
+      scene.hasGround = root["ground"].get<bool>();
+    } else {
+      const Reader ground = r.child("ground");
+      ground.onlyKeys({"height", "size", "colour"});
+      scene.groundHeight = ground.number("height", 0, -1e7, 1e7);
+      scene.groundSize = ground.number("size", scene.groundSize, 1e-6, 1e7);
+      scene.groundColour = ground.colour("colour", scene.groundColour);
+    }
+  }
+  if (!r.has("objects") || !root["objects"].is_array() || root["objects"].empty())
+    r.error("objects", "expected a non-empty array of objects");
+  if (root["objects"].size() > 4096) r.error("objects", "more than 4096 objects");
+  for (std::size_t i = 0; i < root["objects"].size(); ++i) {
+    const std::string key = "objects[" + std::to_string(i) + "]";
+    if (!root["objects"][i].is_object()) r.error(key, "expected an object");
+    scene.objects.push_back(readObject(Reader(root["objects"][i], key, path), path));
+  }
+  return scene;
+}
+
+Scene loadScene(const std::string& path) {
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path, error);
+  if (error) fail(ErrorKind::Input, path, ": cannot read scene (", error.message(), ")");
+  if (size > (64u << 20)) fail(ErrorKind::Input, path, ": scene file larger than 64 MB");
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseScene(text.str(), path);
+}
+
+PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress) {
+  PreparedScene prepared;
+  prepared.scene = scene;
+  std::unique_ptr<BakeBackend> backend;
+  for (const auto& object : scene.objects) {
+    prepared.meshes.push_back(loadMesh(object.mesh));
+    std::optional<FieldEvaluator> field;
+    if (object.casts) {
+      if (!object.fieldPath.empty()) {
+        field.emplace(readField(object.fieldPath));
+      } else {
+        if (!backend) backend = makeOpenClBackend(device);
+        field.emplace(bakeField(prepared.meshes.back(), object.bake, *backend, nullptr, progress));
+      }
+    }
+    prepared.fields.push_back(std::move(field));
+  }
+  return prepared;
+}
+
+float sceneOcclusion(const PreparedScene& prepared, const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver) {
+  float visibility = 1.0f;
+  for (std::size_t k = 0; k < prepared.scene.objects.size(); ++k) {
+    if (static_cast<int>(k) == receiver || !prepared.fields[k]) continue;
+    const SceneObject& occluder = prepared.scene.objects[k];
+    const FieldEvaluator& evaluator = *prepared.fields[k];
+    const glm::dvec3 normalMesh = glm::inverse(occluder.rotation) * normalWorld;
+    visibility *= 1.0f - evaluator.occlusion(occluder.toMesh(pointWorld), normalMesh);
+  }
+  return 1.0f - visibility;
+}
+
+}  // namespace aof

@@ -1,0 +1,90 @@
+/* The run-time half of the method, shared verbatim by the OpenCL kernels, the C++ host
+ * (the CPU evaluator behind `aof query`) and the GLSL runtime (runtime_gl/shaders): the cap
+ * integral Acap, the fade and the field formula. So it uses no pointers and no C casts,
+ * only what C, C++, OpenCL C and GLSL 4.50 share, through the includer's macros
+ * (aof_real, AOF_FN, AOF_R; GLSL also maps fabs and atan2). No include guard: the host
+ * includes it once per precision. */
+
+#define AOF_PI AOF_R(3.14159265358979323846)
+#define AOF_TWO_PI AOF_R(6.28318530717958647692)
+/* 1/Omega at Omega = 2 pi: the largest solid angle a point outside the convex hull can see. */
+#define AOF_Q_FLOOR (AOF_R(1.0) / AOF_TWO_PI)
+/* The cap integral the field formula calls: the closed form unless the includer substitutes
+ * another evaluation of it (the GL runtime's look-up table). */
+#ifndef AOF_ACAP
+#define AOF_ACAP aofAcap
+#endif
+
+/* Cosine-weighted integral / pi of a spherical cap of solid angle Omega whose axis makes
+ * cos(beta) = cb with the normal (METHOD.md, "The spherical-cap model"). Inputs are clamped
+ * to the model's domain (0 <= Omega <= 2 pi, |cb| <= 1); the result lies in [0, 1]. */
+AOF_FN aof_real aofAcap(aof_real Omega, aof_real cb) {
+  aof_real h = Omega / AOF_TWO_PI; /* 1 - cos(alpha) */
+  h = h < AOF_R(0.0) ? AOF_R(0.0) : (h > AOF_R(1.0) ? AOF_R(1.0) : h);
+  cb = cb < AOF_R(-1.0) ? AOF_R(-1.0) : (cb > AOF_R(1.0) ? AOF_R(1.0) : cb);
+  aof_real s2 = h * (AOF_R(2.0) - h); /* sin^2(alpha) without cancellation for small caps */
+  if (!(s2 > AOF_R(0.0))) {
+    return AOF_R(0.0);
+  }
+  if (cb * cb >= s2) {
+    return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);
+  }
+  aof_real sb = sqrt(AOF_R(1.0) - cb * cb); /* > 0: cb^2 < s2 <= 1 */
+  aof_real x = (AOF_R(1.0) - h) / sqrt(s2); /* cot(alpha) = sqrt(1/s2 - 1) */
+  aof_real y = -x * cb / sb;
+  y = y < AOF_R(-1.0) ? AOF_R(-1.0) : (y > AOF_R(1.0) ? AOF_R(1.0) : y);
+  aof_real q = sb * sqrt(AOF_R(1.0) - y * y);
+  aof_real A = ((cb * acos(y) - x * q) * s2 + atan2(q, x)) / AOF_PI;
+  return A < AOF_R(0.0) ? AOF_R(0.0) : (A > AOF_R(1.0) ? AOF_R(1.0) : A);
+}
+
+/* 1 at r <= rNear, 0 at r >= rFar, smooth in between (GLSL's smoothstep is undefined for
+ * edge0 > edge1, so the fade is written as 1 - smoothstep(rNear, rFar, r)). */
+AOF_FN aof_real aofFade(aof_real r, aof_real rNear, aof_real rFar) {
+  if (r >= rFar) return AOF_R(0.0);
+  if (r <= rNear) return AOF_R(1.0);
+  aof_real t = (r - rNear) / (rFar - rNear);
+  return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);
+}
+
+/* Omega of the radial model at rc, clamped to the valid range (0, 2 pi]. */
+AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real rc) {
+  aof_real q = (a * rc + b) * rc + c;
+  return q > AOF_Q_FLOOR ? AOF_R(1.0) / q : AOF_TWO_PI;
+}
+
+/* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0) are the filtered
+ * cube-map values at x's direction; x in the field frame (bounding radii, relative to o);
+ * n a unit normal. Returns A in [0, 1]; 0 beyond rFar. */
+AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r0, aof_real C0x,
+                                  aof_real C0y, aof_real C0z, aof_real A0, aof_real p,
+                                  aof_real rNear, aof_real rFar, aof_real x, aof_real y,
+                                  aof_real z, aof_real nx, aof_real ny, aof_real nz) {
+  aof_real r = sqrt(x * x + y * y + z * z);
+  if (!(r < rFar)) {
+    return AOF_R(0.0);
+  }
+  aof_real wx = AOF_R(0.0), wy = AOF_R(0.0), wz = AOF_R(1.0);
+  if (r > AOF_R(0.0)) {
+    wx = x / r;
+    wy = y / r;
+    wz = z / r;
+  }
+  aof_real rc = r > r0 ? r : r0;
+  aof_real Omega = aofModelOmega(a, b, c, rc);
+  aof_real ux = C0x - rc * wx, uy = C0y - rc * wy, uz = C0z - rc * wz;
+  aof_real len = sqrt(ux * ux + uy * uy + uz * uz);
+  aof_real cb;
+  if (len > AOF_R(1.0e-6)) {
+    cb = (nx * ux + ny * uy + nz * uz) / len;
+  } else { /* C0 on the receiver: occlusion comes from the centre's side */
+    cb = -(nx * wx + ny * wy + nz * wz);
+  }
+  aof_real A = AOF_ACAP(Omega, cb);
+  if (r < r0) {
+    aof_real t = pow(r / r0, p);
+    A = t * A + (AOF_R(1.0) - t) * A0;
+  }
+  return A * aofFade(r, rNear, rFar);
+}
+
