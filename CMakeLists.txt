@@ -47,12 +47,6 @@ add_custom_command(
 add_library(aof STATIC
   host/src/atomic_file.cpp
   host/src/bake.cpp
-  host/src/cli.cpp
-  host/src/cmd_bake.cpp
-  host/src/cmd_demo.cpp
-  host/src/cmd_devices.cpp
-  host/src/cmd_info.cpp
-  host/src/cmd_query.cpp
   host/src/cube_map.cpp
   host/src/evaluate.cpp
   host/src/field_frame.cpp
@@ -74,13 +68,59 @@ target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(aof
   PUBLIC glm::glm
   PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL OpenMeshCore Qhull::qhull_r
-          nlohmann_json::nlohmann_json CLI11::CLI11 PkgConfig::XXHASH)
+          nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 find_package(Threads REQUIRED)
 target_link_libraries(aof PRIVATE Threads::Threads)
 
+# ---- The OpenGL runtime: headless EGL context, shaders embedded like the kernels ----
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+find_package(PNG REQUIRED)
+# Each shader file becomes one string constant: FILE=SYMBOL.
+set(AOF_SHADERS
+  gbuffer.vert=kGbufferVertSource gbuffer.frag=kGbufferFragSource field.vert=kFieldVertSource
+  field.frag=kFieldFragSource screen.vert=kScreenVertSource shade.frag=kShadeFragSource)
+set(AOF_SHADER_SOURCES)
+foreach(entry ${AOF_SHADERS})
+  string(REPLACE "=" ";" pair ${entry})
+  list(GET pair 0 shader)
+  list(GET pair 1 symbol)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/generated/shader_${shader}.cpp)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND aof_embed_kernels --raw ${out} ${symbol} ${CMAKE_CURRENT_SOURCE_DIR}/runtime_gl/shaders ${shader}
+    DEPENDS aof_embed_kernels runtime_gl/shaders/${shader}
+    VERBATIM)
+  list(APPEND AOF_SHADER_SOURCES ${out})
+endforeach()
+set(AOF_RUNTIME_HEADER_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/runtime_header.cpp)
+add_custom_command(
+  OUTPUT ${AOF_RUNTIME_HEADER_SOURCE}
+  COMMAND aof_embed_kernels --raw ${AOF_RUNTIME_HEADER_SOURCE} kRuntimeHeaderSource ${CMAKE_CURRENT_SOURCE_DIR}/kernels aof_runtime.h
+  DEPENDS aof_embed_kernels kernels/aof_runtime.h
+  VERBATIM)
+add_library(aof_gl STATIC
+  runtime_gl/src/headless_context.cpp
+  runtime_gl/src/image_io.cpp
+  runtime_gl/src/renderer.cpp
+  ${AOF_SHADER_SOURCES} ${AOF_RUNTIME_HEADER_SOURCE})
+target_include_directories(aof_gl PUBLIC runtime_gl/include)
+target_link_libraries(aof_gl PUBLIC aof PRIVATE PkgConfig::EPOXY PNG::PNG)
+
+# ---- The command line: a library of subcommands (tests link it), and a thin main ----
+add_library(aof_commands STATIC
+  host/cli/cli.cpp
+  host/cli/cmd_bake.cpp
+  host/cli/cmd_demo.cpp
+  host/cli/cmd_devices.cpp
+  host/cli/cmd_info.cpp
+  host/cli/cmd_query.cpp
+  host/cli/cmd_render.cpp)
+target_link_libraries(aof_commands PUBLIC aof aof_gl PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 add_executable(aof_cli host/cli/main.cpp)
 set_target_properties(aof_cli PROPERTIES OUTPUT_NAME aof)
-target_link_libraries(aof_cli PRIVATE aof)
+target_link_libraries(aof_cli PRIVATE aof_commands)
 
 if(AOF_BUILD_TESTS)
   enable_testing()

@@ -2,6 +2,8 @@
 // `#include "..."` directives and emitting `#line` markers so that build logs point at the
 // real files. Rewrites the output only when its content changed (no needless rebuilds).
 //   embed_kernels OUTPUT.cpp SYMBOL KERNEL_DIR FILE...
+//   embed_kernels --raw OUTPUT.cpp SYMBOL DIR FILE   (one file as it is: GLSL, whose #line
+//                                                    takes no file names)
 #include <fstream>
 #include <iostream>
 #include <regex>
@@ -40,6 +42,12 @@ bool expand(const std::string& dir, const std::string& name, int depth, std::ost
 }  // namespace
 
 int main(int argc, char** argv) {
+  bool raw = false;
+  if (argc > 1 && std::string(argv[1]) == "--raw") {
+    raw = true;
+    ++argv;
+    --argc;
+  }
   if (argc < 5) {
     std::cerr << "usage: embed_kernels OUTPUT.cpp SYMBOL KERNEL_DIR FILE...\n";
     return 2;
@@ -47,7 +55,16 @@ int main(int argc, char** argv) {
   const std::string output = argv[1], symbol = argv[2], dir = argv[3];
   std::ostringstream source;
   for (int i = 4; i < argc; ++i) {
-    if (!expand(dir, argv[i], 0, source)) return 1;
+    if (raw) {
+      std::ifstream in(dir + "/" + argv[i]);
+      if (!in) {
+        std::cerr << "embed_kernels: cannot open " << dir << "/" << argv[i] << "\n";
+        return 1;
+      }
+      source << in.rdbuf();
+    } else if (!expand(dir, argv[i], 0, source)) {
+      return 1;
+    }
   }
   // Raw string literals are limited in length by some compilers: emit chunks.
   const std::string text = source.str();

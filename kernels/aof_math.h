@@ -10,6 +10,8 @@
 
 /* 1/Omega stored for texels that never see the occluder (Omega = 1e-4 sr, A < 4e-5). */
 #define AOF_Q_EMPTY AOF_R(1.0e4)
+/* Levenberg-Marquardt iterations at most (each stops earlier once converged). */
+#define AOF_FIT_ITERATIONS 30
 /* C0 is a point near the occluder (bounding radius 1); bound it so fp16 stays safe. */
 #define AOF_C0_MAX_RADIUS AOF_R(4.0)
 
@@ -192,17 +194,19 @@ AOF_FN aof_real aofQuadratic(const aof_real* theta, aof_real t) {
   return (theta[0] * t + theta[1]) * t + theta[2];
 }
 
-/* The model is usable when q(t) >= 1/(2 pi) (Omega <= 2 pi) on all of [tMin, 1]. */
-AOF_FN int aofQuadraticValid(const aof_real* theta, aof_real tMin) {
-  if (!(aofQuadratic(theta, tMin) >= AOF_Q_FLOOR) ||
-      !(aofQuadratic(theta, AOF_R(1.0)) >= AOF_Q_FLOOR))
-    return 0;
+/* The smallest value of q on [tMin, 1] (NaN if q is NaN anywhere it is checked). */
+AOF_FN aof_real aofQuadraticMin(const aof_real* theta, aof_real tMin) {
+  aof_real low = fmin(aofQuadratic(theta, tMin), aofQuadratic(theta, AOF_R(1.0)));
   if (theta[0] > AOF_R(0.0)) {
     aof_real tVertex = -theta[1] / (AOF_R(2.0) * theta[0]);
-    if (tVertex > tMin && tVertex < AOF_R(1.0) && !(aofQuadratic(theta, tVertex) >= AOF_Q_FLOOR))
-      return 0;
+    if (tVertex > tMin && tVertex < AOF_R(1.0)) low = fmin(low, aofQuadratic(theta, tVertex));
   }
-  return 1;
+  return (aofQuadratic(theta, tMin) == aofQuadratic(theta, tMin)) ? low : aofQuadratic(theta, tMin);
+}
+
+/* The model is usable when q(t) >= 1/(2 pi) (Omega <= 2 pi) on all of [tMin, 1]. */
+AOF_FN int aofQuadraticValid(const aof_real* theta, aof_real tMin) {
+  return aofQuadraticMin(theta, tMin) >= AOF_Q_FLOOR;
 }
 
 /* sum_i w_i (Omega_i - 1/q(t_i))^2 */
@@ -253,7 +257,13 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
   m[0] += ridge;
   m[4] += ridge;
   m[8] += ridge;
-  if (!aofSolveSpd3(m, rhs, theta) || !aofQuadraticValid(theta, tMin)) {
+  if (aofSolveSpd3(m, rhs, theta) && !aofQuadraticValid(theta, tMin)) {
+    /* The linear fit dips below 1/(2 pi) somewhere (typically at the nearest samples, whose
+     * Omega is close to 2 pi): lift it just enough to be valid, keeping its shape. */
+    aof_real low = aofQuadraticMin(theta, tMin);
+    if (low == low) theta[2] += (AOF_Q_FLOOR - low) * AOF_R(1.0001) + AOF_R(1.0e-6);
+  }
+  if (!aofQuadraticValid(theta, tMin)) {
     /* Monotone fallback q = c, valid by construction: 1/q is the weighted mean Omega. */
     flags |= AOF_FIT_OMEGA_FALLBACK;
     aof_real meanOmega = omegaSum / weightSum;
@@ -264,7 +274,7 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
   }
   aof_real objective = aofOmegaObjective(theta, rScale, AOF_SAMPLE_PASS);
   aof_real mu = AOF_R(1.0e-3);
-  for (int iteration = 0; iteration < 12; ++iteration) {
+  for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
     aof_real jtj[9] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0),
                        AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
     aof_real jtr[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
@@ -348,7 +358,7 @@ AOF_FN aof_u32 aofFitC0(aof_real* C0, AOF_SAMPLE_ARGS) {
   }
   aof_real objective = aofC0Objective(C0, AOF_SAMPLE_PASS);
   aof_real mu = AOF_R(1.0e-3);
-  for (int iteration = 0; iteration < 12; ++iteration) {
+  for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
     aof_real jtj[9] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0),
                        AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
     aof_real jtr[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};

@@ -64,7 +64,7 @@ typedef struct {
 } AofTexelFit;
 
 #define AOF_FIT_EMPTY 1u          /* no sample saw the occluder */
-#define AOF_FIT_OMEGA_FALLBACK 2u /* quadratic rejected, monotone fallback used */
+#define AOF_FIT_OMEGA_FALLBACK 2u /* no valid quadratic start: a constant model was the start */
 #define AOF_FIT_C0_CLAMPED 4u     /* C0 left the allowed ball and was projected back */
 
 #endif

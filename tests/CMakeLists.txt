@@ -10,10 +10,11 @@ add_executable(aof_tests
   evaluate_test.cpp
   field_frame_test.cpp
   field_io_test.cpp
+  gl_render_test.cpp
   kernel_reference_test.cpp
   mesh_io_test.cpp
   test_support.cpp)
-target_link_libraries(aof_tests PRIVATE aof GTest::gtest_main)
+target_link_libraries(aof_tests PRIVATE aof aof_gl GTest::gtest_main)
 target_compile_definitions(aof_tests PRIVATE
   AOF_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
   AOF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -23,4 +24,4 @@ add_dependencies(aof_tests aof_cli)
 # PoCL keeps compiled kernels in this cache: the first test builds, later ones reuse.
 gtest_discover_tests(aof_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_DEVICE=cpu")
+  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_DEVICE=cpu;GALLIUM_DRIVER=llvmpipe")

@@ -58,10 +58,21 @@ int runCli(int argc, char** argv) {
   queryCommand->add_option("--points", query.points, "Receiver points CSV, mesh coordinates")->required();
   queryCommand->add_option("-o,--output", query.output, "Output CSV (default: stdout)");
 
+  RenderCommand render;
+  auto* renderCommand = app.add_subcommand("render", "Render a test scene with ambient occlusion fields (OpenGL, headless)");
+  renderCommand->add_option("scene", render.scene, "Scene file (JSON, docs/SCENES.md)")->required();
+  renderCommand->add_option("-o,--output", render.output, "Image to write (.png)")->required();
+  renderCommand->add_option("--ao-out", render.aoOutput, "Also write the raw occlusion buffer (PFM, one float per pixel)");
+  renderCommand->add_flag("--lut", render.lookupTable, "Cap integral from a look-up table instead of the closed form");
+  renderCommand->add_flag("--fp16-textures", render.halfFloatTextures, "Upload fields as 16-bit float textures");
+  renderCommand->add_option("--frames", render.frames, "Frames to render (for --stats)")->check(CLI::Range(1, 100000));
+  renderCommand->add_flag("--stats", render.stats, "Print median G-buffer and field-pass GPU times");
+  renderCommand->add_option("--device", render.device, "OpenCL device for fields baked on the fly");
+
   auto* devicesCommand = app.add_subcommand("devices", "List OpenCL platforms and devices");
 
   std::string demoDirectory = "aof-demo", demoDevice;
-  auto* demoCommand = app.add_subcommand("demo", "Bake the built-in demo occluders and summarise them");
+  auto* demoCommand = app.add_subcommand("demo", "Bake and render the built-in demo scene");
   demoCommand->add_option("-o,--output-dir", demoDirectory, "Folder for the demo's files")->capture_default_str();
   demoCommand->add_option("--device", demoDevice, "OpenCL device (see bake --device)");
 
@@ -76,6 +87,7 @@ int runCli(int argc, char** argv) {
     if (*bakeCommand) runBake(bake);
     if (*infoCommand) runInfo(infoPath, infoJson);
     if (*queryCommand) runQuery(query);
+    if (*renderCommand) runRender(render);
     if (*devicesCommand) runDevices();
     if (*demoCommand) runDemo(demoDirectory, demoDevice);
   } catch (const Error& error) {

@@ -16,12 +16,21 @@ struct BakeCommand {
 struct QueryCommand {
   std::string field, points, output;
 };
+struct RenderCommand {
+  std::string scene, output, aoOutput, device;
+  bool lookupTable = false, halfFloatTextures = false, stats = false;
+  int frames = 1;
+};
 
 void runBake(const BakeCommand& command);
 void runInfo(const std::string& fieldPath, bool json);
 void runQuery(const QueryCommand& command);
 void runDevices();
+void runRender(const RenderCommand& command);
 void runDemo(const std::string& outputDirectory, const std::string& device);
+
+// The built-in demo scene (the project's primitives on a ground plane), as scene JSON.
+extern const char* const kDemoSceneJson;
 
 // One-line bake summary: what was baked, where, how big, how long.
 std::string bakeSummary(const std::string& source, const std::string& output, const BakeStats& stats,

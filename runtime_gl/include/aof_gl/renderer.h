@@ -1,0 +1,50 @@
+// Renders a prepared scene with the fields: a G-buffer pass, one proxy volume per occluder
+// evaluating the run-time formula in a fragment shader, multiplicative blending of 1 - A,
+// and a shading pass (METHOD.md, "Run time" and "Several occluders").
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <aof/scene.h>
+
+namespace aof::gl {
+
+enum class CapIntegral { ClosedForm, LookupTable };
+
+struct RenderOptions {
+  CapIntegral capIntegral = CapIntegral::ClosedForm;
+  bool halfFloatFields = false;  // fp16 field textures (RGBA16F / RGB16F) instead of fp32
+  int frames = 1;                // render this many times (for timings)
+};
+
+struct RenderOutput {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  // sRGB, top row first
+  std::vector<float> occlusion;    // combined A per pixel, top row first (0 where nothing)
+  std::vector<float> position;     // 4 per pixel: world xyz; w 0 nothing, 1 receives, 0.5 not
+  std::vector<float> normal;       // 4 per pixel: world normal; w receiver id (object + 2, ground 1)
+  std::vector<double> gbufferMs, fieldMs;  // per frame, GPU time from timer queries
+  std::string renderer, version, platform;
+};
+
+class SceneRenderer {
+ public:
+  // Creates a headless context and uploads the scene; throws aof::Error (Device) when no
+  // context can be made or a shader fails to build.
+  explicit SceneRenderer(const PreparedScene& scene);
+  ~SceneRenderer();
+  RenderOutput render(const RenderOptions& options);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Image outputs, written atomically.
+void writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba);
+void writePfm(const std::string& path, int width, int height, const std::vector<float>& values);  // one channel
+
+}  // namespace aof::gl

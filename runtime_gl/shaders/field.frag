@@ -1,0 +1,46 @@
+// Evaluates METHOD.md's run-time formula (aof_runtime.h, prepended) for the receiver seen
+// at this pixel and writes 1 - A; blending multiplies it into the accumulated visibility.
+uniform sampler2D gPosition;
+uniform sampler2D gNormal;
+uniform samplerCube abcr0Map;  // a, b, c, r0
+uniform samplerCube c0Map;     // C0
+uniform sampler2D acapTable;   // Acap over (Omega / 2 pi, (cos beta + 1) / 2)
+uniform mat4 worldToField;     // to the field frame, in bounding radii
+uniform mat3 normalToField;    // rotation part
+uniform float occluderId;      // object index + 2
+uniform float A0;
+uniform float insideExponent;  // p
+uniform float rNear;
+uniform float rFar;
+
+layout(location = 0) out vec4 visibility;
+
+float aofAcapLookup(float Omega, float cb) {
+  vec2 size = vec2(textureSize(acapTable, 0));
+  vec2 at = vec2(clamp(Omega / AOF_TWO_PI, 0.0, 1.0), clamp(0.5 * (cb + 1.0), 0.0, 1.0));
+  // Texel centres hold the exact table points, edges included: sample between them.
+  return texture(acapTable, (at * (size - 1.0) + 0.5) / size).r;
+}
+
+void main() {
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  vec4 position = texelFetch(gPosition, pixel, 0);
+  vec4 normal = texelFetch(gNormal, pixel, 0);
+  if (position.w != 1.0 || normal.w == occluderId) {  // nothing, non-receiver, or itself
+    visibility = vec4(1.0);
+    return;
+  }
+  vec3 x = (worldToField * vec4(position.xyz, 1.0)).xyz;
+  vec3 n = normalize(normalToField * normal.xyz);
+  float r = length(x);
+  if (!(r < rFar)) {
+    visibility = vec4(1.0);
+    return;
+  }
+  vec3 w = r > 0.0 ? x / r : vec3(0.0, 0.0, 1.0);
+  vec4 abcr0 = texture(abcr0Map, w);
+  vec3 C0 = texture(c0Map, w).xyz;
+  float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, A0, insideExponent, rNear,
+                              rFar, x.x, x.y, x.z, n.x, n.y, n.z);
+  visibility = vec4(1.0 - A);
+}

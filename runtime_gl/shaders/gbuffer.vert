@@ -1,0 +1,17 @@
+// G-buffer pass: world-space position and normal of every visible receiver.
+layout(location = 0) in vec3 meshPosition;
+layout(location = 1) in vec3 meshNormal;
+
+uniform mat4 modelToWorld;
+uniform mat3 normalToWorld;
+uniform mat4 worldToClip;
+
+out vec3 worldPosition;
+out vec3 worldNormal;
+
+void main() {
+  vec4 world = modelToWorld * vec4(meshPosition, 1.0);
+  worldPosition = world.xyz;
+  worldNormal = normalToWorld * meshNormal;
+  gl_Position = worldToClip * world;
+}

@@ -1,0 +1,424 @@
+#include <epoxy/gl.h>
+
+#include <aof/error.h>
+#include <aof/kernel_math.h>
+#include <aof_gl/headless_context.h>
+#include <aof_gl/renderer.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+namespace aof::detail {
+extern const char* const kRuntimeHeaderSource;
+extern const char* const kGbufferVertSource;
+extern const char* const kGbufferFragSource;
+extern const char* const kFieldVertSource;
+extern const char* const kFieldFragSource;
+extern const char* const kScreenVertSource;
+extern const char* const kShadeFragSource;
+}  // namespace aof::detail
+
+namespace aof::gl {
+namespace {
+
+// Binds aof_runtime.h to GLSL 4.50 (see its header comment).
+constexpr const char* kPrelude =
+    "#version 450 core\n"
+    "#define aof_real float\n#define AOF_FN\n#define AOF_R(x) float(x)\n#define fabs abs\n#define atan2 atan\n";
+constexpr const char* kLookupPrelude = "#define AOF_ACAP aofAcapLookup\nfloat aofAcapLookup(float Omega, float cb);\n";
+constexpr int kAcapTableSize = 256;  // per axis; exact at texel centres, edges included
+
+GLuint compileShader(GLenum type, const std::vector<const char*>& sources, const char* what) {
+  const GLuint shader = glCreateShader(type);
+  glShaderSource(shader, static_cast<GLsizei>(sources.size()), sources.data(), nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    std::string first = log;
+    first = first.substr(0, first.find('\n'));
+    fail(ErrorKind::Device, "GLSL ", what, " failed to compile: ", first);
+  }
+  return shader;
+}
+
+GLuint linkProgram(const std::vector<const char*>& vertex, const std::vector<const char*>& fragment, const char* what) {
+  const GLuint program = glCreateProgram();
+  const GLuint vs = compileShader(GL_VERTEX_SHADER, vertex, what), fs = compileShader(GL_FRAGMENT_SHADER, fragment, what);
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetProgramInfoLog(program, sizeof log, nullptr, log);
+    fail(ErrorKind::Device, "GLSL ", what, " failed to link: ", std::string(log).substr(0, std::string(log).find('\n')));
+  }
+  return program;
+}
+
+GLint location(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
+
+// Vertex normals averaged over the faces around a vertex whose normals are within 45 degrees
+// of the corner's own face: smooth surfaces stay smooth, creases (a box's edges) stay sharp.
+std::vector<float> interleavedVertices(const Mesh& mesh) {
+  std::vector<glm::dvec3> faceNormals(mesh.triangles.size());
+  std::vector<std::vector<std::uint32_t>> facesOfVertex(mesh.positions.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const auto& t = mesh.triangles[f];
+    faceNormals[f] = glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
+    for (auto v : t) facesOfVertex[v].push_back(static_cast<std::uint32_t>(f));
+  }
+  std::vector<float> out;
+  out.reserve(mesh.triangles.size() * 18);
+  const double cosCrease = std::cos(glm::radians(45.0));
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const double length = glm::length(faceNormals[f]);
+    const glm::dvec3 own = length > 0 ? faceNormals[f] / length : glm::dvec3(0, 1, 0);
+    for (auto v : mesh.triangles[f]) {
+      glm::dvec3 sum(0.0);
+      for (auto g : facesOfVertex[v]) {
+        const double gl = glm::length(faceNormals[g]);
+        if (gl > 0 && glm::dot(faceNormals[g] / gl, own) >= cosCrease) sum += faceNormals[g];
+      }
+      const glm::dvec3 n = glm::length(sum) > 0 ? glm::normalize(sum) : own;
+      const glm::dvec3& p = mesh.positions[v];
+      out.insert(out.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z)});
+    }
+  }
+  return out;
+}
+
+struct Geometry {
+  GLuint vao = 0, vbo = 0;
+  GLsizei vertices = 0;
+};
+
+Geometry uploadGeometry(const std::vector<float>& interleaved) {
+  Geometry g;
+  glGenVertexArrays(1, &g.vao);
+  glGenBuffers(1, &g.vbo);
+  glBindVertexArray(g.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  g.vertices = static_cast<GLsizei>(interleaved.size() / 6);
+  return g;
+}
+
+GLuint cubeTexture(const Field& field, bool rgba, bool half) {
+  GLuint texture;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, texture);
+  const int channels = rgba ? 4 : 3;
+  const GLint internal = rgba ? (half ? GL_RGBA16F : GL_RGBA32F) : (half ? GL_RGB16F : GL_RGB32F);
+  const std::vector<float>& data = rgba ? field.abcr0 : field.C0;
+  const std::size_t faceValues = static_cast<std::size_t>(field.faceSize) * field.faceSize * channels;
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (int face = 0; face < 6; ++face)  // the file's texel order is GL's (docs/FORMAT.md)
+    glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face, 0, internal, static_cast<GLsizei>(field.faceSize),
+                 static_cast<GLsizei>(field.faceSize), 0, rgba ? GL_RGBA : GL_RGB, GL_FLOAT, &data[face * faceValues]);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return texture;
+}
+
+GLuint acapTableTexture() {
+  std::vector<float> table(kAcapTableSize * kAcapTableSize);
+  for (int j = 0; j < kAcapTableSize; ++j) {
+    const double cb = -1.0 + 2.0 * j / (kAcapTableSize - 1);
+    for (int i = 0; i < kAcapTableSize; ++i)
+      table[j * kAcapTableSize + i] = static_cast<float>(mathd::aofAcap(2.0 * 3.141592653589793 * i / (kAcapTableSize - 1), cb));
+  }
+  GLuint texture;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, kAcapTableSize, kAcapTableSize, 0, GL_RED, GL_FLOAT, table.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return texture;
+}
+
+GLuint renderTarget(GLenum internal, int width, int height) {
+  GLuint texture;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexStorage2D(GL_TEXTURE_2D, 1, internal, width, height);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return texture;
+}
+
+glm::mat4 toFloat(const glm::dmat4& m) { return glm::mat4(m); }
+
+
+}  // namespace
+
+struct SceneRenderer::Impl {
+  const PreparedScene& scene;
+  std::unique_ptr<HeadlessContext> context;
+  GLuint gbufferProgram = 0, fieldProgram = 0, fieldLookupProgram = 0, shadeProgram = 0;
+  std::vector<Geometry> objects;
+  Geometry ground, cube;
+  GLuint emptyVao = 0, acapTable = 0;
+  std::map<bool, std::vector<std::array<GLuint, 2>>> fieldTextures;  // by half-float flag, per object
+  GLuint gbufferFbo = 0, visibilityFbo = 0, colourFbo = 0;
+  GLuint positionTexture = 0, normalTexture = 0, albedoTexture = 0, depthTexture = 0, visibilityTexture = 0, colourTexture = 0;
+  GLuint timers[2] = {0, 0};
+
+  explicit Impl(const PreparedScene& s) : scene(s) {
+    context = HeadlessContext::create();
+    using namespace aof::detail;
+    gbufferProgram = linkProgram({kPrelude, kGbufferVertSource}, {kPrelude, kGbufferFragSource}, "G-buffer shader");
+    fieldProgram = linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kRuntimeHeaderSource, kFieldFragSource}, "field shader");
+    fieldLookupProgram = linkProgram({kPrelude, kFieldVertSource},
+                                     {kPrelude, kLookupPrelude, kRuntimeHeaderSource, kFieldFragSource}, "field shader (LUT)");
+    shadeProgram = linkProgram({kPrelude, kScreenVertSource}, {kPrelude, kShadeFragSource}, "shading shader");
+    for (const Mesh& mesh : scene.meshes) objects.push_back(uploadGeometry(interleavedVertices(mesh)));
+    const float h = static_cast<float>(0.5 * scene.scene.groundSize), y = static_cast<float>(scene.scene.groundHeight);
+    ground = uploadGeometry({-h, y, -h, 0, 1, 0, -h, y, h, 0, 1, 0, h, y, h, 0, 1, 0,
+                             -h, y, -h, 0, 1, 0, h, y, h, 0, 1, 0, h, y, -h, 0, 1, 0});
+    std::vector<float> cubeVertices;
+    const Mesh box = makeBuiltinMesh("builtin:box:x=2,y=2,z=2");
+    for (const auto& t : box.triangles)
+      for (auto v : t)
+        cubeVertices.insert(cubeVertices.end(), {float(box.positions[v].x), float(box.positions[v].y), float(box.positions[v].z), 0, 0, 0});
+    cube = uploadGeometry(cubeVertices);
+    glGenVertexArrays(1, &emptyVao);
+    acapTable = acapTableTexture();
+    glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+    createTargets(scene.scene.width, scene.scene.height);
+    glGenQueries(2, timers);
+  }
+
+  void createTargets(int width, int height) {
+    positionTexture = renderTarget(GL_RGBA32F, width, height);
+    normalTexture = renderTarget(GL_RGBA32F, width, height);
+    albedoTexture = renderTarget(GL_RGBA8, width, height);
+    depthTexture = renderTarget(GL_DEPTH_COMPONENT32F, width, height);
+    visibilityTexture = renderTarget(GL_R32F, width, height);
+    colourTexture = renderTarget(GL_RGBA8, width, height);
+    glGenFramebuffers(1, &gbufferFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, gbufferFbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, positionTexture, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, normalTexture, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, albedoTexture, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depthTexture, 0);
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glDrawBuffers(3, buffers);
+    checkFramebuffer("G-buffer");
+    glGenFramebuffers(1, &visibilityFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, visibilityFbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, visibilityTexture, 0);
+    checkFramebuffer("visibility buffer");
+    glGenFramebuffers(1, &colourFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, colourFbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colourTexture, 0);
+    checkFramebuffer("colour buffer");
+  }
+
+  static void checkFramebuffer(const char* what) {
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) fail(ErrorKind::Device, "OpenGL ", what, " incomplete (status 0x", std::hex, status, ")");
+  }
+
+  const std::vector<std::array<GLuint, 2>>& textures(bool half) {
+    auto& list = fieldTextures[half];
+    if (list.empty()) {
+      for (const auto& field : scene.fields) {
+        if (field) list.push_back({cubeTexture(field->field(), true, half), cubeTexture(field->field(), false, half)});
+        else list.push_back({0, 0});
+      }
+    }
+    return list;
+  }
+
+  glm::dmat4 worldToClip() const {
+    const Scene& s = scene.scene;
+    const double distance = glm::length(s.eye - s.target);
+    const glm::dmat4 view = glm::lookAt(s.eye, s.target, s.up);
+    const glm::dmat4 projection = glm::perspective(glm::radians(s.fovYDegrees), double(s.width) / s.height, 1e-3 * distance, 1e3 * distance);
+    return projection * view;
+  }
+
+  static glm::dmat4 modelToWorld(const SceneObject& o) {
+    return glm::translate(glm::dmat4(1.0), o.translation) * glm::mat4_cast(o.rotation) * glm::scale(glm::dmat4(1.0), glm::dvec3(o.scale));
+  }
+
+  void gbufferPass(const glm::dmat4& clip) {
+    glBindFramebuffer(GL_FRAMEBUFFER, gbufferFbo);
+    glViewport(0, 0, scene.scene.width, scene.scene.height);
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    const float zero[4] = {0, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glClearBufferfv(GL_COLOR, 2, zero);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(gbufferProgram);
+    glUniformMatrix4fv(location(gbufferProgram, "worldToClip"), 1, GL_FALSE, glm::value_ptr(toFloat(clip)));
+    auto draw = [&](const Geometry& g, const glm::dmat4& model, const glm::dmat3& normal, float id, bool receives, glm::vec3 albedo) {
+      glUniformMatrix4fv(location(gbufferProgram, "modelToWorld"), 1, GL_FALSE, glm::value_ptr(toFloat(model)));
+      glUniformMatrix3fv(location(gbufferProgram, "normalToWorld"), 1, GL_FALSE, glm::value_ptr(glm::mat3(normal)));
+      glUniform1f(location(gbufferProgram, "receiverId"), id);
+      glUniform1f(location(gbufferProgram, "receivesFlag"), receives ? 1.0f : 0.5f);
+      glUniform3fv(location(gbufferProgram, "albedo"), 1, glm::value_ptr(albedo));
+      glBindVertexArray(g.vao);
+      glDrawArrays(GL_TRIANGLES, 0, g.vertices);
+    };
+    if (scene.scene.hasGround) draw(ground, glm::dmat4(1.0), glm::dmat3(1.0), 1.0f, true, scene.scene.groundColour);
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const SceneObject& o = scene.scene.objects[i];
+      draw(objects[i], modelToWorld(o), glm::mat3_cast(o.rotation), float(i + 2), o.receives, o.colour);
+    }
+  }
+
+  void fieldPass(const glm::dmat4& clip, const RenderOptions& options) {
+    glBindFramebuffer(GL_FRAMEBUFFER, visibilityFbo);
+    const float one[4] = {1, 1, 1, 1};
+    glClearBufferfv(GL_COLOR, 0, one);
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_FRONT);  // back faces: each pixel once, even with the camera inside the volume
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ZERO, GL_SRC_COLOR);  // visibility *= 1 - A_k
+    const GLuint program = options.capIntegral == CapIntegral::LookupTable ? fieldLookupProgram : fieldProgram;
+    glUseProgram(program);
+    glUniform1i(location(program, "gPosition"), 0);
+    glUniform1i(location(program, "gNormal"), 1);
+    glUniform1i(location(program, "abcr0Map"), 2);
+    glUniform1i(location(program, "c0Map"), 3);
+    glUniform1i(location(program, "acapTable"), 4);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, positionTexture);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, normalTexture);
+    glActiveTexture(GL_TEXTURE4);
+    glBindTexture(GL_TEXTURE_2D, acapTable);
+    const auto& maps = textures(options.halfFloatFields);
+    glBindVertexArray(cube.vao);
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (!scene.fields[i]) continue;
+      const SceneObject& o = scene.scene.objects[i];
+      const Field& field = scene.fields[i]->field();
+      // World -> mesh -> field frame (bounding radii around o).
+      const glm::dmat4 worldToMesh = glm::inverse(modelToWorld(o));
+      const glm::dmat4 meshToField = glm::scale(glm::dmat4(1.0), glm::dvec3(1.0 / field.boundingRadius)) *
+                                     glm::translate(glm::dmat4(1.0), -field.centre);
+      const double half = field.rFar * field.boundingRadius * o.scale;
+      const glm::dmat4 proxy = glm::translate(glm::dmat4(1.0), o.toWorld(field.centre)) * glm::scale(glm::dmat4(1.0), glm::dvec3(half));
+      glUniformMatrix4fv(location(program, "proxyToClip"), 1, GL_FALSE, glm::value_ptr(toFloat(clip * proxy)));
+      glUniformMatrix4fv(location(program, "worldToField"), 1, GL_FALSE, glm::value_ptr(toFloat(meshToField * worldToMesh)));
+      glUniformMatrix3fv(location(program, "normalToField"), 1, GL_FALSE,
+                         glm::value_ptr(glm::mat3(glm::mat3_cast(glm::inverse(o.rotation)))));
+      glUniform1f(location(program, "occluderId"), float(i + 2));
+      glUniform1f(location(program, "A0"), field.A0);
+      glUniform1f(location(program, "insideExponent"), field.p);
+      glUniform1f(location(program, "rNear"), field.rNear);
+      glUniform1f(location(program, "rFar"), field.rFar);
+      glActiveTexture(GL_TEXTURE2);
+      glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][0]);
+      glActiveTexture(GL_TEXTURE3);
+      glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][1]);
+      glDrawArrays(GL_TRIANGLES, 0, cube.vertices);
+    }
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+  }
+
+  void shadePass() {
+    glBindFramebuffer(GL_FRAMEBUFFER, colourFbo);
+    glUseProgram(shadeProgram);
+    const char* samplers[] = {"gPosition", "gNormal", "gAlbedo", "visibilityBuffer"};
+    const GLuint inputs[] = {positionTexture, normalTexture, albedoTexture, visibilityTexture};
+    for (int k = 0; k < 4; ++k) {
+      glUniform1i(location(shadeProgram, samplers[k]), k);
+      glActiveTexture(GL_TEXTURE0 + k);
+      glBindTexture(GL_TEXTURE_2D, inputs[k]);
+    }
+    const Scene& s = scene.scene;
+    glUniform3fv(location(shadeProgram, "ambient"), 1, glm::value_ptr(s.ambient));
+    const glm::vec3 lightDirection = s.lightDirection.value_or(glm::vec3(0, 1, 0));
+    glUniform3fv(location(shadeProgram, "lightDirection"), 1, glm::value_ptr(lightDirection));
+    const glm::vec3 lightColour = s.lightDirection ? s.lightColour : glm::vec3(0.0f);
+    glUniform3fv(location(shadeProgram, "lightColour"), 1, glm::value_ptr(lightColour));
+    glUniform3fv(location(shadeProgram, "background"), 1, glm::value_ptr(s.background));
+    glBindVertexArray(emptyVao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
+  template <typename T>
+  std::vector<T> readBack(GLuint fbo, GLenum attachment, GLenum format, GLenum type, int channels) {
+    const int w = scene.scene.width, h = scene.scene.height;
+    std::vector<T> pixels(static_cast<std::size_t>(w) * h * channels), flipped(pixels.size());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    glReadBuffer(attachment);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, format, type, pixels.data());
+    const std::size_t row = static_cast<std::size_t>(w) * channels;
+    for (int y = 0; y < h; ++y) std::copy_n(&pixels[(h - 1 - y) * row], row, &flipped[y * row]);  // top row first
+    return flipped;
+  }
+};
+
+SceneRenderer::SceneRenderer(const PreparedScene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+SceneRenderer::~SceneRenderer() = default;
+
+RenderOutput SceneRenderer::render(const RenderOptions& options) {
+  Impl& r = *impl_;
+  RenderOutput out;
+  out.width = r.scene.scene.width;
+  out.height = r.scene.scene.height;
+  out.renderer = r.context->renderer();
+  out.version = r.context->version();
+  out.platform = r.context->platform();
+  const glm::dmat4 clip = r.worldToClip();
+  for (int frame = 0; frame < std::max(1, options.frames); ++frame) {
+    glBeginQuery(GL_TIME_ELAPSED, r.timers[0]);
+    r.gbufferPass(clip);
+    glEndQuery(GL_TIME_ELAPSED);
+    glBeginQuery(GL_TIME_ELAPSED, r.timers[1]);
+    r.fieldPass(clip, options);
+    glEndQuery(GL_TIME_ELAPSED);
+    r.shadePass();
+    GLuint64 nanoseconds[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) glGetQueryObjectui64v(r.timers[k], GL_QUERY_RESULT, &nanoseconds[k]);
+    out.gbufferMs.push_back(nanoseconds[0] * 1e-6);
+    out.fieldMs.push_back(nanoseconds[1] * 1e-6);
+  }
+  out.rgba = r.readBack<std::uint8_t>(r.colourFbo, GL_COLOR_ATTACHMENT0, GL_RGBA, GL_UNSIGNED_BYTE, 4);
+  out.position = r.readBack<float>(r.gbufferFbo, GL_COLOR_ATTACHMENT0, GL_RGBA, GL_FLOAT, 4);
+  out.normal = r.readBack<float>(r.gbufferFbo, GL_COLOR_ATTACHMENT1, GL_RGBA, GL_FLOAT, 4);
+  const auto visibility = r.readBack<float>(r.visibilityFbo, GL_COLOR_ATTACHMENT0, GL_RED, GL_FLOAT, 1);
+  out.occlusion.resize(visibility.size());
+  for (std::size_t i = 0; i < visibility.size(); ++i) out.occlusion[i] = out.position[4 * i + 3] == 0.0f ? 0.0f : 1.0f - visibility[i];
+  const GLenum error = glGetError();
+  if (error != GL_NO_ERROR) fail(ErrorKind::Device, "OpenGL error 0x", std::hex, error, " while rendering");
+  return out;
+}
+
+}  // namespace aof::gl
