@@ -1,0 +1,2 @@
+add_executable(field_pass_bench field_pass_bench.cpp)
+target_link_libraries(field_pass_bench PRIVATE aof aof_gl)

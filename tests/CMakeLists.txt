@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json REQUIRED)
 include(GoogleTest)
 
 add_executable(aof_tests
@@ -11,12 +12,17 @@ add_executable(aof_tests
   field_frame_test.cpp
   field_io_test.cpp
   gl_render_test.cpp
+  golden_image_test.cpp
   kernel_reference_test.cpp
   mesh_io_test.cpp
+  scene_test.cpp
   test_support.cpp)
-target_link_libraries(aof_tests PRIVATE aof aof_gl GTest::gtest_main)
+find_package(PNG REQUIRED)
+target_link_libraries(aof_tests PRIVATE aof aof_gl aof_commands GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(aof_tests PRIVATE
   AOF_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
+  AOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AOF_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
   AOF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   AOF_CLI_PATH="$<TARGET_FILE:aof_cli>")
 add_dependencies(aof_tests aof_cli)

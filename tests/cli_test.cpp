@@ -88,3 +88,40 @@ TEST(Cli, DevicesListsPoclAndTheDefault) {
 
 }  // namespace
 }  // namespace aof
+
+namespace aof {
+namespace {
+
+const char* const kQuickScene = R"({"image": {"width": 96, "height": 64},
+  "objects": [{"mesh": "builtin:box", "restOn": "ground", "bake": {"faceSize": 4, "radialSamples": 3, "depthCube": 8}}]})";
+
+TEST(Cli, RenderWritesTheImageTheOcclusionBufferAndStats) {
+  test::TempDir dir;
+  test::writeText(dir.path("scene.json"), kQuickScene);
+  const auto render = runAof("render " + dir.path("scene.json") + " -o " + dir.path("out.png") + " --ao-out " + dir.path("ao.pfm") +
+                             " --frames 3 --stats --lut --fp16-textures");
+  ASSERT_EQ(render.exitCode, 0) << render.err;
+  EXPECT_EQ(test::readText(dir.path("out.png")).substr(1, 3), "PNG");
+  const std::string pfm = test::readText(dir.path("ao.pfm"));
+  EXPECT_EQ(pfm.rfind("Pf\n96 64\n-1.0\n", 0), 0u);
+  EXPECT_EQ(pfm.size(), std::string("Pf\n96 64\n-1.0\n").size() + 96 * 64 * 4);
+  EXPECT_NE(render.out.find("3 frames at 96x64"), std::string::npos) << render.out;
+  EXPECT_NE(render.out.find("fields "), std::string::npos) << render.out;
+}
+
+TEST(Cli, RenderErrors) {
+  test::TempDir dir;
+  test::writeText(dir.path("bad.json"), R"({"objects": [{"mesh": "builtin:box", "scale": 0}]})");
+  expectOneLineError(runAof("render " + dir.path("bad.json") + " -o " + dir.path("x.png")), 2, "objects[0].scale");
+  test::writeText(dir.path("nofield.json"), R"({"objects": [{"mesh": "builtin:box", "field": "missing.aof"}]})");
+  expectOneLineError(runAof("render " + dir.path("nofield.json") + " -o " + dir.path("x.png")), 2, "missing.aof");
+  expectOneLineError(runAof("render " + dir.path("bad.json") + " -o " + dir.path("x.png") + " --frames 0"), 1, "frames");
+  // No EGL vendor at all: a clear device error, not a crash.
+  test::writeText(dir.path("plain.json"), R"({"objects": [{"mesh": "builtin:box", "casts": false}]})");
+  expectOneLineError(runAof("render " + dir.path("plain.json") + " -o " + dir.path("x.png"),
+                            "__EGL_VENDOR_LIBRARY_FILENAMES=" + dir.path("none.json")),
+                     3, "no headless OpenGL 4.5 core context");
+}
+
+}  // namespace
+}  // namespace aof

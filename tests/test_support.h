@@ -26,8 +26,9 @@ struct CommandResult {
   int exitCode = -1;
   std::string out, err;
 };
-// Runs the aof binary with `arguments` (a shell-quoted string).
-CommandResult runAof(const std::string& arguments);
+// Runs the aof binary with `arguments` (a shell-quoted string), after `environment`
+// assignments (VAR=value ...).
+CommandResult runAof(const std::string& arguments, const std::string& environment = "");
 
 std::string readText(const std::string& path);
 void writeText(const std::string& path, const std::string& text);

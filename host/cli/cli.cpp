@@ -79,8 +79,9 @@ int runCli(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : static_cast<int>(ErrorKind::Usage);
+    if (error.get_exit_code() == 0) return app.exit(error);  // --help
+    std::fprintf(stderr, "aof: error: %s (see aof --help)\n", error.what());
+    return static_cast<int>(ErrorKind::Usage);
   }
   setQuiet(quiet);
   try {

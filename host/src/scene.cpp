@@ -102,7 +102,7 @@ std::string resolvePath(const std::string& base, const std::string& path) {
 }
 
 SceneObject readObject(const Reader& r, const std::string& scenePath) {
-  r.onlyKeys({"name", "mesh", "translation", "rotation", "scale", "casts", "receives", "colour", "field", "bake"});
+  r.onlyKeys({"name", "mesh", "translation", "rotation", "scale", "casts", "receives", "colour", "field", "bake", "restOn"});
   SceneObject o;
   o.name = r.has("name") ? r.text("name") : r.path();
   o.mesh = resolvePath(scenePath, r.text("mesh"));
@@ -121,6 +121,7 @@ SceneObject readObject(const Reader& r, const std::string& scenePath) {
   o.colour = r.colour("colour", o.colour);
   if (r.has("field")) o.fieldPath = resolvePath(scenePath, r.text("field"));
   if (r.has("bake")) o.bake = readBakeSettings(r.child("bake"));
+  if (r.has("restOn")) o.restOn = r.text("restOn");
   return o;
 }
 
@@ -182,6 +183,10 @@ Scene parseScene(const std::string& text, const std::string& path) {
     const std::string key = "objects[" + std::to_string(i) + "]";
     if (!root["objects"][i].is_object()) r.error(key, "expected an object");
     scene.objects.push_back(readObject(Reader(root["objects"][i], key, path), path));
+    const std::string& support = scene.objects.back().restOn;
+    bool known = support.empty() || support == "ground";
+    for (std::size_t j = 0; j + 1 < scene.objects.size(); ++j) known = known || scene.objects[j].name == support;
+    if (!known) r.error(key + ".restOn", "'" + support + "' is neither \"ground\" nor the name of an earlier object");
   }
   return scene;
 }
@@ -197,16 +202,39 @@ Scene loadScene(const std::string& path) {
   return parseScene(text.str(), path);
 }
 
+namespace {
+// The lowest and highest world y of an object's mesh as placed.
+std::pair<double, double> verticalExtent(const SceneObject& object, const Mesh& mesh) {
+  double low = INFINITY, high = -INFINITY;
+  for (const auto& p : mesh.positions) {
+    const double y = object.toWorld(p).y;
+    low = std::min(low, y);
+    high = std::max(high, y);
+  }
+  return {low, high};
+}
+}  // namespace
+
 PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress) {
   PreparedScene prepared;
   prepared.scene = scene;
   std::unique_ptr<BakeBackend> backend;
-  for (const auto& object : scene.objects) {
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    SceneObject& object = prepared.scene.objects[i];
     prepared.meshes.push_back(loadMesh(object.mesh));
+    if (!object.restOn.empty()) {
+      double top = scene.groundHeight;
+      for (std::size_t j = 0; j < i; ++j)
+        if (prepared.scene.objects[j].name == object.restOn) top = verticalExtent(prepared.scene.objects[j], prepared.meshes[j]).second;
+      object.translation.y += top - verticalExtent(object, prepared.meshes.back()).first;
+    }
     std::optional<FieldEvaluator> field;
     if (object.casts) {
       if (!object.fieldPath.empty()) {
         field.emplace(readField(object.fieldPath));
+        if (field->field().meshHash != meshHash(prepared.meshes.back()))
+          fail(ErrorKind::Input, scene.path, ": objects[", i, "].field: ", object.fieldPath, " was baked from another mesh than ",
+               object.mesh);
       } else {
         if (!backend) backend = makeOpenClBackend(device);
         field.emplace(bakeField(prepared.meshes.back(), object.bake, *backend, nullptr, progress));

@@ -25,6 +25,7 @@ struct SceneObject {
   bool casts = true, receives = true;
   glm::vec3 colour{0.8f, 0.8f, 0.8f};
   std::string fieldPath;  // empty: bake with `bake` when the scene is prepared
+  std::string restOn;     // "ground" or an earlier object's name: placed so it rests on it
   BakeSettings bake;
 
   glm::dvec3 toWorld(const glm::dvec3& p) const { return translation + scale * (rotation * p); }

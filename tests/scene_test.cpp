@@ -1,0 +1,74 @@
+// Scene files: the repository's scenes parse, bad scenes give one-line errors naming the key.
+#include <aof/error.h>
+#include <aof/scene.h>
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "../host/cli/commands.h"
+#include "test_support.h"
+
+namespace aof {
+namespace {
+
+void expectSceneError(const std::string& json, const std::string& fragment) {
+  try {
+    parseScene(json, "bad.json");
+    ADD_FAILURE() << "accepted: " << json;
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(error.kind(), ErrorKind::Input);
+    EXPECT_EQ(message.rfind("bad.json: ", 0), 0u) << message;
+    EXPECT_NE(message.find(fragment), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
+TEST(Scene, RepositoryScenesParse) {
+  for (const char* name : {"demo.json", "bunny.json", "paper.json"}) {
+    const Scene scene = loadScene(std::string(AOF_SOURCE_DIR) + "/scenes/" + name);
+    EXPECT_FALSE(scene.objects.empty()) << name;
+  }
+  EXPECT_EQ(loadScene(std::string(AOF_SOURCE_DIR) + "/scenes/paper.json").objects.size(), 6u);
+}
+
+TEST(Scene, DemoFileMatchesTheEmbeddedDemo) {
+  const auto embedded = nlohmann::json::parse(kDemoSceneJson);
+  const auto file = nlohmann::json::parse(test::readText(std::string(AOF_SOURCE_DIR) + "/scenes/demo.json"));
+  EXPECT_EQ(embedded, file) << "scenes/demo.json and the demo command's scene differ";
+}
+
+TEST(Scene, BadScenesNameTheKey) {
+  const std::string object = R"({"mesh": "builtin:box"})";
+  expectSceneError("{", "not valid JSON");
+  expectSceneError("[]", "expected a JSON object");
+  expectSceneError("{}", "objects: expected a non-empty array");
+  expectSceneError(R"({"objects": []})", "objects: expected a non-empty array");
+  expectSceneError(R"({"objects": [{}]})", "objects[0].mesh: expected a non-empty string");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "scale": -1}]})", "objects[0].scale: value -1");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "scale": "big"}]})", "objects[0].scale: expected a number");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "translation": [1, 2]}]})", "objects[0].translation: expected an array of 3");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "rotation": {"axis": [0, 0, 0]}}]})", "objects[0].rotation.axis: zero-length");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "colour": [1, -1, 0]}]})", "objects[0].colour");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"faceSize": 0}}]})", "objects[0].bake.faceSize");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "restOn": "table"}]})", "objects[0].restOn");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "spin": 3}]})", "objects[0].spin: unknown key");
+  expectSceneError(R"({"image": {"width": 100000}, "objects": [)" + object + "]}", "image.width");
+  expectSceneError(R"({"camera": {"eye": [1, 1, 1], "target": [1, 1, 1]}, "objects": [)" + object + "]}", "camera.target");
+  expectSceneError(R"({"camera": {"eye": [0, 5, 0], "target": [0, 0, 0]}, "objects": [)" + object + "]}", "camera.up: parallel");
+  expectSceneError(R"({"frobnicate": 1, "objects": [)" + object + "]}", "frobnicate: unknown key");
+}
+
+TEST(Scene, RestOnPlacesObjectsOnTheGroundAndOnEachOther) {
+  const Scene scene = parseScene(R"({"ground": {"height": 0.5}, "objects": [
+      {"name": "low", "mesh": "builtin:box:x=1,y=1,z=1", "translation": [0, 7, 0], "restOn": "ground", "casts": false},
+      {"name": "top", "mesh": "builtin:box:x=1,y=2,z=1", "translation": [0, -3, 0], "restOn": "low", "casts": false}]})",
+                                 "rest.json");
+  const PreparedScene prepared = prepareScene(scene, "");
+  EXPECT_DOUBLE_EQ(prepared.scene.objects[0].translation.y, 1.0);  // box of height 1 on y = 0.5
+  EXPECT_DOUBLE_EQ(prepared.scene.objects[1].translation.y, 2.5);  // height 2 on top at 1.5
+}
+
+}  // namespace
+}  // namespace aof
