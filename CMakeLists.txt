@@ -27,6 +27,7 @@ find_package(OpenMesh REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(embree 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
@@ -48,15 +49,18 @@ add_library(aof STATIC
   host/src/atomic_file.cpp
   host/src/bake.cpp
   host/src/cube_map.cpp
+  host/src/eval.cpp
   host/src/evaluate.cpp
   host/src/field_frame.cpp
   host/src/field_io.cpp
+  host/src/ground_truth.cpp
   host/src/log.cpp
   host/src/mesh_hash.cpp
   host/src/mesh_io.cpp
   host/src/mesh_topology.cpp
   host/src/opencl_backend.cpp
   host/src/opencl_device.cpp
+  host/src/point_sets.cpp
   host/src/points_csv.cpp
   host/src/primitives.cpp
   host/src/reference_backend.cpp
@@ -68,7 +72,7 @@ target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(aof
   PUBLIC glm::glm
   PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL OpenMeshCore Qhull::qhull_r
-          nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+          nlohmann_json::nlohmann_json PkgConfig::XXHASH embree)
 find_package(Threads REQUIRED)
 target_link_libraries(aof PRIVATE Threads::Threads)
 
@@ -110,6 +114,7 @@ target_link_libraries(aof_gl PUBLIC aof PRIVATE PkgConfig::EPOXY PNG::PNG)
 # ---- The command line: a library of subcommands (tests link it), and a thin main ----
 add_library(aof_commands STATIC
   host/cli/cli.cpp
+  host/cli/cmd_accuracy.cpp
   host/cli/cmd_bake.cpp
   host/cli/cmd_demo.cpp
   host/cli/cmd_devices.cpp

@@ -13,6 +13,7 @@ add_executable(aof_tests
   field_io_test.cpp
   gl_render_test.cpp
   golden_image_test.cpp
+  ground_truth_test.cpp
   kernel_reference_test.cpp
   mesh_io_test.cpp
   scene_test.cpp

@@ -39,6 +39,7 @@ void addBakeOptions(CLI::App& command, BakeCommand& bake) {
 int runCli(int argc, char** argv) {
   CLI::App app{"aofield: bake and evaluate ambient occlusion fields (Kontkanen & Laine 2005)", "aof"};
   app.require_subcommand(1);
+  app.fallthrough();  // global flags (-q) also after the subcommand
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "No progress or summary on stderr");
 
@@ -69,6 +70,33 @@ int runCli(int argc, char** argv) {
   renderCommand->add_flag("--stats", render.stats, "Print median G-buffer and field-pass GPU times");
   renderCommand->add_option("--device", render.device, "OpenCL device for fields baked on the fly");
 
+  ReferenceCommand reference;
+  auto* referenceCommand = app.add_subcommand("reference", "Ray-traced ground-truth AO at receiver points (Embree)");
+  referenceCommand->add_option("mesh", reference.mesh, "Occluder mesh")->required();
+  referenceCommand->add_option("--points", reference.points, "Receiver points CSV, mesh coordinates")->required();
+  referenceCommand->add_option("-o,--output", reference.output, "Output CSV (default: stdout)");
+  referenceCommand->add_option("--rays", reference.rays, "Stratified cosine-weighted rays per receiver")->capture_default_str();
+  referenceCommand->add_option("--seed", reference.seed, "Jitter seed")->capture_default_str();
+
+  PointsCommand points;
+  auto* pointsCommand = app.add_subcommand("points", "Generate a standard receiver point set for a mesh");
+  pointsCommand->add_option("mesh", points.mesh, "Mesh")->required();
+  pointsCommand->add_option("--set", points.set, "ground or shell")->capture_default_str();
+  pointsCommand->add_option("--count", points.count, "Number of points")->capture_default_str();
+  pointsCommand->add_option("--seed", points.seed, "Seed")->capture_default_str();
+  pointsCommand->add_option("-o,--output", points.output, "Output CSV")->required();
+
+  EvalCommand eval;
+  auto* evalCommand = app.add_subcommand("eval", "Error of a field against ray-traced ground truth, decomposed");
+  evalCommand->add_option("mesh", eval.mesh, "Occluder mesh")->required();
+  evalCommand->add_option("field", eval.field, "Its field")->required();
+  evalCommand->add_option("--points", eval.points, "Receiver points CSV (default: a generated set)");
+  evalCommand->add_option("--set", eval.set, "Generated set: ground or shell")->capture_default_str();
+  evalCommand->add_option("--count", eval.count, "Generated points")->capture_default_str();
+  evalCommand->add_option("--rays", eval.rays, "Rays per receiver (4x over the sphere for Omega)")->capture_default_str();
+  evalCommand->add_option("--seed", eval.seed, "Seed")->capture_default_str();
+  evalCommand->add_flag("--json", eval.json, "Print JSON");
+
   auto* devicesCommand = app.add_subcommand("devices", "List OpenCL platforms and devices");
 
   std::string demoDirectory = "aof-demo", demoDevice;
@@ -89,6 +117,9 @@ int runCli(int argc, char** argv) {
     if (*infoCommand) runInfo(infoPath, infoJson);
     if (*queryCommand) runQuery(query);
     if (*renderCommand) runRender(render);
+    if (*referenceCommand) runReference(reference);
+    if (*pointsCommand) runPoints(points);
+    if (*evalCommand) runEval(eval);
     if (*devicesCommand) runDevices();
     if (*demoCommand) runDemo(demoDirectory, demoDevice);
   } catch (const Error& error) {

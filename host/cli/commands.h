@@ -16,6 +16,23 @@ struct BakeCommand {
 struct QueryCommand {
   std::string field, points, output;
 };
+struct ReferenceCommand {
+  std::string mesh, points, output;
+  int rays = 256;
+  std::uint64_t seed = 1;
+};
+struct PointsCommand {
+  std::string mesh, set = "shell", output;
+  std::size_t count = 2000;
+  std::uint64_t seed = 1;
+};
+struct EvalCommand {
+  std::string mesh, field, points, set = "shell";
+  std::size_t count = 2000;
+  int rays = 256;
+  std::uint64_t seed = 1;
+  bool json = false;
+};
 struct RenderCommand {
   std::string scene, output, aoOutput, device;
   bool lookupTable = false, halfFloatTextures = false, stats = false;
@@ -27,6 +44,9 @@ void runInfo(const std::string& fieldPath, bool json);
 void runQuery(const QueryCommand& command);
 void runDevices();
 void runRender(const RenderCommand& command);
+void runReference(const ReferenceCommand& command);
+void runPoints(const PointsCommand& command);
+void runEval(const EvalCommand& command);
 void runDemo(const std::string& outputDirectory, const std::string& device);
 
 // The built-in demo scene (the project's primitives on a ground plane), as scene JSON.

@@ -1,0 +1,98 @@
+// Ground truth and error: `aof reference`, `aof points`, `aof eval`.
+#include <aof/error.h>
+#include <aof/eval.h>
+#include <aof/field_io.h>
+#include <aof/log.h>
+#include <aof/point_sets.h>
+
+#include <cstdio>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+
+namespace aof {
+namespace {
+
+void checkRays(int rays) {
+  if (rays < 1 || rays > (1 << 20)) fail(ErrorKind::Usage, "--rays ", rays, " outside [1, 1048576]");
+}
+
+nlohmann::ordered_json statsJson(const ErrorStats& s) {
+  return {{"points", s.count}, {"meanReferenceAo", s.meanReference}, {"mae", s.mae}, {"rmse", s.rmse}, {"p95", s.p95}, {"max", s.max}};
+}
+
+void printRow(const char* label, const ErrorStats& s) {
+  std::printf("  %-26s %7zu %9.4f %9.4f %9.4f %9.4f %9.4f\n", label, s.count, s.meanReference, s.mae, s.rmse, s.p95, s.max);
+}
+
+}  // namespace
+
+void runReference(const ReferenceCommand& command) {
+  checkRays(command.rays);
+  const Mesh mesh = loadMesh(command.mesh);
+  const RayTracedOccluder occluder(mesh);
+  const auto points = readPointsCsv(command.points);
+  std::vector<double> ao(points.size());
+  const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < threads; ++w)
+    workers.emplace_back([&, w] {
+      for (std::size_t i = w; i < points.size(); i += threads)
+        ao[i] = occluder.ambientOcclusion(points[i].position, points[i].normal, command.rays, command.seed * 0x9E3779B97F4A7C15ull + i);
+    });
+  for (auto& worker : workers) worker.join();
+  std::string output = std::string(kPointsCsvHeader) + ",ao\n";
+  char value[32];
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (const auto& field : points[i].text) output += field + ",";
+    std::snprintf(value, sizeof value, "%.7g\n", ao[i]);
+    output += value;
+  }
+  if (command.output.empty()) std::fwrite(output.data(), 1, output.size(), stdout);
+  else writeFileAtomically(command.output, output);
+}
+
+void runPoints(const PointsCommand& command) {
+  if (command.count < 1 || command.count > 10'000'000) fail(ErrorKind::Usage, "--count ", command.count, " outside [1, 1e7]");
+  const Mesh mesh = loadMesh(command.mesh);
+  writePointsCsv(command.output, makePointSet(mesh, parsePointSet(command.set), command.count, command.seed));
+}
+
+void runEval(const EvalCommand& command) {
+  checkRays(command.rays);
+  const Mesh mesh = loadMesh(command.mesh);
+  const Field field = readField(command.field);
+  if (field.meshHash != meshHash(mesh)) fail(ErrorKind::Input, command.field, ": baked from another mesh than ", command.mesh);
+  const auto points = command.points.empty() ? makePointSet(mesh, parsePointSet(command.set), command.count, command.seed)
+                                             : readPointsCsv(command.points);
+  const RayTracedOccluder occluder(mesh);
+  const EvalReport report = evaluateAgainstGroundTruth(occluder, FieldEvaluator(field), points, command.rays, command.seed);
+  if (command.json) {
+    nlohmann::ordered_json json = {
+        {"mesh", command.mesh},
+        {"field", command.field},
+        {"points", command.points.empty() ? command.set : command.points},
+        {"rays", command.rays},
+        {"nearThreshold", report.nearThreshold},
+        {"capModel", {{"all", statsJson(report.capModel)}, {"near", statsJson(report.capModelNear)}}},
+        {"field", {{"all", statsJson(report.field)}, {"near", statsJson(report.fieldNear)}}},
+    };
+    json["bakeAdds"] = {{"maeNear", report.fieldNear.mae - report.capModelNear.mae}, {"mae", report.field.mae - report.capModel.mae}};
+    std::printf("%s\n", json.dump(2).c_str());
+    return;
+  }
+  std::printf("%s with %s, %zu receivers (%s), %d rays per receiver; |A - ray-traced A|:\n", command.mesh.c_str(),
+              command.field.c_str(), points.size(), command.points.empty() ? command.set.c_str() : command.points.c_str(),
+              command.rays);
+  std::printf("  %-26s %7s %9s %9s %9s %9s %9s\n", "", "points", "mean AO", "MAE", "RMSE", "p95", "max");
+  printRow("(1) cap model, exact input", report.capModel);
+  printRow("(2) baked field", report.field);
+  printRow("(1) near (AO >= 0.02)", report.capModelNear);
+  printRow("(2) near (AO >= 0.02)", report.fieldNear);
+  std::printf("  (3) the bake adds %.4f MAE near the occluder (%.4f over all points)\n", report.fieldNear.mae - report.capModelNear.mae,
+              report.field.mae - report.capModel.mae);
+}
+
+}  // namespace aof

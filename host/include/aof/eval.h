@@ -1,0 +1,40 @@
+// Error against ray-traced ground truth, decomposed (issue: accuracy): (1) the cap model
+// with exact Omega and Upsilon, the method's own error; (2) the baked field, the total error.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <aof/evaluate.h>
+#include <aof/ground_truth.h>
+#include <aof/points_csv.h>
+
+namespace aof {
+
+struct ErrorStats {
+  std::size_t count = 0;
+  double meanReference = 0;  // mean ground-truth A over the same points
+  double mae = 0, rmse = 0, p95 = 0, max = 0;
+};
+
+struct PointEvaluation {
+  double reference = 0;  // ray-traced A
+  double capModel = 0;   // Acap(exact Omega, n . exact Upsilon)
+  double field = 0;      // the baked field
+};
+
+struct EvalReport {
+  int rays = 0;
+  double nearThreshold = 0.02;  // "near": ground truth A at least this
+  ErrorStats capModel, field, capModelNear, fieldNear;
+  std::vector<PointEvaluation> points;
+};
+
+// Evaluates at `receivers` (mesh coordinates): `rays` for A, 4 x `rays` over the sphere
+// for Omega and Upsilon; deterministic for the same arguments (per-point seeds).
+EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const FieldEvaluator& field,
+                                      const std::vector<ReceiverPoint>& receivers, int rays, std::uint64_t seed);
+
+ErrorStats errorStats(const std::vector<double>& errors, const std::vector<double>& references);
+
+}  // namespace aof

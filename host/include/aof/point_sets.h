@@ -1,0 +1,25 @@
+// Standard receiver point sets, generated reproducibly from a mesh (for `aof eval`).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <aof/mesh.h>
+#include <aof/points_csv.h>
+
+namespace aof {
+
+enum class PointSet {
+  Ground,  // a plane just below the object (y = lowest y - 0.02 bounding radii), facing up
+  Shell,   // outside the convex hull, 0.02 to 2 bounding radii from it, random normals
+};
+
+PointSet parsePointSet(const std::string& name);  // "ground" or "shell"; Usage error otherwise
+std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::size_t count, std::uint64_t seed);
+
+// Writes points as CSV (x,y,z,nx,ny,nz), atomically.
+void writePointsCsv(const std::string& path, const std::vector<ReceiverPoint>& points);
+std::vector<ReceiverPoint> readPointsCsv(const std::string& path);
+
+}  // namespace aof

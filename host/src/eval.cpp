@@ -1,0 +1,70 @@
+#include <aof/eval.h>
+#include <aof/kernel_math.h>
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include <glm/geometric.hpp>
+
+namespace aof {
+
+ErrorStats errorStats(const std::vector<double>& errors, const std::vector<double>& references) {
+  ErrorStats s;
+  s.count = errors.size();
+  if (errors.empty()) return s;
+  std::vector<double> sorted = errors;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    s.mae += errors[i];
+    s.rmse += errors[i] * errors[i];
+    s.meanReference += references[i];
+  }
+  s.mae /= s.count;
+  s.rmse = std::sqrt(s.rmse / s.count);
+  s.meanReference /= s.count;
+  s.p95 = sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * sorted.size())) - 1)];
+  s.max = sorted.back();
+  return s;
+}
+
+EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const FieldEvaluator& field,
+                                      const std::vector<ReceiverPoint>& receivers, int rays, std::uint64_t seed) {
+  EvalReport report;
+  report.rays = rays;
+  report.points.resize(receivers.size());
+  const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < threads; ++w) {
+    workers.emplace_back([&, w] {
+      for (std::size_t i = w; i < receivers.size(); i += threads) {
+        const ReceiverPoint& r = receivers[i];
+        const std::uint64_t pointSeed = seed * 0x9E3779B97F4A7C15ull + i;  // independent of threading
+        PointEvaluation& e = report.points[i];
+        e.reference = occluder.ambientOcclusion(r.position, r.normal, rays, pointSeed);
+        const SolidAngle exact = occluder.solidAngle(r.position, 4 * rays, pointSeed ^ 0x5851F42D4C957F2Dull);
+        e.capModel = exact.Omega > 0 ? mathd::aofAcap(exact.Omega, glm::dot(r.normal, exact.Upsilon)) : 0.0;
+        e.field = field.occlusion(r.position, r.normal);
+      }
+    });
+  }
+  for (auto& worker : workers) worker.join();
+  std::vector<double> model, baked, reference, modelNear, bakedNear, referenceNear;
+  for (const auto& e : report.points) {
+    model.push_back(std::fabs(e.capModel - e.reference));
+    baked.push_back(std::fabs(e.field - e.reference));
+    reference.push_back(e.reference);
+    if (e.reference >= report.nearThreshold) {
+      modelNear.push_back(model.back());
+      bakedNear.push_back(baked.back());
+      referenceNear.push_back(e.reference);
+    }
+  }
+  report.capModel = errorStats(model, reference);
+  report.field = errorStats(baked, reference);
+  report.capModelNear = errorStats(modelNear, referenceNear);
+  report.fieldNear = errorStats(bakedNear, referenceNear);
+  return report;
+}
+
+}  // namespace aof
