@@ -65,6 +65,7 @@ add_library(aof STATIC
   host/src/primitives.cpp
   host/src/reference_backend.cpp
   host/src/scene.cpp
+  host/src/scene_ground_truth.cpp
   host/src/triangle_bvh.cpp
   ${AOF_KERNEL_SOURCE})
 target_include_directories(aof PUBLIC host/include kernels)

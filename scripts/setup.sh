@@ -9,7 +9,7 @@ packages=(
   libglm-dev libopenmesh-dev libqhull-dev libxxhash-dev
   libembree-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl1 libglx0 libpng-dev glslang-tools
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-  clang-15 time
+  clang-15 time python3
 )
 
 missing=()

@@ -125,3 +125,45 @@ TEST(Cli, RenderErrors) {
 
 }  // namespace
 }  // namespace aof
+
+namespace aof {
+namespace {
+
+TEST(Cli, PointsReferenceAndEval) {
+  test::TempDir dir;
+  ASSERT_EQ(runAof("points builtin:sphere --set shell --count 50 -o " + dir.path("shell.csv")).exitCode, 0);
+  std::istringstream rows(test::readText(dir.path("shell.csv")));
+  std::string header, line;
+  std::getline(rows, header);
+  EXPECT_EQ(header, "x,y,z,nx,ny,nz");
+  std::size_t count = 0;
+  while (std::getline(rows, line)) count += !line.empty();
+  EXPECT_EQ(count, 50u);
+  const auto reference = runAof("reference builtin:sphere --points " + dir.path("shell.csv") + " --rays 64");
+  ASSERT_EQ(reference.exitCode, 0) << reference.err;
+  EXPECT_EQ(countLines(reference.out), 51u);
+  EXPECT_EQ(reference.out.rfind("x,y,z,nx,ny,nz,ao\n", 0), 0u);
+  ASSERT_EQ(runAof("bake builtin:sphere:subdivisions=3 -o " + dir.path("s.aof") + " --face-size 4 --radial-samples 4 --depth-cube 16").exitCode, 0);
+  const auto eval = runAof("eval builtin:sphere:subdivisions=3 " + dir.path("s.aof") + " --set ground --count 100 --rays 64 --json");
+  ASSERT_EQ(eval.exitCode, 0) << eval.err;
+  const auto json = nlohmann::json::parse(eval.out);
+  EXPECT_EQ(json["capModel"]["all"]["points"], 100);
+  EXPECT_GT(json["field"]["all"]["meanReferenceAo"].get<double>(), 0.01);
+  expectOneLineError(runAof("eval builtin:box " + dir.path("s.aof")), 2, "baked from another mesh");
+  expectOneLineError(runAof("points builtin:box --set moon -o " + dir.path("x.csv")), 1, "unknown point set 'moon'");
+  expectOneLineError(runAof("reference builtin:box --points " + dir.path("shell.csv") + " --rays 0"), 1, "--rays 0");
+}
+
+TEST(Cli, RenderReferenceAndErrorModes) {
+  test::TempDir dir;
+  test::writeText(dir.path("scene.json"), kQuickScene);
+  const auto render = runAof("render " + dir.path("scene.json") + " -o " + dir.path("a.png") + " --mode shaded,reference,error --rays 16");
+  ASSERT_EQ(render.exitCode, 0) << render.err;
+  for (const char* name : {"a.png", "a-reference.png", "a-error.png"})
+    EXPECT_EQ(test::readText(dir.path(name)).substr(1, 3), "PNG") << name;
+  EXPECT_NE(render.out.find("|field - reference| over "), std::string::npos) << render.out;
+  expectOneLineError(runAof("render " + dir.path("scene.json") + " -o " + dir.path("b.png") + " --mode xray"), 1, "unknown mode 'xray'");
+}
+
+}  // namespace
+}  // namespace aof

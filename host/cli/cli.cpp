@@ -69,6 +69,15 @@ int runCli(int argc, char** argv) {
   renderCommand->add_option("--frames", render.frames, "Frames to render (for --stats)")->check(CLI::Range(1, 100000));
   renderCommand->add_flag("--stats", render.stats, "Print median G-buffer and field-pass GPU times");
   renderCommand->add_option("--device", render.device, "OpenCL device for fields baked on the fly");
+  renderCommand->add_option("--mode", render.mode,
+                            "shaded (fields), reference (ray-traced AO), error (|field - reference| heat map), or a comma "
+                            "list: each mode after the first writes OUT-MODE.png")
+      ->capture_default_str();
+  renderCommand->add_option("--rays", render.rays, "Rays per pixel for reference and error modes")->check(CLI::Range(1, 65536))
+      ->capture_default_str();
+  renderCommand->add_option("--error-scale", render.errorScale, "AO error at the top of the heat map's colour bar")
+      ->check(CLI::Range(1e-4, 1.0))
+      ->capture_default_str();
 
   ReferenceCommand reference;
   auto* referenceCommand = app.add_subcommand("reference", "Ray-traced ground-truth AO at receiver points (Embree)");

@@ -71,9 +71,9 @@ void runEval(const EvalCommand& command) {
   const EvalReport report = evaluateAgainstGroundTruth(occluder, FieldEvaluator(field), points, command.rays, command.seed);
   if (command.json) {
     nlohmann::ordered_json json = {
-        {"mesh", command.mesh},
-        {"field", command.field},
-        {"points", command.points.empty() ? command.set : command.points},
+        {"meshFile", command.mesh},
+        {"fieldFile", command.field},
+        {"pointSet", command.points.empty() ? command.set : command.points},
         {"rays", command.rays},
         {"nearThreshold", report.nearThreshold},
         {"capModel", {{"all", statsJson(report.capModel)}, {"near", statsJson(report.capModelNear)}}},

@@ -1,14 +1,46 @@
+#include <aof/error.h>
 #include <aof/log.h>
 #include <aof/scene.h>
 #include <aof_gl/renderer.h>
 
 #include <algorithm>
+#include <cmath>
+#include <thread>
 #include <cstdio>
 
 #include "commands.h"
 
 namespace aof {
 namespace {
+
+// Ray-traced occlusion at every receiver pixel of a render (G-buffer positions and normals).
+std::vector<float> groundTruthOcclusion(const PreparedScene& prepared, const gl::RenderOutput& out, int rays) {
+  const SceneGroundTruth truth(prepared);
+  std::vector<float> occlusion(out.occlusion.size(), 0.0f);
+  const unsigned threads = std::max(1u, std::min(16u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < threads; ++w) {
+    workers.emplace_back([&, w] {
+      for (std::size_t i = w; i < occlusion.size(); i += threads) {
+        if (out.position[4 * i + 3] != 1.0f) continue;
+        const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
+        const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
+        occlusion[i] = static_cast<float>(truth.occlusion(p, n, static_cast<int>(out.normal[4 * i + 3]) - 2, rays, i));
+      }
+    });
+  }
+  for (auto& worker : workers) worker.join();
+  return occlusion;
+}
+
+// out.png + "-error" -> out-error.png
+std::string withSuffix(const std::string& path, const std::string& suffix) {
+  const auto dot = path.rfind('.');
+  const auto slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + suffix;
+  return path.substr(0, dot) + suffix + path.substr(dot);
+}
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   return values.empty() ? 0.0 : values[values.size() / 2];
@@ -16,6 +48,14 @@ double median(std::vector<double> values) {
 }  // namespace
 
 void runRender(const RenderCommand& command) {
+  std::vector<std::string> modes;
+  for (std::size_t at = 0; at <= command.mode.size();) {
+    const std::size_t comma = std::min(command.mode.find(',', at), command.mode.size());
+    modes.push_back(command.mode.substr(at, comma - at));
+    if (modes.back() != "shaded" && modes.back() != "reference" && modes.back() != "error")
+      fail(ErrorKind::Usage, "--mode: unknown mode '", modes.back(), "' (shaded, reference, error)");
+    at = comma + 1;
+  }
   const Scene scene = loadScene(command.scene);
   const PreparedScene prepared = prepareScene(scene, command.device);
   gl::SceneRenderer renderer(prepared);
@@ -24,8 +64,39 @@ void runRender(const RenderCommand& command) {
   options.halfFloatFields = command.halfFloatTextures;
   options.frames = command.frames;
   const gl::RenderOutput out = renderer.render(options);
-  gl::writePng(command.output, out.width, out.height, out.rgba);
-  if (!command.aoOutput.empty()) gl::writePfm(command.aoOutput, out.width, out.height, out.occlusion);
+  std::vector<float> reference, occlusion = out.occlusion;
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    const std::string& mode = modes[m];
+    const std::string path = m == 0 ? command.output : withSuffix(command.output, "-" + mode);
+    if (mode != "shaded" && reference.empty()) reference = groundTruthOcclusion(prepared, out, command.rays);
+    if (mode == "shaded") {
+      gl::writePng(path, out.width, out.height, out.rgba);
+    } else if (mode == "reference") {
+      gl::writePng(path, out.width, out.height, renderer.shadeWithOcclusion(reference));
+      if (m == 0) occlusion = reference;
+    } else {
+      std::vector<float> error(reference.size());
+      std::vector<bool> mask(reference.size());
+      double sum = 0, worst = 0, meanReference = 0;
+      std::size_t count = 0;
+      for (std::size_t i = 0; i < reference.size(); ++i) {
+        mask[i] = out.position[4 * i + 3] == 1.0f;
+        error[i] = out.occlusion[i] - reference[i];
+        if (!mask[i]) continue;
+        sum += std::fabs(error[i]);
+        worst = std::max(worst, double(std::fabs(error[i])));
+        meanReference += reference[i];
+        ++count;
+      }
+      gl::writePng(path, out.width, out.height, gl::errorHeatMap(out.width, out.height, error, mask, command.errorScale));
+      std::printf("|field - reference| over %zu receiver pixels (%d rays each, mean reference AO %.4f): mean %.4f, max %.4f; "
+                  "colour bar 0 .. %.3g -> %s\n",
+                  count, command.rays, count ? meanReference / count : 0.0, count ? sum / count : 0.0, worst, command.errorScale,
+                  path.c_str());
+      if (m == 0) occlusion = error;
+    }
+  }
+  if (!command.aoOutput.empty()) gl::writePfm(command.aoOutput, out.width, out.height, occlusion);
   std::size_t casters = 0;
   for (const auto& field : prepared.fields) casters += field.has_value();
   logInfo("rendered " + command.scene + ": " + std::to_string(out.width) + "x" + std::to_string(out.height) + ", " +

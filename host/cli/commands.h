@@ -35,8 +35,10 @@ struct EvalCommand {
 };
 struct RenderCommand {
   std::string scene, output, aoOutput, device;
+  std::string mode = "shaded";  // shaded, reference, error
   bool lookupTable = false, halfFloatTextures = false, stats = false;
-  int frames = 1;
+  int frames = 1, rays = 64;
+  float errorScale = 0.1f;
 };
 
 void runBake(const BakeCommand& command);

@@ -421,4 +421,18 @@ RenderOutput SceneRenderer::render(const RenderOptions& options) {
   return out;
 }
 
+std::vector<std::uint8_t> SceneRenderer::shadeWithOcclusion(const std::vector<float>& occlusion) {
+  Impl& r = *impl_;
+  const int w = r.scene.scene.width, h = r.scene.scene.height;
+  AOF_CHECK(occlusion.size() == static_cast<std::size_t>(w) * h);
+  std::vector<float> visibility(occlusion.size());
+  for (int y = 0; y < h; ++y)  // to GL's bottom-first rows
+    for (int x = 0; x < w; ++x) visibility[static_cast<std::size_t>(h - 1 - y) * w + x] = 1.0f - occlusion[static_cast<std::size_t>(y) * w + x];
+  glBindTexture(GL_TEXTURE_2D, r.visibilityTexture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_FLOAT, visibility.data());
+  r.shadePass();
+  return r.readBack<std::uint8_t>(r.colourFbo, GL_COLOR_ATTACHMENT0, GL_RGBA, GL_UNSIGNED_BYTE, 4);
+}
+
 }  // namespace aof::gl

@@ -33,10 +33,12 @@ class RayTracedOccluder {
   // Omega and Upsilon from `rays` stratified directions over the whole sphere.
   SolidAngle solidAngle(const glm::dvec3& point, int rays, std::uint64_t seed) const;
 
+  // Whether the ray origin + t direction (mesh coordinates, t > 0) hits the mesh.
+  bool occluded(const glm::dvec3& origin, const glm::dvec3& direction) const;
+
   double boundingRadius() const { return radius_; }
 
  private:
-  bool occluded(const glm::dvec3& origin, const glm::dvec3& direction) const;
   struct Scene;
   std::unique_ptr<Scene> scene_;
   glm::dvec3 offset_{0.0};

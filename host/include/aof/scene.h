@@ -2,6 +2,7 @@
 // rigid transform with uniform scale, each casting and/or receiving occlusion.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,6 +60,20 @@ struct PreparedScene {
   std::vector<std::optional<FieldEvaluator>> fields;  // per object: set for casters
 };
 PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress = {});
+
+// Ray-traced ground truth for a scene's receivers: rays from a receiver hit any casting
+// object other than the receiver itself (the true union, not the product of fields).
+class SceneGroundTruth {
+ public:
+  explicit SceneGroundTruth(const PreparedScene& prepared);
+  ~SceneGroundTruth();
+  double occlusion(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
+                   std::uint64_t seed) const;
+
+ private:
+  const PreparedScene& prepared_;
+  std::vector<std::unique_ptr<class RayTracedOccluder>> occluders_;  // per object; null if not casting
+};
 
 // The CPU evaluation of the scene's occlusion at a world-space receiver: 1 - prod (1 - A_k)
 // over casting objects k other than `receiver` (an object index, or -1 for the ground).

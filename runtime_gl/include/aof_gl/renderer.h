@@ -37,11 +37,19 @@ class SceneRenderer {
   explicit SceneRenderer(const PreparedScene& scene);
   ~SceneRenderer();
   RenderOutput render(const RenderOptions& options);
+  // Shades the last render's G-buffer with another occlusion buffer (top row first), e.g.
+  // ray-traced ground truth; returns the sRGB image, top row first.
+  std::vector<std::uint8_t> shadeWithOcclusion(const std::vector<float>& occlusion);
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// An error heat map: |error| / scale through a perceptual colour ramp where mask is set
+// (grey elsewhere), with a colour bar on the right edge (ticks every tenth of the scale).
+std::vector<std::uint8_t> errorHeatMap(int width, int height, const std::vector<float>& error,
+                                       const std::vector<bool>& mask, float scale);
 
 // Image outputs, written atomically.
 void writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba);
