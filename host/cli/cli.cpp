@@ -73,6 +73,7 @@ int runCli(int argc, char** argv) {
                             "shaded (fields), reference (ray-traced AO), error (|field - reference| heat map), or a comma "
                             "list: each mode after the first writes OUT-MODE.png")
       ->capture_default_str();
+  renderCommand->add_option("--size", render.size, "Image size WxH, overriding the scene's");
   renderCommand->add_option("--rays", render.rays, "Rays per pixel for reference and error modes")->check(CLI::Range(1, 65536))
       ->capture_default_str();
   renderCommand->add_option("--error-scale", render.errorScale, "AO error at the top of the heat map's colour bar")

@@ -56,7 +56,16 @@ void runRender(const RenderCommand& command) {
       fail(ErrorKind::Usage, "--mode: unknown mode '", modes.back(), "' (shaded, reference, error)");
     at = comma + 1;
   }
-  const Scene scene = loadScene(command.scene);
+  Scene scene = loadScene(command.scene);
+  if (!command.size.empty()) {
+    int width = 0, height = 0;
+    char extra = 0;
+    if (std::sscanf(command.size.c_str(), "%dx%d%c", &width, &height, &extra) != 2 || width < 1 || height < 1 || width > 8192 ||
+        height > 8192)
+      fail(ErrorKind::Usage, "--size '", command.size, "': expected WxH, each 1..8192");
+    scene.width = width;
+    scene.height = height;
+  }
   const PreparedScene prepared = prepareScene(scene, command.device);
   gl::SceneRenderer renderer(prepared);
   gl::RenderOptions options;

@@ -36,6 +36,7 @@ struct EvalCommand {
 struct RenderCommand {
   std::string scene, output, aoOutput, device;
   std::string mode = "shaded";  // shaded, reference, error
+  std::string size;             // WxH overriding the scene's image size
   bool lookupTable = false, halfFloatTextures = false, stats = false;
   int frames = 1, rays = 64;
   float errorScale = 0.1f;
