@@ -167,3 +167,20 @@ TEST(Cli, RenderReferenceAndErrorModes) {
 
 }  // namespace
 }  // namespace aof
+
+namespace aof {
+namespace {
+
+TEST(Cli, EvalOnASceneReportsTheDecomposedError) {
+  test::TempDir dir;
+  test::writeText(dir.path("scene.json"), kQuickScene);
+  const auto eval = runAof("eval --scene " + dir.path("scene.json") + " --size 48x32 --rays 16 --json");
+  ASSERT_EQ(eval.exitCode, 0) << eval.err;
+  const auto json = nlohmann::json::parse(eval.out);
+  EXPECT_GT(json["field"]["all"]["points"].get<int>(), 500);
+  EXPECT_GE(json["capModel"]["all"]["mae"].get<double>(), 0.0);
+  expectOneLineError(runAof("eval builtin:box"), 1, "needs MESH FIELD, or --scene");
+}
+
+}  // namespace
+}  // namespace aof

@@ -98,8 +98,10 @@ int runCli(int argc, char** argv) {
 
   EvalCommand eval;
   auto* evalCommand = app.add_subcommand("eval", "Error of a field against ray-traced ground truth, decomposed");
-  evalCommand->add_option("mesh", eval.mesh, "Occluder mesh")->required();
-  evalCommand->add_option("field", eval.field, "Its field")->required();
+  evalCommand->add_option("mesh", eval.mesh, "Occluder mesh");
+  evalCommand->add_option("field", eval.field, "Its field");
+  evalCommand->add_option("--scene", eval.scene, "Instead: a scene's receivers, as a render of it sees them");
+  evalCommand->add_option("--size", eval.size, "Render size for --scene")->capture_default_str();
   evalCommand->add_option("--points", eval.points, "Receiver points CSV (default: a generated set)");
   evalCommand->add_option("--set", eval.set, "Generated set: ground or shell")->capture_default_str();
   evalCommand->add_option("--count", eval.count, "Generated points")->capture_default_str();

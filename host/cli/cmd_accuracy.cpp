@@ -3,10 +3,15 @@
 #include <aof/eval.h>
 #include <aof/field_io.h>
 #include <aof/log.h>
+#include <aof/kernel_math.h>
 #include <aof/point_sets.h>
+#include <aof/scene.h>
+#include <aof_gl/renderer.h>
 
 #include <cstdio>
 #include <thread>
+
+#include <glm/geometric.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -60,32 +65,19 @@ void runPoints(const PointsCommand& command) {
   writePointsCsv(command.output, makePointSet(mesh, parsePointSet(command.set), command.count, command.seed));
 }
 
-void runEval(const EvalCommand& command) {
-  checkRays(command.rays);
-  const Mesh mesh = loadMesh(command.mesh);
-  const Field field = readField(command.field);
-  if (field.meshHash != meshHash(mesh)) fail(ErrorKind::Input, command.field, ": baked from another mesh than ", command.mesh);
-  const auto points = command.points.empty() ? makePointSet(mesh, parsePointSet(command.set), command.count, command.seed)
-                                             : readPointsCsv(command.points);
-  const RayTracedOccluder occluder(mesh);
-  const EvalReport report = evaluateAgainstGroundTruth(occluder, FieldEvaluator(field), points, command.rays, command.seed);
-  if (command.json) {
-    nlohmann::ordered_json json = {
-        {"meshFile", command.mesh},
-        {"fieldFile", command.field},
-        {"pointSet", command.points.empty() ? command.set : command.points},
-        {"rays", command.rays},
-        {"nearThreshold", report.nearThreshold},
-        {"capModel", {{"all", statsJson(report.capModel)}, {"near", statsJson(report.capModelNear)}}},
-        {"field", {{"all", statsJson(report.field)}, {"near", statsJson(report.fieldNear)}}},
-    };
-    json["bakeAdds"] = {{"maeNear", report.fieldNear.mae - report.capModelNear.mae}, {"mae", report.field.mae - report.capModel.mae}};
-    std::printf("%s\n", json.dump(2).c_str());
+namespace {
+
+void printReport(const EvalReport& report, const std::string& title, bool json, nlohmann::ordered_json header) {
+  if (json) {
+    header["rays"] = report.rays;
+    header["nearThreshold"] = report.nearThreshold;
+    header["capModel"] = {{"all", statsJson(report.capModel)}, {"near", statsJson(report.capModelNear)}};
+    header["field"] = {{"all", statsJson(report.field)}, {"near", statsJson(report.fieldNear)}};
+    header["bakeAdds"] = {{"maeNear", report.fieldNear.mae - report.capModelNear.mae}, {"mae", report.field.mae - report.capModel.mae}};
+    std::printf("%s\n", header.dump(2).c_str());
     return;
   }
-  std::printf("%s with %s, %zu receivers (%s), %d rays per receiver; |A - ray-traced A|:\n", command.mesh.c_str(),
-              command.field.c_str(), points.size(), command.points.empty() ? command.set.c_str() : command.points.c_str(),
-              command.rays);
+  std::printf("%s, %d rays per receiver; |A - ray-traced A|:\n", title.c_str(), report.rays);
   std::printf("  %-26s %7s %9s %9s %9s %9s %9s\n", "", "points", "mean AO", "MAE", "RMSE", "p95", "max");
   printRow("(1) cap model, exact input", report.capModel);
   printRow("(2) baked field", report.field);
@@ -93,6 +85,68 @@ void runEval(const EvalCommand& command) {
   printRow("(2) near (AO >= 0.02)", report.fieldNear);
   std::printf("  (3) the bake adds %.4f MAE near the occluder (%.4f over all points)\n", report.fieldNear.mae - report.capModelNear.mae,
               report.field.mae - report.capModel.mae);
+}
+
+// The receivers a render of the scene sees: field A from the GL runtime, ground truth and
+// the union's exact Omega and Upsilon from rays against every other caster.
+void runSceneEval(const EvalCommand& command) {
+  Scene scene = loadScene(command.scene);
+  applyImageSize(scene, command.size);
+  const PreparedScene prepared = prepareScene(scene, "");
+  gl::SceneRenderer renderer(prepared);
+  const gl::RenderOutput out = renderer.render({});
+  const SceneGroundTruth truth(prepared);
+  std::vector<std::size_t> pixels;
+  for (std::size_t i = 0; i < out.occlusion.size(); ++i)
+    if (out.position[4 * i + 3] == 1.0f) pixels.push_back(i);
+  EvalReport report;
+  report.rays = command.rays;
+  report.points.resize(pixels.size());
+  const unsigned threads = std::max(1u, std::min(16u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < threads; ++w) {
+    workers.emplace_back([&, w] {
+      for (std::size_t k = w; k < pixels.size(); k += threads) {
+        const std::size_t i = pixels[k];
+        const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
+        const glm::dvec3 n = glm::normalize(glm::dvec3(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]));
+        const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
+        PointEvaluation& e = report.points[k];
+        e.reference = truth.occlusion(p, n, receiver, command.rays, command.seed * 0x9E3779B97F4A7C15ull + i);
+        double Omega;
+        glm::dvec3 Upsilon;
+        truth.solidAngle(p, receiver, 4 * command.rays, (command.seed * 0x9E3779B97F4A7C15ull + i) ^ 0x5851F42D4C957F2Dull, Omega, Upsilon);
+        e.capModel = Omega > 0 ? mathd::aofAcap(Omega, glm::dot(n, Upsilon)) : 0.0;
+        e.field = out.occlusion[i];
+      }
+    });
+  }
+  for (auto& worker : workers) worker.join();
+  summarise(report);
+  printReport(report, command.scene + ": " + std::to_string(pixels.size()) + " receiver pixels at " + command.size, command.json,
+              {{"scene", command.scene}, {"size", command.size}});
+}
+
+}  // namespace
+
+void runEval(const EvalCommand& command) {
+  checkRays(command.rays);
+  if (!command.scene.empty()) {
+    if (!command.mesh.empty()) fail(ErrorKind::Usage, "eval: give a mesh and its field, or --scene, not both");
+    runSceneEval(command);
+    return;
+  }
+  if (command.mesh.empty() || command.field.empty()) fail(ErrorKind::Usage, "eval: needs MESH FIELD, or --scene SCENE.json");
+  const Mesh mesh = loadMesh(command.mesh);
+  const Field field = readField(command.field);
+  if (field.meshHash != meshHash(mesh)) fail(ErrorKind::Input, command.field, ": baked from another mesh than ", command.mesh);
+  const auto points = command.points.empty() ? makePointSet(mesh, parsePointSet(command.set), command.count, command.seed)
+                                             : readPointsCsv(command.points);
+  const RayTracedOccluder occluder(mesh);
+  const EvalReport report = evaluateAgainstGroundTruth(occluder, FieldEvaluator(field), points, command.rays, command.seed);
+  const std::string set = command.points.empty() ? command.set : command.points;
+  printReport(report, command.mesh + " with " + command.field + ", " + std::to_string(points.size()) + " receivers (" + set + ")",
+              command.json, {{"meshFile", command.mesh}, {"fieldFile", command.field}, {"pointSet", set}});
 }
 
 }  // namespace aof

@@ -47,6 +47,15 @@ double median(std::vector<double> values) {
 }
 }  // namespace
 
+void applyImageSize(Scene& scene, const std::string& size) {
+  int width = 0, height = 0;
+  char extra = 0;
+  if (std::sscanf(size.c_str(), "%dx%d%c", &width, &height, &extra) != 2 || width < 1 || height < 1 || width > 8192 || height > 8192)
+    fail(ErrorKind::Usage, "--size '", size, "': expected WxH, each 1..8192");
+  scene.width = width;
+  scene.height = height;
+}
+
 void runRender(const RenderCommand& command) {
   std::vector<std::string> modes;
   for (std::size_t at = 0; at <= command.mode.size();) {
@@ -57,15 +66,7 @@ void runRender(const RenderCommand& command) {
     at = comma + 1;
   }
   Scene scene = loadScene(command.scene);
-  if (!command.size.empty()) {
-    int width = 0, height = 0;
-    char extra = 0;
-    if (std::sscanf(command.size.c_str(), "%dx%d%c", &width, &height, &extra) != 2 || width < 1 || height < 1 || width > 8192 ||
-        height > 8192)
-      fail(ErrorKind::Usage, "--size '", command.size, "': expected WxH, each 1..8192");
-    scene.width = width;
-    scene.height = height;
-  }
+  if (!command.size.empty()) applyImageSize(scene, command.size);
   const PreparedScene prepared = prepareScene(scene, command.device);
   gl::SceneRenderer renderer(prepared);
   gl::RenderOptions options;

@@ -5,6 +5,7 @@
 
 #include <aof/bake.h>
 #include <aof/field.h>
+#include <aof/scene.h>
 
 namespace aof {
 
@@ -28,6 +29,7 @@ struct PointsCommand {
 };
 struct EvalCommand {
   std::string mesh, field, points, set = "shell";
+  std::string scene, size = "320x240";  // --scene: the receivers a render of it sees
   std::size_t count = 2000;
   int rays = 256;
   std::uint64_t seed = 1;
@@ -54,6 +56,9 @@ void runDemo(const std::string& outputDirectory, const std::string& device);
 
 // The built-in demo scene (the project's primitives on a ground plane), as scene JSON.
 extern const char* const kDemoSceneJson;
+
+// Applies --size WxH to a scene (throws a Usage error for anything else).
+void applyImageSize(Scene& scene, const std::string& size);
 
 // One-line bake summary: what was baked, where, how big, how long.
 std::string bakeSummary(const std::string& source, const std::string& output, const BakeStats& stats,

@@ -49,6 +49,11 @@ EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const F
     });
   }
   for (auto& worker : workers) worker.join();
+  summarise(report);
+  return report;
+}
+
+void summarise(EvalReport& report) {
   std::vector<double> model, baked, reference, modelNear, bakedNear, referenceNear;
   for (const auto& e : report.points) {
     model.push_back(std::fabs(e.capModel - e.reference));
@@ -64,7 +69,6 @@ EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const F
   report.field = errorStats(baked, reference);
   report.capModelNear = errorStats(modelNear, referenceNear);
   report.fieldNear = errorStats(bakedNear, referenceNear);
-  return report;
 }
 
 }  // namespace aof

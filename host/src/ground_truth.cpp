@@ -8,25 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 
 #include <glm/geometric.hpp>
 
 namespace aof {
-namespace {
-
-constexpr double kTwoPi = 6.283185307179586;
-
-// An orthonormal basis around n (Duff et al. 2017, branchless).
-void basis(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b) {
-  const double sign = std::copysign(1.0, n.z);
-  const double a = -1.0 / (sign + n.z);
-  const double c = n.x * n.y * a;
-  t = {1.0 + sign * n.x * n.x * a, sign * c, -sign * n.x};
-  b = {c, sign + n.y * n.y * a, -n.y};
-}
-
-}  // namespace
 
 struct RayTracedOccluder::Scene {
   RTCDevice device = nullptr;
@@ -94,44 +79,12 @@ bool RayTracedOccluder::occluded(const glm::dvec3& origin, const glm::dvec3& dir
 }
 
 double RayTracedOccluder::ambientOcclusion(const glm::dvec3& point, const glm::dvec3& normal, int rays, std::uint64_t seed) const {
-  const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(rays)))));
-  std::mt19937_64 random(seed);
-  std::uniform_real_distribution<double> jitter(0.0, 1.0);
-  glm::dvec3 t, b;
-  basis(normal, t, b);
-  int hits = 0;
-  for (int i = 0; i < side; ++i) {
-    for (int j = 0; j < side; ++j) {
-      // Stratified cosine-weighted: A = E[V] under the pdf cos(theta) / pi.
-      const double u1 = (i + jitter(random)) / side, u2 = (j + jitter(random)) / side;
-      const double radial = std::sqrt(u1), phi = kTwoPi * u2;
-      const glm::dvec3 direction = radial * std::cos(phi) * t + radial * std::sin(phi) * b + std::sqrt(std::max(0.0, 1.0 - u1)) * normal;
-      hits += occluded(point, direction);
-    }
-  }
-  return static_cast<double>(hits) / (side * side);
+  return cosineCoverage(normal, rays, seed, [&](const glm::dvec3& direction) { return occluded(point, direction); });
 }
 
 SolidAngle RayTracedOccluder::solidAngle(const glm::dvec3& point, int rays, std::uint64_t seed) const {
-  const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(rays)))));
-  std::mt19937_64 random(seed);
-  std::uniform_real_distribution<double> jitter(0.0, 1.0);
-  int hits = 0;
-  glm::dvec3 sum(0.0);
-  for (int i = 0; i < side; ++i) {
-    for (int j = 0; j < side; ++j) {
-      const double z = 1.0 - 2.0 * (i + jitter(random)) / side, phi = kTwoPi * (j + jitter(random)) / side;
-      const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
-      const glm::dvec3 direction(s * std::cos(phi), s * std::sin(phi), z);
-      if (occluded(point, direction)) {
-        ++hits;
-        sum += direction;
-      }
-    }
-  }
   SolidAngle result;
-  result.Omega = 2.0 * kTwoPi * hits / (side * side);
-  if (hits > 0 && glm::length(sum) > 0.0) result.Upsilon = glm::normalize(sum);
+  sphereCoverage(rays, seed, [&](const glm::dvec3& direction) { return occluded(point, direction); }, result.Omega, result.Upsilon);
   return result;
 }
 

@@ -37,4 +37,7 @@ EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const F
 
 ErrorStats errorStats(const std::vector<double>& errors, const std::vector<double>& references);
 
+// Fills the report's statistics from its points.
+void summarise(EvalReport& report);
+
 }  // namespace aof

@@ -69,8 +69,13 @@ class SceneGroundTruth {
   ~SceneGroundTruth();
   double occlusion(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
                    std::uint64_t seed) const;
+  // Omega and Upsilon of everything the receiver sees of the other casters (rays over the
+  // whole sphere): the cap model's exact inputs for the union.
+  void solidAngle(const glm::dvec3& pointWorld, int receiver, int rays, std::uint64_t seed, double& Omega,
+                  glm::dvec3& Upsilon) const;
 
  private:
+  bool anyHit(const glm::dvec3& pointWorld, const glm::dvec3& direction, int receiver) const;
   const PreparedScene& prepared_;
   std::vector<std::unique_ptr<class RayTracedOccluder>> occluders_;  // per object; null if not casting
 };
