@@ -65,6 +65,7 @@ add_library(aof STATIC
   host/src/primitives.cpp
   host/src/reference_backend.cpp
   host/src/scene.cpp
+  host/src/simplify.cpp
   host/src/scene_ground_truth.cpp
   host/src/triangle_bvh.cpp
   ${AOF_KERNEL_SOURCE})
@@ -72,7 +73,7 @@ target_include_directories(aof PUBLIC host/include kernels)
 target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(aof
   PUBLIC glm::glm
-  PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL OpenMeshCore Qhull::qhull_r
+  PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL OpenMeshCore OpenMeshTools Qhull::qhull_r
           nlohmann_json::nlohmann_json PkgConfig::XXHASH embree)
 find_package(Threads REQUIRED)
 target_link_libraries(aof PRIVATE Threads::Threads)

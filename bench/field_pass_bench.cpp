@@ -43,8 +43,8 @@ int main(int argc, char** argv) {
     options.frames = frames;
     const aof::gl::RenderOutput out = renderer.render(options);
     fieldMs[row++] = median(out.fieldMs);
-    std::printf("%-10zu %10d %14.3f %14.3f   (%s)\n", prepared.meshes[0].triangles.size(), frames, median(out.gbufferMs),
-                median(out.fieldMs), out.renderer.c_str());
+    std::printf("%-10zu %10d %14.3f %14.3f   (%s)\n", prepared.meshes[0].triangles.size(), frames,
+                median(out.gbufferMs), median(out.fieldMs), out.renderer.c_str());
   }
   std::printf("field pass, 70k / 1k triangles: %.3f\n", fieldMs[1] / fieldMs[0]);
   return 0;

@@ -35,8 +35,8 @@ ErrorSummary compareWithAnalytic(const FieldEvaluator& evaluator, double sphereR
       const glm::dvec3 w = randomUnit(), n = randomUnit();
       const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
       // The field's lengths are in bounding radii; the icosphere's bounding radius is R.
-      const double expected = mathd::aofAcap(Omega, glm::dot(n, -w)) *
-                              mathd::aofFade(d, evaluator.field().rNear, evaluator.field().rFar);
+      const double expected =
+          mathd::aofAcap(Omega, glm::dot(n, -w)) * mathd::aofFade(d, evaluator.field().rNear, evaluator.field().rFar);
       const double got = evaluator.occlusion(centre + d * sphereRadius * w, n);
       const double error = std::fabs(got - expected);
       summary.maxError = std::max(summary.maxError, error);
@@ -62,10 +62,11 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   EXPECT_NEAR(field.A0, 1.0, 1e-3) << "the centre of a closed sphere sees it all around";
 
   const ErrorSummary fp32 = compareWithAnalytic(FieldEvaluator(field), radius, centre);
-  const ErrorSummary fp16 =
-      compareWithAnalytic(FieldEvaluator(decodeField(encodeField(field, PayloadFormat::Float16), "fp16")), radius, centre);
-  std::printf("sphere, %zu receivers (mean analytic AO %.4f): fp32 max error %.4f, mean %.5f; fp16 max %.4f, mean %.5f\n",
-              fp32.points, fp32.meanAo, fp32.maxError, fp32.meanError, fp16.maxError, fp16.meanError);
+  const ErrorSummary fp16 = compareWithAnalytic(
+      FieldEvaluator(decodeField(encodeField(field, PayloadFormat::Float16), "fp16")), radius, centre);
+  std::printf(
+      "sphere, %zu receivers (mean analytic AO %.4f): fp32 max error %.4f, mean %.5f; fp16 max %.4f, mean %.5f\n",
+      fp32.points, fp32.meanAo, fp32.maxError, fp32.meanError, fp16.maxError, fp16.meanError);
   // Bounds: the quadratic 1/Omega model cannot follow the sphere's 1/Omega exactly close to
   // the surface (Omega -> 2 pi with infinite slope), which sets the maximum; depth-cube
   // texel quantisation and the low-pass filter add the rest.

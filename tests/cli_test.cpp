@@ -27,7 +27,8 @@ void expectOneLineError(const test::CommandResult& result, int exitCode, const s
 
 TEST(Cli, BakeInfoQuery) {
   test::TempDir dir;
-  const auto bake = runAof("bake builtin:box -o " + dir.path("box.aof") + " --face-size 4 --radial-samples 4 --depth-cube 16 --fp16");
+  const auto bake =
+      runAof("bake builtin:box -o " + dir.path("box.aof") + " --face-size 4 --radial-samples 4 --depth-cube 16 --fp16");
   ASSERT_EQ(bake.exitCode, 0) << bake.err;
   EXPECT_NE(bake.err.find("baked builtin:box on "), std::string::npos) << bake.err;
   EXPECT_NE(bake.err.find("96 texels"), std::string::npos) << bake.err;
@@ -41,7 +42,8 @@ TEST(Cli, BakeInfoQuery) {
 
   // Under the box (its bottom at y = -0.5), facing up, then far away.
   test::writeText(dir.path("points.csv"), "x,y,z,nx,ny,nz\n0,-0.55,0,0,1,0\n0,-0.55,0,0,-1,0\n0.1,-40,0,0,2,0\n");
-  const auto query = runAof("query " + dir.path("box.aof") + " --points " + dir.path("points.csv") + " -o " + dir.path("ao.csv"));
+  const auto query =
+      runAof("query " + dir.path("box.aof") + " --points " + dir.path("points.csv") + " -o " + dir.path("ao.csv"));
   ASSERT_EQ(query.exitCode, 0) << query.err;
   std::istringstream rows(test::readText(dir.path("ao.csv")));
   std::string header, under, away, far;
@@ -60,21 +62,29 @@ TEST(Cli, BakeInfoQuery) {
 TEST(Cli, ErrorsAreOneLineWithAnExitCodePerCategory) {
   test::TempDir dir;
   test::writeText(dir.path("bad.obj"), "v 0 0 0\nf 1 2 3\n");
-  expectOneLineError(runAof("bake " + dir.path("bad.obj") + " -o " + dir.path("x.aof")), 2, "bad.obj:2: vertex index 3 out of range");
+  expectOneLineError(runAof("bake " + dir.path("bad.obj") + " -o " + dir.path("x.aof")), 2,
+                     "bad.obj:2: vertex index 3 out of range");
   expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --face-size 0"), 1, "face size = 0");
   expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --r-far nan"), 1, "r_far");
-  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --device no-such-device"), 3, "no OpenCL device matches");
-  expectOneLineError(runAof("bake builtin:box -o " + dir.path("missing/x.aof") + " --face-size 2 --radial-samples 3 --depth-cube 8"),
-                     4, "missing/x.aof");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --device no-such-device"), 3,
+                     "no OpenCL device matches");
+  expectOneLineError(
+      runAof("bake builtin:box -o " + dir.path("missing/x.aof") + " --face-size 2 --radial-samples 3 --depth-cube 8"),
+      4, "missing/x.aof");
   test::writeText(dir.path("garbage.aof"), "not a field at all");
   expectOneLineError(runAof("info " + dir.path("garbage.aof")), 2, "truncated field file");
-  ASSERT_EQ(runAof("bake builtin:box -o " + dir.path("box.aof") + " --face-size 2 --radial-samples 3 --depth-cube 8").exitCode, 0);
+  ASSERT_EQ(runAof("bake builtin:box -o " + dir.path("box.aof") + " --face-size 2 --radial-samples 3 --depth-cube 8")
+                .exitCode,
+            0);
   test::writeText(dir.path("bad.csv"), "x,y,z,nx,ny,nz\n1,2,3,0,0,0\n");
-  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("bad.csv")), 2, "bad.csv:2: zero-length normal");
+  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("bad.csv")), 2,
+                     "bad.csv:2: zero-length normal");
   test::writeText(dir.path("header.csv"), "x,y,z\n1,2,3\n");
-  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("header.csv")), 2, "header.csv:1: header");
+  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("header.csv")), 2,
+                     "header.csv:1: header");
   test::writeText(dir.path("word.csv"), "x,y,z,nx,ny,nz\n1,2,three,0,0,1\n");
-  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("word.csv")), 2, "word.csv:2: field 3");
+  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("word.csv")), 2,
+                     "word.csv:2: field 3");
   EXPECT_EQ(runAof("frobnicate").exitCode, 1);
   EXPECT_EQ(runAof("--help").exitCode, 0);
 }
@@ -98,8 +108,8 @@ const char* const kQuickScene = R"({"image": {"width": 96, "height": 64},
 TEST(Cli, RenderWritesTheImageTheOcclusionBufferAndStats) {
   test::TempDir dir;
   test::writeText(dir.path("scene.json"), kQuickScene);
-  const auto render = runAof("render " + dir.path("scene.json") + " -o " + dir.path("out.png") + " --ao-out " + dir.path("ao.pfm") +
-                             " --frames 3 --stats --lut --fp16-textures");
+  const auto render = runAof("render " + dir.path("scene.json") + " -o " + dir.path("out.png") + " --ao-out " +
+                             dir.path("ao.pfm") + " --frames 3 --stats --lut --fp16-textures");
   ASSERT_EQ(render.exitCode, 0) << render.err;
   EXPECT_EQ(test::readText(dir.path("out.png")).substr(1, 3), "PNG");
   const std::string pfm = test::readText(dir.path("ao.pfm"));
@@ -115,7 +125,8 @@ TEST(Cli, RenderErrors) {
   expectOneLineError(runAof("render " + dir.path("bad.json") + " -o " + dir.path("x.png")), 2, "objects[0].scale");
   test::writeText(dir.path("nofield.json"), R"({"objects": [{"mesh": "builtin:box", "field": "missing.aof"}]})");
   expectOneLineError(runAof("render " + dir.path("nofield.json") + " -o " + dir.path("x.png")), 2, "missing.aof");
-  expectOneLineError(runAof("render " + dir.path("bad.json") + " -o " + dir.path("x.png") + " --frames 0"), 1, "frames");
+  expectOneLineError(runAof("render " + dir.path("bad.json") + " -o " + dir.path("x.png") + " --frames 0"), 1,
+                     "frames");
   // No EGL vendor at all: a clear device error, not a crash.
   test::writeText(dir.path("plain.json"), R"({"objects": [{"mesh": "builtin:box", "casts": false}]})");
   expectOneLineError(runAof("render " + dir.path("plain.json") + " -o " + dir.path("x.png"),
@@ -143,8 +154,12 @@ TEST(Cli, PointsReferenceAndEval) {
   ASSERT_EQ(reference.exitCode, 0) << reference.err;
   EXPECT_EQ(countLines(reference.out), 51u);
   EXPECT_EQ(reference.out.rfind("x,y,z,nx,ny,nz,ao\n", 0), 0u);
-  ASSERT_EQ(runAof("bake builtin:sphere:subdivisions=3 -o " + dir.path("s.aof") + " --face-size 4 --radial-samples 4 --depth-cube 16").exitCode, 0);
-  const auto eval = runAof("eval builtin:sphere:subdivisions=3 " + dir.path("s.aof") + " --set ground --count 100 --rays 64 --json");
+  ASSERT_EQ(runAof("bake builtin:sphere:subdivisions=3 -o " + dir.path("s.aof") +
+                   " --face-size 4 --radial-samples 4 --depth-cube 16")
+                .exitCode,
+            0);
+  const auto eval =
+      runAof("eval builtin:sphere:subdivisions=3 " + dir.path("s.aof") + " --set ground --count 100 --rays 64 --json");
   ASSERT_EQ(eval.exitCode, 0) << eval.err;
   const auto json = nlohmann::json::parse(eval.out);
   EXPECT_EQ(json["capModel"]["all"]["points"], 100);
@@ -157,12 +172,14 @@ TEST(Cli, PointsReferenceAndEval) {
 TEST(Cli, RenderReferenceAndErrorModes) {
   test::TempDir dir;
   test::writeText(dir.path("scene.json"), kQuickScene);
-  const auto render = runAof("render " + dir.path("scene.json") + " -o " + dir.path("a.png") + " --mode shaded,reference,error --rays 16");
+  const auto render = runAof("render " + dir.path("scene.json") + " -o " + dir.path("a.png") +
+                             " --mode shaded,reference,error --rays 16");
   ASSERT_EQ(render.exitCode, 0) << render.err;
   for (const char* name : {"a.png", "a-reference.png", "a-error.png"})
     EXPECT_EQ(test::readText(dir.path(name)).substr(1, 3), "PNG") << name;
   EXPECT_NE(render.out.find("|field - reference| over "), std::string::npos) << render.out;
-  expectOneLineError(runAof("render " + dir.path("scene.json") + " -o " + dir.path("b.png") + " --mode xray"), 1, "unknown mode 'xray'");
+  expectOneLineError(runAof("render " + dir.path("scene.json") + " -o " + dir.path("b.png") + " --mode xray"), 1,
+                     "unknown mode 'xray'");
 }
 
 }  // namespace

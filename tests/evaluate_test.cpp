@@ -60,7 +60,8 @@ TEST(Evaluate, InsideTheHullBlendsTowardsA0Continuously) {
   const FieldEvaluator evaluator(field);
   const glm::dvec3 w = glm::normalize(glm::dvec3(1.0, 1.0, -1.0));
   const double atHull = mathd::aofAcap(1.0, 1.0);
-  EXPECT_NEAR(evaluator.occlusion(world(field, 0.4999 * w), -w), evaluator.occlusion(world(field, 0.5001 * w), -w), 1e-3);
+  EXPECT_NEAR(evaluator.occlusion(world(field, 0.4999 * w), -w), evaluator.occlusion(world(field, 0.5001 * w), -w),
+              1e-3);
   const double t = std::pow(0.25 / 0.5, 2.0);
   EXPECT_NEAR(evaluator.occlusion(world(field, 0.25 * w), -w), t * atHull + (1.0 - t) * 0.9, 1e-6);
   EXPECT_NEAR(evaluator.occlusion(field.centre, {0.0, 0.0, 1.0}), 0.9, 1e-6);  // r = 0: A0
@@ -72,7 +73,8 @@ TEST(Evaluate, BilinearFilteringFollowsGlTexelLayout) {
   const std::uint32_t size = field.faceSize;
   for (std::uint32_t t = 0; t < field.texelCount(); ++t) {
     const std::uint32_t inFace = t % (size * size);
-    const float u = mathf::aofTexelCentreCoord(inFace % size, size), v = mathf::aofTexelCentreCoord(inFace / size, size);
+    const float u = mathf::aofTexelCentreCoord(inFace % size, size),
+                v = mathf::aofTexelCentreCoord(inFace / size, size);
     field.abcr0[4 * t + 0] = 0.3f + 0.1f * u;
     field.abcr0[4 * t + 1] = -0.2f + 0.05f * v;
   }

@@ -66,7 +66,8 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
   for (const auto& [format, name] : {std::pair{PayloadFormat::Float32, "golden_face1_fp32.aof"},
                                      std::pair{PayloadFormat::Float16, "golden_face1_fp16.aof"}}) {
     const auto encoded = encodeField(goldenField(), format);
-    if (std::getenv("AOF_UPDATE_GOLDEN")) writeFileAtomically(test::testData(name), std::string(encoded.begin(), encoded.end()));
+    if (std::getenv("AOF_UPDATE_GOLDEN"))
+      writeFileAtomically(test::testData(name), std::string(encoded.begin(), encoded.end()));
     EXPECT_EQ(encoded, readBytes(test::testData(name))) << name << " differs: the format changed (bump its version)";
     const Field decoded = decodeField(readBytes(test::testData(name)), name);
     EXPECT_EQ(decoded.abcr0, goldenField().abcr0);
@@ -87,7 +88,8 @@ TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {
   EXPECT_EQ(format, PayloadFormat::Float16);
   for (std::size_t i = 0; i < field.abcr0.size(); ++i)
     EXPECT_NEAR(decoded.abcr0[i], field.abcr0[i], std::ldexp(std::fabs(field.abcr0[i]), -11));
-  for (std::size_t i = 0; i < field.C0.size(); ++i) EXPECT_NEAR(decoded.C0[i], field.C0[i], std::ldexp(std::fabs(field.C0[i]), -11));
+  for (std::size_t i = 0; i < field.C0.size(); ++i)
+    EXPECT_NEAR(decoded.C0[i], field.C0[i], std::ldexp(std::fabs(field.C0[i]), -11));
   field.abcr0[2] = 1e6f;  // beyond fp16's range
   EXPECT_THROW(encodeField(field, PayloadFormat::Float16), Error);
 }

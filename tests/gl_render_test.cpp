@@ -57,14 +57,13 @@ TEST_F(GlRender, AgreesWithTheCpuEvaluator) {
     gl::CapIntegral cap;
     bool half;
     double maxError;
-  } cases[] = {
-      // Measured on llvmpipe: max 3e-5 (closed form), 1e-5 (table), mean 2e-6. The bound
-      // leaves room for float evaluation order (FMA, normalize) on other drivers; a
-      // wrong texel, face or filter shows as errors of 0.01 and more.
-      {"fp32, closed form", gl::CapIntegral::ClosedForm, false, 3e-4},
-      {"fp32, look-up table", gl::CapIntegral::LookupTable, false, 3e-4},
-      {"fp16, closed form", gl::CapIntegral::ClosedForm, true, 3e-4},
-      {"fp16, look-up table", gl::CapIntegral::LookupTable, true, 3e-4}};
+  } cases[] = {// Measured on llvmpipe: max 3e-5 (closed form), 1e-5 (table), mean 2e-6. The bound
+               // leaves room for float evaluation order (FMA, normalize) on other drivers; a
+               // wrong texel, face or filter shows as errors of 0.01 and more.
+               {"fp32, closed form", gl::CapIntegral::ClosedForm, false, 3e-4},
+               {"fp32, look-up table", gl::CapIntegral::LookupTable, false, 3e-4},
+               {"fp16, closed form", gl::CapIntegral::ClosedForm, true, 3e-4},
+               {"fp16, look-up table", gl::CapIntegral::LookupTable, true, 3e-4}};
   for (const auto& c : cases) {
     // fp16 textures: compare with the fields rounded to fp16, as the GPU stores them.
     PreparedScene reference = *prepared_;

@@ -51,7 +51,8 @@ TEST(GoldenImage, TestSceneOnLlvmpipe) {
   int largest = 0;
   for (std::size_t p = 0; p < out.rgba.size() / 4; ++p) {
     int pixelLargest = 0;
-    for (int c = 0; c < 3; ++c) pixelLargest = std::max(pixelLargest, std::abs(int(out.rgba[4 * p + c]) - int(expected[4 * p + c])));
+    for (int c = 0; c < 3; ++c)
+      pixelLargest = std::max(pixelLargest, std::abs(int(out.rgba[4 * p + c]) - int(expected[4 * p + c])));
     for (int c = 0; c < 3; ++c) diff[4 * p + c] = static_cast<std::uint8_t>(std::min(255, 255 - 16 * pixelLargest));
     largest = std::max(largest, pixelLargest);
     outside += pixelLargest > 3;

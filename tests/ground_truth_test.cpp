@@ -47,7 +47,8 @@ TEST(GroundTruth, ConvergesOnTheSphereAnalyticAo) {
   for (int rays : {16, 64, 256, 1024}) {
     double error = 0, meanAo = 0;
     for (std::size_t i = 0; i < receivers.size(); ++i) {
-      error += std::fabs(sphere.ambientOcclusion(receivers[i].position, receivers[i].normal, rays, i) - receivers[i].ao);
+      error +=
+          std::fabs(sphere.ambientOcclusion(receivers[i].position, receivers[i].normal, rays, i) - receivers[i].ao);
       meanAo += receivers[i].ao;
     }
     error /= receivers.size();
@@ -65,11 +66,13 @@ TEST(GroundTruth, ExactOmegaAndUpsilonMakeTheCapModelExactForASphere) {
   for (std::size_t i = 0; i < receivers.size(); ++i) {
     const SolidAngle exact = sphere.solidAngle(receivers[i].position, 4096, i);
     omegaError += std::fabs(exact.Omega - receivers[i].Omega) / receivers.size();
-    upsilonError += std::acos(std::clamp(glm::dot(exact.Upsilon, -glm::normalize(receivers[i].position)), -1.0, 1.0)) / receivers.size();
-    capError += std::fabs(mathd::aofAcap(exact.Omega, glm::dot(receivers[i].normal, exact.Upsilon)) - receivers[i].ao) / receivers.size();
+    upsilonError += std::acos(std::clamp(glm::dot(exact.Upsilon, -glm::normalize(receivers[i].position)), -1.0, 1.0)) /
+                    receivers.size();
+    capError += std::fabs(mathd::aofAcap(exact.Omega, glm::dot(receivers[i].normal, exact.Upsilon)) - receivers[i].ao) /
+                receivers.size();
   }
-  std::printf("4096 rays: mean |Omega error| %.5f sr, mean Upsilon angle %.5f rad, mean cap-model A error %.5f\n", omegaError,
-              upsilonError, capError);
+  std::printf("4096 rays: mean |Omega error| %.5f sr, mean Upsilon angle %.5f rad, mean cap-model A error %.5f\n",
+              omegaError, upsilonError, capError);
   EXPECT_LT(omegaError, 0.012);  // measured 0.0074 sr: Monte Carlo noise of 4096 rays
   EXPECT_LT(upsilonError, 0.01);
   EXPECT_LT(capError, 0.0015);  // measured 0.0007
@@ -107,9 +110,10 @@ TEST(GroundTruth, EvalIsStableAcrossRunsAndTheSphereCapModelErrorIsNoise) {
     ASSERT_EQ(first.points[i].reference, second.points[i].reference);
     ASSERT_EQ(first.points[i].capModel, second.points[i].capModel);
   }
-  std::printf("sphere shell, 256 rays: cap model MAE %.4f (near: %.4f over %zu points, mean AO %.3f), field MAE near %.4f\n",
-              first.capModel.mae, first.capModelNear.mae, first.capModelNear.count, first.capModelNear.meanReference,
-              first.fieldNear.mae);
+  std::printf(
+      "sphere shell, 256 rays: cap model MAE %.4f (near: %.4f over %zu points, mean AO %.3f), field MAE near %.4f\n",
+      first.capModel.mae, first.capModelNear.mae, first.capModelNear.count, first.capModelNear.meanReference,
+      first.fieldNear.mae);
   // The cap model is exact for a sphere: what remains is Monte Carlo noise of 256 rays.
   EXPECT_LT(first.capModelNear.mae, 0.012);  // measured 0.008
   EXPECT_GT(first.capModelNear.count, 50u);

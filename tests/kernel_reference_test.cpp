@@ -72,7 +72,8 @@ TEST_P(KernelVsReference, CoverageAgrees) {
   }
   const std::size_t count = points.size() / 4;
   std::printf("%s: Omega differs by max %.5f sr, mean %.6f sr (mean Omega %.4f, %zu of %zu identical, texel %.5f sr)\n",
-              GetParam(), maxDifference, meanDifference / count, meanOmega / count, identical, count, texelSolidAngleMax);
+              GetParam(), maxDifference, meanDifference / count, meanOmega / count, identical, count,
+              texelSolidAngleMax);
   // At most one texel centre on a triangle edge may round the other way; float sums of
   // ~1000 texel solid angles differ from double ones by ~1e-5 sr.
   EXPECT_LE(maxDifference, 1.01 * texelSolidAngleMax);
@@ -112,7 +113,8 @@ TEST_P(KernelVsReference, FieldsAgree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, KernelVsReference,
-                         ::testing::Values("spot.obj", "beetle.obj", "woody.obj", "suzanne.obj", "teapot.obj", "homer.obj"),
+                         ::testing::Values("spot.obj", "beetle.obj", "woody.obj", "suzanne.obj", "teapot.obj",
+                                           "homer.obj"),
                          [](const auto& info) {
                            std::string name = info.param;
                            return name.substr(0, name.find('.'));

@@ -15,7 +15,7 @@ namespace {
 TEST(MeshIo, ReadsEverySharedMeshWithItsTriangleCount) {
   // Triangle counts from ../shared/meshes/README.md (suzanne: 468 quads + 32 triangles).
   const std::pair<const char*, std::size_t> meshes[] = {
-      {"stanford-bunny.obj", 69451}, {"spot.obj", 5856},   {"cow.obj", 5804},   {"teapot.obj", 6320},
+      {"stanford-bunny.obj", 69451}, {"spot.obj", 5856},     {"cow.obj", 5804},         {"teapot.obj", 6320},
       {"suzanne.obj", 968},          {"fandisk.obj", 12946}, {"rocker-arm.obj", 20088}, {"homer.obj", 12000},
       {"beetle.obj", 2053},          {"woody.obj", 1267}};
   for (const auto& [name, triangles] : meshes) {
@@ -29,10 +29,12 @@ TEST(MeshIo, ReadsEverySharedMeshWithItsTriangleCount) {
 TEST(MeshIo, ReadsOffPlyAndStl) {
   test::TempDir dir;
   const std::string quad = "4 0 1 2 3\n";
-  test::writeText(dir.path("tetra.off"), "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  test::writeText(dir.path("tetra.off"),
+                  "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
   test::writeText(dir.path("square.ply"),
                   "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n" + quad);
+                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n" +
+                      quad);
   // Binary STL: 80-byte header, count, then 50 bytes per triangle.
   std::string stl(80, ' ');
   const std::uint32_t count = 2;
@@ -53,7 +55,8 @@ TEST(MeshIo, BuiltinPrimitives) {
   EXPECT_EQ(loadMesh("builtin:sphere:subdivisions=2").triangles.size(), 320u);
   EXPECT_EQ(loadMesh("builtin:box").triangles.size(), 12u);
   EXPECT_GT(loadMesh("builtin:torus:major=2,minor=0.5").triangles.size(), 100u);
-  for (const char* bad : {"builtin:cone", "builtin:sphere:subdivisions=99", "builtin:box:w=2", "builtin:torus:minor=x"}) {
+  for (const char* bad :
+       {"builtin:cone", "builtin:sphere:subdivisions=99", "builtin:box:w=2", "builtin:torus:minor=x"}) {
     try {
       loadMesh(bad);
       ADD_FAILURE() << bad;
@@ -81,15 +84,17 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
       {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "nan.obj:2: vertex has a missing or non-finite"},
       {"inf.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n", "inf.obj:2:"},
       {"short.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", "short.obj:2:"},
-      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9001\n", "range.obj:4: vertex index 9001 out of range (3 vertices)"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9001\n",
+       "range.obj:4: vertex index 9001 out of range (3 vertices)"},
       {"negative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -7\n", "out of range"},
       {"twocorner.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "face with 2 vertices"},
       {"badindex.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", "bad vertex index"},
       {"huge.off", "OFF\n1000000 2000000 0\n0 0 0\n", "declares 1000000 vertices"},
       {"nocounts.off", "OFF\nhello\n", "no vertex and face counts"},
       {"garbage.ply", std::string("\x7f\x45\x4c\x46\x02\x01\x01\x00garbage", 15), "not a PLY file"},
-      {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
-                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n",
+      {"huge.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n",
        "declares 4000000000 vertices"},
       {"noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header"},
       {"huge.stl", hugeStl, "declares 1000000000 triangles"},

@@ -48,15 +48,19 @@ TEST(Scene, BadScenesNameTheKey) {
   expectSceneError(R"({"objects": [{}]})", "objects[0].mesh: expected a non-empty string");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "scale": -1}]})", "objects[0].scale: value -1");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "scale": "big"}]})", "objects[0].scale: expected a number");
-  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "translation": [1, 2]}]})", "objects[0].translation: expected an array of 3");
-  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "rotation": {"axis": [0, 0, 0]}}]})", "objects[0].rotation.axis: zero-length");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "translation": [1, 2]}]})",
+                   "objects[0].translation: expected an array of 3");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "rotation": {"axis": [0, 0, 0]}}]})",
+                   "objects[0].rotation.axis: zero-length");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "colour": [1, -1, 0]}]})", "objects[0].colour");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"faceSize": 0}}]})", "objects[0].bake.faceSize");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "restOn": "table"}]})", "objects[0].restOn");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "spin": 3}]})", "objects[0].spin: unknown key");
   expectSceneError(R"({"image": {"width": 100000}, "objects": [)" + object + "]}", "image.width");
-  expectSceneError(R"({"camera": {"eye": [1, 1, 1], "target": [1, 1, 1]}, "objects": [)" + object + "]}", "camera.target");
-  expectSceneError(R"({"camera": {"eye": [0, 5, 0], "target": [0, 0, 0]}, "objects": [)" + object + "]}", "camera.up: parallel");
+  expectSceneError(R"({"camera": {"eye": [1, 1, 1], "target": [1, 1, 1]}, "objects": [)" + object + "]}",
+                   "camera.target");
+  expectSceneError(R"({"camera": {"eye": [0, 5, 0], "target": [0, 0, 0]}, "objects": [)" + object + "]}",
+                   "camera.up: parallel");
   expectSceneError(R"({"frobnicate": 1, "objects": [)" + object + "]}", "frobnicate: unknown key");
 }
 

@@ -44,7 +44,8 @@ void writeText(const std::string& path, const std::string& text) {
 
 CommandResult runAof(const std::string& arguments, const std::string& environment) {
   TempDir dir;
-  const std::string command = environment + " " + std::string(AOF_CLI_PATH) + " " + arguments + " >" + dir.path("out") + " 2>" + dir.path("err");
+  const std::string command = environment + " " + std::string(AOF_CLI_PATH) + " " + arguments + " >" + dir.path("out") +
+                              " 2>" + dir.path("err");
   const int status = std::system(command.c_str());
   CommandResult result;
   result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

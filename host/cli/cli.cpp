@@ -17,18 +17,27 @@ void addBakeOptions(CLI::App& command, BakeCommand& bake) {
   command.add_option("mesh", bake.mesh, "Occluder mesh (OBJ, PLY, STL, OFF) or builtin:sphere|torus|box")->required();
   command.add_option("-o,--output", bake.output, "Field file to write (.aof)")->required();
   command.add_option("--face-size", s.faceSize, "Stored cube-map face size")->capture_default_str();
-  command.add_option("--supersampling", s.sampling.supersampling, "Fine texels per stored texel, per axis")->capture_default_str();
-  command.add_option("--radial-samples", s.sampling.radialSamples, "Sample points per fine texel")->capture_default_str();
-  command.add_option("--depth-cube", s.sampling.coverageFaceSize, "Depth-cube face size at each sample point")->capture_default_str();
+  command.add_option("--supersampling", s.sampling.supersampling, "Fine texels per stored texel, per axis")
+      ->capture_default_str();
+  command.add_option("--radial-samples", s.sampling.radialSamples, "Sample points per fine texel")
+      ->capture_default_str();
+  command.add_option("--depth-cube", s.sampling.coverageFaceSize, "Depth-cube face size at each sample point")
+      ->capture_default_str();
   command.add_option("--r-far", s.rFar, "Field's outer radius, bounding radii")->capture_default_str();
   command.add_option("--r-near", s.rNear, "Fade start, bounding radii")->capture_default_str();
-  command.add_option("--nearest", s.sampling.nearestDistance, "First sample's distance outside the hull, bounding radii")
+  command
+      .add_option("--nearest", s.sampling.nearestDistance, "First sample's distance outside the hull, bounding radii")
       ->capture_default_str();
-  command.add_option("--filter-width", s.sampling.filterWidth, "Low-pass Gaussian sigma, stored texels")->capture_default_str();
+  command.add_option("--filter-width", s.sampling.filterWidth, "Low-pass Gaussian sigma, stored texels")
+      ->capture_default_str();
   command.add_option("--inside-exponent", s.p, "Inside-hull blend exponent p")->capture_default_str();
-  command.add_option("--batch-points", s.maxBatchPoints, "Sample points per batch (bounds memory)")->capture_default_str();
+  command.add_option("--batch-points", s.maxBatchPoints, "Sample points per batch (bounds memory)")
+      ->capture_default_str();
+  command.add_option("--simplify", s.sampling.simplifyTriangles, "Decimate the occluder to at most this many triangles first (0: no)")
+      ->capture_default_str();
   command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
-  command.add_option("--device", bake.device, "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
+  command.add_option("--device", bake.device,
+                     "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
   command.add_option("--backend", bake.backend, "opencl, or reference (plain C++ double precision)")
       ->check(CLI::IsMember({"opencl", "reference"}))
       ->capture_default_str();
@@ -60,21 +69,25 @@ int runCli(int argc, char** argv) {
   queryCommand->add_option("-o,--output", query.output, "Output CSV (default: stdout)");
 
   RenderCommand render;
-  auto* renderCommand = app.add_subcommand("render", "Render a test scene with ambient occlusion fields (OpenGL, headless)");
+  auto* renderCommand =
+      app.add_subcommand("render", "Render a test scene with ambient occlusion fields (OpenGL, headless)");
   renderCommand->add_option("scene", render.scene, "Scene file (JSON, docs/SCENES.md)")->required();
   renderCommand->add_option("-o,--output", render.output, "Image to write (.png)")->required();
-  renderCommand->add_option("--ao-out", render.aoOutput, "Also write the raw occlusion buffer (PFM, one float per pixel)");
+  renderCommand->add_option("--ao-out", render.aoOutput,
+                            "Also write the raw occlusion buffer (PFM, one float per pixel)");
   renderCommand->add_flag("--lut", render.lookupTable, "Cap integral from a look-up table instead of the closed form");
   renderCommand->add_flag("--fp16-textures", render.halfFloatTextures, "Upload fields as 16-bit float textures");
   renderCommand->add_option("--frames", render.frames, "Frames to render (for --stats)")->check(CLI::Range(1, 100000));
   renderCommand->add_flag("--stats", render.stats, "Print median G-buffer and field-pass GPU times");
   renderCommand->add_option("--device", render.device, "OpenCL device for fields baked on the fly");
-  renderCommand->add_option("--mode", render.mode,
-                            "shaded (fields), reference (ray-traced AO), error (|field - reference| heat map), or a comma "
-                            "list: each mode after the first writes OUT-MODE.png")
+  renderCommand
+      ->add_option("--mode", render.mode,
+                   "shaded (fields), reference (ray-traced AO), error (|field - reference| heat map), or a comma "
+                   "list: each mode after the first writes OUT-MODE.png")
       ->capture_default_str();
   renderCommand->add_option("--size", render.size, "Image size WxH, overriding the scene's");
-  renderCommand->add_option("--rays", render.rays, "Rays per pixel for reference and error modes")->check(CLI::Range(1, 65536))
+  renderCommand->add_option("--rays", render.rays, "Rays per pixel for reference and error modes")
+      ->check(CLI::Range(1, 65536))
       ->capture_default_str();
   renderCommand->add_option("--error-scale", render.errorScale, "AO error at the top of the heat map's colour bar")
       ->check(CLI::Range(1e-4, 1.0))
@@ -85,7 +98,8 @@ int runCli(int argc, char** argv) {
   referenceCommand->add_option("mesh", reference.mesh, "Occluder mesh")->required();
   referenceCommand->add_option("--points", reference.points, "Receiver points CSV, mesh coordinates")->required();
   referenceCommand->add_option("-o,--output", reference.output, "Output CSV (default: stdout)");
-  referenceCommand->add_option("--rays", reference.rays, "Stratified cosine-weighted rays per receiver")->capture_default_str();
+  referenceCommand->add_option("--rays", reference.rays, "Stratified cosine-weighted rays per receiver")
+      ->capture_default_str();
   referenceCommand->add_option("--seed", reference.seed, "Jitter seed")->capture_default_str();
 
   PointsCommand points;
@@ -105,7 +119,8 @@ int runCli(int argc, char** argv) {
   evalCommand->add_option("--points", eval.points, "Receiver points CSV (default: a generated set)");
   evalCommand->add_option("--set", eval.set, "Generated set: ground or shell")->capture_default_str();
   evalCommand->add_option("--count", eval.count, "Generated points")->capture_default_str();
-  evalCommand->add_option("--rays", eval.rays, "Rays per receiver (4x over the sphere for Omega)")->capture_default_str();
+  evalCommand->add_option("--rays", eval.rays, "Rays per receiver (4x over the sphere for Omega)")
+      ->capture_default_str();
   evalCommand->add_option("--seed", eval.seed, "Seed")->capture_default_str();
   evalCommand->add_flag("--json", eval.json, "Print JSON");
 

@@ -2,8 +2,9 @@
 #include <aof/error.h>
 #include <aof/eval.h>
 #include <aof/field_io.h>
-#include <aof/log.h>
 #include <aof/kernel_math.h>
+#include <aof/log.h>
+#include <aof/parallel.h>
 #include <aof/point_sets.h>
 #include <aof/scene.h>
 #include <aof_gl/renderer.h>
@@ -25,11 +26,13 @@ void checkRays(int rays) {
 }
 
 nlohmann::ordered_json statsJson(const ErrorStats& s) {
-  return {{"points", s.count}, {"meanReferenceAo", s.meanReference}, {"mae", s.mae}, {"rmse", s.rmse}, {"p95", s.p95}, {"max", s.max}};
+  return {{"points", s.count}, {"meanReferenceAo", s.meanReference}, {"mae", s.mae}, {"rmse", s.rmse}, {"p95", s.p95},
+          {"max", s.max}};
 }
 
 void printRow(const char* label, const ErrorStats& s) {
-  std::printf("  %-26s %7zu %9.4f %9.4f %9.4f %9.4f %9.4f\n", label, s.count, s.meanReference, s.mae, s.rmse, s.p95, s.max);
+  std::printf("  %-26s %7zu %9.4f %9.4f %9.4f %9.4f %9.4f\n", label, s.count, s.meanReference, s.mae, s.rmse, s.p95,
+              s.max);
 }
 
 }  // namespace
@@ -40,14 +43,10 @@ void runReference(const ReferenceCommand& command) {
   const RayTracedOccluder occluder(mesh);
   const auto points = readPointsCsv(command.points);
   std::vector<double> ao(points.size());
-  const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> workers;
-  for (unsigned w = 0; w < threads; ++w)
-    workers.emplace_back([&, w] {
-      for (std::size_t i = w; i < points.size(); i += threads)
-        ao[i] = occluder.ambientOcclusion(points[i].position, points[i].normal, command.rays, command.seed * 0x9E3779B97F4A7C15ull + i);
-    });
-  for (auto& worker : workers) worker.join();
+  parallelFor(points.size(), [&](std::size_t i) {
+    ao[i] = occluder.ambientOcclusion(points[i].position, points[i].normal, command.rays,
+                                      command.seed * 0x9E3779B97F4A7C15ull + i);
+  });
   std::string output = std::string(kPointsCsvHeader) + ",ao\n";
   char value[32];
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -55,12 +54,15 @@ void runReference(const ReferenceCommand& command) {
     std::snprintf(value, sizeof value, "%.7g\n", ao[i]);
     output += value;
   }
-  if (command.output.empty()) std::fwrite(output.data(), 1, output.size(), stdout);
-  else writeFileAtomically(command.output, output);
+  if (command.output.empty())
+    std::fwrite(output.data(), 1, output.size(), stdout);
+  else
+    writeFileAtomically(command.output, output);
 }
 
 void runPoints(const PointsCommand& command) {
-  if (command.count < 1 || command.count > 10'000'000) fail(ErrorKind::Usage, "--count ", command.count, " outside [1, 1e7]");
+  if (command.count < 1 || command.count > 10'000'000)
+    fail(ErrorKind::Usage, "--count ", command.count, " outside [1, 1e7]");
   const Mesh mesh = loadMesh(command.mesh);
   writePointsCsv(command.output, makePointSet(mesh, parsePointSet(command.set), command.count, command.seed));
 }
@@ -73,7 +75,8 @@ void printReport(const EvalReport& report, const std::string& title, bool json, 
     header["nearThreshold"] = report.nearThreshold;
     header["capModel"] = {{"all", statsJson(report.capModel)}, {"near", statsJson(report.capModelNear)}};
     header["field"] = {{"all", statsJson(report.field)}, {"near", statsJson(report.fieldNear)}};
-    header["bakeAdds"] = {{"maeNear", report.fieldNear.mae - report.capModelNear.mae}, {"mae", report.field.mae - report.capModel.mae}};
+    header["bakeAdds"] = {{"maeNear", report.fieldNear.mae - report.capModelNear.mae},
+                          {"mae", report.field.mae - report.capModel.mae}};
     std::printf("%s\n", header.dump(2).c_str());
     return;
   }
@@ -83,12 +86,13 @@ void printReport(const EvalReport& report, const std::string& title, bool json, 
   printRow("(2) baked field", report.field);
   printRow("(1) near (AO >= 0.02)", report.capModelNear);
   printRow("(2) near (AO >= 0.02)", report.fieldNear);
-  std::printf("  (3) the bake adds %.4f MAE near the occluder (%.4f over all points)\n", report.fieldNear.mae - report.capModelNear.mae,
-              report.field.mae - report.capModel.mae);
+  std::printf("  (3) the bake adds %.4f MAE near the occluder (%.4f over all points)\n",
+              report.fieldNear.mae - report.capModelNear.mae, report.field.mae - report.capModel.mae);
 }
 
-// The receivers a render of the scene sees: field A from the GL runtime, ground truth and
-// the union's exact Omega and Upsilon from rays against every other caster.
+// The receivers a render of the scene sees: field A from the GL runtime; ground truth from
+// rays against every other caster (their union); the method with exact inputs: one exact
+// cap per occluder, combined as the runtime combines them.
 void runSceneEval(const EvalCommand& command) {
   Scene scene = loadScene(command.scene);
   applyImageSize(scene, command.size);
@@ -102,29 +106,20 @@ void runSceneEval(const EvalCommand& command) {
   EvalReport report;
   report.rays = command.rays;
   report.points.resize(pixels.size());
-  const unsigned threads = std::max(1u, std::min(16u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> workers;
-  for (unsigned w = 0; w < threads; ++w) {
-    workers.emplace_back([&, w] {
-      for (std::size_t k = w; k < pixels.size(); k += threads) {
-        const std::size_t i = pixels[k];
-        const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
-        const glm::dvec3 n = glm::normalize(glm::dvec3(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]));
-        const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
-        PointEvaluation& e = report.points[k];
-        e.reference = truth.occlusion(p, n, receiver, command.rays, command.seed * 0x9E3779B97F4A7C15ull + i);
-        double Omega;
-        glm::dvec3 Upsilon;
-        truth.solidAngle(p, receiver, 4 * command.rays, (command.seed * 0x9E3779B97F4A7C15ull + i) ^ 0x5851F42D4C957F2Dull, Omega, Upsilon);
-        e.capModel = Omega > 0 ? mathd::aofAcap(Omega, glm::dot(n, Upsilon)) : 0.0;
-        e.field = out.occlusion[i];
-      }
-    });
-  }
-  for (auto& worker : workers) worker.join();
+  parallelFor(pixels.size(), [&](std::size_t k) {
+    const std::size_t i = pixels[k];
+    const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
+    const glm::dvec3 n = glm::normalize(glm::dvec3(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]));
+    const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
+    PointEvaluation& e = report.points[k];
+    e.reference = truth.occlusion(p, n, receiver, command.rays, command.seed * 0x9E3779B97F4A7C15ull + i);
+    e.capModel =
+        truth.exactCapModel(p, n, receiver, 4 * command.rays, (command.seed * 0x9E3779B97F4A7C15ull + i) ^ 0x5851F42D4C957F2Dull);
+    e.field = out.occlusion[i];
+  });
   summarise(report);
-  printReport(report, command.scene + ": " + std::to_string(pixels.size()) + " receiver pixels at " + command.size, command.json,
-              {{"scene", command.scene}, {"size", command.size}});
+  printReport(report, command.scene + ": " + std::to_string(pixels.size()) + " receiver pixels at " + command.size,
+              command.json, {{"scene", command.scene}, {"size", command.size}});
 }
 
 }  // namespace
@@ -136,17 +131,23 @@ void runEval(const EvalCommand& command) {
     runSceneEval(command);
     return;
   }
-  if (command.mesh.empty() || command.field.empty()) fail(ErrorKind::Usage, "eval: needs MESH FIELD, or --scene SCENE.json");
+  if (command.mesh.empty() || command.field.empty())
+    fail(ErrorKind::Usage, "eval: needs MESH FIELD, or --scene SCENE.json");
   const Mesh mesh = loadMesh(command.mesh);
   const Field field = readField(command.field);
-  if (field.meshHash != meshHash(mesh)) fail(ErrorKind::Input, command.field, ": baked from another mesh than ", command.mesh);
-  const auto points = command.points.empty() ? makePointSet(mesh, parsePointSet(command.set), command.count, command.seed)
-                                             : readPointsCsv(command.points);
+  if (field.meshHash != meshHash(mesh))
+    fail(ErrorKind::Input, command.field, ": baked from another mesh than ", command.mesh);
+  const auto points = command.points.empty()
+                          ? makePointSet(mesh, parsePointSet(command.set), command.count, command.seed)
+                          : readPointsCsv(command.points);
   const RayTracedOccluder occluder(mesh);
-  const EvalReport report = evaluateAgainstGroundTruth(occluder, FieldEvaluator(field), points, command.rays, command.seed);
+  const EvalReport report =
+      evaluateAgainstGroundTruth(occluder, FieldEvaluator(field), points, command.rays, command.seed);
   const std::string set = command.points.empty() ? command.set : command.points;
-  printReport(report, command.mesh + " with " + command.field + ", " + std::to_string(points.size()) + " receivers (" + set + ")",
-              command.json, {{"meshFile", command.mesh}, {"fieldFile", command.field}, {"pointSet", set}});
+  printReport(
+      report,
+      command.mesh + " with " + command.field + ", " + std::to_string(points.size()) + " receivers (" + set + ")",
+      command.json, {{"meshFile", command.mesh}, {"fieldFile", command.field}, {"pointSet", set}});
 }
 
 }  // namespace aof

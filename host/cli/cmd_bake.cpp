@@ -25,7 +25,8 @@ std::string humanBytes(double bytes) {
 // A one-line progress bar on a terminal (stderr), updated at most ten times a second.
 class ProgressDisplay {
  public:
-  explicit ProgressDisplay(std::string label) : label_(std::move(label)), enabled_(!isQuiet() && isatty(STDERR_FILENO)) {}
+  explicit ProgressDisplay(std::string label)
+      : label_(std::move(label)), enabled_(!isQuiet() && isatty(STDERR_FILENO)) {}
   ~ProgressDisplay() {
     if (shown_) std::fprintf(stderr, "\r\033[K");
   }
@@ -55,11 +56,13 @@ std::string bakeSummary(const std::string& source, const std::string& output, co
                         std::uint64_t fileBytes) {
   char line[1024];
   std::snprintf(line, sizeof line,
-                "baked %s on %s: %u texels (%u fine), %llu sample points, %llu triangles, %.2f s (coverage %.2f s, fit %.2f s), %s -> %s, peak memory %s",
+                "baked %s on %s: %u texels (%u fine), %llu sample points, %llu triangles, %.2f s (coverage %.2f s, fit "
+                "%.2f s), %s -> %s, peak memory %s",
                 std::filesystem::path(source).filename().string().c_str(), stats.device.c_str(), stats.storedTexels,
                 stats.fineTexels, static_cast<unsigned long long>(stats.samplePoints),
-                static_cast<unsigned long long>(stats.triangles), stats.seconds, stats.coverageSeconds, stats.fitSeconds, humanBytes(fileBytes).c_str(),
-                output.c_str(), humanBytes(static_cast<double>(peakMemoryBytes())).c_str());
+                static_cast<unsigned long long>(stats.triangles), stats.seconds, stats.coverageSeconds,
+                stats.fitSeconds, humanBytes(fileBytes).c_str(), output.c_str(),
+                humanBytes(static_cast<double>(peakMemoryBytes())).c_str());
   return line;
 }
 

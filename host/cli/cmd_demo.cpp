@@ -40,15 +40,16 @@ void runDemo(const std::string& outputDirectory, const std::string& device) {
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const std::string path = (std::filesystem::path(outputDirectory) / ("field" + std::to_string(i) + ".aof")).string();
     writeField(path, prepared.fields[i]->field(), PayloadFormat::Float16);
-    logInfo("baked " + scene.objects[i].name + " (" + std::to_string(prepared.meshes[i].triangles.size()) + " triangles) -> " + path);
+    logInfo("baked " + scene.objects[i].name + " (" + std::to_string(prepared.meshes[i].triangles.size()) +
+            " triangles) -> " + path);
   }
   gl::SceneRenderer renderer(prepared);
   const gl::RenderOutput out = renderer.render({});
   const std::string image = (std::filesystem::path(outputDirectory) / "demo.png").string();
   gl::writePng(image, out.width, out.height, out.rgba);
   gl::writePfm((std::filesystem::path(outputDirectory) / "demo-ao.pfm").string(), out.width, out.height, out.occlusion);
-  std::printf("rendered the demo scene (%zu occluders on a ground plane, %dx%d, %s) -> %s\n", scene.objects.size(), out.width,
-              out.height, out.renderer.c_str(), image.c_str());
+  std::printf("rendered the demo scene (%zu occluders on a ground plane, %dx%d, %s) -> %s\n", scene.objects.size(),
+              out.width, out.height, out.renderer.c_str(), image.c_str());
 }
 
 }  // namespace aof

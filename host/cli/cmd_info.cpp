@@ -43,24 +43,27 @@ void runInfo(const std::string& fieldPath, bool json) {
         {"radialSamples", field.bake.radialSamples},
         {"depthCubeFaceSize", field.bake.coverageFaceSize},
         {"nearestDistance", field.bake.nearestDistance},
-        {"filterWidth", field.bake.filterWidth}}},
+        {"filterWidth", field.bake.filterWidth},
+        {"simplifyTriangles", field.bake.simplifyTriangles}}},
       {"mesh", {{"triangles", field.meshTriangles}, {"hash", hash}}},
   };
   if (json) {
     std::printf("%s\n", info.dump(2).c_str());
     return;
   }
-  std::printf("%s: aofield v1, %s payload, %llu bytes\n", fieldPath.c_str(), format == PayloadFormat::Float16 ? "fp16" : "fp32",
+  std::printf("%s: aofield v1, %s payload, %llu bytes\n", fieldPath.c_str(),
+              format == PayloadFormat::Float16 ? "fp16" : "fp32",
               static_cast<unsigned long long>(std::filesystem::file_size(fieldPath)));
-  std::printf("  cube map      %u x %u x 6 (%u texels, %u see nothing)\n", field.faceSize, field.faceSize, field.texelCount(), empty);
+  std::printf("  cube map      %u x %u x 6 (%u texels, %u see nothing)\n", field.faceSize, field.faceSize,
+              field.texelCount(), empty);
   std::printf("  centre o      (%.9g, %.9g, %.9g), bounding radius %.9g (mesh units)\n", field.centre.x, field.centre.y,
               field.centre.z, field.boundingRadius);
   std::printf("  radii         r0 %.3f..%.3f, fade from r_near %.3g to r_far %.3g (bounding radii)\n", r0Min, r0Max,
               field.rNear, field.rFar);
   std::printf("  inside hull   A0 %.4f, p %.3g\n", field.A0, field.p);
   std::printf("  bake          supersampling %u, %u radial samples, depth cube %u, nearest %.3g, filter %.3g\n",
-              field.bake.supersampling, field.bake.radialSamples, field.bake.coverageFaceSize, field.bake.nearestDistance,
-              field.bake.filterWidth);
+              field.bake.supersampling, field.bake.radialSamples, field.bake.coverageFaceSize,
+              field.bake.nearestDistance, field.bake.filterWidth);
   std::printf("  mesh          %u triangles, hash %s\n", field.meshTriangles, hash);
 }
 

@@ -1,12 +1,13 @@
 #include <aof/error.h>
 #include <aof/log.h>
+#include <aof/parallel.h>
 #include <aof/scene.h>
 #include <aof_gl/renderer.h>
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 #include <cstdio>
+#include <thread>
 
 #include "commands.h"
 
@@ -17,19 +18,12 @@ namespace {
 std::vector<float> groundTruthOcclusion(const PreparedScene& prepared, const gl::RenderOutput& out, int rays) {
   const SceneGroundTruth truth(prepared);
   std::vector<float> occlusion(out.occlusion.size(), 0.0f);
-  const unsigned threads = std::max(1u, std::min(16u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> workers;
-  for (unsigned w = 0; w < threads; ++w) {
-    workers.emplace_back([&, w] {
-      for (std::size_t i = w; i < occlusion.size(); i += threads) {
-        if (out.position[4 * i + 3] != 1.0f) continue;
-        const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
-        const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
-        occlusion[i] = static_cast<float>(truth.occlusion(p, n, static_cast<int>(out.normal[4 * i + 3]) - 2, rays, i));
-      }
-    });
-  }
-  for (auto& worker : workers) worker.join();
+  parallelFor(occlusion.size(), [&](std::size_t i) {
+    if (out.position[4 * i + 3] != 1.0f) return;
+    const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
+    const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
+    occlusion[i] = static_cast<float>(truth.occlusion(p, n, static_cast<int>(out.normal[4 * i + 3]) - 2, rays, i));
+  });
   return occlusion;
 }
 
@@ -50,7 +44,8 @@ double median(std::vector<double> values) {
 void applyImageSize(Scene& scene, const std::string& size) {
   int width = 0, height = 0;
   char extra = 0;
-  if (std::sscanf(size.c_str(), "%dx%d%c", &width, &height, &extra) != 2 || width < 1 || height < 1 || width > 8192 || height > 8192)
+  if (std::sscanf(size.c_str(), "%dx%d%c", &width, &height, &extra) != 2 || width < 1 || height < 1 || width > 8192 ||
+      height > 8192)
     fail(ErrorKind::Usage, "--size '", size, "': expected WxH, each 1..8192");
   scene.width = width;
   scene.height = height;
@@ -98,11 +93,13 @@ void runRender(const RenderCommand& command) {
         meanReference += reference[i];
         ++count;
       }
-      gl::writePng(path, out.width, out.height, gl::errorHeatMap(out.width, out.height, error, mask, command.errorScale));
-      std::printf("|field - reference| over %zu receiver pixels (%d rays each, mean reference AO %.4f): mean %.4f, max %.4f; "
-                  "colour bar 0 .. %.3g -> %s\n",
-                  count, command.rays, count ? meanReference / count : 0.0, count ? sum / count : 0.0, worst, command.errorScale,
-                  path.c_str());
+      gl::writePng(path, out.width, out.height,
+                   gl::errorHeatMap(out.width, out.height, error, mask, command.errorScale));
+      std::printf(
+          "|field - reference| over %zu receiver pixels (%d rays each, mean reference AO %.4f): mean %.4f, max %.4f; "
+          "colour bar 0 .. %.3g -> %s\n",
+          count, command.rays, count ? meanReference / count : 0.0, count ? sum / count : 0.0, worst,
+          command.errorScale, path.c_str());
       if (m == 0) occlusion = error;
     }
   }
@@ -112,9 +109,11 @@ void runRender(const RenderCommand& command) {
   logInfo("rendered " + command.scene + ": " + std::to_string(out.width) + "x" + std::to_string(out.height) + ", " +
           std::to_string(casters) + " occluders -> " + command.output + " (" + out.renderer + ")");
   if (command.stats) {
-    std::printf("%d frames at %dx%d on %s (%s, EGL %s): G-buffer %.3f ms, fields %.3f ms (median per frame, GPU timer queries)\n",
-                static_cast<int>(out.fieldMs.size()), out.width, out.height, out.renderer.c_str(), out.version.c_str(),
-                out.platform.c_str(), median(out.gbufferMs), median(out.fieldMs));
+    std::printf(
+        "%d frames at %dx%d on %s (%s, EGL %s): G-buffer %.3f ms, fields %.3f ms (median per frame, GPU timer "
+        "queries)\n",
+        static_cast<int>(out.fieldMs.size()), out.width, out.height, out.renderer.c_str(), out.version.c_str(),
+        out.platform.c_str(), median(out.gbufferMs), median(out.fieldMs));
   }
 }
 

@@ -2,13 +2,14 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
 #include <aof/kernel_math.h>
+#include <aof/simplify.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include <glm/geometric.hpp>
 #include <sys/resource.h>
+#include <glm/geometric.hpp>
 
 namespace aof {
 namespace {
@@ -16,9 +17,7 @@ namespace {
 constexpr double kFourPi = 12.566370614359172;
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 // Radii of a fine texel's samples: from nearestDistance outside the hull to rFar, spaced
 // logarithmically in the distance from the hull (dense near the surface, sparse far away).
@@ -91,14 +90,17 @@ void BakeSettings::validate() const {
   };
   check(faceSize >= 1 && faceSize <= 256, "face size", faceSize, "[1, 256]");
   check(sampling.supersampling >= 1 && sampling.supersampling <= 8, "supersampling", sampling.supersampling, "[1, 8]");
-  check(faceSize * sampling.supersampling <= 1024, "face size x supersampling", faceSize * sampling.supersampling, "[1, 1024]");
-  check(sampling.radialSamples >= 3 && sampling.radialSamples <= 64, "radial samples", sampling.radialSamples, "[3, 64]");
+  check(faceSize * sampling.supersampling <= 1024, "face size x supersampling", faceSize * sampling.supersampling,
+        "[1, 1024]");
+  check(sampling.radialSamples >= 3 && sampling.radialSamples <= 64, "radial samples", sampling.radialSamples,
+        "[3, 64]");
   check(sampling.coverageFaceSize >= 4 && sampling.coverageFaceSize <= AOF_MAX_COVERAGE_FACE, "depth-cube face size",
         sampling.coverageFaceSize, "[4, 64]");
   check(std::isfinite(rFar) && rFar >= 1.5f && rFar <= 1000.0f, "r_far", rFar, "[1.5, 1000] bounding radii");
   check(std::isfinite(rNear) && rNear >= 1.0f && rNear <= rFar, "r_near", rNear, "[1, r_far] bounding radii");
-  check(std::isfinite(sampling.nearestDistance) && sampling.nearestDistance >= 1e-4f && sampling.nearestDistance <= 0.5f,
-        "nearest sample distance", sampling.nearestDistance, "[1e-4, 0.5] bounding radii");
+  check(
+      std::isfinite(sampling.nearestDistance) && sampling.nearestDistance >= 1e-4f && sampling.nearestDistance <= 0.5f,
+      "nearest sample distance", sampling.nearestDistance, "[1e-4, 0.5] bounding radii");
   check(std::isfinite(sampling.filterWidth) && sampling.filterWidth >= 0.0f && sampling.filterWidth <= 4.0f,
         "filter width", sampling.filterWidth, "[0, 4] texels");
   check(std::isfinite(p) && p > 0.0f && p <= 100.0f, "inside exponent p", p, "(0, 100]");
@@ -115,17 +117,19 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   // 1. Field frame: centre, bounding radius, convex hull (field units).
   const FieldFrame frame = computeFieldFrame(mesh);
 
-  // 2. The occluder in the field frame; exact solid angles of the depth cube's texels.
+  // 2. The occluder in the field frame, simplified if asked; exact solid angles of the depth
+  //    cube's texels.
+  const Mesh occluder = simplifyMesh(mesh, settings.sampling.simplifyTriangles);
   std::vector<double> triangles;
-  triangles.reserve(mesh.triangles.size() * 9);
-  for (const auto& tri : mesh.triangles) {
+  triangles.reserve(occluder.triangles.size() * 9);
+  for (const auto& tri : occluder.triangles) {
     for (const std::uint32_t vertex : tri) {
-      const glm::dvec3 p = frame.toField(mesh.positions[vertex]);
+      const glm::dvec3 p = frame.toField(occluder.positions[vertex]);
       triangles.insert(triangles.end(), {p.x, p.y, p.z});
     }
   }
-  backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize), isClosedOrientedSurface(mesh));
-  stats.triangles = mesh.triangles.size();
+  backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize), isClosedOrientedSurface(occluder));
+  stats.triangles = occluder.triangles.size();
 
   // 3. Stored texels: r0 along each texel direction.
   const std::uint32_t size = settings.faceSize;

@@ -1,9 +1,9 @@
 #include <aof/eval.h>
 #include <aof/kernel_math.h>
 
+#include <aof/parallel.h>
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include <glm/geometric.hpp>
 
@@ -33,22 +33,15 @@ EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const F
   EvalReport report;
   report.rays = rays;
   report.points.resize(receivers.size());
-  const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> workers;
-  for (unsigned w = 0; w < threads; ++w) {
-    workers.emplace_back([&, w] {
-      for (std::size_t i = w; i < receivers.size(); i += threads) {
-        const ReceiverPoint& r = receivers[i];
-        const std::uint64_t pointSeed = seed * 0x9E3779B97F4A7C15ull + i;  // independent of threading
-        PointEvaluation& e = report.points[i];
-        e.reference = occluder.ambientOcclusion(r.position, r.normal, rays, pointSeed);
-        const SolidAngle exact = occluder.solidAngle(r.position, 4 * rays, pointSeed ^ 0x5851F42D4C957F2Dull);
-        e.capModel = exact.Omega > 0 ? mathd::aofAcap(exact.Omega, glm::dot(r.normal, exact.Upsilon)) : 0.0;
-        e.field = field.occlusion(r.position, r.normal);
-      }
-    });
-  }
-  for (auto& worker : workers) worker.join();
+  parallelFor(receivers.size(), [&](std::size_t i) {
+    const ReceiverPoint& r = receivers[i];
+    const std::uint64_t pointSeed = seed * 0x9E3779B97F4A7C15ull + i;  // independent of threading
+    PointEvaluation& e = report.points[i];
+    e.reference = occluder.ambientOcclusion(r.position, r.normal, rays, pointSeed);
+    const SolidAngle exact = occluder.solidAngle(r.position, 4 * rays, pointSeed ^ 0x5851F42D4C957F2Dull);
+    e.capModel = exact.Omega > 0 ? mathd::aofAcap(exact.Omega, glm::dot(r.normal, exact.Upsilon)) : 0.0;
+    e.field = field.occlusion(r.position, r.normal);
+  });
   summarise(report);
   return report;
 }

@@ -61,7 +61,8 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointWorld, const glm::dvec3& 
   float values[7];
   sample(r > 0.0f ? x : glm::vec3(0.0f, 0.0f, 1.0f), values);
   const glm::vec3 n(normal);
-  return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6], field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z);
+  return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
+                                  field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z);
 }
 
 }  // namespace aof

@@ -35,8 +35,8 @@ bool runQhull(const std::vector<glm::dvec3>& points, HullWithVolume& result) {
   qhT* qh = &context;
   qh_zero(qh, errorStream);
   char options[] = "qhull Qt";
-  const int exitCode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coordinates.data(),
-                                    False, options, nullptr, errorStream);
+  const int exitCode =
+      qh_new_qhull(qh, 3, static_cast<int>(points.size()), coordinates.data(), False, options, nullptr, errorStream);
   bool ok = exitCode == 0;
   if (ok) {
     glm::dvec3 interior(0.0);
@@ -60,7 +60,8 @@ bool runQhull(const std::vector<glm::dvec3>& points, HullWithVolume& result) {
         ++corners;
       }
       if (corners == 3) {
-        const double tetra = std::fabs(glm::dot(corner[0] - interior, glm::cross(corner[1] - interior, corner[2] - interior))) / 6.0;
+        const double tetra =
+            std::fabs(glm::dot(corner[0] - interior, glm::cross(corner[1] - interior, corner[2] - interior))) / 6.0;
         volume += tetra;
         moment += tetra * (interior + corner[0] + corner[1] + corner[2]) / 4.0;
       }

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <iterator>
 
-#include <glm/gtc/packing.hpp>
 #include <xxhash.h>
+#include <glm/gtc/packing.hpp>
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the field format is little-endian");
 
@@ -77,6 +77,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   out.put<std::uint32_t>(field.meshTriangles);
   out.put<std::uint64_t>(field.meshHash);
   out.put<std::uint64_t>(payloadBytesFor(field.faceSize, format));
+  out.put<std::uint32_t>(field.bake.simplifyTriangles);
   out.data.resize(kFieldHeaderBytes, 0);  // reserved, zero
   auto putValue = [&](float value, const char* what, std::size_t index) {
     if (format == PayloadFormat::Float16) {
@@ -97,13 +98,15 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
 Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& name, PayloadFormat* formatOut) {
   const std::size_t minimum = kFieldHeaderBytes + kChecksumBytes;
   if (bytes.size() < minimum)
-    fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; header and checksum need ", minimum, ")");
+    fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; header and checksum need ", minimum,
+         ")");
   if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     fail(ErrorKind::Input, name, ": not an aofield file (bad magic)");
   ByteReader in(bytes, sizeof kMagic);
   const auto version = in.get<std::uint32_t>();
   if (version != kFieldFormatVersion)
-    fail(ErrorKind::Input, name, ": unsupported field format version ", version, " (this build reads ", kFieldFormatVersion, ")");
+    fail(ErrorKind::Input, name, ": unsupported field format version ", version, " (this build reads ",
+         kFieldFormatVersion, ")");
   const auto headerBytes = in.get<std::uint32_t>();
   if (headerBytes != kFieldHeaderBytes)
     fail(ErrorKind::Input, name, ": header size ", headerBytes, " (expected ", kFieldHeaderBytes, ")");
@@ -130,20 +133,24 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   field.meshTriangles = in.get<std::uint32_t>();
   field.meshHash = in.get<std::uint64_t>();
   const auto payloadBytes = in.get<std::uint64_t>();
+  field.bake.simplifyTriangles = in.get<std::uint32_t>();
   const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format);
   if (payloadBytes != expectedPayload)
-    fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (", expectedPayload, ")");
+    fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",
+         expectedPayload, ")");
   const std::uint64_t expectedSize = kFieldHeaderBytes + expectedPayload + kChecksumBytes;
   if (bytes.size() != expectedSize)
-    fail(ErrorKind::Input, name, bytes.size() < expectedSize ? ": truncated field file (" : ": trailing bytes in field file (",
-         bytes.size(), " bytes, expected ", expectedSize, ")");
+    fail(ErrorKind::Input, name,
+         bytes.size() < expectedSize ? ": truncated field file (" : ": trailing bytes in field file (", bytes.size(),
+         " bytes, expected ", expectedSize, ")");
   std::uint64_t storedChecksum;
   std::memcpy(&storedChecksum, bytes.data() + bytes.size() - kChecksumBytes, kChecksumBytes);
   if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)
     fail(ErrorKind::Input, name, ": checksum mismatch (file corrupted)");
   // Header values a writer of this format could not have produced.
-  const bool frameOk = std::isfinite(field.centre.x) && std::isfinite(field.centre.y) && std::isfinite(field.centre.z) &&
-                       std::isfinite(field.boundingRadius) && field.boundingRadius > 0.0;
+  const bool frameOk = std::isfinite(field.centre.x) && std::isfinite(field.centre.y) &&
+                       std::isfinite(field.centre.z) && std::isfinite(field.boundingRadius) &&
+                       field.boundingRadius > 0.0;
   if (!frameOk) fail(ErrorKind::Input, name, ": invalid field frame (centre or bounding radius)");
   if (!(field.rFar > 0.0f && field.rFar <= 1e4f && field.rNear >= 0.0f && field.rNear <= field.rFar))
     fail(ErrorKind::Input, name, ": invalid radii r_near ", field.rNear, ", r_far ", field.rFar);
@@ -164,7 +171,8 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   }
   for (std::size_t i = 0; i < field.C0.size(); ++i) {
     field.C0[i] = getValue();
-    if (!std::isfinite(field.C0[i])) fail(ErrorKind::Input, name, ": invalid payload value C0[", i, "] = ", field.C0[i]);
+    if (!std::isfinite(field.C0[i]))
+      fail(ErrorKind::Input, name, ": invalid payload value C0[", i, "] = ", field.C0[i]);
   }
   if (formatOut) *formatOut = format;
   return field;
@@ -179,7 +187,8 @@ Field readField(const std::string& path, PayloadFormat* format) {
   std::error_code error;
   const auto size = std::filesystem::file_size(path, error);
   if (error) fail(ErrorKind::Input, path, ": cannot read field file (", error.message(), ")");
-  const std::uint64_t largest = kFieldHeaderBytes + payloadBytesFor(kMaxFieldFaceSize, PayloadFormat::Float32) + kChecksumBytes;
+  const std::uint64_t largest =
+      kFieldHeaderBytes + payloadBytesFor(kMaxFieldFaceSize, PayloadFormat::Float32) + kChecksumBytes;
   if (size > largest) fail(ErrorKind::Input, path, ": ", size, " bytes is larger than any valid field file");
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes(size);

@@ -31,7 +31,8 @@ RayTracedOccluder::RayTracedOccluder(const Mesh& mesh) : scene_(std::make_unique
   offset_ = 0.5 * (low + high);
   radius_ = std::max(0.5 * glm::length(high - low), 1e-300);
   scene_->device = rtcNewDevice("threads=1");
-  if (!scene_->device) fail(ErrorKind::Device, "Embree: cannot create a device (error ", rtcGetDeviceError(nullptr), ")");
+  if (!scene_->device)
+    fail(ErrorKind::Device, "Embree: cannot create a device (error ", rtcGetDeviceError(nullptr), ")");
   scene_->scene = rtcNewScene(scene_->device);
   rtcSetSceneFlags(scene_->scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_->scene, RTC_BUILD_QUALITY_HIGH);
@@ -52,7 +53,8 @@ RayTracedOccluder::RayTracedOccluder(const Mesh& mesh) : scene_(std::make_unique
   rtcAttachGeometry(scene_->scene, geometry);
   rtcReleaseGeometry(geometry);
   rtcCommitScene(scene_->scene);
-  if (rtcGetDeviceError(scene_->device) != RTC_ERROR_NONE) fail(ErrorKind::Device, mesh.source, ": Embree scene build failed");
+  if (rtcGetDeviceError(scene_->device) != RTC_ERROR_NONE)
+    fail(ErrorKind::Device, mesh.source, ": Embree scene build failed");
 }
 
 RayTracedOccluder::~RayTracedOccluder() = default;
@@ -78,13 +80,16 @@ bool RayTracedOccluder::occluded(const glm::dvec3& origin, const glm::dvec3& dir
   return ray.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
 }
 
-double RayTracedOccluder::ambientOcclusion(const glm::dvec3& point, const glm::dvec3& normal, int rays, std::uint64_t seed) const {
+double RayTracedOccluder::ambientOcclusion(const glm::dvec3& point, const glm::dvec3& normal, int rays,
+                                           std::uint64_t seed) const {
   return cosineCoverage(normal, rays, seed, [&](const glm::dvec3& direction) { return occluded(point, direction); });
 }
 
 SolidAngle RayTracedOccluder::solidAngle(const glm::dvec3& point, int rays, std::uint64_t seed) const {
   SolidAngle result;
-  sphereCoverage(rays, seed, [&](const glm::dvec3& direction) { return occluded(point, direction); }, result.Omega, result.Upsilon);
+  sphereCoverage(
+      rays, seed, [&](const glm::dvec3& direction) { return occluded(point, direction); }, result.Omega,
+      result.Upsilon);
   return result;
 }
 

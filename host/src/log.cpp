@@ -11,9 +11,7 @@ std::atomic<bool> quietFlag{false};
 void setQuiet(bool quiet) { quietFlag = quiet; }
 bool isQuiet() { return quietFlag; }
 
-void logWarning(const std::string& message) {
-  std::fprintf(stderr, "aof: warning: %s\n", message.c_str());
-}
+void logWarning(const std::string& message) { std::fprintf(stderr, "aof: warning: %s\n", message.c_str()); }
 
 void logInfo(const std::string& message) {
   if (!quietFlag) std::fprintf(stderr, "%s\n", message.c_str());

@@ -5,6 +5,8 @@
 #include <aof/log.h>
 #include <aof/mesh.h>
 
+// OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized in code inlined here.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
@@ -40,11 +42,10 @@ bool parseUnsigned(const std::string& token, std::uint64_t& value) {
   return true;
 }
 
-void checkDeclared(const std::string& path, const char* what, std::uint64_t count,
-                   std::uint64_t minBytesEach, std::uint64_t available) {
+void checkDeclared(const std::string& path, const char* what, std::uint64_t count, std::uint64_t minBytesEach,
+                   std::uint64_t available) {
   if (count > kMaxElements || count * minBytesEach > available)
-    fail(ErrorKind::Input, path, ": declares ", count, " ", what, " but the file holds only ",
-         available, " bytes");
+    fail(ErrorKind::Input, path, ": declares ", count, " ", what, " but the file holds only ", available, " bytes");
 }
 
 // OBJ has no declared counts: scan it once for what OpenMesh would silently drop.
@@ -63,8 +64,8 @@ std::uint64_t prescanObj(const std::string& path) {
       for (double& c : xyz) {
         std::string token;
         char* end = nullptr;
-        if (!(fields >> token) || (c = std::strtod(token.c_str(), &end), *end != '\0') ||
-            !std::isfinite(c) || std::fabs(c) > 1e30)
+        if (!(fields >> token) || (c = std::strtod(token.c_str(), &end), *end != '\0') || !std::isfinite(c) ||
+            std::fabs(c) > 1e30)
           fail(ErrorKind::Input, path, ":", lineNumber, ": vertex has a missing or non-finite coordinate");
       }
       ++vertices;
@@ -79,22 +80,21 @@ std::uint64_t prescanObj(const std::string& path) {
           fail(ErrorKind::Input, path, ":", lineNumber, ": bad vertex index '", token, "'");
         const long long absolute = index > 0 ? index : static_cast<long long>(vertices) + 1 + index;
         if (absolute < 1)
-          fail(ErrorKind::Input, path, ":", lineNumber, ": vertex index ", index, " out of range (",
-               vertices, " vertices so far)");
+          fail(ErrorKind::Input, path, ":", lineNumber, ": vertex index ", index, " out of range (", vertices,
+               " vertices so far)");
         if (absolute > maxIndex) {
           maxIndex = absolute;
           maxIndexLine = lineNumber;
         }
         ++corners;
       }
-      if (corners < 3)
-        fail(ErrorKind::Input, path, ":", lineNumber, ": face with ", corners, " vertices");
+      if (corners < 3) fail(ErrorKind::Input, path, ":", lineNumber, ": face with ", corners, " vertices");
       triangles += corners - 2;
     }
   }
   if (maxIndex > static_cast<std::int64_t>(vertices))
-    fail(ErrorKind::Input, path, ":", maxIndexLine, ": vertex index ", maxIndex, " out of range (",
-         vertices, " vertices)");
+    fail(ErrorKind::Input, path, ":", maxIndexLine, ": vertex index ", maxIndex, " out of range (", vertices,
+         " vertices)");
   if (triangles == 0) fail(ErrorKind::Input, path, ": no faces");
   return triangles;
 }
@@ -129,8 +129,8 @@ void prescanOff(const std::string& path, std::uint64_t fileSize) {
 
 std::uint64_t plyTypeSize(const std::string& type) {
   static const std::pair<const char*, std::uint64_t> sizes[] = {
-      {"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},   {"ushort", 2},
-      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},   {"uint32", 4},
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
       {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (const auto& [name, size] : sizes)
     if (type == name) return size;
@@ -246,8 +246,7 @@ Mesh readWithOpenMesh(const std::string& path, std::uint64_t expectedTriangles) 
   }
   if (!ok) {
     const std::string detail = errors.firstLine();
-    fail(ErrorKind::Input, path, ": cannot read mesh", detail.empty() ? "" : " (", detail,
-         detail.empty() ? "" : ")");
+    fail(ErrorKind::Input, path, ": cannot read mesh", detail.empty() ? "" : " (", detail, detail.empty() ? "" : ")");
   }
   Mesh mesh;
   mesh.source = path;

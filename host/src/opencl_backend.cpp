@@ -86,7 +86,8 @@ class OpenClBackend final : public BakeBackend {
     std::vector<AofCoverage> result(count);
     try {
       cl::Buffer pointBuffer = upload(runtime_.context, pointsF);
-      cl::Buffer coverageBuffer(runtime_.context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
+      cl::Buffer coverageBuffer(runtime_.context, CL_MEM_WRITE_ONLY,
+                                std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
       coverageKernel_.setArg(0, triangles_);
       coverageKernel_.setArg(1, triangleCount_);
       coverageKernel_.setArg(2, static_cast<cl_uint>(closedSurface_ && outsideHull));
@@ -97,8 +98,8 @@ class OpenClBackend final : public BakeBackend {
       coverageKernel_.setArg(7, coverageBuffer);
       for (std::size_t offset = 0; offset < count; offset += kPointsPerLaunch) {
         const std::size_t launch = std::min(kPointsPerLaunch, count - offset);
-        runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset), cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
-                                            cl::NDRange(AOF_LOCAL_SIZE));
+        runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
+                                            cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)), cl::NDRange(AOF_LOCAL_SIZE));
         runtime_.queue.finish();
         if (pointsDone) pointsDone(launch);
       }
@@ -132,7 +133,8 @@ class OpenClBackend final : public BakeBackend {
       cl::Buffer weightBuffer = upload(runtime_.context, weights);
       cl::Buffer pointBuffer = upload(runtime_.context, points);
       cl::Buffer coverageBuffer = upload(runtime_.context, coverage);
-      cl::Buffer fitBuffer(runtime_.context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
+      cl::Buffer fitBuffer(runtime_.context, CL_MEM_WRITE_ONLY,
+                           std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
       fitKernel_.setArg(0, taskBuffer);
       fitKernel_.setArg(1, static_cast<cl_uint>(taskCount));
       fitKernel_.setArg(2, indexBuffer);

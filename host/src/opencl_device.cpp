@@ -91,7 +91,8 @@ FoundDevice findDevice(const std::string& requested) {
   for (const auto& d : devices)
     if (lower(d.description.platform + ": " + d.description.name).find(wanted) != std::string::npos) return d;
   std::ostringstream available;
-  for (const auto& d : devices) available << (available.tellp() > 0 ? "; " : "") << d.description.platform << ": " << d.description.name;
+  for (const auto& d : devices)
+    available << (available.tellp() > 0 ? "; " : "") << d.description.platform << ": " << d.description.name;
   fail(ErrorKind::Device, "no OpenCL device matches '", spec, "' (available: ", available.str(), ")");
 }
 
@@ -118,25 +119,29 @@ const char* openClErrorName(int code) {
 #define AOF_CL_ERROR(name) \
   case name:               \
     return #name;
-    AOF_CL_ERROR(CL_DEVICE_NOT_FOUND) AOF_CL_ERROR(CL_DEVICE_NOT_AVAILABLE) AOF_CL_ERROR(CL_COMPILER_NOT_AVAILABLE)
-    AOF_CL_ERROR(CL_MEM_OBJECT_ALLOCATION_FAILURE) AOF_CL_ERROR(CL_OUT_OF_RESOURCES) AOF_CL_ERROR(CL_OUT_OF_HOST_MEMORY)
-    AOF_CL_ERROR(CL_BUILD_PROGRAM_FAILURE) AOF_CL_ERROR(CL_INVALID_VALUE) AOF_CL_ERROR(CL_INVALID_DEVICE)
-    AOF_CL_ERROR(CL_INVALID_CONTEXT) AOF_CL_ERROR(CL_INVALID_COMMAND_QUEUE) AOF_CL_ERROR(CL_INVALID_MEM_OBJECT)
-    AOF_CL_ERROR(CL_INVALID_BUILD_OPTIONS) AOF_CL_ERROR(CL_INVALID_PROGRAM) AOF_CL_ERROR(CL_INVALID_PROGRAM_EXECUTABLE)
-    AOF_CL_ERROR(CL_INVALID_KERNEL_NAME) AOF_CL_ERROR(CL_INVALID_KERNEL) AOF_CL_ERROR(CL_INVALID_ARG_INDEX)
-    AOF_CL_ERROR(CL_INVALID_ARG_VALUE) AOF_CL_ERROR(CL_INVALID_ARG_SIZE) AOF_CL_ERROR(CL_INVALID_KERNEL_ARGS)
-    AOF_CL_ERROR(CL_INVALID_WORK_DIMENSION) AOF_CL_ERROR(CL_INVALID_WORK_GROUP_SIZE)
-    AOF_CL_ERROR(CL_INVALID_WORK_ITEM_SIZE) AOF_CL_ERROR(CL_INVALID_GLOBAL_OFFSET) AOF_CL_ERROR(CL_INVALID_BUFFER_SIZE)
-    AOF_CL_ERROR(CL_INVALID_GLOBAL_WORK_SIZE) AOF_CL_ERROR(CL_INVALID_OPERATION) AOF_CL_ERROR(CL_INVALID_PLATFORM)
-    AOF_CL_ERROR(CL_MAP_FAILURE) AOF_CL_ERROR(CL_EXEC_STATUS_ERROR_FOR_EVENTS_IN_WAIT_LIST)
+    AOF_CL_ERROR(CL_DEVICE_NOT_FOUND)
+    AOF_CL_ERROR(CL_DEVICE_NOT_AVAILABLE) AOF_CL_ERROR(CL_COMPILER_NOT_AVAILABLE) AOF_CL_ERROR(
+        CL_MEM_OBJECT_ALLOCATION_FAILURE) AOF_CL_ERROR(CL_OUT_OF_RESOURCES) AOF_CL_ERROR(CL_OUT_OF_HOST_MEMORY)
+        AOF_CL_ERROR(CL_BUILD_PROGRAM_FAILURE) AOF_CL_ERROR(CL_INVALID_VALUE) AOF_CL_ERROR(CL_INVALID_DEVICE)
+            AOF_CL_ERROR(CL_INVALID_CONTEXT) AOF_CL_ERROR(CL_INVALID_COMMAND_QUEUE) AOF_CL_ERROR(CL_INVALID_MEM_OBJECT)
+                AOF_CL_ERROR(CL_INVALID_BUILD_OPTIONS) AOF_CL_ERROR(CL_INVALID_PROGRAM)
+                    AOF_CL_ERROR(CL_INVALID_PROGRAM_EXECUTABLE) AOF_CL_ERROR(CL_INVALID_KERNEL_NAME)
+                        AOF_CL_ERROR(CL_INVALID_KERNEL) AOF_CL_ERROR(CL_INVALID_ARG_INDEX)
+                            AOF_CL_ERROR(CL_INVALID_ARG_VALUE) AOF_CL_ERROR(CL_INVALID_ARG_SIZE)
+                                AOF_CL_ERROR(CL_INVALID_KERNEL_ARGS) AOF_CL_ERROR(CL_INVALID_WORK_DIMENSION)
+                                    AOF_CL_ERROR(CL_INVALID_WORK_GROUP_SIZE) AOF_CL_ERROR(CL_INVALID_WORK_ITEM_SIZE)
+                                        AOF_CL_ERROR(CL_INVALID_GLOBAL_OFFSET) AOF_CL_ERROR(CL_INVALID_BUFFER_SIZE)
+                                            AOF_CL_ERROR(CL_INVALID_GLOBAL_WORK_SIZE) AOF_CL_ERROR(CL_INVALID_OPERATION)
+                                                AOF_CL_ERROR(CL_INVALID_PLATFORM) AOF_CL_ERROR(CL_MAP_FAILURE)
+                                                    AOF_CL_ERROR(CL_EXEC_STATUS_ERROR_FOR_EVENTS_IN_WAIT_LIST)
 #undef AOF_CL_ERROR
-    default:
-      return "unknown OpenCL error";
+                                                        default : return "unknown OpenCL error";
   }
 }
 
 void rethrowOpenCl(const cl::Error& error, const std::string& deviceName) {
-  fail(ErrorKind::Device, deviceName, ": ", error.what(), " failed: ", openClErrorName(error.err()), " (", error.err(), ")");
+  fail(ErrorKind::Device, deviceName, ": ", error.what(), " failed: ", openClErrorName(error.err()), " (", error.err(),
+       ")");
 }
 
 std::vector<DeviceDescription> listOpenClDevices() {

@@ -21,7 +21,8 @@ ReceiverPoint makePoint(const glm::dvec3& position, const glm::dvec3& normal) {
   ReceiverPoint p;
   p.position = position;
   p.normal = normal;
-  p.text = {format(position.x), format(position.y), format(position.z), format(normal.x), format(normal.y), format(normal.z)};
+  p.text = {format(position.x), format(position.y), format(position.z),
+            format(normal.x),   format(normal.y),   format(normal.z)};
   return p;
 }
 
@@ -52,7 +53,8 @@ std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::siz
     for (const auto& p : mesh.positions) lowest = std::min(lowest, p.y);
     const double height = lowest - 0.02 * R;
     for (std::size_t i = 0; i < count; ++i) {
-      const double x = frame.centre.x + R * (3.0 * uniform(random) - 1.5), z = frame.centre.z + R * (3.0 * uniform(random) - 1.5);
+      const double x = frame.centre.x + R * (3.0 * uniform(random) - 1.5),
+                   z = frame.centre.z + R * (3.0 * uniform(random) - 1.5);
       points.push_back(makePoint({x, height, z}, {0.0, 1.0, 0.0}));
     }
   } else {
@@ -67,7 +69,8 @@ std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::siz
 
 void writePointsCsv(const std::string& path, const std::vector<ReceiverPoint>& points) {
   std::string text = std::string(kPointsCsvHeader) + "\n";
-  for (const auto& p : points) text += p.text[0] + "," + p.text[1] + "," + p.text[2] + "," + p.text[3] + "," + p.text[4] + "," + p.text[5] + "\n";
+  for (const auto& p : points)
+    text += p.text[0] + "," + p.text[1] + "," + p.text[2] + "," + p.text[3] + "," + p.text[4] + "," + p.text[5] + "\n";
   writeFileAtomically(path, text);
 }
 

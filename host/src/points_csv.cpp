@@ -24,7 +24,8 @@ std::string trim(const std::string& text) {
 PointsCsvReader::PointsCsvReader(const std::string& path) : path_(path), in_(path) {
   if (!in_) fail(ErrorKind::Input, path, ": cannot open points file");
   std::string header;
-  if (!std::getline(in_, header)) fail(ErrorKind::Input, path, ": empty points file (expected header ", kPointsCsvHeader, ")");
+  if (!std::getline(in_, header))
+    fail(ErrorKind::Input, path, ": empty points file (expected header ", kPointsCsvHeader, ")");
   ++line_;
   std::string compact;
   for (char c : header)
@@ -38,7 +39,8 @@ bool PointsCsvReader::next(ReceiverPoint& point) {
   std::string row;
   while (std::getline(in_, row)) {
     ++line_;
-    if (row.size() > kMaxLineBytes) fail(ErrorKind::Input, path_, ":", line_, ": line longer than ", kMaxLineBytes, " bytes");
+    if (row.size() > kMaxLineBytes)
+      fail(ErrorKind::Input, path_, ":", line_, ": line longer than ", kMaxLineBytes, " bytes");
     if (trim(row).empty()) continue;
     std::stringstream fields(row);
     std::string field;
@@ -51,16 +53,17 @@ bool PointsCsvReader::next(ReceiverPoint& point) {
       values[count] = std::strtod(text.c_str(), &end);
       if (text.empty() || *end != '\0')
         fail(ErrorKind::Input, path_, ":", line_, ": field ", count + 1, " '", text.substr(0, 40), "' is not a number");
-      if (!std::isfinite(values[count])) fail(ErrorKind::Input, path_, ":", line_, ": field ", count + 1, " is not finite");
+      if (!std::isfinite(values[count]))
+        fail(ErrorKind::Input, path_, ":", line_, ": field ", count + 1, " is not finite");
       point.text[count] = text;
       ++count;
     }
-    if (count != 6) fail(ErrorKind::Input, path_, ":", line_, ": ", count, " fields, expected 6 (", kPointsCsvHeader, ")");
+    if (count != 6)
+      fail(ErrorKind::Input, path_, ":", line_, ": ", count, " fields, expected 6 (", kPointsCsvHeader, ")");
     point.position = {values[0], values[1], values[2]};
     const glm::dvec3 normal(values[3], values[4], values[5]);
     const double length = glm::length(normal);
-    if (!(length > 1e-12) || !std::isfinite(length))
-      fail(ErrorKind::Input, path_, ":", line_, ": zero-length normal");
+    if (!(length > 1e-12) || !std::isfinite(length)) fail(ErrorKind::Input, path_, ":", line_, ": zero-length normal");
     point.normal = normal / length;
     return true;
   }

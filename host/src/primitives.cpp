@@ -1,8 +1,8 @@
 #include <aof/error.h>
 #include <aof/mesh.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -33,8 +33,8 @@ void parseSpec(const std::string& spec, std::string& name, std::map<std::string,
   }
 }
 
-double option(const std::string& spec, std::map<std::string, double>& options,
-              const std::string& key, double fallback, double low, double high) {
+double option(const std::string& spec, std::map<std::string, double>& options, const std::string& key, double fallback,
+              double low, double high) {
   auto found = options.find(key);
   if (found == options.end()) return fallback;
   const double value = found->second;
@@ -47,12 +47,11 @@ double option(const std::string& spec, std::map<std::string, double>& options,
 Mesh icosphere(int subdivisions) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   Mesh mesh;
-  mesh.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  mesh.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  mesh.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  mesh.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                    {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (auto& p : mesh.positions) p = glm::normalize(p);
   for (int level = 0; level < subdivisions; ++level) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoints;
@@ -68,8 +67,7 @@ Mesh icosphere(int subdivisions) {
     std::vector<std::array<std::uint32_t, 3>> next;
     next.reserve(mesh.triangles.size() * 4);
     for (const auto& tri : mesh.triangles) {
-      const auto ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]),
-                 ca = midpoint(tri[2], tri[0]);
+      const auto ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
       next.push_back({tri[0], ab, ca});
       next.push_back({tri[1], bc, ab});
       next.push_back({tri[2], ca, bc});
@@ -137,8 +135,7 @@ Mesh makeBuiltinMesh(const std::string& spec) {
   } else {
     fail(ErrorKind::Usage, spec, ": unknown built-in mesh '", name, "' (sphere, torus, box)");
   }
-  if (!options.empty())
-    fail(ErrorKind::Usage, spec, ": unknown option '", options.begin()->first, "' for ", name);
+  if (!options.empty()) fail(ErrorKind::Usage, spec, ": unknown option '", options.begin()->first, "' for ", name);
   mesh.source = spec;
   return mesh;
 }

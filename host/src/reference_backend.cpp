@@ -5,6 +5,7 @@
 
 #include <aof/bake.h>
 #include <aof/kernel_math.h>
+#include <aof/parallel.h>
 
 #include <algorithm>
 #include <memory>
@@ -28,23 +29,16 @@ class ReferenceBackend final : public BakeBackend {
                        const std::function<void(std::uint64_t)>& pointsDone) override {
     const std::size_t count = points.size() / 4;
     coverage.assign(4 * count, 0.0);
-    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    std::vector<std::thread> workers;
-    for (unsigned w = 0; w < threads; ++w) {
-      workers.emplace_back([&, w] {
-        for (std::size_t i = w; i < count; i += threads) {
-          const glm::dvec3 origin(points[4 * i], points[4 * i + 1], points[4 * i + 2]);
-          double sum[4] = {0, 0, 0, 0};
-          for (std::size_t t = 0; t < table_.solidAngle.size(); ++t) {
-            if (!bvh_->occluded(origin, table_.centreDirection[t])) continue;
-            sum[0] += table_.solidAngle[t];
-            for (int k = 0; k < 3; ++k) sum[1 + k] += table_.solidAngle[t] * table_.meanDirection[t][k];
-          }
-          std::copy(sum, sum + 4, coverage.begin() + 4 * i);
-        }
-      });
-    }
-    for (auto& worker : workers) worker.join();
+    parallelFor(count, [&](std::size_t i) {
+      const glm::dvec3 origin(points[4 * i], points[4 * i + 1], points[4 * i + 2]);
+      double sum[4] = {0, 0, 0, 0};
+      for (std::size_t t = 0; t < table_.solidAngle.size(); ++t) {
+        if (!bvh_->occluded(origin, table_.centreDirection[t])) continue;
+        sum[0] += table_.solidAngle[t];
+        for (int k = 0; k < 3; ++k) sum[1 + k] += table_.solidAngle[t] * table_.meanDirection[t][k];
+      }
+      std::copy(sum, sum + 4, coverage.begin() + 4 * i);
+    });
     if (pointsDone) pointsDone(count);
   }
 
@@ -54,11 +48,10 @@ class ReferenceBackend final : public BakeBackend {
       const auto& task = problem.tasks[i];
       double model[6];
       TexelModel& out = models[i];
-      out.flags = mathd::aofFitTexel(task.rMin, task.rMax, model, &out.omegaRms,
-                                     problem.fineIndex.data() + task.neighbourBegin,
-                                     problem.fineWeight.data() + task.neighbourBegin,
-                                     task.neighbourEnd - task.neighbourBegin, problem.radialCount,
-                                     problem.points->data(), problem.coverage->data());
+      out.flags =
+          mathd::aofFitTexel(task.rMin, task.rMax, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
+                             problem.fineWeight.data() + task.neighbourBegin, task.neighbourEnd - task.neighbourBegin,
+                             problem.radialCount, problem.points->data(), problem.coverage->data());
       out.a = model[0];
       out.b = model[1];
       out.c = model[2];

@@ -19,7 +19,8 @@ using Json = nlohmann::json;
 // Reads typed values from a JSON object, naming the key path in every error.
 class Reader {
  public:
-  Reader(const Json& node, std::string path, std::string file) : node_(node), path_(std::move(path)), file_(std::move(file)) {}
+  Reader(const Json& node, std::string path, std::string file)
+      : node_(node), path_(std::move(path)), file_(std::move(file)) {}
 
   [[noreturn]] void error(const std::string& key, const std::string& what) const {
     fail(ErrorKind::Input, file_, ": ", key.empty() ? path_ : join(key), ": ", what);
@@ -34,7 +35,8 @@ class Reader {
     const Json& value = node_.at(key);
     if (!value.is_number()) error(key, "expected a number");
     const double x = value.get<double>();
-    if (!(x >= low && x <= high)) error(key, "value " + std::to_string(x) + " outside [" + format(low) + ", " + format(high) + "]");
+    if (!(x >= low && x <= high))
+      error(key, "value " + std::to_string(x) + " outside [" + format(low) + ", " + format(high) + "]");
     return x;
   }
   bool boolean(const std::string& key, bool fallback) const {
@@ -43,7 +45,8 @@ class Reader {
     return node_.at(key).get<bool>();
   }
   std::string text(const std::string& key) const {
-    if (!has(key) || !node_.at(key).is_string() || node_.at(key).get<std::string>().empty()) error(key, "expected a non-empty string");
+    if (!has(key) || !node_.at(key).is_string() || node_.at(key).get<std::string>().empty())
+      error(key, "expected a non-empty string");
     return node_.at(key).get<std::string>();
   }
   glm::dvec3 vector(const std::string& key, const glm::dvec3& fallback, double limit = 1e7) const {
@@ -102,7 +105,8 @@ std::string resolvePath(const std::string& base, const std::string& path) {
 }
 
 SceneObject readObject(const Reader& r, const std::string& scenePath) {
-  r.onlyKeys({"name", "mesh", "translation", "rotation", "scale", "casts", "receives", "colour", "field", "bake", "restOn"});
+  r.onlyKeys(
+      {"name", "mesh", "translation", "rotation", "scale", "casts", "receives", "colour", "field", "bake", "restOn"});
   SceneObject o;
   o.name = r.has("name") ? r.text("name") : r.path();
   o.mesh = resolvePath(scenePath, r.text("mesh"));
@@ -153,7 +157,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
     scene.up = camera.vector("up", scene.up);
     scene.fovYDegrees = camera.number("fovY", scene.fovYDegrees, 1, 170);
     if (!(glm::length(scene.eye - scene.target) > 0)) camera.error("target", "equals the eye");
-    if (!(glm::length(glm::cross(scene.eye - scene.target, scene.up)) > 1e-9)) camera.error("up", "parallel to the view direction");
+    if (!(glm::length(glm::cross(scene.eye - scene.target, scene.up)) > 1e-9))
+      camera.error("up", "parallel to the view direction");
   }
   scene.ambient = r.colour("ambient", scene.ambient);
   scene.background = r.colour("background", scene.background);
@@ -225,7 +230,8 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
     if (!object.restOn.empty()) {
       double top = scene.groundHeight;
       for (std::size_t j = 0; j < i; ++j)
-        if (prepared.scene.objects[j].name == object.restOn) top = verticalExtent(prepared.scene.objects[j], prepared.meshes[j]).second;
+        if (prepared.scene.objects[j].name == object.restOn)
+          top = verticalExtent(prepared.scene.objects[j], prepared.meshes[j]).second;
       object.translation.y += top - verticalExtent(object, prepared.meshes.back()).first;
     }
     std::optional<FieldEvaluator> field;
@@ -233,8 +239,8 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
       if (!object.fieldPath.empty()) {
         field.emplace(readField(object.fieldPath));
         if (field->field().meshHash != meshHash(prepared.meshes.back()))
-          fail(ErrorKind::Input, scene.path, ": objects[", i, "].field: ", object.fieldPath, " was baked from another mesh than ",
-               object.mesh);
+          fail(ErrorKind::Input, scene.path, ": objects[", i, "].field: ", object.fieldPath,
+               " was baked from another mesh than ", object.mesh);
       } else {
         if (!backend) backend = makeOpenClBackend(device);
         field.emplace(bakeField(prepared.meshes.back(), object.bake, *backend, nullptr, progress));
@@ -245,7 +251,8 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
   return prepared;
 }
 
-float sceneOcclusion(const PreparedScene& prepared, const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver) {
+float sceneOcclusion(const PreparedScene& prepared, const glm::dvec3& pointWorld, const glm::dvec3& normalWorld,
+                     int receiver) {
   float visibility = 1.0f;
   for (std::size_t k = 0; k < prepared.scene.objects.size(); ++k) {
     if (static_cast<int>(k) == receiver || !prepared.fields[k]) continue;

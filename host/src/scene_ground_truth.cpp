@@ -1,4 +1,5 @@
 #include <aof/ground_truth.h>
+#include <aof/kernel_math.h>
 #include <aof/scene.h>
 
 #include <cmath>
@@ -9,17 +10,20 @@ namespace aof {
 
 SceneGroundTruth::SceneGroundTruth(const PreparedScene& prepared) : prepared_(prepared) {
   for (std::size_t i = 0; i < prepared.scene.objects.size(); ++i)
-    occluders_.push_back(prepared.scene.objects[i].casts ? std::make_unique<RayTracedOccluder>(prepared.meshes[i]) : nullptr);
+    occluders_.push_back(prepared.scene.objects[i].casts ? std::make_unique<RayTracedOccluder>(prepared.meshes[i])
+                                                         : nullptr);
 }
 
 SceneGroundTruth::~SceneGroundTruth() = default;
 
+bool SceneGroundTruth::hits(std::size_t k, const glm::dvec3& pointWorld, const glm::dvec3& direction) const {
+  const SceneObject& object = prepared_.scene.objects[k];
+  return occluders_[k]->occluded(object.toMesh(pointWorld), glm::inverse(object.rotation) * direction);
+}
+
 bool SceneGroundTruth::anyHit(const glm::dvec3& pointWorld, const glm::dvec3& direction, int receiver) const {
-  for (std::size_t k = 0; k < occluders_.size(); ++k) {
-    if (!occluders_[k] || static_cast<int>(k) == receiver) continue;
-    const SceneObject& object = prepared_.scene.objects[k];
-    if (occluders_[k]->occluded(object.toMesh(pointWorld), glm::inverse(object.rotation) * direction)) return true;
-  }
+  for (std::size_t k = 0; k < occluders_.size(); ++k)
+    if (occluders_[k] && static_cast<int>(k) != receiver && hits(k, pointWorld, direction)) return true;
   return false;
 }
 
@@ -29,9 +33,18 @@ double SceneGroundTruth::occlusion(const glm::dvec3& pointWorld, const glm::dvec
                         [&](const glm::dvec3& direction) { return anyHit(pointWorld, direction, receiver); });
 }
 
-void SceneGroundTruth::solidAngle(const glm::dvec3& pointWorld, int receiver, int rays, std::uint64_t seed, double& Omega,
-                                  glm::dvec3& Upsilon) const {
-  sphereCoverage(rays, seed, [&](const glm::dvec3& direction) { return anyHit(pointWorld, direction, receiver); }, Omega, Upsilon);
+double SceneGroundTruth::exactCapModel(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
+                                       std::uint64_t seed) const {
+  const glm::dvec3 n = glm::normalize(normalWorld);
+  double visibility = 1.0;
+  for (std::size_t k = 0; k < occluders_.size(); ++k) {
+    if (!occluders_[k] || static_cast<int>(k) == receiver) continue;
+    double Omega;
+    glm::dvec3 Upsilon;
+    sphereCoverage(rays, seed + k, [&](const glm::dvec3& direction) { return hits(k, pointWorld, direction); }, Omega, Upsilon);
+    if (Omega > 0) visibility *= 1.0 - mathd::aofAcap(Omega, glm::dot(n, Upsilon));
+  }
+  return 1.0 - visibility;
 }
 
 }  // namespace aof

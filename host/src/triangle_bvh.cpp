@@ -11,7 +11,8 @@ namespace aof {
 TriangleBvh::TriangleBvh(const std::vector<double>& triangles) {
   const std::uint32_t count = static_cast<std::uint32_t>(triangles.size() / 9);
   std::vector<glm::dvec3> input(3 * count);
-  for (std::uint32_t i = 0; i < 3 * count; ++i) input[i] = {triangles[3 * i], triangles[3 * i + 1], triangles[3 * i + 2]};
+  for (std::uint32_t i = 0; i < 3 * count; ++i)
+    input[i] = {triangles[3 * i], triangles[3 * i + 1], triangles[3 * i + 2]};
   centroids_.resize(count);
   order_.resize(count);
   for (std::uint32_t t = 0; t < count; ++t) {

@@ -26,8 +26,9 @@ bool makeContext(EGLDisplay display, EGLContext& context) {
   EGLint major = 0, minor = 0;
   if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) return false;
   if (!eglBindAPI(EGL_OPENGL_API)) return false;
-  const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                               EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint attributes[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
   if (context == EGL_NO_CONTEXT) {
     eglTerminate(display);
@@ -48,7 +49,8 @@ std::unique_ptr<HeadlessContext> HeadlessContext::create() {
   const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   std::vector<std::string> tried;
   EGLContext context = EGL_NO_CONTEXT;
-  if (hasExtension(clientExtensions, "EGL_EXT_platform_device") && hasExtension(clientExtensions, "EGL_EXT_device_enumeration")) {
+  if (hasExtension(clientExtensions, "EGL_EXT_platform_device") &&
+      hasExtension(clientExtensions, "EGL_EXT_device_enumeration")) {
     EGLDeviceEXT devices[16];
     EGLint count = 0;
     if (eglQueryDevicesEXT(16, devices, &count)) {

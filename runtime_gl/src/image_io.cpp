@@ -30,21 +30,24 @@ void writePng(const std::string& path, int width, int height, const std::vector<
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  for (int y = 0; y < height; ++y) png_write_row(png, const_cast<png_bytep>(&rgba[static_cast<std::size_t>(y) * width * 4]));
+  for (int y = 0; y < height; ++y)
+    png_write_row(png, const_cast<png_bytep>(&rgba[static_cast<std::size_t>(y) * width * 4]));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   writeFileAtomically(path, bytes);
 }
 
-std::vector<std::uint8_t> errorHeatMap(int width, int height, const std::vector<float>& error, const std::vector<bool>& mask,
-                                       float scale) {
+std::vector<std::uint8_t> errorHeatMap(int width, int height, const std::vector<float>& error,
+                                       const std::vector<bool>& mask, float scale) {
   // A few stops of a perceptual ramp (dark blue, teal, yellow-green, yellow), interpolated.
-  static const float stops[5][3] = {{0.05f, 0.03f, 0.25f}, {0.15f, 0.35f, 0.55f}, {0.15f, 0.65f, 0.5f}, {0.65f, 0.85f, 0.2f}, {0.99f, 0.9f, 0.15f}};
+  static const float stops[5][3] = {
+      {0.05f, 0.03f, 0.25f}, {0.15f, 0.35f, 0.55f}, {0.15f, 0.65f, 0.5f}, {0.65f, 0.85f, 0.2f}, {0.99f, 0.9f, 0.15f}};
   auto ramp = [&](float t, std::uint8_t* out) {
     t = std::min(std::max(t, 0.0f), 1.0f) * 4.0f;
     const int i = std::min(static_cast<int>(t), 3);
     const float f = t - i;
-    for (int c = 0; c < 3; ++c) out[c] = static_cast<std::uint8_t>(255.0f * ((1 - f) * stops[i][c] + f * stops[i + 1][c]));
+    for (int c = 0; c < 3; ++c)
+      out[c] = static_cast<std::uint8_t>(255.0f * ((1 - f) * stops[i][c] + f * stops[i + 1][c]));
     out[3] = 255;
   };
   std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width) * height * 4);
@@ -60,11 +63,14 @@ std::vector<std::uint8_t> errorHeatMap(int width, int height, const std::vector<
   const int barWidth = std::max(6, width / 40), margin = std::max(4, height / 20), x0 = width - barWidth - margin;
   for (int y = margin; y < height - margin && x0 > 0; ++y) {
     const float t = 1.0f - static_cast<float>(y - margin) / (height - 2 * margin - 1);
-    const bool tick = static_cast<int>(t * 10.0f + 0.5f) != static_cast<int>((t + 1.0f / (height - 2 * margin)) * 10.0f + 0.5f);
+    const bool tick =
+        static_cast<int>(t * 10.0f + 0.5f) != static_cast<int>((t + 1.0f / (height - 2 * margin)) * 10.0f + 0.5f);
     for (int x = x0 - (tick ? barWidth / 2 : 0); x < x0 + barWidth; ++x) {
       std::uint8_t* out = &rgba[(static_cast<std::size_t>(y) * width + x) * 4];
-      if (x < x0) out[0] = out[1] = out[2] = 255;
-      else ramp(t, out);
+      if (x < x0)
+        out[0] = out[1] = out[2] = 255;
+      else
+        ramp(t, out);
     }
   }
   return rgba;

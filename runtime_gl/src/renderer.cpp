@@ -55,7 +55,8 @@ GLuint compileShader(GLenum type, const std::vector<const char*>& sources, const
 
 GLuint linkProgram(const std::vector<const char*>& vertex, const std::vector<const char*>& fragment, const char* what) {
   const GLuint program = glCreateProgram();
-  const GLuint vs = compileShader(GL_VERTEX_SHADER, vertex, what), fs = compileShader(GL_FRAGMENT_SHADER, fragment, what);
+  const GLuint vs = compileShader(GL_VERTEX_SHADER, vertex, what),
+               fs = compileShader(GL_FRAGMENT_SHADER, fragment, what);
   glAttachShader(program, vs);
   glAttachShader(program, fs);
   glLinkProgram(program);
@@ -66,7 +67,8 @@ GLuint linkProgram(const std::vector<const char*>& vertex, const std::vector<con
   if (!ok) {
     char log[4096] = {};
     glGetProgramInfoLog(program, sizeof log, nullptr, log);
-    fail(ErrorKind::Device, "GLSL ", what, " failed to link: ", std::string(log).substr(0, std::string(log).find('\n')));
+    fail(ErrorKind::Device, "GLSL ", what,
+         " failed to link: ", std::string(log).substr(0, std::string(log).find('\n')));
   }
   return program;
 }
@@ -80,7 +82,8 @@ std::vector<float> interleavedVertices(const Mesh& mesh) {
   std::vector<std::vector<std::uint32_t>> facesOfVertex(mesh.positions.size());
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const auto& t = mesh.triangles[f];
-    faceNormals[f] = glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
+    faceNormals[f] =
+        glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
     for (auto v : t) facesOfVertex[v].push_back(static_cast<std::uint32_t>(f));
   }
   std::vector<float> out;
@@ -114,7 +117,8 @@ Geometry uploadGeometry(const std::vector<float>& interleaved) {
   glGenBuffers(1, &g.vbo);
   glBindVertexArray(g.vao);
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(),
+               GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
   glEnableVertexAttribArray(1);
@@ -147,7 +151,8 @@ GLuint acapTableTexture() {
   for (int j = 0; j < kAcapTableSize; ++j) {
     const double cb = -1.0 + 2.0 * j / (kAcapTableSize - 1);
     for (int i = 0; i < kAcapTableSize; ++i)
-      table[j * kAcapTableSize + i] = static_cast<float>(mathd::aofAcap(2.0 * 3.141592653589793 * i / (kAcapTableSize - 1), cb));
+      table[j * kAcapTableSize + i] =
+          static_cast<float>(mathd::aofAcap(2.0 * 3.141592653589793 * i / (kAcapTableSize - 1), cb));
   }
   GLuint texture;
   glGenTextures(1, &texture);
@@ -172,7 +177,6 @@ GLuint renderTarget(GLenum internal, int width, int height) {
 
 glm::mat4 toFloat(const glm::dmat4& m) { return glm::mat4(m); }
 
-
 }  // namespace
 
 struct SceneRenderer::Impl {
@@ -184,26 +188,30 @@ struct SceneRenderer::Impl {
   GLuint emptyVao = 0, acapTable = 0;
   std::map<bool, std::vector<std::array<GLuint, 2>>> fieldTextures;  // by half-float flag, per object
   GLuint gbufferFbo = 0, visibilityFbo = 0, colourFbo = 0;
-  GLuint positionTexture = 0, normalTexture = 0, albedoTexture = 0, depthTexture = 0, visibilityTexture = 0, colourTexture = 0;
+  GLuint positionTexture = 0, normalTexture = 0, albedoTexture = 0, depthTexture = 0, visibilityTexture = 0,
+         colourTexture = 0;
   GLuint timers[2] = {0, 0};
 
   explicit Impl(const PreparedScene& s) : scene(s) {
     context = HeadlessContext::create();
     using namespace aof::detail;
     gbufferProgram = linkProgram({kPrelude, kGbufferVertSource}, {kPrelude, kGbufferFragSource}, "G-buffer shader");
-    fieldProgram = linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kRuntimeHeaderSource, kFieldFragSource}, "field shader");
-    fieldLookupProgram = linkProgram({kPrelude, kFieldVertSource},
-                                     {kPrelude, kLookupPrelude, kRuntimeHeaderSource, kFieldFragSource}, "field shader (LUT)");
+    fieldProgram =
+        linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kRuntimeHeaderSource, kFieldFragSource}, "field shader");
+    fieldLookupProgram =
+        linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kLookupPrelude, kRuntimeHeaderSource, kFieldFragSource},
+                    "field shader (LUT)");
     shadeProgram = linkProgram({kPrelude, kScreenVertSource}, {kPrelude, kShadeFragSource}, "shading shader");
     for (const Mesh& mesh : scene.meshes) objects.push_back(uploadGeometry(interleavedVertices(mesh)));
     const float h = static_cast<float>(0.5 * scene.scene.groundSize), y = static_cast<float>(scene.scene.groundHeight);
-    ground = uploadGeometry({-h, y, -h, 0, 1, 0, -h, y, h, 0, 1, 0, h, y, h, 0, 1, 0,
-                             -h, y, -h, 0, 1, 0, h, y, h, 0, 1, 0, h, y, -h, 0, 1, 0});
+    ground = uploadGeometry({-h, y, -h, 0, 1, 0, -h, y, h, 0, 1, 0, h, y, h,  0, 1, 0,
+                             -h, y, -h, 0, 1, 0, h,  y, h, 0, 1, 0, h, y, -h, 0, 1, 0});
     std::vector<float> cubeVertices;
     const Mesh box = makeBuiltinMesh("builtin:box:x=2,y=2,z=2");
     for (const auto& t : box.triangles)
       for (auto v : t)
-        cubeVertices.insert(cubeVertices.end(), {float(box.positions[v].x), float(box.positions[v].y), float(box.positions[v].z), 0, 0, 0});
+        cubeVertices.insert(cubeVertices.end(),
+                            {float(box.positions[v].x), float(box.positions[v].y), float(box.positions[v].z), 0, 0, 0});
     cube = uploadGeometry(cubeVertices);
     glGenVertexArrays(1, &emptyVao);
     acapTable = acapTableTexture();
@@ -240,15 +248,18 @@ struct SceneRenderer::Impl {
 
   static void checkFramebuffer(const char* what) {
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE) fail(ErrorKind::Device, "OpenGL ", what, " incomplete (status 0x", std::hex, status, ")");
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+      fail(ErrorKind::Device, "OpenGL ", what, " incomplete (status 0x", std::hex, status, ")");
   }
 
   const std::vector<std::array<GLuint, 2>>& textures(bool half) {
     auto& list = fieldTextures[half];
     if (list.empty()) {
       for (const auto& field : scene.fields) {
-        if (field) list.push_back({cubeTexture(field->field(), true, half), cubeTexture(field->field(), false, half)});
-        else list.push_back({0, 0});
+        if (field)
+          list.push_back({cubeTexture(field->field(), true, half), cubeTexture(field->field(), false, half)});
+        else
+          list.push_back({0, 0});
       }
     }
     return list;
@@ -258,12 +269,14 @@ struct SceneRenderer::Impl {
     const Scene& s = scene.scene;
     const double distance = glm::length(s.eye - s.target);
     const glm::dmat4 view = glm::lookAt(s.eye, s.target, s.up);
-    const glm::dmat4 projection = glm::perspective(glm::radians(s.fovYDegrees), double(s.width) / s.height, 1e-3 * distance, 1e3 * distance);
+    const glm::dmat4 projection =
+        glm::perspective(glm::radians(s.fovYDegrees), double(s.width) / s.height, 1e-3 * distance, 1e3 * distance);
     return projection * view;
   }
 
   static glm::dmat4 modelToWorld(const SceneObject& o) {
-    return glm::translate(glm::dmat4(1.0), o.translation) * glm::mat4_cast(o.rotation) * glm::scale(glm::dmat4(1.0), glm::dvec3(o.scale));
+    return glm::translate(glm::dmat4(1.0), o.translation) * glm::mat4_cast(o.rotation) *
+           glm::scale(glm::dmat4(1.0), glm::dvec3(o.scale));
   }
 
   void gbufferPass(const glm::dmat4& clip) {
@@ -280,7 +293,8 @@ struct SceneRenderer::Impl {
     glClear(GL_DEPTH_BUFFER_BIT);
     glUseProgram(gbufferProgram);
     glUniformMatrix4fv(location(gbufferProgram, "worldToClip"), 1, GL_FALSE, glm::value_ptr(toFloat(clip)));
-    auto draw = [&](const Geometry& g, const glm::dmat4& model, const glm::dmat3& normal, float id, bool receives, glm::vec3 albedo) {
+    auto draw = [&](const Geometry& g, const glm::dmat4& model, const glm::dmat3& normal, float id, bool receives,
+                    glm::vec3 albedo) {
       glUniformMatrix4fv(location(gbufferProgram, "modelToWorld"), 1, GL_FALSE, glm::value_ptr(toFloat(model)));
       glUniformMatrix3fv(location(gbufferProgram, "normalToWorld"), 1, GL_FALSE, glm::value_ptr(glm::mat3(normal)));
       glUniform1f(location(gbufferProgram, "receiverId"), id);
@@ -330,9 +344,11 @@ struct SceneRenderer::Impl {
       const glm::dmat4 meshToField = glm::scale(glm::dmat4(1.0), glm::dvec3(1.0 / field.boundingRadius)) *
                                      glm::translate(glm::dmat4(1.0), -field.centre);
       const double half = field.rFar * field.boundingRadius * o.scale;
-      const glm::dmat4 proxy = glm::translate(glm::dmat4(1.0), o.toWorld(field.centre)) * glm::scale(glm::dmat4(1.0), glm::dvec3(half));
+      const glm::dmat4 proxy =
+          glm::translate(glm::dmat4(1.0), o.toWorld(field.centre)) * glm::scale(glm::dmat4(1.0), glm::dvec3(half));
       glUniformMatrix4fv(location(program, "proxyToClip"), 1, GL_FALSE, glm::value_ptr(toFloat(clip * proxy)));
-      glUniformMatrix4fv(location(program, "worldToField"), 1, GL_FALSE, glm::value_ptr(toFloat(meshToField * worldToMesh)));
+      glUniformMatrix4fv(location(program, "worldToField"), 1, GL_FALSE,
+                         glm::value_ptr(toFloat(meshToField * worldToMesh)));
       glUniformMatrix3fv(location(program, "normalToField"), 1, GL_FALSE,
                          glm::value_ptr(glm::mat3(glm::mat3_cast(glm::inverse(o.rotation)))));
       glUniform1f(location(program, "occluderId"), float(i + 2));
@@ -415,7 +431,8 @@ RenderOutput SceneRenderer::render(const RenderOptions& options) {
   out.normal = r.readBack<float>(r.gbufferFbo, GL_COLOR_ATTACHMENT1, GL_RGBA, GL_FLOAT, 4);
   const auto visibility = r.readBack<float>(r.visibilityFbo, GL_COLOR_ATTACHMENT0, GL_RED, GL_FLOAT, 1);
   out.occlusion.resize(visibility.size());
-  for (std::size_t i = 0; i < visibility.size(); ++i) out.occlusion[i] = out.position[4 * i + 3] == 0.0f ? 0.0f : 1.0f - visibility[i];
+  for (std::size_t i = 0; i < visibility.size(); ++i)
+    out.occlusion[i] = out.position[4 * i + 3] == 0.0f ? 0.0f : 1.0f - visibility[i];
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR) fail(ErrorKind::Device, "OpenGL error 0x", std::hex, error, " while rendering");
   return out;
@@ -427,7 +444,8 @@ std::vector<std::uint8_t> SceneRenderer::shadeWithOcclusion(const std::vector<fl
   AOF_CHECK(occlusion.size() == static_cast<std::size_t>(w) * h);
   std::vector<float> visibility(occlusion.size());
   for (int y = 0; y < h; ++y)  // to GL's bottom-first rows
-    for (int x = 0; x < w; ++x) visibility[static_cast<std::size_t>(h - 1 - y) * w + x] = 1.0f - occlusion[static_cast<std::size_t>(y) * w + x];
+    for (int x = 0; x < w; ++x)
+      visibility[static_cast<std::size_t>(h - 1 - y) * w + x] = 1.0f - occlusion[static_cast<std::size_t>(y) * w + x];
   glBindTexture(GL_TEXTURE_2D, r.visibilityTexture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_FLOAT, visibility.data());

@@ -65,8 +65,7 @@ class BakeBackend {
   virtual std::string deviceName() const = 0;
   // Triangles in the field frame, 9 doubles each; the depth-cube texel table; whether the
   // triangles form a closed oriented surface (isClosedOrientedSurface).
-  virtual void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table,
-                           bool closedSurface) = 0;
+  virtual void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table, bool closedSurface) = 0;
   // points: 4 doubles each (x, y, z, r); writes 4 doubles each (Omega, integral of w dw).
   // outsideHull: every point lies outside the occluder's convex hull, so a backend may use
   // what that implies (one facing of a closed surface covers all).
@@ -79,8 +78,8 @@ class BakeBackend {
 std::unique_ptr<BakeBackend> makeOpenClBackend(const std::string& deviceSpec);
 std::unique_ptr<BakeBackend> makeReferenceBackend();
 
-Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& backend,
-                BakeStats* stats = nullptr, const BakeProgress& progress = {});
+Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& backend, BakeStats* stats = nullptr,
+                const BakeProgress& progress = {});
 
 // Process peak resident memory so far, bytes.
 std::uint64_t peakMemoryBytes();

@@ -34,9 +34,8 @@ template <typename... Parts>
 
 }  // namespace aof
 
-#define AOF_CHECK(condition)                                                              \
-  do {                                                                                    \
-    if (!(condition))                                                                     \
-      throw std::logic_error(std::string(__FILE__) + ":" + std::to_string(__LINE__) +     \
-                             ": check failed: " #condition);                              \
+#define AOF_CHECK(condition)                                                                                          \
+  do {                                                                                                                \
+    if (!(condition))                                                                                                 \
+      throw std::logic_error(std::string(__FILE__) + ":" + std::to_string(__LINE__) + ": check failed: " #condition); \
   } while (0)

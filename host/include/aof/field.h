@@ -19,16 +19,17 @@ struct BakeParameters {
   std::uint32_t coverageFaceSize = 32;  // depth-cube face size at each sample point
   float nearestDistance = 0.02f;        // first sample's distance outside the hull (bounding radii)
   float filterWidth = 0.5f;             // Gaussian sigma of the low-pass filter, in stored texels
+  std::uint32_t simplifyTriangles = 0;  // occluder decimated to at most this many triangles (0: not)
 };
 
 struct Field {
-  std::uint32_t faceSize = 0;  // stored cube map: 6 x faceSize^2 texels
-  glm::dvec3 centre{0.0};      // o, in the mesh's own (world) units
-  double boundingRadius = 1.0; // world units; lengths below are in bounding radii
-  float rNear = 6.0f;          // fade starts
-  float rFar = 8.0f;           // field ends: no occlusion at or beyond
-  float A0 = 1.0f;             // occlusion deep inside the hull
-  float p = 2.0f;              // inside-hull blend exponent
+  std::uint32_t faceSize = 0;   // stored cube map: 6 x faceSize^2 texels
+  glm::dvec3 centre{0.0};       // o, in the mesh's own (world) units
+  double boundingRadius = 1.0;  // world units; lengths below are in bounding radii
+  float rNear = 6.0f;           // fade starts
+  float rFar = 8.0f;            // field ends: no occlusion at or beyond
+  float A0 = 1.0f;              // occlusion deep inside the hull
+  float p = 2.0f;               // inside-hull blend exponent
   BakeParameters bake;
   std::uint64_t meshHash = 0;
   std::uint32_t meshTriangles = 0;

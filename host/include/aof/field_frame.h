@@ -25,9 +25,9 @@ ConvexHull computeConvexHull(const std::vector<glm::dvec3>& points);
 double hullExitDistance(const ConvexHull& hull, const glm::dvec3& origin, const glm::dvec3& direction);
 
 struct FieldFrame {
-  glm::dvec3 centre{0.0};      // o, world units
+  glm::dvec3 centre{0.0};       // o, world units
   double boundingRadius = 1.0;  // world units; every vertex is within it of o
-  ConvexHull hull;             // in field units
+  ConvexHull hull;              // in field units
   bool isVolumeCentroid = false;
 
   glm::dvec3 toField(const glm::dvec3& world) const { return (world - centre) / boundingRadius; }

@@ -19,8 +19,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format);
 
 // Parses and validates a field file's bytes; `name` is used in messages. Throws aof::Error
 // (Input) naming the problem: magic, version, sizes, truncation, checksum, non-finite values.
-Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& name,
-                  PayloadFormat* format = nullptr);
+Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& name, PayloadFormat* format = nullptr);
 
 // Writes atomically: a temporary file beside the target, then rename.
 void writeField(const std::string& path, const Field& field, PayloadFormat format);

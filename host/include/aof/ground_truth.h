@@ -79,8 +79,8 @@ double cosineCoverage(const glm::dvec3& n, int rays, std::uint64_t seed, Occlude
 }
 
 struct SolidAngle {
-  double Omega = 0.0;             // sr
-  glm::dvec3 Upsilon{0.0};        // unit average occluded direction (0 when Omega = 0)
+  double Omega = 0.0;       // sr
+  glm::dvec3 Upsilon{0.0};  // unit average occluded direction (0 when Omega = 0)
 };
 
 class RayTracedOccluder {

@@ -56,7 +56,7 @@ Scene parseScene(const std::string& json, const std::string& path);
 // A scene with its meshes read and the casters' fields loaded or baked.
 struct PreparedScene {
   Scene scene;
-  std::vector<Mesh> meshes;                // per object
+  std::vector<Mesh> meshes;                           // per object
   std::vector<std::optional<FieldEvaluator>> fields;  // per object: set for casters
 };
 PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress = {});
@@ -69,13 +69,14 @@ class SceneGroundTruth {
   ~SceneGroundTruth();
   double occlusion(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
                    std::uint64_t seed) const;
-  // Omega and Upsilon of everything the receiver sees of the other casters (rays over the
-  // whole sphere): the cap model's exact inputs for the union.
-  void solidAngle(const glm::dvec3& pointWorld, int receiver, int rays, std::uint64_t seed, double& Omega,
-                  glm::dvec3& Upsilon) const;
+  // The method with exact inputs: 1 - prod_k (1 - Acap(Omega_k, n . Upsilon_k)) over the
+  // other casters, each Omega_k, Upsilon_k ray traced over the whole sphere.
+  double exactCapModel(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
+                       std::uint64_t seed) const;
 
  private:
   bool anyHit(const glm::dvec3& pointWorld, const glm::dvec3& direction, int receiver) const;
+  bool hits(std::size_t occluder, const glm::dvec3& pointWorld, const glm::dvec3& direction) const;
   const PreparedScene& prepared_;
   std::vector<std::unique_ptr<class RayTracedOccluder>> occluders_;  // per object; null if not casting
 };

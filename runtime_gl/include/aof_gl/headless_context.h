@@ -17,8 +17,8 @@ class HeadlessContext {
   HeadlessContext& operator=(const HeadlessContext&) = delete;
 
   const std::string& platform() const { return platform_; }  // "device" or "surfaceless"
-  std::string renderer() const;                               // GL_RENDERER
-  std::string version() const;                                // GL_VERSION
+  std::string renderer() const;                              // GL_RENDERER
+  std::string version() const;                               // GL_VERSION
 
  private:
   HeadlessContext() = default;

@@ -22,10 +22,10 @@ struct RenderOptions {
 
 struct RenderOutput {
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgba;  // sRGB, top row first
-  std::vector<float> occlusion;    // combined A per pixel, top row first (0 where nothing)
-  std::vector<float> position;     // 4 per pixel: world xyz; w 0 nothing, 1 receives, 0.5 not
-  std::vector<float> normal;       // 4 per pixel: world normal; w receiver id (object + 2, ground 1)
+  std::vector<std::uint8_t> rgba;          // sRGB, top row first
+  std::vector<float> occlusion;            // combined A per pixel, top row first (0 where nothing)
+  std::vector<float> position;             // 4 per pixel: world xyz; w 0 nothing, 1 receives, 0.5 not
+  std::vector<float> normal;               // 4 per pixel: world normal; w receiver id (object + 2, ground 1)
   std::vector<double> gbufferMs, fieldMs;  // per frame, GPU time from timer queries
   std::string renderer, version, platform;
 };
