@@ -194,19 +194,21 @@ AOF_FN aof_real aofQuadratic(const aof_real* theta, aof_real t) {
   return (theta[0] * t + theta[1]) * t + theta[2];
 }
 
-/* The smallest value of q on [tMin, 1] (NaN if q is NaN anywhere it is checked). */
+/* The smallest value of q on [tMin, 1], for finite theta. */
 AOF_FN aof_real aofQuadraticMin(const aof_real* theta, aof_real tMin) {
   aof_real low = fmin(aofQuadratic(theta, tMin), aofQuadratic(theta, AOF_R(1.0)));
   if (theta[0] > AOF_R(0.0)) {
     aof_real tVertex = -theta[1] / (AOF_R(2.0) * theta[0]);
     if (tVertex > tMin && tVertex < AOF_R(1.0)) low = fmin(low, aofQuadratic(theta, tVertex));
   }
-  return (aofQuadratic(theta, tMin) == aofQuadratic(theta, tMin)) ? low : aofQuadratic(theta, tMin);
+  return low;
 }
 
-/* The model is usable when q(t) >= 1/(2 pi) (Omega <= 2 pi) on all of [tMin, 1]. */
+/* The model is usable when q(t) >= 1/(2 pi) (Omega <= 2 pi) on all of [tMin, 1]; written
+ * so that a NaN anywhere makes it unusable. */
 AOF_FN int aofQuadraticValid(const aof_real* theta, aof_real tMin) {
-  return aofQuadraticMin(theta, tMin) >= AOF_Q_FLOOR;
+  return aofQuadratic(theta, tMin) >= AOF_Q_FLOOR && aofQuadratic(theta, AOF_R(1.0)) >= AOF_Q_FLOOR &&
+         aofQuadraticMin(theta, tMin) >= AOF_Q_FLOOR;
 }
 
 /* sum_i w_i (Omega_i - 1/q(t_i))^2 */
@@ -260,8 +262,7 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
   if (aofSolveSpd3(m, rhs, theta) && !aofQuadraticValid(theta, tMin)) {
     /* The linear fit dips below 1/(2 pi) somewhere (typically at the nearest samples, whose
      * Omega is close to 2 pi): lift it just enough to be valid, keeping its shape. */
-    aof_real low = aofQuadraticMin(theta, tMin);
-    if (low == low) theta[2] += (AOF_Q_FLOOR - low) * AOF_R(1.0001) + AOF_R(1.0e-6);
+    theta[2] += (AOF_Q_FLOOR - aofQuadraticMin(theta, tMin)) * AOF_R(1.0001) + AOF_R(1.0e-6);
   }
   if (!aofQuadraticValid(theta, tMin)) {
     /* Monotone fallback q = c, valid by construction: 1/q is the weighted mean Omega. */
