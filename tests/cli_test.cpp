@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <sstream>
 
 #include "test_support.h"
@@ -197,6 +198,29 @@ TEST(Cli, EvalOnASceneReportsTheDecomposedError) {
   EXPECT_GT(json["field"]["all"]["points"].get<int>(), 500);
   EXPECT_GE(json["capModel"]["all"]["mae"].get<double>(), 0.0);
   expectOneLineError(runAof("eval builtin:box"), 1, "needs MESH FIELD, or --scene");
+}
+
+}  // namespace
+}  // namespace aof
+
+namespace aof {
+namespace {
+
+// Killing a bake at any point leaves no output and no temporary file: the field is written
+// only at the end, through a temporary file that SIGTERM and SIGINT remove.
+TEST(Cli, InterruptedBakeLeavesNothingBehind) {
+  test::TempDir dir;
+  // (SIGINT cannot be tested this way: shells start background jobs with it ignored.)
+  for (const char* signal : {"TERM", "KILL"}) {
+    const std::string command = "( " + std::string(AOF_CLI_PATH) + " -q bake " + test::sharedMesh("stanford-bunny.obj") + " -o " +
+                                dir.path("bunny.aof") + " & pid=$!; sleep 1.5; kill -" + signal + " $pid; wait $pid ) 2>/dev/null";
+    const int status = std::system(command.c_str());
+    (void)status;
+    std::size_t entries = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir.root())) entries += !entry.path().empty();
+    EXPECT_EQ(entries, 0u) << "SIG" << signal << " left files in " << dir.root();
+    for (const auto& entry : std::filesystem::directory_iterator(dir.root())) std::filesystem::remove(entry.path());
+  }
 }
 
 }  // namespace

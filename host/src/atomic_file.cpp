@@ -2,6 +2,7 @@
 #include <aof/field_io.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +12,32 @@
 #include <unistd.h>
 
 namespace aof {
+namespace {
+
+// The temporary file being written, so that SIGINT or SIGTERM can remove it: an interrupted
+// write leaves neither a partial output nor debris.
+char pendingTemporary[4096] = {};
+volatile sig_atomic_t hasPendingTemporary = 0;
+
+void removePendingTemporary(int signalNumber) {
+  if (hasPendingTemporary) ::unlink(pendingTemporary);
+  std::signal(signalNumber, SIG_DFL);
+  std::raise(signalNumber);
+}
+
+void trackTemporary(const std::string& path) {
+  static const bool installed = [] {
+    std::signal(SIGINT, removePendingTemporary);
+    std::signal(SIGTERM, removePendingTemporary);
+    return true;
+  }();
+  (void)installed;
+  hasPendingTemporary = 0;
+  std::snprintf(pendingTemporary, sizeof pendingTemporary, "%s", path.c_str());
+  hasPendingTemporary = path.size() < sizeof pendingTemporary;
+}
+
+}  // namespace
 
 void writeFileAtomically(const std::string& path, const std::string& bytes) {
   const std::filesystem::path target(path);
@@ -18,6 +45,10 @@ void writeFileAtomically(const std::string& path, const std::string& bytes) {
   std::string temporary = (directory / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = mkstemp(temporary.data());
   if (fd < 0) fail(ErrorKind::Output, path, ": cannot create a temporary file: ", std::strerror(errno));
+  trackTemporary(temporary);
+  struct Untrack {
+    ~Untrack() { hasPendingTemporary = 0; }
+  } untrack;
   std::size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
