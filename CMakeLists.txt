@@ -49,6 +49,7 @@ add_library(aof STATIC
   host/src/atomic_file.cpp
   host/src/bake.cpp
   host/src/cube_map.cpp
+  host/src/embree_backend.cpp
   host/src/eval.cpp
   host/src/evaluate.cpp
   host/src/field_frame.cpp

@@ -79,6 +79,18 @@ TEST_P(KernelVsReference, CoverageAgrees) {
   EXPECT_LE(maxDifference, 1.01 * texelSolidAngleMax);
   EXPECT_LE(meanDifference / count, 0.01 * texelSolidAngleMax);
   EXPECT_GE(identical, count * 98 / 100);
+
+  // The Embree peer computes the same quantity (texel-centre rays) in float.
+  auto embree = makeEmbreeBackend();
+  embree->setOccluder(triangles, table, false);
+  std::vector<double> peer;
+  embree->computeCoverage(points, peer, true, {});
+  std::size_t peerIdentical = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    EXPECT_LE(std::fabs(peer[4 * i] - expected[4 * i]), 1.01 * texelSolidAngleMax) << "point " << i;
+    peerIdentical += std::fabs(peer[4 * i] - expected[4 * i]) < 1e-4;
+  }
+  EXPECT_GE(peerIdentical, count * 98 / 100);
 }
 
 // The whole bake: fields from both paths predict the same occlusion near the occluder.

@@ -38,8 +38,9 @@ void addBakeOptions(CLI::App& command, BakeCommand& bake) {
   command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
   command.add_option("--device", bake.device,
                      "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
-  command.add_option("--backend", bake.backend, "opencl, or reference (plain C++ double precision)")
-      ->check(CLI::IsMember({"opencl", "reference"}))
+  command.add_option("--backend", bake.backend,
+                     "opencl, reference (plain C++ double precision) or embree (Embree rays for the depth cubes)")
+      ->check(CLI::IsMember({"opencl", "reference", "embree"}))
       ->capture_default_str();
 }
 

@@ -69,7 +69,9 @@ std::string bakeSummary(const std::string& source, const std::string& output, co
 void runBake(const BakeCommand& command) {
   command.settings.validate();
   const Mesh mesh = loadMesh(command.mesh);
-  auto backend = command.backend == "reference" ? makeReferenceBackend() : makeOpenClBackend(command.device);
+  auto backend = command.backend == "reference" ? makeReferenceBackend()
+                 : command.backend == "embree"  ? makeEmbreeBackend()
+                                                : makeOpenClBackend(command.device);
   BakeStats stats;
   Field field;
   {

@@ -42,22 +42,7 @@ class ReferenceBackend final : public BakeBackend {
     if (pointsDone) pointsDone(count);
   }
 
-  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
-    models.resize(problem.tasks.size());
-    for (std::size_t i = 0; i < problem.tasks.size(); ++i) {
-      const auto& task = problem.tasks[i];
-      double model[6];
-      TexelModel& out = models[i];
-      out.flags =
-          mathd::aofFitTexel(task.rMin, task.rMax, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
-                             problem.fineWeight.data() + task.neighbourBegin, task.neighbourEnd - task.neighbourBegin,
-                             problem.radialCount, problem.points->data(), problem.coverage->data());
-      out.a = model[0];
-      out.b = model[1];
-      out.c = model[2];
-      std::copy(model + 3, model + 6, out.C0);
-    }
-  }
+  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override { fitTexelsReference(problem, models); }
 
  private:
   std::unique_ptr<TriangleBvh> bvh_;
@@ -65,6 +50,23 @@ class ReferenceBackend final : public BakeBackend {
 };
 
 }  // namespace
+
+void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& models) {
+  models.resize(problem.tasks.size());
+  for (std::size_t i = 0; i < problem.tasks.size(); ++i) {
+    const auto& task = problem.tasks[i];
+    double model[6];
+    TexelModel& out = models[i];
+    out.flags =
+        mathd::aofFitTexel(task.rMin, task.rMax, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
+                           problem.fineWeight.data() + task.neighbourBegin, task.neighbourEnd - task.neighbourBegin,
+                           problem.radialCount, problem.points->data(), problem.coverage->data());
+    out.a = model[0];
+    out.b = model[1];
+    out.c = model[2];
+    std::copy(model + 3, model + 6, out.C0);
+  }
+}
 
 std::unique_ptr<BakeBackend> makeReferenceBackend() { return std::make_unique<ReferenceBackend>(); }
 

@@ -77,6 +77,11 @@ class BakeBackend {
 // OpenCL device chosen by `deviceSpec` (see opencl_device.h); throws aof::Error (Device).
 std::unique_ptr<BakeBackend> makeOpenClBackend(const std::string& deviceSpec);
 std::unique_ptr<BakeBackend> makeReferenceBackend();
+// Omega and Upsilon by Embree rays through the depth-cube texel centres, the fit in double.
+std::unique_ptr<BakeBackend> makeEmbreeBackend();
+
+// The double-precision fit of the reference path, for backends that compute only coverage.
+void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& models);
 
 Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& backend, BakeStats* stats = nullptr,
                 const BakeProgress& progress = {});
