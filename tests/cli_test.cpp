@@ -212,8 +212,9 @@ TEST(Cli, InterruptedBakeLeavesNothingBehind) {
   test::TempDir dir;
   // (SIGINT cannot be tested this way: shells start background jobs with it ignored.)
   for (const char* signal : {"TERM", "KILL"}) {
-    const std::string command = "( " + std::string(AOF_CLI_PATH) + " -q bake " + test::sharedMesh("stanford-bunny.obj") + " -o " +
-                                dir.path("bunny.aof") + " & pid=$!; sleep 1.5; kill -" + signal + " $pid; wait $pid ) 2>/dev/null";
+    const std::string command = "( " + std::string(AOF_CLI_PATH) + " -q bake " +
+                                test::sharedMesh("stanford-bunny.obj") + " -o " + dir.path("bunny.aof") +
+                                " & pid=$!; sleep 1.5; kill -" + signal + " $pid; wait $pid ) 2>/dev/null";
     const int status = std::system(command.c_str());
     (void)status;
     std::size_t entries = 0;

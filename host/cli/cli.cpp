@@ -33,13 +33,16 @@ void addBakeOptions(CLI::App& command, BakeCommand& bake) {
   command.add_option("--inside-exponent", s.p, "Inside-hull blend exponent p")->capture_default_str();
   command.add_option("--batch-points", s.maxBatchPoints, "Sample points per batch (bounds memory)")
       ->capture_default_str();
-  command.add_option("--simplify", s.sampling.simplifyTriangles, "Decimate the occluder to at most this many triangles first (0: no)")
+  command
+      .add_option("--simplify", s.sampling.simplifyTriangles,
+                  "Decimate the occluder to at most this many triangles first (0: no)")
       ->capture_default_str();
   command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
   command.add_option("--device", bake.device,
                      "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
-  command.add_option("--backend", bake.backend,
-                     "opencl, reference (plain C++ double precision) or embree (Embree rays for the depth cubes)")
+  command
+      .add_option("--backend", bake.backend,
+                  "opencl, reference (plain C++ double precision) or embree (Embree rays for the depth cubes)")
       ->check(CLI::IsMember({"opencl", "reference", "embree"}))
       ->capture_default_str();
 }

@@ -113,8 +113,8 @@ void runSceneEval(const EvalCommand& command) {
     const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
     PointEvaluation& e = report.points[k];
     e.reference = truth.occlusion(p, n, receiver, command.rays, command.seed * 0x9E3779B97F4A7C15ull + i);
-    e.capModel =
-        truth.exactCapModel(p, n, receiver, 4 * command.rays, (command.seed * 0x9E3779B97F4A7C15ull + i) ^ 0x5851F42D4C957F2Dull);
+    e.capModel = truth.exactCapModel(p, n, receiver, 4 * command.rays,
+                                     (command.seed * 0x9E3779B97F4A7C15ull + i) ^ 0x5851F42D4C957F2Dull);
     e.field = out.occlusion[i];
   });
   summarise(report);

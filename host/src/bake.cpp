@@ -128,7 +128,8 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
       triangles.insert(triangles.end(), {p.x, p.y, p.z});
     }
   }
-  backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize), isClosedOrientedSurface(occluder));
+  backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize),
+                      isClosedOrientedSurface(occluder));
   stats.triangles = occluder.triangles.size();
 
   // 3. Stored texels: r0 along each texel direction.

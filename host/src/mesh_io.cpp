@@ -5,10 +5,7 @@
 #include <aof/log.h>
 #include <aof/mesh.h>
 
-// OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized in code inlined here.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include "openmesh_mesh.h"
 
 #include <algorithm>
 #include <cctype>
@@ -20,11 +17,6 @@
 
 namespace aof {
 namespace {
-
-struct DoubleTraits : OpenMesh::DefaultTraits {
-  typedef OpenMesh::Vec3d Point;
-};
-using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
 constexpr std::uint64_t kMaxElements = 100'000'000;  // per declared count
 

@@ -1,11 +1,11 @@
 // The plain C++ double-precision reference path: coverage by ray casting every depth-cube
 // texel centre against a BVH (an independent algorithm computing the same quantity as the
 // rasteriser), and the fit through aof_math.h in double precision.
+#include "ray_coverage.h"
 #include "triangle_bvh.h"
 
 #include <aof/bake.h>
 #include <aof/kernel_math.h>
-#include <aof/parallel.h>
 
 #include <algorithm>
 #include <memory>
@@ -27,22 +27,17 @@ class ReferenceBackend final : public BakeBackend {
 
   void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool,
                        const std::function<void(std::uint64_t)>& pointsDone) override {
+    rayCastCoverage(
+        points, table_,
+        [&](const glm::dvec3& origin, const glm::dvec3& direction) { return bvh_->occluded(origin, direction); },
+        coverage);
     const std::size_t count = points.size() / 4;
-    coverage.assign(4 * count, 0.0);
-    parallelFor(count, [&](std::size_t i) {
-      const glm::dvec3 origin(points[4 * i], points[4 * i + 1], points[4 * i + 2]);
-      double sum[4] = {0, 0, 0, 0};
-      for (std::size_t t = 0; t < table_.solidAngle.size(); ++t) {
-        if (!bvh_->occluded(origin, table_.centreDirection[t])) continue;
-        sum[0] += table_.solidAngle[t];
-        for (int k = 0; k < 3; ++k) sum[1 + k] += table_.solidAngle[t] * table_.meanDirection[t][k];
-      }
-      std::copy(sum, sum + 4, coverage.begin() + 4 * i);
-    });
     if (pointsDone) pointsDone(count);
   }
 
-  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override { fitTexelsReference(problem, models); }
+  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
+    fitTexelsReference(problem, models);
+  }
 
  private:
   std::unique_ptr<TriangleBvh> bvh_;

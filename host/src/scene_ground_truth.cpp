@@ -33,15 +33,16 @@ double SceneGroundTruth::occlusion(const glm::dvec3& pointWorld, const glm::dvec
                         [&](const glm::dvec3& direction) { return anyHit(pointWorld, direction, receiver); });
 }
 
-double SceneGroundTruth::exactCapModel(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
-                                       std::uint64_t seed) const {
+double SceneGroundTruth::exactCapModel(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver,
+                                       int rays, std::uint64_t seed) const {
   const glm::dvec3 n = glm::normalize(normalWorld);
   double visibility = 1.0;
   for (std::size_t k = 0; k < occluders_.size(); ++k) {
     if (!occluders_[k] || static_cast<int>(k) == receiver) continue;
     double Omega;
     glm::dvec3 Upsilon;
-    sphereCoverage(rays, seed + k, [&](const glm::dvec3& direction) { return hits(k, pointWorld, direction); }, Omega, Upsilon);
+    sphereCoverage(
+        rays, seed + k, [&](const glm::dvec3& direction) { return hits(k, pointWorld, direction); }, Omega, Upsilon);
     if (Omega > 0) visibility *= 1.0 - mathd::aofAcap(Omega, glm::dot(n, Upsilon));
   }
   return 1.0 - visibility;

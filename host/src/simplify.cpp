@@ -1,20 +1,13 @@
 #include <aof/error.h>
 #include <aof/simplify.h>
 
-// OpenMesh's property containers trip GCC 12's -Wmaybe-uninitialized in code inlined here.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include "openmesh_mesh.h"
+
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
 namespace aof {
-namespace {
-struct DoubleTraits : OpenMesh::DefaultTraits {
-  typedef OpenMesh::Vec3d Point;
-};
-using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
-}  // namespace
 
 Mesh simplifyMesh(const Mesh& mesh, std::size_t targetTriangles) {
   if (targetTriangles == 0 || mesh.triangles.size() <= targetTriangles) return mesh;
