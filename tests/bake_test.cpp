@@ -5,6 +5,7 @@
 #include <aof/evaluate.h>
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
+#include <aof/point_sets.h>
 
 #include <gtest/gtest.h>
 
@@ -87,6 +88,40 @@ TEST(Bake, RejectsAbsurdSettings) {
   expectUsageError(s);
   s = quickSettings(), s.sampling.radialSamples = 2;
   expectUsageError(s);
+}
+
+}  // namespace
+}  // namespace aof
+
+namespace aof {
+namespace {
+
+// The same mesh at scales 1e-4 .. 1e4 and 1e6 from the origin gives the same occlusion at
+// correspondingly transformed receivers: lengths are stored in bounding radii, the frame in
+// double. Measured max difference 1e-4 (at scale 1e-4); bound 1e-3: the float kernels see
+// the same field-frame triangles up to rounding of the transform, which can move a
+// texel-centre decision.
+TEST(Bake, InvariantToScaleAndOffset) {
+  const Mesh mesh = loadMesh(test::sharedMesh("suzanne.obj"));
+  auto backend = makeOpenClBackend("");
+  BakeSettings settings = quickSettings();
+  settings.faceSize = 8;
+  const FieldEvaluator reference(bakeField(mesh, settings, *backend));
+  const std::vector<ReceiverPoint> receivers = makePointSet(mesh, PointSet::Shell, 300, 2);
+  for (const double scale : {1e-4, 1e4}) {
+    const glm::dvec3 offset(1e6, -2e6, 5e5);
+    Mesh moved = mesh;
+    for (auto& p : moved.positions) p = scale * p + offset;
+    const FieldEvaluator field(bakeField(moved, settings, *backend));
+    double worst = 0, meanAo = 0;
+    for (const auto& r : receivers) {
+      const double expected = reference.occlusion(r.position, r.normal);
+      worst = std::max(worst, std::fabs(field.occlusion(scale * r.position + offset, r.normal) - expected));
+      meanAo += expected / receivers.size();
+    }
+    std::printf("scale %g, offset 1e6: max |A - A at scale 1| %.5f (mean A %.4f)\n", scale, worst, meanAo);
+    EXPECT_LT(worst, 1e-3) << "scale " << scale;
+  }
 }
 
 }  // namespace
