@@ -11,6 +11,7 @@ add_executable(aof_tests
   evaluate_test.cpp
   field_frame_test.cpp
   field_io_test.cpp
+  fuzz_corpus_test.cpp
   gl_render_test.cpp
   golden_image_test.cpp
   ground_truth_test.cpp
@@ -20,7 +21,7 @@ add_executable(aof_tests
   simplify_test.cpp
   test_support.cpp)
 find_package(PNG REQUIRED)
-target_link_libraries(aof_tests PRIVATE aof aof_gl aof_commands GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG)
+target_link_libraries(aof_tests PRIVATE aof aof_gl aof_commands aof_fuzz_targets GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(aof_tests PRIVATE
   AOF_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
   AOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
