@@ -18,5 +18,5 @@ export ASAN_OPTIONS=detect_leaks=0
 for target in ${targets[*]}; do
   echo "== $target: ${seconds} s"
   "build-fuzz/${binary[$target]}" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
-    -artifact_prefix="build-fuzz/crashes/$target-" "fuzz/corpus/$target" 2>&1 | tail -3
+    -artifact_prefix="build-fuzz/crashes/$target-" "fuzz/corpus/$target" 2>&1 | grep -E "ERROR|SUMMARY|what\(\)|Test unit|^Done" || true
 done

@@ -42,6 +42,7 @@ TEST(Scene, DemoFileMatchesTheEmbeddedDemo) {
 TEST(Scene, BadScenesNameTheKey) {
   const std::string object = R"({"mesh": "builtin:box"})";
   expectSceneError("{", "not valid JSON");
+  expectSceneError("1e594050682422", "not valid JSON");  // number overflow: found by fuzz_scene_parser
   expectSceneError("[]", "expected a JSON object");
   expectSceneError("{}", "objects: expected a non-empty array");
   expectSceneError(R"({"objects": []})", "objects: expected a non-empty array");

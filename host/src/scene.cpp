@@ -137,6 +137,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
     root = Json::parse(text);
   } catch (const Json::parse_error& e) {
     fail(ErrorKind::Input, path, ": not valid JSON (byte ", e.byte, ")");
+  } catch (const Json::exception& e) {  // e.g. a number beyond double's range (found by fuzzing)
+    fail(ErrorKind::Input, path, ": not valid JSON (", e.what(), ")");
   }
   if (!root.is_object()) fail(ErrorKind::Input, path, ": expected a JSON object");
   const Reader r(root, "", path);
