@@ -97,6 +97,9 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n",
        "declares 4000000000 vertices"},
       {"noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header"},
+      {"version.ply", "ply\nformat ascii $.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "unsupported PLY format line"},  // made OpenMesh hang: found by fuzz_mesh_loader
       {"huge.stl", hugeStl, "declares 1000000000 triangles"},
       {"tiny.stl", "abc", "too short"},
       {"mesh.xyz", "1 2 3\n", "unsupported mesh format '.xyz'"},

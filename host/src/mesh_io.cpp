@@ -142,8 +142,11 @@ void prescanPly(const std::string& path, std::uint64_t fileSize) {
     std::string keyword;
     fields >> keyword;
     if (keyword == "format") {
-      std::string format;
-      fields >> format;
+      std::string format, version;
+      fields >> format >> version;
+      // OpenMesh loops forever on some malformed format lines (found by fuzz_mesh_loader).
+      if ((format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") || version != "1.0")
+        fail(ErrorKind::Input, path, ": unsupported PLY format line '", line.substr(0, 60), "'");
       ascii = format == "ascii";
     } else if (keyword == "element") {
       std::string countText;
