@@ -91,6 +91,9 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
       {"badindex.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", "bad vertex index"},
       {"huge.off", "OFF\n1000000 2000000 0\n0 0 0\n", "declares 1000000 vertices"},
       {"nocounts.off", "OFF\nhello\n", "no vertex and face counts"},
+      {"corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2222222222222 0 1 2\n", "declares 2222222222222 corners"},  // fuzzing
+      {"index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "out-of-range vertex index"},
+      {"short.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "truncated: 1 of 2 faces"},
       {"garbage.ply", std::string("\x7f\x45\x4c\x46\x02\x01\x01\x00garbage", 15), "not a PLY file"},
       {"huge.ply",
        "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
@@ -99,7 +102,19 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
       {"noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "no end_header"},
       {"version.ply", "ply\nformat ascii $.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
-       "unsupported PLY format line"},  // made OpenMesh hang: found by fuzz_mesh_loader
+       "unsupported format line"},  // made OpenMesh hang: found by fuzz_mesh_loader
+      {"orphan.ply", "ply\nformat ascii 1.0\nproperty float y\nelement face 1\nproperty list uchar int vertex_indices\n"
+                     "end_header\n3 0 1 2\n",
+       "property before any element"},  // crashed OpenMesh: found by fuzz_mesh_loader
+      {"listtype.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                       "element face 1\nproperty list uproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "bad list property"},
+      {"body.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\x10" "1 0 0\n0 1 0\n3 0 1 2\n",
+       "vertex"},  // took OpenMesh 74 s: found by fuzz_mesh_loader
+      {"nocoords.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nelement face 1\n"
+                       "property list uchar int vertex_indices\nend_header\n0\n1\n2\n3 0 1 2\n",
+       "lacks x, y, z"},
       {"huge.stl", hugeStl, "declares 1000000000 triangles"},
       {"tiny.stl", "abc", "too short"},
       {"mesh.xyz", "1 2 3\n", "unsupported mesh format '.xyz'"},

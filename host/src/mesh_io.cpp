@@ -117,6 +117,31 @@ void prescanOff(const std::string& path, std::uint64_t fileSize) {
   checkDeclared(path, "vertices", vertices, binary ? 12 : 6, fileSize);
   checkDeclared(path, "faces", faces, binary ? 16 : 8, fileSize - std::min(fileSize, vertices * (binary ? 12 : 6)));
   if (faces == 0) fail(ErrorKind::Input, path, ": no faces");
+  if (binary) fail(ErrorKind::Input, path, ": binary OFF is not supported (convert it to ASCII OFF, PLY or OBJ)");
+  // Every face's corner count and indices: OpenMesh allocates whatever a face line
+  // declares (a 2 GB allocation from one corrupt line, found by fuzz_mesh_loader).
+  std::uint64_t seenVertices = 0, seenFaces = 0;
+  while (seenFaces < faces && std::getline(in, line)) {
+    const std::string content = line.substr(0, line.find('#'));
+    std::istringstream fields(content);
+    std::string first;
+    if (!(fields >> first)) continue;
+    if (seenVertices < vertices) {
+      ++seenVertices;
+      continue;
+    }
+    std::uint64_t corners = 0;
+    if (!parseUnsigned(first, corners) || corners < 3 || corners > std::max<std::uint64_t>(vertices, 3))
+      fail(ErrorKind::Input, path, ": face ", seenFaces, " declares ", first.substr(0, 20), " corners (", vertices, " vertices)");
+    for (std::uint64_t k = 0; k < corners; ++k) {
+      std::string token;
+      std::uint64_t index = 0;
+      if (!(fields >> token) || !parseUnsigned(token, index) || index >= vertices)
+        fail(ErrorKind::Input, path, ": face ", seenFaces, " has a missing or out-of-range vertex index");
+    }
+    ++seenFaces;
+  }
+  if (seenFaces < faces) fail(ErrorKind::Input, path, ": truncated: ", seenFaces, " of ", faces, " faces present");
 }
 
 std::uint64_t plyTypeSize(const std::string& type) {
@@ -129,49 +154,77 @@ std::uint64_t plyTypeSize(const std::string& type) {
   return 0;
 }
 
+// OpenMesh's PLY reader crashes or hangs on malformed headers (found by fuzz_mesh_loader):
+// only well-formed headers with a vertex element (x, y, z) and a face index list get to it.
 void prescanPly(const std::string& path, std::uint64_t fileSize) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::getline(in, line);
   if (line.rfind("ply", 0) != 0) fail(ErrorKind::Input, path, ": not a PLY file (no 'ply' magic)");
-  bool ascii = false, sawEnd = false;
+  bool ascii = false, sawEnd = false, sawFormat = false, faceList = false;
+  int coordinates = 0, vertexProperties = 0;
+  std::string elementOrder;
   std::string element;
   std::uint64_t vertices = 0, faces = 0, vertexBytes = 0, faceBytes = 0;
+  int lineNumber = 1;
+  auto bad = [&](const std::string& why) {
+    fail(ErrorKind::Input, path, ":", lineNumber, ": PLY header: ", why, " ('", line.substr(0, 60), "')");
+  };
   for (int guard = 0; guard < 10000 && std::getline(in, line); ++guard) {
+    ++lineNumber;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream fields(line);
-    std::string keyword;
+    std::string keyword, extra;
     fields >> keyword;
+    if (keyword == "comment" || keyword == "obj_info") continue;
     if (keyword == "format") {
       std::string format, version;
       fields >> format >> version;
-      // OpenMesh loops forever on some malformed format lines (found by fuzz_mesh_loader).
-      if ((format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") || version != "1.0")
-        fail(ErrorKind::Input, path, ": unsupported PLY format line '", line.substr(0, 60), "'");
+      if ((format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") || version != "1.0" ||
+          (fields >> extra))
+        bad("unsupported format line");
       ascii = format == "ascii";
+      sawFormat = true;
     } else if (keyword == "element") {
       std::string countText;
       fields >> element >> countText;
       std::uint64_t count = 0;
-      if (!parseUnsigned(countText, count))
-        fail(ErrorKind::Input, path, ": element '", element, "' has bad count '", countText, "'");
+      if (element.empty() || !parseUnsigned(countText, count) || (fields >> extra)) bad("bad element line");
       if (element == "vertex") vertices = count;
       if (element == "face") faces = count;
+      elementOrder += (elementOrder.empty() ? "" : ",") + element;
     } else if (keyword == "property") {
-      std::string type;
+      if (element.empty()) bad("property before any element");
+      std::string type, name;
       fields >> type;
       if (type == "list") {
         std::string countType, indexType;
-        fields >> countType >> indexType;
-        if (element == "face") faceBytes += plyTypeSize(countType) + 3 * plyTypeSize(indexType);
-      } else if (element == "vertex") {
-        vertexBytes += plyTypeSize(type);
+        fields >> countType >> indexType >> name;
+        if (!plyTypeSize(countType) || !plyTypeSize(indexType) || name.empty() || (fields >> extra)) bad("bad list property");
+        if (element == "face") {
+          faceBytes += plyTypeSize(countType) + 3 * plyTypeSize(indexType);
+          faceList = faceList || name == "vertex_indices" || name == "vertex_index";
+        }
+      } else {
+        fields >> name;
+        if (!plyTypeSize(type) || name.empty() || (fields >> extra)) bad("bad property");
+        if (element == "vertex") {
+          vertexBytes += plyTypeSize(type);
+          coordinates += name == "x" || name == "y" || name == "z";
+          ++vertexProperties;
+        }
       }
     } else if (keyword == "end_header") {
       sawEnd = true;
       break;
+    } else {
+      bad("unknown keyword");
     }
   }
   if (!sawEnd) fail(ErrorKind::Input, path, ": PLY header has no end_header");
+  if (!sawFormat) fail(ErrorKind::Input, path, ": PLY header has no format line");
+  if (coordinates != 3) fail(ErrorKind::Input, path, ": PLY vertex element lacks x, y, z");
+  if (!faceList) fail(ErrorKind::Input, path, ": PLY face element lacks a vertex_indices list");
   if (ascii) {
     vertexBytes = 6;
     faceBytes = 8;
@@ -179,6 +232,36 @@ void prescanPly(const std::string& path, std::uint64_t fileSize) {
   checkDeclared(path, "vertices", vertices, std::max<std::uint64_t>(vertexBytes, 1), fileSize);
   checkDeclared(path, "faces", faces, std::max<std::uint64_t>(faceBytes, 1), fileSize);
   if (faces == 0) fail(ErrorKind::Input, path, ": no faces");
+  if (!ascii || elementOrder != "vertex,face") return;
+  // An ASCII body OpenMesh would choke on (it spent 74 s on one corrupt vertex line, found
+  // by fuzz_mesh_loader): every vertex line holds its numbers, every face valid indices.
+  std::uint64_t seenVertices = 0, seenFaces = 0;
+  while (seenFaces < faces && std::getline(in, line)) {
+    ++lineNumber;
+    std::istringstream fields(line);
+    std::vector<std::string> tokens;
+    std::string token;
+    while (fields >> token) tokens.push_back(token);
+    if (tokens.empty()) continue;
+    if (seenVertices < vertices) {
+      if (tokens.size() != static_cast<std::size_t>(vertexProperties)) bad("vertex line with the wrong number of values");
+      for (const auto& t : tokens) {
+        char* end = nullptr;
+        const double value = std::strtod(t.c_str(), &end);
+        if (*end != '\0' || !std::isfinite(value)) bad("vertex value that is not a finite number");
+      }
+      ++seenVertices;
+      continue;
+    }
+    std::uint64_t corners = 0, index = 0;
+    if (!parseUnsigned(tokens[0], corners) || corners < 3 || corners > std::max<std::uint64_t>(vertices, 3) ||
+        tokens.size() < corners + 1)
+      bad("face with a bad corner count");
+    for (std::uint64_t k = 1; k <= corners; ++k)
+      if (!parseUnsigned(tokens[k], index) || index >= vertices) bad("face with a missing or out-of-range vertex index");
+    ++seenFaces;
+  }
+  if (seenFaces < faces) fail(ErrorKind::Input, path, ": truncated: ", seenFaces, " of ", faces, " faces present");
 }
 
 void prescanStl(const std::string& path, std::uint64_t fileSize) {
