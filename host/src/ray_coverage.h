@@ -3,8 +3,12 @@
 #pragma once
 
 #include <algorithm>
+#include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include <aof/bake.h>
 #include <aof/cube_map.h>
 #include <aof/parallel.h>
 
@@ -28,5 +32,40 @@ void rayCastCoverage(const std::vector<double>& points, const CubeTexelTable& ta
     std::copy(sum, sum + 4, coverage.begin() + 4 * i);
   });
 }
+
+// A bake backend whose coverage comes from rayCastCoverage over some ray caster and whose
+// fit is the double-precision reference fit. Culling hints are ignored: ray casting needs
+// none, which keeps such backends independent checks of the kernels' use of them.
+class RayCastBackend final : public BakeBackend {
+ public:
+  using Occluded = std::function<bool(const glm::dvec3& origin, const glm::dvec3& direction)>;
+  // Builds the caster for a triangle soup (9 doubles per triangle, field frame).
+  using CasterFactory = std::function<Occluded(const std::vector<double>& triangles)>;
+
+  RayCastBackend(std::string name, CasterFactory factory) : name_(std::move(name)), factory_(std::move(factory)) {}
+
+  std::string deviceName() const override { return name_; }
+
+  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table, bool) override {
+    occluded_ = factory_(triangles);
+    table_ = table;
+  }
+
+  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool,
+                       const std::function<void(std::uint64_t)>& pointsDone) override {
+    rayCastCoverage(points, table_, occluded_, coverage);
+    if (pointsDone) pointsDone(points.size() / 4);
+  }
+
+  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
+    fitTexelsReference(problem, models);
+  }
+
+ private:
+  std::string name_;
+  CasterFactory factory_;
+  Occluded occluded_;
+  CubeTexelTable table_;
+};
 
 }  // namespace aof

@@ -12,39 +12,6 @@
 #include <thread>
 
 namespace aof {
-namespace {
-
-class ReferenceBackend final : public BakeBackend {
- public:
-  std::string deviceName() const override { return "reference (C++ double precision)"; }
-
-  // Ray casting needs no culling: closedSurface and outsideHull are ignored, which keeps this
-  // path an independent check of the kernels' use of them.
-  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table, bool) override {
-    bvh_ = std::make_unique<TriangleBvh>(triangles);
-    table_ = table;
-  }
-
-  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool,
-                       const std::function<void(std::uint64_t)>& pointsDone) override {
-    rayCastCoverage(
-        points, table_,
-        [&](const glm::dvec3& origin, const glm::dvec3& direction) { return bvh_->occluded(origin, direction); },
-        coverage);
-    const std::size_t count = points.size() / 4;
-    if (pointsDone) pointsDone(count);
-  }
-
-  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
-    fitTexelsReference(problem, models);
-  }
-
- private:
-  std::unique_ptr<TriangleBvh> bvh_;
-  CubeTexelTable table_;
-};
-
-}  // namespace
 
 void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& models) {
   models.resize(problem.tasks.size());
@@ -63,6 +30,12 @@ void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& mode
   }
 }
 
-std::unique_ptr<BakeBackend> makeReferenceBackend() { return std::make_unique<ReferenceBackend>(); }
+std::unique_ptr<BakeBackend> makeReferenceBackend() {
+  return std::make_unique<RayCastBackend>("reference (C++ double precision)", [](const std::vector<double>& triangles) {
+    std::shared_ptr<const TriangleBvh> bvh = std::make_shared<TriangleBvh>(triangles);
+    return RayCastBackend::Occluded(
+        [bvh](const glm::dvec3& origin, const glm::dvec3& direction) { return bvh->occluded(origin, direction); });
+  });
+}
 
 }  // namespace aof
