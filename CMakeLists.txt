@@ -36,6 +36,7 @@ find_package(Qhull REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(meshoptimizer REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
@@ -56,6 +57,7 @@ add_custom_command(
 add_library(aof STATIC
   host/src/atomic_file.cpp
   host/src/bake.cpp
+  host/src/presets.cpp
   host/src/cube_map.cpp
   host/src/embree_backend.cpp
   host/src/eval.cpp
@@ -83,7 +85,7 @@ target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(aof
   PUBLIC glm::glm
   PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL OpenMeshCore OpenMeshTools Qhull::qhull_r
-          nlohmann_json::nlohmann_json PkgConfig::XXHASH embree)
+          nlohmann_json::nlohmann_json PkgConfig::XXHASH embree meshoptimizer::meshoptimizer)
 find_package(Threads REQUIRED)
 target_link_libraries(aof PRIVATE Threads::Threads)
 

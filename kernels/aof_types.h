@@ -15,17 +15,22 @@ typedef std::uint32_t aof_u32;
 /* Largest depth-cube face the coverage kernel supports; fixes its private bit mask size so
  * that one program (one option string) serves every resolution. */
 #define AOF_MAX_COVERAGE_FACE 64
-#define AOF_COVERAGE_WORDS(face) ((6u * (face) * (face) + 31u) / 32u)
+/* The coverage mask stores each texel row of a face in whole 32-bit words (one word per row
+ * up to 32 texels), so that a row's covered span is set, and reduced, with word operations. */
+#define AOF_COVERAGE_WORDS_PER_ROW(face) (((face) + 31u) / 32u)
+#define AOF_COVERAGE_WORDS(face) (6u * (face) * AOF_COVERAGE_WORDS_PER_ROW(face))
 #define AOF_MAX_COVERAGE_WORDS AOF_COVERAGE_WORDS(AOF_MAX_COVERAGE_FACE)
 
 /* The local size every kernel is enqueued with (global sizes are padded to it): one work-group
  * function per kernel on PoCL. */
 #define AOF_LOCAL_SIZE 64
 
-/* One depth-cube texel: its solid-angle-weighted mean direction (unit) and exact solid angle. */
+/* Prefix sums along one depth-cube texel row: entry i of a row holds, over the row's first i
+ * texels, the exact solid angle and the integral of w dw. A covered span [i0, i1] of the row
+ * contributes entry (i1 + 1) minus entry i0. */
 typedef struct {
-  float dirX, dirY, dirZ, solidAngle;
-} AofCubeTexel;
+  float Omega, upsilonX, upsilonY, upsilonZ;
+} AofRowPrefix;
 
 /* An occluder triangle in the field frame, with a bounding sphere (centre, radius) that lets
  * the rasteriser reject sub-texel triangles after one projection instead of three. */

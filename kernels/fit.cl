@@ -30,7 +30,7 @@ __kernel void aofFitTexels(__global const AofFitTask* tasks, uint taskCount,
 /* Writes sizeof() of every shared struct, so the host can check its layouts match. */
 __kernel void aofLayoutProbe(__global uint* sizes) {
   if (get_global_id(0) != 0) return;
-  sizes[0] = (uint)sizeof(AofCubeTexel);
+  sizes[0] = (uint)sizeof(AofRowPrefix);
   sizes[1] = (uint)sizeof(AofSamplePoint);
   sizes[2] = (uint)sizeof(AofCoverage);
   sizes[3] = (uint)sizeof(AofFitTask);

@@ -1,4 +1,6 @@
 // The aof command line end to end: results, one-line errors and exit codes per category.
+#include <aof/error.h>
+#include <aof/presets.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -58,6 +60,34 @@ TEST(Cli, BakeInfoQuery) {
   EXPECT_GT(aoUnder, 0.5) << "just below a box, facing it";
   EXPECT_EQ(std::stod(away.substr(away.rfind(',') + 1)), 0.0) << "facing away";
   EXPECT_EQ(std::stod(far.substr(far.rfind(',') + 1)), 0.0) << "beyond r_far";
+}
+
+// A preset sets every bake setting; options given explicitly override it; the file and the
+// JSON report record what was used.
+TEST(Cli, PresetsAndExplicitOverrides) {
+  test::TempDir dir;
+  const auto draft = runAof("bake builtin:torus -o " + dir.path("t.aof") + " --preset draft --face-size 6 --json -q");
+  ASSERT_EQ(draft.exitCode, 0) << draft.err;
+  const auto report = nlohmann::json::parse(draft.out);
+  const BakeSettings preset = bakePreset("draft");
+  EXPECT_EQ(report["preset"], "draft");
+  EXPECT_EQ(report["settings"]["faceSize"], 6);  // explicit
+  EXPECT_EQ(report["settings"]["depthCube"], preset.sampling.coverageFaceSize);
+  EXPECT_EQ(report["settings"]["radialSamples"], preset.sampling.radialSamples);
+  EXPECT_EQ(report["settings"]["simplifyTriangles"], preset.sampling.simplifyTriangles);
+  EXPECT_EQ(report["bakedTriangles"], preset.sampling.simplifyTriangles);  // torus: 1152 -> 500 or fewer
+  EXPECT_GT(report["meshTriangles"].get<int>(), 1000);
+  const auto info = nlohmann::json::parse(runAof("info --json " + dir.path("t.aof")).out);
+  EXPECT_EQ(info["faceSize"], 6);
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --preset fastest"), 1, "--preset");
+  // BakeSettings{} (what scenes and the library use) is the default preset.
+  const BakeSettings defaults, named = bakePreset("default");
+  EXPECT_EQ(defaults.faceSize, named.faceSize);
+  EXPECT_EQ(defaults.sampling.supersampling, named.sampling.supersampling);
+  EXPECT_EQ(defaults.sampling.radialSamples, named.sampling.radialSamples);
+  EXPECT_EQ(defaults.sampling.coverageFaceSize, named.sampling.coverageFaceSize);
+  EXPECT_EQ(defaults.sampling.simplifyTriangles, named.sampling.simplifyTriangles);
+  EXPECT_THROW(bakePreset("fastest"), Error);
 }
 
 TEST(Cli, ErrorsAreOneLineWithAnExitCodePerCategory) {

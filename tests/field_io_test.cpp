@@ -136,6 +136,8 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   expectRejected(bytes, "inside-hull");
   bytes = good, poke<std::uint64_t>(bytes, 104, 1ull << 40);
   expectRejected(bytes, "payload size");
+  bytes = good, poke<std::uint32_t>(bytes, 116, 2);
+  expectRejected(bytes, "unknown simplifier 2");
 }
 
 TEST(FieldFormat, RejectsChecksumMismatchAndNonFinitePayload) {

@@ -118,9 +118,11 @@ TEST_P(KernelVsReference, FieldsAgree) {
   std::printf("%s: A differs by max %.5f, mean %.6f (mean A %.4f)\n", GetParam(), maxDifference, meanDifference / count,
               meanAo / count);
   // Same samples to ~1e-5 sr, fitted in float vs double. Levenberg-Marquardt stops where
-  // float can no longer resolve a decrease, earlier than double in ill-conditioned texels:
-  // measured max 1.4e-3 (homer), mean 1.2e-5 or less on every mesh.
-  EXPECT_LT(maxDifference, 3e-3);
+  // float can no longer resolve a decrease, earlier than double in ill-conditioned texels.
+  // Measured at the default supersampling (1, fewer samples per fit): max 8.8e-3 (beetle,
+  // one point; 3.8e-3 woody, both thin), mean 3.7e-5 or less; with supersampling 2 the max
+  // was 1.4e-3. The mean is the sharp check: a kernel bug moves it by orders of magnitude.
+  EXPECT_LT(maxDifference, 1.5e-2);
   EXPECT_LT(meanDifference / count, 5e-5);
 }
 

@@ -5,6 +5,11 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include <aof/presets.h>
 
 #include "commands.h"
 
@@ -12,40 +17,82 @@ namespace aof {
 
 namespace {
 
-void addBakeOptions(CLI::App& command, BakeCommand& bake) {
-  auto& s = bake.settings;
-  command.add_option("mesh", bake.mesh, "Occluder mesh (OBJ, PLY, STL, OFF) or builtin:sphere|torus|box")->required();
-  command.add_option("-o,--output", bake.output, "Field file to write (.aof)")->required();
-  command.add_option("--face-size", s.faceSize, "Stored cube-map face size")->capture_default_str();
-  command.add_option("--supersampling", s.sampling.supersampling, "Fine texels per stored texel, per axis")
-      ->capture_default_str();
-  command.add_option("--radial-samples", s.sampling.radialSamples, "Sample points per fine texel")
-      ->capture_default_str();
-  command.add_option("--depth-cube", s.sampling.coverageFaceSize, "Depth-cube face size at each sample point")
-      ->capture_default_str();
-  command.add_option("--r-far", s.rFar, "Field's outer radius, bounding radii")->capture_default_str();
-  command.add_option("--r-near", s.rNear, "Fade start, bounding radii")->capture_default_str();
-  command
-      .add_option("--nearest", s.sampling.nearestDistance, "First sample's distance outside the hull, bounding radii")
-      ->capture_default_str();
-  command.add_option("--filter-width", s.sampling.filterWidth, "Low-pass Gaussian sigma, stored texels")
-      ->capture_default_str();
-  command.add_option("--inside-exponent", s.p, "Inside-hull blend exponent p")->capture_default_str();
-  command.add_option("--batch-points", s.maxBatchPoints, "Sample points per batch (bounds memory)")
-      ->capture_default_str();
-  command
-      .add_option("--simplify", s.sampling.simplifyTriangles,
-                  "Decimate the occluder to at most this many triangles first (0: no)")
-      ->capture_default_str();
-  command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
-  command.add_option("--device", bake.device,
-                     "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
-  command
-      .add_option("--backend", bake.backend,
-                  "opencl, reference (plain C++ double precision) or embree (Embree rays for the depth cubes)")
-      ->check(CLI::IsMember({"opencl", "reference", "embree"}))
-      ->capture_default_str();
-}
+// Bake settings start from a preset; options given on the command line override it. Each
+// option remembers how to take its value from the preset when it was not given.
+class BakeOptions {
+ public:
+  BakeOptions(CLI::App& command, BakeCommand& bake) : bake_(bake) {
+    auto& s = bake.settings;
+    command.add_option("mesh", bake.mesh, "Occluder mesh (OBJ, PLY, STL, OFF) or builtin:sphere|torus|box")->required();
+    command.add_option("-o,--output", bake.output, "Field file to write (.aof)")->required();
+    command.add_option("--preset", preset_, "Settings to start from: draft, default or high (docs/BENCHMARKS.md)")
+        ->check(CLI::IsMember(bakePresetNames()))
+        ->capture_default_str();
+    setting(command.add_option("--face-size", s.faceSize, "Stored cube-map face size"), &BakeSettings::faceSize);
+    sampling(command.add_option("--supersampling", s.sampling.supersampling, "Fine texels per stored texel, per axis"),
+             &BakeParameters::supersampling);
+    sampling(command.add_option("--radial-samples", s.sampling.radialSamples, "Sample points per fine texel"),
+             &BakeParameters::radialSamples);
+    sampling(command.add_option("--depth-cube", s.sampling.coverageFaceSize, "Depth-cube face size at each sample point"),
+             &BakeParameters::coverageFaceSize);
+    setting(command.add_option("--r-far", s.rFar, "Field's outer radius, bounding radii"), &BakeSettings::rFar);
+    setting(command.add_option("--r-near", s.rNear, "Fade start, bounding radii"), &BakeSettings::rNear);
+    sampling(command.add_option("--nearest", s.sampling.nearestDistance,
+                                "First sample's distance outside the hull, bounding radii"),
+             &BakeParameters::nearestDistance);
+    sampling(command.add_option("--filter-width", s.sampling.filterWidth, "Low-pass Gaussian sigma, stored texels"),
+             &BakeParameters::filterWidth);
+    setting(command.add_option("--inside-exponent", s.p, "Inside-hull blend exponent p"), &BakeSettings::p);
+    command.add_option("--batch-points", s.maxBatchPoints, "Sample points per batch (bounds memory)")
+        ->capture_default_str();
+    sampling(command.add_option("--simplify", s.sampling.simplifyTriangles,
+                                "Decimate the occluder to at most this many triangles first (0: no)"),
+             &BakeParameters::simplifyTriangles);
+    command
+        .add_option("--simplifier", simplifier_,
+                    "Decimater for --simplify: meshoptimizer (fast) or openmesh (OpenMesh's Decimater)")
+        ->check(CLI::IsMember({"meshoptimizer", "openmesh"}))
+        ->capture_default_str();
+    command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
+    command.add_flag("--json", bake.json, "Print the bake's statistics as JSON on stdout");
+    command.add_option("--device", bake.device,
+                       "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
+    command
+        .add_option("--sampler,--backend", bake.backend,
+                    "What computes Omega and Upsilon at the sample points: opencl (depth cubes), embree (Embree "
+                    "rays through the same texel centres) or reference (plain C++ double precision)")
+        ->check(CLI::IsMember({"opencl", "reference", "embree"}))
+        ->capture_default_str();
+  }
+
+  // After parsing: the preset's values for every setting not given explicitly.
+  void resolve() {
+    const BakeSettings preset = bakePreset(preset_);
+    for (const auto& [option, copy] : fromPreset_)
+      if (option->count() == 0) copy(preset, bake_.settings);
+    bake_.settings.sampling.simplifier =
+        simplifier_ == "openmesh" ? Simplifier::OpenMesh : Simplifier::MeshOptimizer;
+    bake_.preset = preset_;
+  }
+
+ private:
+  template <typename T>
+  void setting(CLI::Option* option, T BakeSettings::*member) {
+    option->capture_default_str();
+    fromPreset_.emplace_back(option, [member](const BakeSettings& from, BakeSettings& to) { to.*member = from.*member; });
+  }
+  template <typename T>
+  void sampling(CLI::Option* option, T BakeParameters::*member) {
+    option->capture_default_str();
+    fromPreset_.emplace_back(option, [member](const BakeSettings& from, BakeSettings& to) {
+      to.sampling.*member = from.sampling.*member;
+    });
+  }
+
+  BakeCommand& bake_;
+  std::string preset_ = "default", simplifier_ = "meshoptimizer";
+  std::vector<std::pair<CLI::Option*, std::function<void(const BakeSettings&, BakeSettings&)>>> fromPreset_;
+};
 
 }  // namespace
 
@@ -58,7 +105,7 @@ int runCli(int argc, char** argv) {
 
   BakeCommand bake;
   auto* bakeCommand = app.add_subcommand("bake", "Bake a mesh's ambient occlusion field");
-  addBakeOptions(*bakeCommand, bake);
+  BakeOptions bakeOptions(*bakeCommand, bake);
 
   std::string infoPath;
   bool infoJson = false;
@@ -144,7 +191,10 @@ int runCli(int argc, char** argv) {
   }
   setQuiet(quiet);
   try {
-    if (*bakeCommand) runBake(bake);
+    if (*bakeCommand) {
+      bakeOptions.resolve();
+      runBake(bake);
+    }
     if (*infoCommand) runInfo(infoPath, infoJson);
     if (*queryCommand) runQuery(query);
     if (*renderCommand) runRender(render);

@@ -1,11 +1,14 @@
 #include <aof/error.h>
 #include <aof/field_io.h>
 #include <aof/log.h>
+#include <aof/simplify.h>
 
 #include <chrono>
+#include <iostream>
 #include <cstdio>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "commands.h"
@@ -79,7 +82,37 @@ void runBake(const BakeCommand& command) {
     field = bakeField(mesh, command.settings, *backend, &stats, std::ref(progress));
   }
   writeField(command.output, field, command.fp16 ? PayloadFormat::Float16 : PayloadFormat::Float32);
-  logInfo(bakeSummary(command.mesh, command.output, stats, std::filesystem::file_size(command.output)));
+  const std::uint64_t fileBytes = std::filesystem::file_size(command.output);
+  logInfo(bakeSummary(command.mesh, command.output, stats, fileBytes));
+  if (command.json) {
+    const auto& s = command.settings;
+    const nlohmann::json report = {
+        {"mesh", command.mesh},
+        {"output", command.output},
+        {"preset", command.preset},
+        {"sampler", command.backend},
+        {"device", stats.device},
+        {"settings",
+         {{"faceSize", s.faceSize},
+          {"supersampling", s.sampling.supersampling},
+          {"radialSamples", s.sampling.radialSamples},
+          {"depthCube", s.sampling.coverageFaceSize},
+          {"simplifyTriangles", s.sampling.simplifyTriangles},
+          {"simplifier", simplifierName(s.sampling.simplifier)},
+          {"fp16", command.fp16},
+          {"rFar", s.rFar},
+          {"rNear", s.rNear}}},
+        {"meshTriangles", mesh.triangles.size()},
+        {"bakedTriangles", stats.triangles},
+        {"samplePoints", stats.samplePoints},
+        {"seconds", stats.seconds},
+        {"simplifySeconds", stats.simplifySeconds},
+        {"coverageSeconds", stats.coverageSeconds},
+        {"fitSeconds", stats.fitSeconds},
+        {"fileBytes", fileBytes},
+        {"peakMemoryBytes", peakMemoryBytes()}};
+    std::cout << report.dump(2) << "\n";
+  }
   if (stats.emptyTexels == stats.storedTexels)
     logWarning(command.mesh + ": no sample point saw the occluder; the field is empty");
 }

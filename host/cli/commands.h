@@ -10,9 +10,9 @@
 namespace aof {
 
 struct BakeCommand {
-  std::string mesh, output, device, backend = "opencl";
+  std::string mesh, output, device, backend = "opencl", preset = "default";
   BakeSettings settings;
-  bool fp16 = false;
+  bool fp16 = false, json = false;
 };
 struct QueryCommand {
   std::string field, points, output;

@@ -119,7 +119,8 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
 
   // 2. The occluder in the field frame, simplified if asked; exact solid angles of the depth
   //    cube's texels.
-  const Mesh occluder = simplifyMesh(mesh, settings.sampling.simplifyTriangles);
+  const auto simplifyStart = Clock::now();
+  const Mesh occluder = simplifyMesh(mesh, settings.sampling.simplifyTriangles, settings.sampling.simplifier);
   std::vector<double> triangles;
   triangles.reserve(occluder.triangles.size() * 9);
   for (const auto& tri : occluder.triangles) {
@@ -131,6 +132,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize),
                       isClosedOrientedSurface(occluder));
   stats.triangles = occluder.triangles.size();
+  stats.simplifySeconds = secondsSince(simplifyStart);
 
   // 3. Stored texels: r0 along each texel direction.
   const std::uint32_t size = settings.faceSize;

@@ -78,6 +78,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   out.put<std::uint64_t>(field.meshHash);
   out.put<std::uint64_t>(payloadBytesFor(field.faceSize, format));
   out.put<std::uint32_t>(field.bake.simplifyTriangles);
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(field.bake.simplifier));
   out.data.resize(kFieldHeaderBytes, 0);  // reserved, zero
   auto putValue = [&](float value, const char* what, std::size_t index) {
     if (format == PayloadFormat::Float16) {
@@ -134,6 +135,10 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   field.meshHash = in.get<std::uint64_t>();
   const auto payloadBytes = in.get<std::uint64_t>();
   field.bake.simplifyTriangles = in.get<std::uint32_t>();
+  const auto simplifier = in.get<std::uint32_t>();
+  if (simplifier > static_cast<std::uint32_t>(Simplifier::MeshOptimizer))
+    fail(ErrorKind::Input, name, ": unknown simplifier ", simplifier, " (0 OpenMesh, 1 meshoptimizer)");
+  field.bake.simplifier = static_cast<Simplifier>(simplifier);
   const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format);
   if (payloadBytes != expectedPayload)
     fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",

@@ -43,6 +43,27 @@ AofTriangle boundedTriangle(const double* v) {
   return t;
 }
 
+// Per depth-cube row (face, row), the running sums over its texels, accumulated in double.
+std::vector<AofRowPrefix> makeRowPrefix(const CubeTexelTable& table) {
+  const std::uint32_t size = table.faceSize;
+  std::vector<AofRowPrefix> prefix(static_cast<std::size_t>(6) * size * (size + 1));
+  for (std::uint32_t row = 0; row < 6 * size; ++row) {
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::uint32_t column = 0; column <= size; ++column) {
+      prefix[row * (size + 1) + column] = {static_cast<float>(sum[0]), static_cast<float>(sum[1]),
+                                           static_cast<float>(sum[2]), static_cast<float>(sum[3])};
+      if (column == size) break;
+      const std::uint32_t texel = row * size + column;
+      const double solidAngle = table.solidAngle[texel];
+      sum[0] += solidAngle;
+      sum[1] += solidAngle * table.meanDirection[texel].x;
+      sum[2] += solidAngle * table.meanDirection[texel].y;
+      sum[3] += solidAngle * table.meanDirection[texel].z;
+    }
+  }
+  return prefix;
+}
+
 class OpenClBackend final : public BakeBackend {
  public:
   explicit OpenClBackend(const std::string& spec) : runtime_(openClRuntime(spec)) {
@@ -60,16 +81,12 @@ class OpenClBackend final : public BakeBackend {
     std::vector<AofTriangle> trianglesF(triangles.size() / 9);
     for (std::size_t t = 0; t < trianglesF.size(); ++t) trianglesF[t] = boundedTriangle(&triangles[9 * t]);
     closedSurface_ = closedSurface;
-    std::vector<AofCubeTexel> texels(table.solidAngle.size());
-    for (std::size_t t = 0; t < texels.size(); ++t) {
-      texels[t] = {static_cast<float>(table.meanDirection[t].x), static_cast<float>(table.meanDirection[t].y),
-                   static_cast<float>(table.meanDirection[t].z), static_cast<float>(table.solidAngle[t])};
-    }
+    const std::vector<AofRowPrefix> rowPrefix = makeRowPrefix(table);
     triangleCount_ = static_cast<cl_uint>(trianglesF.size());
     coverageFaceSize_ = table.faceSize;
     try {
       triangles_ = upload(runtime_.context, trianglesF);
-      cubeTexels_ = upload(runtime_.context, texels);
+      rowPrefix_ = upload(runtime_.context, rowPrefix);
     } catch (const cl::Error& error) {
       rethrowOpenCl(error, runtime_.deviceName);
     }
@@ -93,7 +110,7 @@ class OpenClBackend final : public BakeBackend {
       coverageKernel_.setArg(2, static_cast<cl_uint>(closedSurface_ && outsideHull));
       coverageKernel_.setArg(3, pointBuffer);
       coverageKernel_.setArg(4, static_cast<cl_uint>(count));
-      coverageKernel_.setArg(5, cubeTexels_);
+      coverageKernel_.setArg(5, rowPrefix_);
       coverageKernel_.setArg(6, coverageFaceSize_);
       coverageKernel_.setArg(7, coverageBuffer);
       for (std::size_t offset = 0; offset < count; offset += kPointsPerLaunch) {
@@ -166,7 +183,7 @@ class OpenClBackend final : public BakeBackend {
  private:
   OpenClRuntime& runtime_;
   cl::Kernel coverageKernel_, fitKernel_;
-  cl::Buffer triangles_, cubeTexels_;
+  cl::Buffer triangles_, rowPrefix_;
   cl_uint triangleCount_ = 0, coverageFaceSize_ = 0;
   bool closedSurface_ = false;
 };

@@ -104,7 +104,7 @@ void checkLayouts(OpenClRuntime& runtime) {
   runtime.queue.enqueueNDRangeKernel(probe, cl::NullRange, cl::NDRange(1), cl::NullRange);
   cl_uint device[kStructs];
   runtime.queue.enqueueReadBuffer(sizes, CL_TRUE, 0, sizeof device, device);
-  const cl_uint host[kStructs] = {sizeof(AofCubeTexel), sizeof(AofSamplePoint), sizeof(AofCoverage),
+  const cl_uint host[kStructs] = {sizeof(AofRowPrefix), sizeof(AofSamplePoint), sizeof(AofCoverage),
                                   sizeof(AofFitTask),   sizeof(AofTexelFit),    sizeof(AofTriangle)};
   for (int i = 0; i < kStructs; ++i)
     if (device[i] != host[i])

@@ -32,7 +32,7 @@ struct BakeStats {
   std::uint32_t storedTexels = 0, fineTexels = 0, batches = 0;
   std::uint64_t samplePoints = 0, triangles = 0;
   std::uint32_t emptyTexels = 0, fallbackTexels = 0, clampedTexels = 0;
-  double seconds = 0.0, coverageSeconds = 0.0, fitSeconds = 0.0;
+  double seconds = 0.0, simplifySeconds = 0.0, coverageSeconds = 0.0, fitSeconds = 0.0;
 };
 
 // Called with (sample points done, total sample points).

@@ -39,7 +39,7 @@ typedef double aof_real;
 #undef AOF_R
 
 static_assert(sizeof(AofTriangle) == 52, "AofTriangle layout");
-static_assert(sizeof(AofCubeTexel) == 16, "AofCubeTexel layout");
+static_assert(sizeof(AofRowPrefix) == 16, "AofRowPrefix layout");
 static_assert(sizeof(AofSamplePoint) == 16, "AofSamplePoint layout");
 static_assert(sizeof(AofCoverage) == 16, "AofCoverage layout");
 static_assert(sizeof(AofFitTask) == 16, "AofFitTask layout");

@@ -1,0 +1,223 @@
+#!/usr/bin/env python3
+"""The speed/accuracy sweep (docs/BENCHMARKS.md): bakes shared meshes over the bake settings,
+the presets and the peer samplers, and measures bake time (cold first run, then the median of
+warm runs), peak memory, field size and the error against ray-traced ground truth.
+
+Writes RESULTS_DIR/sweep.csv, RESULTS_DIR/pareto.png (error against bake time, the Pareto
+front marked, one colour per mesh) and RESULTS_DIR/machine.txt.
+
+Usage: bench/sweep.py [--build build] [--out bench-results] [--runs 3] [--meshes a.obj,b.obj]
+                      [--quick]
+"""
+import argparse
+import csv
+import json
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MESH_DIR = os.path.join(ROOT, "..", "shared", "meshes")
+
+# One row per setting: the sampler and the aof bake options beyond the default preset. Each
+# dimension is varied alone around the default preset (a star), plus the presets and peers.
+SETTINGS = [
+    ("preset draft", "opencl", ["--preset", "draft"]),
+    ("preset default", "opencl", ["--preset", "default"]),
+    ("preset high", "opencl", ["--preset", "high"]),
+    ("face 8", "opencl", ["--face-size", "8"]),
+    ("face 32", "opencl", ["--face-size", "32"]),
+    ("face 64", "opencl", ["--face-size", "64"]),
+    ("radial 4", "opencl", ["--radial-samples", "4"]),
+    ("radial 6", "opencl", ["--radial-samples", "6"]),
+    ("radial 12", "opencl", ["--radial-samples", "12"]),
+    ("depth cube 16", "opencl", ["--depth-cube", "16"]),
+    ("depth cube 24", "opencl", ["--depth-cube", "24"]),
+    ("depth cube 48", "opencl", ["--depth-cube", "48"]),
+    ("supersampling 2", "opencl", ["--supersampling", "2"]),
+    ("fp16", "opencl", ["--fp16"]),
+    ("simplify none", "opencl", ["--simplify", "0"]),
+    ("simplify 500", "opencl", ["--simplify", "500"]),
+    ("simplify 8000", "opencl", ["--simplify", "8000"]),
+    ("simplify 2000 openmesh", "opencl", ["--simplifier", "openmesh"]),
+    ("simplify 500 openmesh", "opencl", ["--simplify", "500", "--simplifier", "openmesh"]),
+    # Peers: the same sample points and fit, Omega and Upsilon from other samplers.
+    ("embree default", "embree", []),
+    ("embree full mesh", "embree", ["--simplify", "0"]),
+    ("embree full mesh, depth cube 16", "embree", ["--simplify", "0", "--depth-cube", "16"]),
+    ("embree full mesh, depth cube 24", "embree", ["--simplify", "0", "--depth-cube", "24"]),
+    ("reference default", "reference", []),
+]
+QUICK = {"preset draft", "preset default", "preset high", "embree full mesh", "reference default"}
+MESHES = ["spot.obj", "stanford-bunny.obj", "fandisk.obj"]
+EVAL_POINTS, EVAL_RAYS = 1000, 256
+
+
+def run(command, env=None):
+    started = time.monotonic()
+    result = subprocess.run(command, capture_output=True, text=True, env=env)
+    wall = time.monotonic() - started
+    if result.returncode != 0:
+        sys.exit("failed (%d): %s\n%s" % (result.returncode, " ".join(command), result.stderr.strip()))
+    return result.stdout, wall
+
+
+def machine_description(aof):
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as info:
+            for line in info:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    devices, _ = run([aof, "devices"])
+    return "%s, %d logical cores, %s\n%s" % (cpu, os.cpu_count(), platform.platform(), devices.strip())
+
+
+def bake(aof, mesh, sampler, options, field, cache_dir):
+    env = dict(os.environ, POCL_CACHE_DIR=cache_dir)
+    out, wall = run([aof, "bake", mesh, "-o", field, "--sampler", sampler, "--json", "-q"] + options, env)
+    return json.loads(out), wall
+
+
+def evaluate(aof, mesh, field):
+    errors = {}
+    for point_set in ("shell", "ground"):
+        out, _ = run([aof, "eval", mesh, field, "--set", point_set, "--count", str(EVAL_POINTS), "--rays",
+                      str(EVAL_RAYS), "--json"])
+        near = json.loads(out)["field"]["near"]
+        errors[point_set] = near
+    return errors
+
+
+def pareto_front(rows):
+    """Rows not dominated in (warm seconds, error): no other row is at least as fast and as
+    accurate, and better in one."""
+    front = []
+    for row in rows:
+        dominated = any(other["warm_s"] <= row["warm_s"] and other["error"] <= row["error"] and
+                        (other["warm_s"] < row["warm_s"] or other["error"] < row["error"]) for other in rows)
+        if not dominated:
+            front.append(row)
+    return front
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    figure, axes = plt.subplots(figsize=(9, 6), dpi=110)
+    colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+    markers = {"opencl": "o", "embree": "s", "reference": "^"}
+    for index, mesh in enumerate(sorted({r["mesh"] for r in rows})):
+        mine = [r for r in rows if r["mesh"] == mesh]
+        colour = colours[index % len(colours)]
+        for sampler, marker in markers.items():
+            points = [r for r in mine if r["sampler"] == sampler]
+            if points:
+                axes.scatter([r["warm_s"] for r in points], [r["error"] for r in points], c=colour, marker=marker,
+                             s=28, alpha=0.55, label="%s (%s)" % (mesh, sampler))
+        front = sorted(pareto_front(mine), key=lambda r: r["warm_s"])
+        axes.plot([r["warm_s"] for r in front], [r["error"] for r in front], c=colour, lw=1.5)
+        for r in front:
+            axes.annotate(r["setting"], (r["warm_s"], r["error"]), fontsize=6, xytext=(3, 3),
+                          textcoords="offset points", color=colour)
+    axes.set_xscale("log")
+    axes.set_xlabel("bake time, warm kernel cache, median (s)")
+    axes.set_ylabel("MAE near the occluder vs ray-traced ground truth (mean of shell and ground sets)")
+    axes.set_title("aofield: error against bake time; lines join each mesh's Pareto front")
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize=6, ncol=2)
+    figure.tight_layout()
+    figure.savefig(path)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
+    parser.add_argument("--out", default=os.path.join(ROOT, "bench-results"))
+    parser.add_argument("--runs", type=int, default=3, help="warm runs per setting (median)")
+    parser.add_argument("--meshes", default=",".join(MESHES))
+    parser.add_argument("--quick", action="store_true", help="presets and peers only")
+    args = parser.parse_args()
+    aof = os.path.join(args.build, "aof")
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "machine.txt"), "w") as out:
+        out.write(machine_description(aof) + "\n")
+    rows = []
+    work = tempfile.mkdtemp(prefix="aof-sweep-")
+    warm_cache = os.path.join(work, "pocl-warm")
+    try:
+        for mesh_name in args.meshes.split(","):
+            mesh = os.path.join(MESH_DIR, mesh_name)
+            for setting, sampler, options in SETTINGS:
+                if args.quick and setting not in QUICK:
+                    continue
+                field = os.path.join(work, "field.aof")
+                cold_cache = tempfile.mkdtemp(dir=work)  # empty: the kernels compile in this run
+                _, cold_wall = bake(aof, mesh, sampler, options, field, cold_cache)
+                shutil.rmtree(cold_cache)
+                walls, reports = [], []
+                for _ in range(args.runs):
+                    report, wall = bake(aof, mesh, sampler, options, field, warm_cache)
+                    walls.append(wall)
+                    reports.append(report)
+                errors = evaluate(aof, mesh, field)
+                report = reports[-1]
+                row = {
+                    "mesh": mesh_name,
+                    "setting": setting,
+                    "sampler": sampler,
+                    "face_size": report["settings"]["faceSize"],
+                    "supersampling": report["settings"]["supersampling"],
+                    "radial_samples": report["settings"]["radialSamples"],
+                    "depth_cube": report["settings"]["depthCube"],
+                    "simplify": report["settings"]["simplifyTriangles"],
+                    "simplifier": report["settings"]["simplifier"],
+                    "fp16": int(report["settings"]["fp16"]),
+                    "mesh_triangles": report["meshTriangles"],
+                    "baked_triangles": report["bakedTriangles"],
+                    "sample_points": report["samplePoints"],
+                    "cold_s": round(cold_wall, 3),
+                    "warm_s": round(statistics.median(walls), 3),
+                    "warm_min_s": round(min(walls), 3),
+                    "warm_max_s": round(max(walls), 3),
+                    "bake_s": round(statistics.median(r["seconds"] for r in reports), 3),
+                    "simplify_s": round(statistics.median(r["simplifySeconds"] for r in reports), 3),
+                    "coverage_s": round(statistics.median(r["coverageSeconds"] for r in reports), 3),
+                    "peak_mib": round(max(r["peakMemoryBytes"] for r in reports) / 2**20, 1),
+                    "field_kb": round(report["fileBytes"] / 1000, 1),
+                    "shell_mae": round(errors["shell"]["mae"], 5),
+                    "shell_p95": round(errors["shell"]["p95"], 5),
+                    "shell_mean_ao": round(errors["shell"]["meanReferenceAo"], 4),
+                    "ground_mae": round(errors["ground"]["mae"], 5),
+                    "ground_p95": round(errors["ground"]["p95"], 5),
+                    "ground_mean_ao": round(errors["ground"]["meanReferenceAo"], 4),
+                }
+                row["error"] = round((row["shell_mae"] + row["ground_mae"]) / 2, 5)
+                rows.append(row)
+                print("%-20s %-32s warm %7.3f s (cold %7.3f s)  error %.4f  p95 %.4f/%.4f  %6.1f KB" %
+                      (mesh_name, setting, row["warm_s"], row["cold_s"], row["error"], row["shell_p95"],
+                       row["ground_p95"], row["field_kb"]), flush=True)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    fronts = {id(r) for mesh in {r["mesh"] for r in rows} for r in pareto_front([x for x in rows if x["mesh"] == mesh])}
+    for row in rows:
+        row["pareto"] = int(id(row) in fronts)
+    with open(os.path.join(args.out, "sweep.csv"), "w", newline="") as out:
+        writer = csv.DictWriter(out, fieldnames=list(rows[0].keys()))
+        writer.writeheader()
+        writer.writerows(rows)
+    plot(rows, os.path.join(args.out, "pareto.png"))
+    print("wrote %s/sweep.csv and pareto.png" % args.out)
+
+
+if __name__ == "__main__":
+    main()

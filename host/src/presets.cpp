@@ -1,0 +1,32 @@
+#include <aof/error.h>
+#include <aof/presets.h>
+
+namespace aof {
+
+const std::vector<std::string>& bakePresetNames() {
+  static const std::vector<std::string> names{"draft", "default", "high"};
+  return names;
+}
+
+BakeSettings bakePreset(const std::string& name) {
+  BakeSettings settings;  // default
+  auto& sampling = settings.sampling;
+  if (name == "draft") {
+    settings.faceSize = 8;
+    sampling.supersampling = 1;
+    sampling.radialSamples = 6;
+    sampling.coverageFaceSize = 16;
+    sampling.simplifyTriangles = 500;
+  } else if (name == "high") {
+    settings.faceSize = 32;
+    sampling.supersampling = 2;
+    sampling.radialSamples = 8;
+    sampling.coverageFaceSize = 32;
+    sampling.simplifyTriangles = 20000;
+  } else if (name != "default") {
+    fail(ErrorKind::Usage, "unknown preset '", name, "' (draft, default or high)");
+  }
+  return settings;
+}
+
+}  // namespace aof
