@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The speed/accuracy sweep (docs/BENCHMARKS.md): bakes shared meshes over the bake settings,
 the presets and the peer samplers, and measures bake time (cold first run, then the median of
 warm runs), peak memory, field size and the error against ray-traced ground truth.
@@ -34,23 +34,27 @@ SETTINGS = [
     ("face 32", "opencl", ["--face-size", "32"]),
     ("face 64", "opencl", ["--face-size", "64"]),
     ("radial 4", "opencl", ["--radial-samples", "4"]),
-    ("radial 6", "opencl", ["--radial-samples", "6"]),
+    ("radial 8", "opencl", ["--radial-samples", "8"]),
     ("radial 12", "opencl", ["--radial-samples", "12"]),
     ("depth cube 16", "opencl", ["--depth-cube", "16"]),
-    ("depth cube 24", "opencl", ["--depth-cube", "24"]),
+    ("depth cube 32", "opencl", ["--depth-cube", "32"]),
     ("depth cube 48", "opencl", ["--depth-cube", "48"]),
     ("supersampling 2", "opencl", ["--supersampling", "2"]),
     ("fp16", "opencl", ["--fp16"]),
     ("simplify none", "opencl", ["--simplify", "0"]),
+    ("simplify 250", "opencl", ["--simplify", "250"]),
     ("simplify 500", "opencl", ["--simplify", "500"]),
+    ("simplify 2000", "opencl", ["--simplify", "2000"]),
     ("simplify 8000", "opencl", ["--simplify", "8000"]),
-    ("simplify 2000 openmesh", "opencl", ["--simplifier", "openmesh"]),
-    ("simplify 500 openmesh", "opencl", ["--simplify", "500", "--simplifier", "openmesh"]),
+    ("simplify 1000 openmesh", "opencl", ["--simplifier", "openmesh"]),
+    ("simplify 250 openmesh", "opencl", ["--simplify", "250", "--simplifier", "openmesh"]),
     # Peers: the same sample points and fit, Omega and Upsilon from other samplers.
     ("embree default", "embree", []),
     ("embree full mesh", "embree", ["--simplify", "0"]),
     ("embree full mesh, depth cube 16", "embree", ["--simplify", "0", "--depth-cube", "16"]),
-    ("embree full mesh, depth cube 24", "embree", ["--simplify", "0", "--depth-cube", "24"]),
+    ("embree full mesh, depth cube 32", "embree", ["--simplify", "0", "--depth-cube", "32"]),
+    ("embree full mesh, radial 4, depth cube 16", "embree",
+     ["--simplify", "0", "--radial-samples", "4", "--depth-cube", "16"]),
     ("reference default", "reference", []),
 ]
 QUICK = {"preset draft", "preset default", "preset high", "embree full mesh", "reference default"}
@@ -146,6 +150,7 @@ def main():
     parser.add_argument("--runs", type=int, default=3, help="warm runs per setting (median)")
     parser.add_argument("--meshes", default=",".join(MESHES))
     parser.add_argument("--quick", action="store_true", help="presets and peers only")
+    parser.add_argument("--only", default="", help="comma-separated setting names to run (default: all)")
     args = parser.parse_args()
     aof = os.path.join(args.build, "aof")
     os.makedirs(args.out, exist_ok=True)
@@ -154,11 +159,14 @@ def main():
     rows = []
     work = tempfile.mkdtemp(prefix="aof-sweep-")
     warm_cache = os.path.join(work, "pocl-warm")
+    bake(aof, "builtin:box", "opencl", ["--preset", "draft"], os.path.join(work, "prime.aof"), warm_cache)
     try:
         for mesh_name in args.meshes.split(","):
             mesh = os.path.join(MESH_DIR, mesh_name)
             for setting, sampler, options in SETTINGS:
                 if args.quick and setting not in QUICK:
+                    continue
+                if args.only and setting not in args.only.split(","):
                     continue
                 field = os.path.join(work, "field.aof")
                 cold_cache = tempfile.mkdtemp(dir=work)  # empty: the kernels compile in this run

@@ -3,6 +3,7 @@
 # Run as root on a fresh machine; nothing is downloaded at build time.
 set -euo pipefail
 
+# --bench adds what bench/sweep.py needs beyond the build (matplotlib for its plot).
 packages=(
   build-essential cmake pkg-config ninja-build git
   pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo
@@ -11,6 +12,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang-15 time python3
 )
+if [ "${1:-}" = "--bench" ]; then packages+=(python3-matplotlib); fi
 
 missing=()
 for p in "${packages[@]}"; do

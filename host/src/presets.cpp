@@ -11,18 +11,17 @@ const std::vector<std::string>& bakePresetNames() {
 BakeSettings bakePreset(const std::string& name) {
   BakeSettings settings;  // default
   auto& sampling = settings.sampling;
+  // Values and why: docs/BENCHMARKS.md (the sweep's Pareto front).
   if (name == "draft") {
     settings.faceSize = 8;
-    sampling.supersampling = 1;
     sampling.radialSamples = 6;
     sampling.coverageFaceSize = 16;
     sampling.simplifyTriangles = 500;
   } else if (name == "high") {
     settings.faceSize = 32;
-    sampling.supersampling = 2;
     sampling.radialSamples = 8;
     sampling.coverageFaceSize = 32;
-    sampling.simplifyTriangles = 20000;
+    sampling.simplifyTriangles = 2000;
   } else if (name != "default") {
     fail(ErrorKind::Usage, "unknown preset '", name, "' (draft, default or high)");
   }
