@@ -151,6 +151,8 @@ def main():
     parser.add_argument("--meshes", default=",".join(MESHES))
     parser.add_argument("--quick", action="store_true", help="presets and peers only")
     parser.add_argument("--only", default="", help="comma-separated setting names to run (default: all)")
+    parser.add_argument("--update", action="store_true",
+                        help="keep the rows of OUT/sweep.csv that this run does not measure again")
     args = parser.parse_args()
     aof = os.path.join(args.build, "aof")
     os.makedirs(args.out, exist_ok=True)
@@ -216,6 +218,21 @@ def main():
                        row["ground_p95"], row["field_kb"]), flush=True)
     finally:
         shutil.rmtree(work, ignore_errors=True)
+    if args.update and os.path.exists(os.path.join(args.out, "sweep.csv")):
+        measured = {(r["mesh"], r["setting"]) for r in rows}
+        with open(os.path.join(args.out, "sweep.csv")) as f:
+            kept = [r for r in csv.DictReader(f) if (r["mesh"], r["setting"]) not in measured]
+        for r in kept:
+            for key, value in r.items():
+                try:
+                    r[key] = float(value) if "." in value else int(value)
+                except ValueError:
+                    pass
+        order = {name: i for i, (name, _, _) in enumerate(SETTINGS)}
+        mesh_order = {m: i for i, m in enumerate(dict.fromkeys([r["mesh"] for r in kept] + [r["mesh"] for r in rows]))}
+        rows = sorted(kept + rows, key=lambda r: (mesh_order[r["mesh"]], order.get(r["setting"], 999)))
+        for r in rows:
+            r.pop("pareto", None)
     fronts = {id(r) for mesh in {r["mesh"] for r in rows} for r in pareto_front([x for x in rows if x["mesh"] == mesh])}
     for row in rows:
         row["pareto"] = int(id(row) in fronts)

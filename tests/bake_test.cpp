@@ -99,7 +99,8 @@ namespace {
 
 // The same mesh at scales 1e-4 .. 1e4 and 1e6 from the origin gives the same occlusion at
 // correspondingly transformed receivers: lengths are stored in bounding radii, the frame in
-// double. Measured max difference 1.1e-3 (at scale 1e-4, mean A 0.16); bound 3e-3: the float
+// double. Measured max difference 2.8e-4 (at scale 1e-4, mean A 0.16; 1.1e-3 with 8 radial
+// samples and a 32-texel depth cube); bound 3e-3: the float
 // kernels see the same field-frame triangles up to rounding of the transform, which can move
 // a texel-centre decision at a few sample points (one depth-cube texel is 0.0015-0.006 sr),
 // and without supersampling each stored texel's fit rests on fewer samples.

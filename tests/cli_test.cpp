@@ -90,6 +90,43 @@ TEST(Cli, PresetsAndExplicitOverrides) {
   EXPECT_THROW(bakePreset("fastest"), Error);
 }
 
+// A launch the device cannot run (out of resources, injected) is retried in smaller launches
+// with the same result; when even one work-group fails, a one-line device error.
+TEST(Cli, OutOfResourcesRetriesWithSmallerLaunches) {
+  test::TempDir dir;
+  const std::string bake = "bake builtin:box --preset draft --json -o ";
+  const auto normal = runAof(bake + dir.path("a.aof"));
+  ASSERT_EQ(normal.exitCode, 0) << normal.err;
+  const auto retried = runAof(bake + dir.path("b.aof"), "AOF_FAULT_INJECT_LAUNCH_LIMIT=1000");
+  ASSERT_EQ(retried.exitCode, 0) << retried.err;
+  EXPECT_NE(retried.err.find("CL_OUT_OF_RESOURCES on a launch of 2304 sample points; retrying in launches of 1024"),
+            std::string::npos)
+      << retried.err;
+  EXPECT_EQ(test::readText(dir.path("a.aof")), test::readText(dir.path("b.aof")));
+  const auto failed = runAof(bake + dir.path("c.aof"), "AOF_FAULT_INJECT_LAUNCH_LIMIT=10");
+  EXPECT_EQ(failed.exitCode, 3) << failed.err;
+  const std::string lastLine = failed.err.substr(failed.err.rfind('\n', failed.err.size() - 2) + 1);
+  EXPECT_EQ(lastLine.rfind("aof: error: ", 0), 0u) << failed.err;
+  EXPECT_NE(lastLine.find("CL_OUT_OF_RESOURCES"), std::string::npos) << failed.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("c.aof")));
+}
+
+// No OpenCL platform at all, and a kernel that does not build: a device error (exit 3) whose
+// last line says what failed; nothing is written.
+TEST(Cli, MissingOpenClAndKernelBuildFailure) {
+  test::TempDir dir;
+  const std::string bake = "bake builtin:box --preset draft -o " + dir.path("x.aof");
+  expectOneLineError(runAof(bake, "OCL_ICD_VENDORS=" + dir.path("no-vendors") + " OCL_ICD_FILENAMES="), 3,
+                     "no OpenCL platform found");
+  const auto failed = runAof(bake, "AOF_FAULT_INJECT_KERNEL_ERROR=1 POCL_CACHE_DIR=" + dir.path("cache"));
+  EXPECT_EQ(failed.exitCode, 3) << failed.err;
+  const std::string lastLine = failed.err.substr(failed.err.rfind('\n', failed.err.size() - 2) + 1);
+  EXPECT_EQ(lastLine.rfind("aof: error: ", 0), 0u) << failed.err;
+  EXPECT_NE(lastLine.find("kernel build failed"), std::string::npos) << failed.err;
+  EXPECT_NE(lastLine.find("injected kernel build failure"), std::string::npos) << failed.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("x.aof")));
+}
+
 TEST(Cli, ErrorsAreOneLineWithAnExitCodePerCategory) {
   test::TempDir dir;
   test::writeText(dir.path("bad.obj"), "v 0 0 0\nf 1 2 3\n");

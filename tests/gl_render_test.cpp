@@ -9,6 +9,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <random>
+
+#include <aof/bake.h>
 
 #include "test_scenes.h"
 #include "test_support.h"
@@ -25,7 +28,7 @@ Agreement compare(const PreparedScene& prepared, const gl::RenderOutput& out) {
   Agreement a;
   for (std::size_t i = 0; i < out.occlusion.size(); ++i) {
     if (out.position[4 * i + 3] != 1.0f) continue;
-    const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
+    const glm::dvec3 p = out.worldPosition(i);
     const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
     const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
     const double expected = sceneOcclusion(prepared, p, glm::normalize(n), receiver);
@@ -82,6 +85,96 @@ TEST_F(GlRender, AgreesWithTheCpuEvaluator) {
     EXPECT_GT(a.meanAo, 0.02) << "the test scene must show occlusion";
     EXPECT_LT(a.maxError, c.maxError) << c.name;
     EXPECT_LT(a.meanError, 2e-5) << c.name;
+  }
+}
+
+// Fields of random triangle soups (flat ones, tiny ones, the camera inside their r_far)
+// rendered over the ground: every pixel's occlusion is finite, in [0, 1], and agrees with the
+// CPU evaluator; no NaN or Inf reaches an image.
+TEST_F(GlRender, RandomFieldsNeverGiveNanPixels) {
+  std::mt19937 random(99);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  PreparedScene prepared;
+  prepared.scene = parseScene(test::kTestScene, "test.json");
+  prepared.scene.objects.clear();
+  auto backend = makeOpenClBackend("");
+  BakeSettings settings;
+  settings.faceSize = 4;
+  settings.sampling.radialSamples = 4;
+  settings.sampling.coverageFaceSize = 8;
+  for (int k = 0; k < 5; ++k) {
+    Mesh soup;
+    soup.source = "soup";
+    for (int t = 0; t < 6 + 5 * k; ++t) {
+      const glm::dvec3 centre(unit(random), unit(random), unit(random));
+      for (int corner = 0; corner < 3; ++corner) {
+        glm::dvec3 p = centre + 0.4 * glm::dvec3(unit(random), unit(random), unit(random));
+        if (k == 1) p.y = 0.0;  // flat
+        soup.positions.push_back(p);
+      }
+      const auto base = static_cast<std::uint32_t>(3 * t);
+      soup.triangles.push_back({base, base + 1, base + 2});
+    }
+    SceneObject object;
+    object.name = "soup" + std::to_string(k);
+    object.mesh = "soup";
+    object.translation = {unit(random), 0.6 + 0.3 * k, unit(random)};
+    object.scale = k == 3 ? 1e-3 : 0.4;
+    prepared.scene.objects.push_back(object);
+    prepared.fields.emplace_back(bakeField(soup, settings, *backend));
+    prepared.meshes.push_back(std::move(soup));
+  }
+  const gl::RenderOutput out = gl::SceneRenderer(prepared).render({});
+  for (std::size_t i = 0; i < out.occlusion.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(out.occlusion[i])) << "pixel " << i;
+    ASSERT_GE(out.occlusion[i], 0.0f);
+    ASSERT_LE(out.occlusion[i], 1.0f);
+  }
+  const Agreement a = compare(prepared, out);
+  std::printf("random soups: %zu receiver pixels, |GL - CPU| max %.5f (mean AO %.4f)\n", a.pixels, a.maxError, a.meanAo);
+  EXPECT_GT(a.pixels, 5000u);
+  EXPECT_LT(a.maxError, 3e-4);
+}
+
+// The same scene scaled by 1e-4 and 1e4 and moved 1e6 from the origin renders the same
+// occlusion: render space is relative to the camera's target (in double on the CPU), and
+// vertex buffers relative to each mesh's centre, so nothing large reaches a float. The GL
+// output agrees with the CPU evaluator at the transformed points as it does at scale 1, and
+// the occlusion buffer is the unscaled one. Measured on llvmpipe: GL vs CPU max 3e-5 at every
+// scale; against the unscaled render, mean 1e-6 over pixels that are receivers in both.
+TEST_F(GlRender, SameOcclusionAtEveryScaleAndFarFromTheOrigin) {
+  Scene base = parseScene(test::kTestScene, "test.json");
+  base.hasGround = false;  // the ground is centred on the world origin: not under a moved scene
+  const PreparedScene unscaled = prepareScene(base, "");
+  const gl::RenderOutput reference = gl::SceneRenderer(unscaled).render({});
+  for (const double scale : {1e-4, 1e4}) {
+    const glm::dvec3 offset(1e6, -2e6, 5e5);
+    Scene moved = base;
+    moved.eye = offset + scale * base.eye;
+    moved.target = offset + scale * base.target;
+    for (auto& o : moved.objects) {
+      o.translation = offset + scale * o.translation;
+      o.scale *= scale;
+    }
+    const PreparedScene prepared = prepareScene(moved, "");
+    const gl::RenderOutput out = gl::SceneRenderer(prepared).render({});
+    const Agreement a = compare(prepared, out);
+    double sameDifference = 0;
+    std::size_t samePixels = 0;
+    for (std::size_t i = 0; i < out.occlusion.size(); ++i) {
+      if (out.position[4 * i + 3] != 1.0f || reference.position[4 * i + 3] != 1.0f) continue;
+      sameDifference += std::fabs(out.occlusion[i] - reference.occlusion[i]);
+      ++samePixels;
+    }
+    std::printf("scale %g, 1e6 away: %zu receiver pixels, |GL - CPU| max %.5f, mean %.6f (mean AO %.4f); "
+                "vs the unscaled render: mean %.6f over %zu pixels\n",
+                scale, a.pixels, a.maxError, a.meanError, a.meanAo, sameDifference / samePixels, samePixels);
+    EXPECT_GT(a.pixels, 2000u);
+    EXPECT_GT(a.meanAo, 0.02);
+    EXPECT_LT(a.maxError, 3e-4) << "scale " << scale;
+    EXPECT_LT(a.meanError, 2e-5) << "scale " << scale;
+    EXPECT_GT(samePixels, a.pixels * 9 / 10);
+    EXPECT_LT(sameDifference / samePixels, 1e-4) << "scale " << scale;
   }
 }
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "test_support.h"
@@ -142,6 +144,60 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
 
 namespace aof {
 namespace {
+
+// Binary PLY bodies are walked before OpenMesh trusts them: counts, indices, coordinates.
+std::string binaryPly(bool bigEndian, float secondX, std::uint8_t corners, std::int32_t lastIndex, bool truncate) {
+  std::string body;
+  auto put = [&](const void* data, std::size_t size) {
+    std::string bytes(static_cast<const char*>(data), size);
+    if (bigEndian) std::reverse(bytes.begin(), bytes.end());
+    body += bytes;
+  };
+  const float positions[] = {0, 0, 0, secondX, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (const float p : positions) put(&p, 4);
+  const std::int32_t faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, lastIndex}};
+  for (const auto& face : faces) {
+    body += static_cast<char>(corners);
+    for (int k = 0; k < std::min<int>(corners, 3); ++k) put(&face[k], 4);
+  }
+  if (truncate) body.resize(body.size() - 3);
+  return std::string("ply\nformat ") + (bigEndian ? "binary_big_endian" : "binary_little_endian") +
+         " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\n"
+         "property list uchar int vertex_indices\nend_header\n" + body;
+}
+
+TEST(MeshIo, BinaryPlyBodiesAreChecked) {
+  test::TempDir dir;
+  for (const bool bigEndian : {false, true}) {
+    const std::string path = dir.path(bigEndian ? "big.ply" : "little.ply");
+    test::writeText(path, binaryPly(bigEndian, 1.0f, 3, 3, false));
+    const Mesh mesh = loadMesh(path);
+    EXPECT_EQ(mesh.positions.size(), 4u);
+    EXPECT_EQ(mesh.triangles.size(), 4u);
+  }
+  const HostileCase cases[] = {
+      {"index.ply", binaryPly(false, 1.0f, 3, 9001, false), "face 3 has an out-of-range vertex index 9001"},
+      {"negative.ply", binaryPly(true, 1.0f, 3, -5, false), "out-of-range vertex index -5"},
+      {"nan.ply", binaryPly(false, NAN, 3, 3, false), "vertex 1 has a non-finite x"},
+      {"corners.ply", binaryPly(false, 1.0f, 200, 3, false), "bad vertex_indices count 200"},
+      {"truncated.ply", binaryPly(true, 1.0f, 3, 3, true), "truncated: face 3 of 4"},
+      {"order.ply", "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
+                    "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n" +
+                        std::string(40, '\0'),
+       "not supported"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = dir.path(c.name);
+    test::writeText(path, c.content);
+    try {
+      loadMesh(path);
+      ADD_FAILURE() << c.name << " was accepted";
+    } catch (const Error& error) {
+      EXPECT_EQ(error.kind(), ErrorKind::Input) << c.name;
+      EXPECT_NE(std::string(error.what()).find(c.fragment), std::string::npos) << c.name << ": " << error.what();
+    }
+  }
+}
 
 TEST(MeshTopology, ClosedOrientedSurfaces) {
   EXPECT_TRUE(isClosedOrientedSurface(loadMesh("builtin:sphere")));

@@ -108,7 +108,7 @@ void runSceneEval(const EvalCommand& command) {
   report.points.resize(pixels.size());
   parallelFor(pixels.size(), [&](std::size_t k) {
     const std::size_t i = pixels[k];
-    const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
+    const glm::dvec3 p = out.worldPosition(i);
     const glm::dvec3 n = glm::normalize(glm::dvec3(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]));
     const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
     PointEvaluation& e = report.points[k];

@@ -20,7 +20,7 @@ std::vector<float> groundTruthOcclusion(const PreparedScene& prepared, const gl:
   std::vector<float> occlusion(out.occlusion.size(), 0.0f);
   parallelFor(occlusion.size(), [&](std::size_t i) {
     if (out.position[4 * i + 3] != 1.0f) return;
-    const glm::dvec3 p(out.position[4 * i], out.position[4 * i + 1], out.position[4 * i + 2]);
+    const glm::dvec3 p = out.worldPosition(i);
     const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
     occlusion[i] = static_cast<float>(truth.occlusion(p, n, static_cast<int>(out.normal[4 * i + 3]) - 2, rays, i));
   });

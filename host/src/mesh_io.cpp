@@ -154,6 +154,72 @@ std::uint64_t plyTypeSize(const std::string& type) {
   return 0;
 }
 
+// One property of a PLY element: a scalar of `type`, or a list (`countType` then indices).
+struct PlyProperty {
+  std::string type, countType, name;
+  bool list = false;
+};
+
+// Reads one binary PLY scalar as a double (false at the end of the file).
+bool readPlyScalar(std::istream& in, const std::string& type, bool bigEndian, double& value) {
+  unsigned char bytes[8] = {};
+  const std::uint64_t size = plyTypeSize(type);
+  if (!in.read(reinterpret_cast<char*>(bytes), static_cast<std::streamsize>(size))) return false;
+  const bool hostLittle = [] {
+    const std::uint16_t one = 1;
+    unsigned char first;
+    std::memcpy(&first, &one, 1);
+    return first == 1;
+  }();
+  if (bigEndian == hostLittle) std::reverse(bytes, bytes + size);
+  auto as = [&](auto typed) {
+    std::memcpy(&typed, bytes, sizeof typed);
+    return static_cast<double>(typed);
+  };
+  if (type == "char" || type == "int8") value = as(std::int8_t{});
+  else if (type == "uchar" || type == "uint8") value = as(std::uint8_t{});
+  else if (type == "short" || type == "int16") value = as(std::int16_t{});
+  else if (type == "ushort" || type == "uint16") value = as(std::uint16_t{});
+  else if (type == "int" || type == "int32") value = as(std::int32_t{});
+  else if (type == "uint" || type == "uint32") value = as(std::uint32_t{});
+  else if (type == "float" || type == "float32") value = as(float{});
+  else value = as(double{});
+  return true;
+}
+
+// A binary body OpenMesh would trust as is (a face list with a huge count, an index past the
+// vertices, NaN coordinates): walked property by property before OpenMesh reads it.
+void prescanBinaryPlyBody(std::istream& in, const std::string& path, bool bigEndian, std::uint64_t vertices,
+                          const std::vector<PlyProperty>& vertexProperties, std::uint64_t faces,
+                          const std::vector<PlyProperty>& faceProperties) {
+  double value = 0.0;
+  for (std::uint64_t v = 0; v < vertices; ++v) {
+    for (const auto& property : vertexProperties) {
+      if (property.list) fail(ErrorKind::Input, path, ": binary PLY vertex element with a list property is not supported");
+      if (!readPlyScalar(in, property.type, bigEndian, value))
+        fail(ErrorKind::Input, path, ": truncated: vertex ", v, " of ", vertices);
+      if (!std::isfinite(value)) fail(ErrorKind::Input, path, ": vertex ", v, " has a non-finite ", property.name);
+    }
+  }
+  for (std::uint64_t f = 0; f < faces; ++f) {
+    for (const auto& property : faceProperties) {
+      if (!readPlyScalar(in, property.list ? property.countType : property.type, bigEndian, value))
+        fail(ErrorKind::Input, path, ": truncated: face ", f, " of ", faces);
+      if (!property.list) continue;
+      const bool indices = property.name == "vertex_indices" || property.name == "vertex_index";
+      if (!(value >= 0.0) || value > 1e6 || (indices && (value < 3.0 || value > std::max<double>(vertices, 3.0))))
+        fail(ErrorKind::Input, path, ": face ", f, " has a bad ", property.name, " count ", value);
+      for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(value); ++k) {
+        double index = 0.0;
+        if (!readPlyScalar(in, property.type, bigEndian, index))
+          fail(ErrorKind::Input, path, ": truncated: face ", f, " of ", faces);
+        if (indices && !(index >= 0.0 && index < static_cast<double>(vertices)))
+          fail(ErrorKind::Input, path, ": face ", f, " has an out-of-range vertex index ", index);
+      }
+    }
+  }
+}
+
 // OpenMesh's PLY reader crashes or hangs on malformed headers (found by fuzz_mesh_loader):
 // only well-formed headers with a vertex element (x, y, z) and a face index list get to it.
 void prescanPly(const std::string& path, std::uint64_t fileSize) {
@@ -161,7 +227,8 @@ void prescanPly(const std::string& path, std::uint64_t fileSize) {
   std::string line;
   std::getline(in, line);
   if (line.rfind("ply", 0) != 0) fail(ErrorKind::Input, path, ": not a PLY file (no 'ply' magic)");
-  bool ascii = false, sawEnd = false, sawFormat = false, faceList = false;
+  bool ascii = false, bigEndian = false, sawEnd = false, sawFormat = false, faceList = false;
+  std::vector<PlyProperty> vertexLayout, faceLayout;
   int coordinates = 0, vertexProperties = 0;
   std::string elementOrder;
   std::string element;
@@ -184,6 +251,7 @@ void prescanPly(const std::string& path, std::uint64_t fileSize) {
           (fields >> extra))
         bad("unsupported format line");
       ascii = format == "ascii";
+      bigEndian = format == "binary_big_endian";
       sawFormat = true;
     } else if (keyword == "element") {
       std::string countText;
@@ -201,14 +269,19 @@ void prescanPly(const std::string& path, std::uint64_t fileSize) {
         std::string countType, indexType;
         fields >> countType >> indexType >> name;
         if (!plyTypeSize(countType) || !plyTypeSize(indexType) || name.empty() || (fields >> extra)) bad("bad list property");
+        PlyProperty property{indexType, countType, name, true};
+        if (element == "vertex") vertexLayout.push_back(property);
         if (element == "face") {
+          faceLayout.push_back(property);
           faceBytes += plyTypeSize(countType) + 3 * plyTypeSize(indexType);
           faceList = faceList || name == "vertex_indices" || name == "vertex_index";
         }
       } else {
         fields >> name;
         if (!plyTypeSize(type) || name.empty() || (fields >> extra)) bad("bad property");
+        if (element == "face") faceLayout.push_back({type, "", name, false});
         if (element == "vertex") {
+          vertexLayout.push_back({type, "", name, false});
           vertexBytes += plyTypeSize(type);
           coordinates += name == "x" || name == "y" || name == "z";
           ++vertexProperties;
@@ -232,7 +305,15 @@ void prescanPly(const std::string& path, std::uint64_t fileSize) {
   checkDeclared(path, "vertices", vertices, std::max<std::uint64_t>(vertexBytes, 1), fileSize);
   checkDeclared(path, "faces", faces, std::max<std::uint64_t>(faceBytes, 1), fileSize);
   if (faces == 0) fail(ErrorKind::Input, path, ": no faces");
-  if (!ascii || elementOrder != "vertex,face") return;
+  if (!ascii) {
+    // Elements other than vertex then face (before them, or between) cannot be skipped safely.
+    if (elementOrder.rfind("vertex,face", 0) != 0)
+      fail(ErrorKind::Input, path, ": binary PLY with elements '", elementOrder,
+           "' is not supported (vertex, then face, first)");
+    prescanBinaryPlyBody(in, path, bigEndian, vertices, vertexLayout, faces, faceLayout);
+    return;
+  }
+  if (elementOrder != "vertex,face") return;
   // An ASCII body OpenMesh would choke on (it spent 74 s on one corrupt vertex line, found
   // by fuzz_mesh_loader): every vertex line holds its numbers, every face valid indices.
   std::uint64_t seenVertices = 0, seenFaces = 0;

@@ -4,9 +4,14 @@
 #include <aof/bake.h>
 #include <aof/error.h>
 #include <aof/kernel_math.h>
+#include <aof/log.h>
+#include <aof/opencl_device.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
 
 namespace aof {
 namespace {
@@ -14,6 +19,16 @@ namespace {
 // Points per enqueue: keeps each launch short (GPU watchdogs, progress updates) while
 // amortising launch overhead.
 constexpr std::size_t kPointsPerLaunch = 4096;
+
+// AOF_FAULT_INJECT_LAUNCH_LIMIT=N makes every coverage launch above N points fail as if
+// out of resources: the tests' way to reach the retry path on a device that never fails.
+std::size_t faultInjectionLaunchLimit() {
+  static const std::size_t limit = [] {
+    const char* text = std::getenv("AOF_FAULT_INJECT_LAUNCH_LIMIT");
+    return text && *text ? static_cast<std::size_t>(std::strtoull(text, nullptr, 10)) : SIZE_MAX;
+  }();
+  return limit;
+}
 
 std::size_t roundUp(std::size_t value, std::size_t multiple) { return (value + multiple - 1) / multiple * multiple; }
 
@@ -113,11 +128,27 @@ class OpenClBackend final : public BakeBackend {
       coverageKernel_.setArg(5, rowPrefix_);
       coverageKernel_.setArg(6, coverageFaceSize_);
       coverageKernel_.setArg(7, coverageBuffer);
-      for (std::size_t offset = 0; offset < count; offset += kPointsPerLaunch) {
-        const std::size_t launch = std::min(kPointsPerLaunch, count - offset);
-        runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
-                                            cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)), cl::NDRange(AOF_LOCAL_SIZE));
-        runtime_.queue.finish();
+      for (std::size_t offset = 0; offset < count;) {
+        const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
+        try {
+          if (launch > faultInjectionLaunchLimit()) throw cl::Error(CL_OUT_OF_RESOURCES, "injected (tests)");
+          runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
+                                              cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
+                                              cl::NDRange(AOF_LOCAL_SIZE));
+          runtime_.queue.finish();
+        } catch (const cl::Error& error) {
+          // A launch too large for the device (resources, or a GPU watchdog reported as
+          // out of resources): retry this part in smaller launches, down to one work-group.
+          const bool resources = error.err() == CL_OUT_OF_RESOURCES || error.err() == CL_OUT_OF_HOST_MEMORY ||
+                                 error.err() == CL_MEM_OBJECT_ALLOCATION_FAILURE;
+          if (!resources || pointsPerLaunch_ <= AOF_LOCAL_SIZE) throw;
+          pointsPerLaunch_ = std::max<std::size_t>(pointsPerLaunch_ / 4, AOF_LOCAL_SIZE);
+          logWarning(runtime_.deviceName + ": " + openClErrorName(error.err()) + " on a launch of " +
+                     std::to_string(launch) + " sample points; retrying in launches of " +
+                     std::to_string(pointsPerLaunch_));
+          continue;
+        }
+        offset += launch;
         if (pointsDone) pointsDone(launch);
       }
       runtime_.queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, count * sizeof(AofCoverage), result.data());
@@ -185,6 +216,7 @@ class OpenClBackend final : public BakeBackend {
   cl::Kernel coverageKernel_, fitKernel_;
   cl::Buffer triangles_, rowPrefix_;
   cl_uint triangleCount_ = 0, coverageFaceSize_ = 0;
+  std::size_t pointsPerLaunch_ = kPointsPerLaunch;
   bool closedSurface_ = false;
 };
 

@@ -167,7 +167,11 @@ OpenClRuntime& openClRuntime(const std::string& spec) {
   try {
     runtime->context = cl::Context(runtime->device);
     runtime->queue = cl::CommandQueue(runtime->context, runtime->device);
-    runtime->program = cl::Program(runtime->context, std::string(detail::kKernelSource));
+    std::string source(detail::kKernelSource);
+    // AOF_FAULT_INJECT_KERNEL_ERROR=1: the tests' way to reach the build-failure path.
+    if (const char* inject = std::getenv("AOF_FAULT_INJECT_KERNEL_ERROR"); inject && std::string(inject) == "1")
+      source += "\n#error injected kernel build failure\n";
+    runtime->program = cl::Program(runtime->context, source);
     try {
       runtime->program.build({runtime->device}, kBuildOptions);
     } catch (const cl::Error& error) {

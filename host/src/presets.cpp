@@ -18,10 +18,8 @@ BakeSettings bakePreset(const std::string& name) {
     sampling.coverageFaceSize = 16;
     sampling.simplifyTriangles = 500;
   } else if (name == "high") {
-    settings.faceSize = 32;
-    sampling.radialSamples = 8;
-    sampling.coverageFaceSize = 32;
-    sampling.simplifyTriangles = 2000;
+    settings.faceSize = 32;  // the only setting that lowered the error (more radial samples,
+                             // depth-cube texels or triangles did not)
   } else if (name != "default") {
     fail(ErrorKind::Usage, "unknown preset '", name, "' (draft, default or high)");
   }

@@ -41,16 +41,30 @@ Mesh compactMesh(const Mesh& source, const std::vector<unsigned>& indices) {
   return result;
 }
 
+// The mesh's bounding box: decimaters see positions relative to its centre, in units of its
+// extent. meshoptimizer works in float, and OpenMesh's quadrics (plane offsets n . p squared)
+// cancel catastrophically for a small mesh far from its origin: every collapse came out
+// illegal for a 1e-3 sphere 1e6 away.
+struct UnitFrame {
+  glm::dvec3 centre{0.0};
+  double extent = 1.0;
+  explicit UnitFrame(const Mesh& mesh) {
+    glm::dvec3 low(DBL_MAX), high(-DBL_MAX);
+    for (const auto& p : mesh.positions) low = glm::min(low, p), high = glm::max(high, p);
+    centre = 0.5 * (low + high);
+    extent = std::max(glm::compMax(high - low), 1e-300);
+  }
+  glm::dvec3 toUnit(const glm::dvec3& p) const { return (p - centre) / extent; }
+  glm::dvec3 fromUnit(const glm::dvec3& p) const { return centre + extent * p; }
+};
+
 Mesh simplifyWithMeshOptimizer(const Mesh& mesh, std::size_t targetTriangles) {
-  // Float positions relative to the bounding box and scaled to it: meshoptimizer works in
-  // float, and a mesh 1e6 units from its origin would lose its detail otherwise.
-  glm::dvec3 low(DBL_MAX), high(-DBL_MAX);
-  for (const auto& p : mesh.positions) low = glm::min(low, p), high = glm::max(high, p);
-  const glm::dvec3 centre = 0.5 * (low + high);
-  const double extent = std::max(glm::compMax(high - low), 1e-300);
+  const UnitFrame frame(mesh);
   std::vector<float> positions(3 * mesh.positions.size());
-  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
-    for (int k = 0; k < 3; ++k) positions[3 * v + k] = static_cast<float>((mesh.positions[v][k] - centre[k]) / extent);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::dvec3 unit = frame.toUnit(mesh.positions[v]);
+    for (int k = 0; k < 3; ++k) positions[3 * v + k] = static_cast<float>(unit[k]);
+  }
   std::vector<unsigned> indices;
   indices.reserve(3 * mesh.triangles.size());
   for (const auto& tri : mesh.triangles) indices.insert(indices.end(), tri.begin(), tri.end());
@@ -70,7 +84,11 @@ Mesh simplifyWithOpenMesh(const Mesh& mesh, std::size_t targetTriangles) {
   OmMesh om;
   std::vector<OmMesh::VertexHandle> vertices;
   vertices.reserve(mesh.positions.size());
-  for (const auto& p : mesh.positions) vertices.push_back(om.add_vertex(OmMesh::Point(p.x, p.y, p.z)));
+  const UnitFrame frame(mesh);
+  for (const auto& p : mesh.positions) {
+    const glm::dvec3 unit = frame.toUnit(p);
+    vertices.push_back(om.add_vertex(OmMesh::Point(unit.x, unit.y, unit.z)));
+  }
   Mesh kept;  // faces the half-edge structure rejects (non-manifold, degenerate)
   for (const auto& tri : mesh.triangles) {
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
@@ -112,7 +130,7 @@ Mesh simplifyWithOpenMesh(const Mesh& mesh, std::size_t targetTriangles) {
   result.source = mesh.source;
   for (const auto vh : om.vertices()) {
     const auto& p = om.point(vh);
-    result.positions.push_back({p[0], p[1], p[2]});
+    result.positions.push_back(frame.fromUnit({p[0], p[1], p[2]}));
   }
   for (const auto fh : om.faces()) {
     std::array<std::uint32_t, 3> tri{};

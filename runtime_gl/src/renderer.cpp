@@ -16,6 +16,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <limits>
 
 namespace aof::detail {
 extern const char* const kRuntimeHeaderSource;
@@ -191,8 +192,10 @@ struct SceneRenderer::Impl {
   GLuint positionTexture = 0, normalTexture = 0, albedoTexture = 0, depthTexture = 0, visibilityTexture = 0,
          colourTexture = 0;
   GLuint timers[2] = {0, 0};
+  glm::dvec3 origin{0.0};                  // render space = world - origin
+  std::vector<glm::dvec3> meshCentres;     // vertex buffers hold positions relative to these
 
-  explicit Impl(const PreparedScene& s) : scene(s) {
+  explicit Impl(const PreparedScene& s) : scene(s), origin(s.scene.target) {
     context = HeadlessContext::create();
     using namespace aof::detail;
     gbufferProgram = linkProgram({kPrelude, kGbufferVertSource}, {kPrelude, kGbufferFragSource}, "G-buffer shader");
@@ -202,8 +205,17 @@ struct SceneRenderer::Impl {
         linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kLookupPrelude, kRuntimeHeaderSource, kFieldFragSource},
                     "field shader (LUT)");
     shadeProgram = linkProgram({kPrelude, kScreenVertSource}, {kPrelude, kShadeFragSource}, "shading shader");
-    for (const Mesh& mesh : scene.meshes) objects.push_back(uploadGeometry(interleavedVertices(mesh)));
-    const float h = static_cast<float>(0.5 * scene.scene.groundSize), y = static_cast<float>(scene.scene.groundHeight);
+    for (const Mesh& mesh : scene.meshes) {
+      // Relative to the bounding box's centre: a mesh far from its own origin keeps its detail.
+      glm::dvec3 low(std::numeric_limits<double>::max()), high(-std::numeric_limits<double>::max());
+      for (const auto& p : mesh.positions) low = glm::min(low, p), high = glm::max(high, p);
+      const glm::dvec3 centre = mesh.positions.empty() ? glm::dvec3(0.0) : 0.5 * (low + high);
+      Mesh local = mesh;
+      for (auto& p : local.positions) p -= centre;
+      meshCentres.push_back(centre);
+      objects.push_back(uploadGeometry(interleavedVertices(local)));
+    }
+    const float h = static_cast<float>(0.5 * scene.scene.groundSize), y = 0.0f;  // at groundHeight by its matrix
     ground = uploadGeometry({-h, y, -h, 0, 1, 0, -h, y, h, 0, 1, 0, h, y, h,  0, 1, 0,
                              -h, y, -h, 0, 1, 0, h,  y, h, 0, 1, 0, h, y, -h, 0, 1, 0});
     std::vector<float> cubeVertices;
@@ -268,7 +280,7 @@ struct SceneRenderer::Impl {
   glm::dmat4 worldToClip() const {
     const Scene& s = scene.scene;
     const double distance = glm::length(s.eye - s.target);
-    const glm::dmat4 view = glm::lookAt(s.eye, s.target, s.up);
+    const glm::dmat4 view = glm::lookAt(s.eye - origin, s.target - origin, s.up);
     const glm::dmat4 projection =
         glm::perspective(glm::radians(s.fovYDegrees), double(s.width) / s.height, 1e-3 * distance, 1e3 * distance);
     return projection * view;
@@ -278,6 +290,7 @@ struct SceneRenderer::Impl {
     return glm::translate(glm::dmat4(1.0), o.translation) * glm::mat4_cast(o.rotation) *
            glm::scale(glm::dmat4(1.0), glm::dvec3(o.scale));
   }
+  glm::dmat4 worldToRender() const { return glm::translate(glm::dmat4(1.0), -origin); }
 
   void gbufferPass(const glm::dmat4& clip) {
     glBindFramebuffer(GL_FRAMEBUFFER, gbufferFbo);
@@ -303,10 +316,13 @@ struct SceneRenderer::Impl {
       glBindVertexArray(g.vao);
       glDrawArrays(GL_TRIANGLES, 0, g.vertices);
     };
-    if (scene.scene.hasGround) draw(ground, glm::dmat4(1.0), glm::dmat3(1.0), 1.0f, true, scene.scene.groundColour);
+    if (scene.scene.hasGround)
+      draw(ground, worldToRender() * glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, scene.scene.groundHeight, 0.0)),
+           glm::dmat3(1.0), 1.0f, true, scene.scene.groundColour);
     for (std::size_t i = 0; i < objects.size(); ++i) {
       const SceneObject& o = scene.scene.objects[i];
-      draw(objects[i], modelToWorld(o), glm::mat3_cast(o.rotation), float(i + 2), o.receives, o.colour);
+      const glm::dmat4 model = worldToRender() * modelToWorld(o) * glm::translate(glm::dmat4(1.0), meshCentres[i]);
+      draw(objects[i], model, glm::mat3_cast(o.rotation), float(i + 2), o.receives, o.colour);
     }
   }
 
@@ -339,13 +355,13 @@ struct SceneRenderer::Impl {
       if (!scene.fields[i]) continue;
       const SceneObject& o = scene.scene.objects[i];
       const Field& field = scene.fields[i]->field();
-      // World -> mesh -> field frame (bounding radii around o).
-      const glm::dmat4 worldToMesh = glm::inverse(modelToWorld(o));
+      // Render space -> world -> mesh -> field frame (bounding radii around o), in double.
+      const glm::dmat4 worldToMesh = glm::inverse(modelToWorld(o)) * glm::inverse(worldToRender());
       const glm::dmat4 meshToField = glm::scale(glm::dmat4(1.0), glm::dvec3(1.0 / field.boundingRadius)) *
                                      glm::translate(glm::dmat4(1.0), -field.centre);
       const double half = field.rFar * field.boundingRadius * o.scale;
       const glm::dmat4 proxy =
-          glm::translate(glm::dmat4(1.0), o.toWorld(field.centre)) * glm::scale(glm::dmat4(1.0), glm::dvec3(half));
+          glm::translate(glm::dmat4(1.0), o.toWorld(field.centre) - origin) * glm::scale(glm::dmat4(1.0), glm::dvec3(half));
       glUniformMatrix4fv(location(program, "proxyToClip"), 1, GL_FALSE, glm::value_ptr(toFloat(clip * proxy)));
       glUniformMatrix4fv(location(program, "worldToField"), 1, GL_FALSE,
                          glm::value_ptr(toFloat(meshToField * worldToMesh)));
@@ -412,6 +428,7 @@ RenderOutput SceneRenderer::render(const RenderOptions& options) {
   out.renderer = r.context->renderer();
   out.version = r.context->version();
   out.platform = r.context->platform();
+  out.origin = r.origin;
   const glm::dmat4 clip = r.worldToClip();
   for (int frame = 0; frame < std::max(1, options.frames); ++frame) {
     glBeginQuery(GL_TIME_ELAPSED, r.timers[0]);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include <aof/scene.h>
 
 namespace aof::gl {
@@ -24,10 +26,17 @@ struct RenderOutput {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;          // sRGB, top row first
   std::vector<float> occlusion;            // combined A per pixel, top row first (0 where nothing)
-  std::vector<float> position;             // 4 per pixel: world xyz; w 0 nothing, 1 receives, 0.5 not
+  // 4 per pixel: xyz relative to `origin` (render space); w 0 nothing, 1 receives, 0.5 not.
+  std::vector<float> position;
   std::vector<float> normal;               // 4 per pixel: world normal; w receiver id (object + 2, ground 1)
   std::vector<double> gbufferMs, fieldMs;  // per frame, GPU time from timer queries
   std::string renderer, version, platform;
+  // Render space is world space minus `origin` (the camera's target), kept in double on the
+  // CPU: a scene 1e6 units from the world origin keeps float precision on the GPU.
+  glm::dvec3 origin{0.0};
+  glm::dvec3 worldPosition(std::size_t pixel) const {
+    return origin + glm::dvec3(position[4 * pixel], position[4 * pixel + 1], position[4 * pixel + 2]);
+  }
 };
 
 class SceneRenderer {

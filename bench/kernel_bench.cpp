@@ -1,0 +1,135 @@
+// Microbenchmarks of the bake's kernels on their own (Google Benchmark), on the OpenCL device
+// that AOF_DEVICE selects (printed in the context):
+//  - Coverage: depth-cube rendering and reduction per sample point, against the occluder's
+//    triangle count (tori of 256 .. 69696 triangles) and the depth-cube resolution.
+//  - CoverageNearLargeFace: a point almost touching a box face: a few huge clipped triangles
+//    and about half the cube's rows to reduce, the reduction-bound end.
+//  - Fit: the per-texel fit (fit.cl) inside a bake, timed by the bake's own fit clock.
+//   build/bench/kernel_bench [--benchmark_filter=...]
+#include <aof/bake.h>
+#include <aof/cube_map.h>
+#include <aof/field_frame.h>
+#include <aof/mesh.h>
+
+#include <benchmark/benchmark.h>
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <string>
+
+namespace {
+
+aof::BakeBackend& backend() {
+  static std::unique_ptr<aof::BakeBackend> instance = aof::makeOpenClBackend("");
+  return *instance;
+}
+
+// Triangles in the field frame, as the bake hands them to the backend.
+std::vector<double> fieldTriangles(const aof::Mesh& mesh, const aof::FieldFrame& frame) {
+  std::vector<double> triangles;
+  for (const auto& tri : mesh.triangles)
+    for (const std::uint32_t v : tri) {
+      const glm::dvec3 p = frame.toField(mesh.positions[v]);
+      triangles.insert(triangles.end(), {p.x, p.y, p.z});
+    }
+  return triangles;
+}
+
+// 4096 sample points as the default bake places them: random directions, distances from the
+// hull spaced geometrically from 0.02 to r_far.
+std::vector<double> samplePoints(const aof::FieldFrame& frame) {
+  std::mt19937 random(7);
+  std::normal_distribution<double> gaussian;
+  std::vector<double> points;
+  for (int i = 0; i < 4096; ++i) {
+    const glm::dvec3 w = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const double r0 = frame.r0(w);
+    const double distance = 0.02 * std::pow((8.0 - r0) / 0.02, (i % 6) / 5.0);
+    const glm::dvec3 x = (r0 + distance) * w;
+    points.insert(points.end(), {x.x, x.y, x.z, r0 + distance});
+  }
+  return points;
+}
+
+void coverageBenchmark(benchmark::State& state, const std::string& meshSource) {
+  const auto cubeSize = static_cast<std::uint32_t>(state.range(1));
+  const aof::Mesh mesh = aof::loadMesh(meshSource);
+  const aof::FieldFrame frame = aof::computeFieldFrame(mesh);
+  const std::vector<double> points = samplePoints(frame);
+  backend().setOccluder(fieldTriangles(mesh, frame), aof::makeCubeTexelTable(cubeSize), true);
+  std::vector<double> coverage;
+  for (auto _ : state) {
+    backend().computeCoverage(points, coverage, true, {});
+    benchmark::DoNotOptimize(coverage.data());
+  }
+  const double pairs = static_cast<double>(points.size() / 4) * mesh.triangles.size();
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * points.size() / 4));
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+  state.counters["s_per_point"] = benchmark::Counter(static_cast<double>(points.size() / 4),
+                                                      benchmark::Counter::kIsIterationInvariantRate |
+                                                          benchmark::Counter::kInvert);
+  state.counters["s_per_point_triangle"] =
+      benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// range(0): torus segments (segments^2 triangles); range(1): depth-cube face size.
+void Coverage(benchmark::State& state) {
+  coverageBenchmark(state, "builtin:torus:segments=" + std::to_string(state.range(0)));
+}
+BENCHMARK(Coverage)
+    ->ArgsProduct({{16, 32, 64, 128, 264}, {24}})
+    ->ArgsProduct({{32}, {16, 24, 32, 48, 64}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void CoverageNearLargeFace(benchmark::State& state) {
+  const auto cubeSize = static_cast<std::uint32_t>(state.range(0));
+  const aof::Mesh mesh = aof::loadMesh("builtin:box");
+  const aof::FieldFrame frame = aof::computeFieldFrame(mesh);
+  backend().setOccluder(fieldTriangles(mesh, frame), aof::makeCubeTexelTable(cubeSize), true);
+  std::vector<double> points;
+  for (int i = 0; i < 4096; ++i) {
+    const glm::dvec3 w = glm::normalize(glm::dvec3(1.0, 0.3 * std::sin(i * 0.37), 0.3 * std::cos(i * 0.53)));
+    const double r = frame.r0(w) + 0.001;
+    points.insert(points.end(), {r * w.x, r * w.y, r * w.z, r});
+  }
+  std::vector<double> coverage;
+  for (auto _ : state) {
+    backend().computeCoverage(points, coverage, true, {});
+    benchmark::DoNotOptimize(coverage.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * points.size() / 4));
+}
+BENCHMARK(CoverageNearLargeFace)->Arg(16)->Arg(24)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// range(0): stored face size; supersampling 1, 6 radial samples (the default preset).
+void Fit(benchmark::State& state) {
+  const aof::Mesh mesh = aof::loadMesh("builtin:box");
+  aof::BakeSettings settings;
+  settings.faceSize = static_cast<std::uint32_t>(state.range(0));
+  settings.sampling.coverageFaceSize = 8;  // cheap coverage: the fit is what is timed
+  for (auto _ : state) {
+    aof::BakeStats stats;
+    aof::bakeField(mesh, settings, backend(), &stats);
+    state.SetIterationTime(stats.fitSeconds);
+  }
+  const double texels = 6.0 * settings.faceSize * settings.faceSize;
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * texels));
+  state.counters["s_per_texel"] =
+      benchmark::Counter(texels, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(Fit)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond)->UseManualTime();
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("opencl_device", backend().deviceName());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
