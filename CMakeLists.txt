@@ -57,6 +57,8 @@ add_custom_command(
 add_library(aof STATIC
   host/src/atomic_file.cpp
   host/src/bake.cpp
+  host/src/batch.cpp
+  host/src/field_cache.cpp
   host/src/presets.cpp
   host/src/cube_map.cpp
   host/src/embree_backend.cpp

@@ -52,9 +52,9 @@ def main():
                 lines.append([mesh, preset, "%.3f" % r["warm_s"], "%.2f" % r["cold_s"], "%.0f" % r["peak_mib"],
                               "%.1f" % r["field_kb"], "%.4f / %.4f" % (r["shell_mae"], r["shell_p95"]),
                               "%.4f / %.4f" % (r["ground_mae"], r["ground_p95"]),
-                              "%.3f / %.3f" % (r["shell_mean_ao"], r["ground_mean_ao"])])
+                              "%.3f / %.3f" % (r["shell_mean_ao"], r["ground_mean_ao"]), "%.3f" % r["sphere_roughness"]])
     print(table(["mesh", "preset", "warm s (median)", "cold s", "peak MiB", "field KB", "shell MAE / p95",
-                 "ground MAE / p95", "mean AO shell / ground"], lines))
+                 "ground MAE / p95", "mean AO shell / ground", "roughness"], lines))
 
     print("\n### Targets\n")
     bunny = "stanford-bunny.obj"
@@ -88,12 +88,14 @@ def main():
     print(table(["mesh", "peer (default settings)", "peer s", "peer error", "OpenCL s", "OpenCL error",
                  "peer time / OpenCL time"], lines))
 
-    print("\n### Equal error: each Embree setting against the fastest OpenCL setting at no more error\n")
+    print("\n### Equal error: each Embree setting against the fastest OpenCL setting at no more error (and no rougher)\n")
     lines = []
     for mesh in meshes:
         mine = [r for r in rows if r["mesh"] == mesh]
         for peer in (r for r in mine if r["sampler"] == "embree"):
-            candidates = [r for r in mine if r["sampler"] == "opencl" and r["error"] <= peer["error"]]
+            limit = max(0.05, peer["sphere_roughness"])  # no rougher than the peer, or than smooth
+            candidates = [r for r in mine if r["sampler"] == "opencl" and r["error"] <= peer["error"] and
+                          r["sphere_roughness"] <= limit]
             if candidates:
                 best = min(candidates, key=lambda r: r["warm_s"])
                 lines.append([mesh, peer["setting"], "%.3f" % peer["warm_s"], "%.4f" % peer["error"], best["setting"],
@@ -111,9 +113,11 @@ def main():
             lines.append([r["setting"] + (" *" if r["pareto"] else ""), r["sampler"], int(r["baked_triangles"]),
                           int(r["sample_points"]), "%.3f" % r["warm_s"], "%.2f" % r["cold_s"],
                           "%.3f" % r["simplify_s"], "%.3f" % r["coverage_s"], "%.0f" % r["peak_mib"],
-                          "%.1f" % r["field_kb"], "%.4f" % r["error"], "%.4f / %.4f" % (r["shell_p95"], r["ground_p95"])])
+                          "%.1f" % r["field_kb"], "%.4f" % r["error"], "%.4f / %.4f" % (r["shell_p95"], r["ground_p95"]),
+                          "%.3f" % r["sphere_roughness"]])
         print(table(["setting (* Pareto)", "sampler", "triangles baked", "sample points", "warm s", "cold s",
-                     "simplify s", "coverage s", "peak MiB", "field KB", "MAE near", "p95 shell / ground"], lines))
+                     "simplify + occluder setup s", "coverage s", "peak MiB", "field KB", "MAE near", "p95 shell / ground",
+                     "roughness"], lines))
 
 
 if __name__ == "__main__":

@@ -40,6 +40,10 @@ SETTINGS = [
     ("depth cube 32", "opencl", ["--depth-cube", "32"]),
     ("depth cube 48", "opencl", ["--depth-cube", "48"]),
     ("supersampling 2", "opencl", ["--supersampling", "2"]),
+    ("filter 0.5", "opencl", ["--filter-width", "0.5"]),
+    ("filter 0.8", "opencl", ["--filter-width", "0.8"]),
+    ("filter 1.0", "opencl", ["--filter-width", "1.0"]),
+    ("face 32, filter 1.0", "opencl", ["--face-size", "32", "--filter-width", "1.0"]),
     ("fp16", "opencl", ["--fp16"]),
     ("simplify none", "opencl", ["--simplify", "0"]),
     ("simplify 250", "opencl", ["--simplify", "250"]),
@@ -101,9 +105,51 @@ def evaluate(aof, mesh, field):
     return errors
 
 
+def roughness_probe(aof, sampler, options, work, cache_dir):
+    """Texel-scale artefacts, which an error averaged over scattered receivers does not see:
+    the unit sphere's field (these settings) on a 161 x 161 grid of the plane 1.3 below its
+    centre, against the sphere's exact AO (a cap: the model is exact there). Returns the RMS
+    of the discrete Laplacian of (field - exact) where the exact AO is at least 0.02, times
+    1000: 0.08 shows as blotches in the demo render, 0.045 and less do not."""
+    import numpy as np
+    xs = np.linspace(-2.0, 2.0, 161)
+    grid = os.path.join(work, "grid.csv")
+    if not os.path.exists(grid):
+        with open(grid, "w") as f:
+            f.write("x,y,z,nx,ny,nz\n")
+            for z in xs:
+                for x in xs:
+                    f.write("%.6f,-1.3,%.6f,0,1,0\n" % (x, z))
+    field = os.path.join(work, "sphere.aof")
+    bake(aof, "builtin:sphere", sampler, options, field, cache_dir)
+    out, _ = run([aof, "query", field, "--points", grid])
+    data = np.loadtxt(out.splitlines()[1:], delimiter=",")
+    p, ao = data[:, 0:3], data[:, 6]
+    r = np.linalg.norm(p, axis=1)
+    h = np.clip(1.0 - np.sqrt(1.0 - 1.0 / r ** 2), 0.0, 1.0)  # Omega / 2 pi
+    cb = np.clip(1.3 / r, -1.0, 1.0)  # normal (0, 1, 0), centre at (0, 1.3, 0) relative
+    s2 = h * (2 - h)
+    sb = np.sqrt(np.maximum(1 - cb * cb, 1e-30))
+    x = (1 - h) / np.sqrt(np.maximum(s2, 1e-30))
+    y = np.clip(-x * cb / sb, -1, 1)
+    q = sb * np.sqrt(1 - y * y)
+    partial = np.clip(((cb * np.arccos(y) - x * q) * s2 + np.arctan2(q, x)) / np.pi, 0, 1)
+    exact = np.where(cb * cb >= s2, cb * s2, partial)
+    n = len(xs)
+    error, exact = (ao - exact).reshape(n, n), exact.reshape(n, n)
+    laplacian = 4 * error[1:-1, 1:-1] - error[:-2, 1:-1] - error[2:, 1:-1] - error[1:-1, :-2] - error[1:-1, 2:]
+    mask = exact[1:-1, 1:-1] >= 0.02
+    return 1000.0 * float(np.sqrt(np.mean(laplacian[mask] ** 2)))
+
+
+# Settings rougher than this (roughness_probe) show texel blotches: never on the front.
+ROUGHNESS_LIMIT = 0.05
+
+
 def pareto_front(rows):
-    """Rows not dominated in (warm seconds, error): no other row is at least as fast and as
-    accurate, and better in one."""
+    """Smooth rows (roughness within ROUGHNESS_LIMIT) not dominated in (warm seconds, error):
+    no other smooth row is at least as fast and as accurate, and better in one."""
+    rows = [r for r in rows if r["sphere_roughness"] <= ROUGHNESS_LIMIT]
     front = []
     for row in rows:
         dominated = any(other["warm_s"] <= row["warm_s"] and other["error"] <= row["error"] and
@@ -124,10 +170,14 @@ def plot(rows, path):
         mine = [r for r in rows if r["mesh"] == mesh]
         colour = colours[index % len(colours)]
         for sampler, marker in markers.items():
-            points = [r for r in mine if r["sampler"] == sampler]
+            points = [r for r in mine if r["sampler"] == sampler and r["sphere_roughness"] <= ROUGHNESS_LIMIT]
+            rough = [r for r in mine if r["sampler"] == sampler and r["sphere_roughness"] > ROUGHNESS_LIMIT]
             if points:
                 axes.scatter([r["warm_s"] for r in points], [r["error"] for r in points], c=colour, marker=marker,
                              s=28, alpha=0.55, label="%s (%s)" % (mesh, sampler))
+            if rough:
+                axes.scatter([r["warm_s"] for r in rough], [r["error"] for r in rough], facecolors="none",
+                             edgecolors=colour, marker=marker, s=28, alpha=0.7)
         front = sorted(pareto_front(mine), key=lambda r: r["warm_s"])
         axes.plot([r["warm_s"] for r in front], [r["error"] for r in front], c=colour, lw=1.5)
         for r in front:
@@ -136,7 +186,8 @@ def plot(rows, path):
     axes.set_xscale("log")
     axes.set_xlabel("bake time, warm kernel cache, median (s)")
     axes.set_ylabel("MAE near the occluder vs ray-traced ground truth (mean of shell and ground sets)")
-    axes.set_title("aofield: error against bake time; lines join each mesh's Pareto front")
+    axes.set_title("aofield: error against bake time; lines join each mesh's Pareto front\n"
+                   "(hollow: texel blotches, sphere roughness > %.2f, kept off the front)" % ROUGHNESS_LIMIT, fontsize=10)
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=6, ncol=2)
     figure.tight_layout()
@@ -151,14 +202,27 @@ def main():
     parser.add_argument("--meshes", default=",".join(MESHES))
     parser.add_argument("--quick", action="store_true", help="presets and peers only")
     parser.add_argument("--only", default="", help="comma-separated setting names to run (default: all)")
+    parser.add_argument("--replot", action="store_true", help="only redraw OUT/pareto.png and the front from OUT/sweep.csv")
     parser.add_argument("--update", action="store_true",
                         help="keep the rows of OUT/sweep.csv that this run does not measure again")
     args = parser.parse_args()
     aof = os.path.join(args.build, "aof")
     os.makedirs(args.out, exist_ok=True)
+    if args.replot:
+        with open(os.path.join(args.out, "sweep.csv")) as f:
+            rows = list(csv.DictReader(f))
+        for r in rows:
+            for key, value in r.items():
+                try:
+                    r[key] = float(value)
+                except ValueError:
+                    pass
+        write_outputs(rows, args.out)
+        return
     with open(os.path.join(args.out, "machine.txt"), "w") as out:
         out.write(machine_description(aof) + "\n")
     rows = []
+    roughness = {}
     work = tempfile.mkdtemp(prefix="aof-sweep-")
     warm_cache = os.path.join(work, "pocl-warm")
     bake(aof, "builtin:box", "opencl", ["--preset", "draft"], os.path.join(work, "prime.aof"), warm_cache)
@@ -212,10 +276,13 @@ def main():
                     "ground_mean_ao": round(errors["ground"]["meanReferenceAo"], 4),
                 }
                 row["error"] = round((row["shell_mae"] + row["ground_mae"]) / 2, 5)
+                if setting not in roughness:
+                    roughness[setting] = roughness_probe(aof, sampler, options, work, warm_cache)
+                row["sphere_roughness"] = round(roughness[setting], 4)
                 rows.append(row)
-                print("%-20s %-32s warm %7.3f s (cold %7.3f s)  error %.4f  p95 %.4f/%.4f  %6.1f KB" %
+                print("%-20s %-32s warm %7.3f s (cold %7.3f s)  error %.4f  p95 %.4f/%.4f  %6.1f KB  roughness %.3f" %
                       (mesh_name, setting, row["warm_s"], row["cold_s"], row["error"], row["shell_p95"],
-                       row["ground_p95"], row["field_kb"]), flush=True)
+                       row["ground_p95"], row["field_kb"], row["sphere_roughness"]), flush=True)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     if args.update and os.path.exists(os.path.join(args.out, "sweep.csv")):
@@ -233,15 +300,21 @@ def main():
         rows = sorted(kept + rows, key=lambda r: (mesh_order[r["mesh"]], order.get(r["setting"], 999)))
         for r in rows:
             r.pop("pareto", None)
+    write_outputs(rows, args.out)
+
+
+def write_outputs(rows, out_dir):
+    for row in rows:
+        row.pop("pareto", None)
     fronts = {id(r) for mesh in {r["mesh"] for r in rows} for r in pareto_front([x for x in rows if x["mesh"] == mesh])}
     for row in rows:
         row["pareto"] = int(id(row) in fronts)
-    with open(os.path.join(args.out, "sweep.csv"), "w", newline="") as out:
+    with open(os.path.join(out_dir, "sweep.csv"), "w", newline="") as out:
         writer = csv.DictWriter(out, fieldnames=list(rows[0].keys()))
         writer.writeheader()
         writer.writerows(rows)
-    plot(rows, os.path.join(args.out, "pareto.png"))
-    print("wrote %s/sweep.csv and pareto.png" % args.out)
+    plot(rows, os.path.join(out_dir, "pareto.png"))
+    print("wrote %s/sweep.csv and pareto.png" % out_dir)
 
 
 if __name__ == "__main__":

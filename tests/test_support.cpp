@@ -42,6 +42,8 @@ void writeText(const std::string& path, const std::string& text) {
   out << text;
 }
 
+std::string aofCommandLine(const std::string& arguments) { return std::string(AOF_CLI_PATH) + " " + arguments; }
+
 CommandResult runAof(const std::string& arguments, const std::string& environment) {
   TempDir dir;
   const std::string command = environment + " " + std::string(AOF_CLI_PATH) + " " + arguments + " >" + dir.path("out") +

@@ -29,6 +29,8 @@ struct CommandResult {
 // Runs the aof binary with `arguments` (a shell-quoted string), after `environment`
 // assignments (VAR=value ...).
 CommandResult runAof(const std::string& arguments, const std::string& environment = "");
+// The shell command line runAof would run (for tests that start several at once).
+std::string aofCommandLine(const std::string& arguments);
 
 std::string readText(const std::string& path);
 void writeText(const std::string& path, const std::string& text);

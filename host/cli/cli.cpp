@@ -24,8 +24,8 @@ class BakeOptions {
   BakeOptions(CLI::App& command, BakeCommand& bake) : bake_(bake) {
     auto& s = bake.settings;
     command.add_option("mesh", bake.mesh, "Occluder mesh (OBJ, PLY, STL, OFF) or builtin:sphere|torus|box")->required();
-    command.add_option("-o,--output", bake.output, "Field file to write (.aof)")->required();
-    command.add_option("--preset", preset_, "Settings to start from: draft, default or high (docs/BENCHMARKS.md)")
+    command.add_option("-o,--output", bake.output, "Field file to write (.aof); not with a scene");
+    presetOption_ = command.add_option("--preset", preset_, "Settings to start from: draft, default or high (docs/BENCHMARKS.md)")
         ->check(CLI::IsMember(bakePresetNames()))
         ->capture_default_str();
     setting(command.add_option("--face-size", s.faceSize, "Stored cube-map face size"), &BakeSettings::faceSize);
@@ -57,6 +57,18 @@ class BakeOptions {
     command.add_flag("--json", bake.json, "Print the bake's statistics as JSON on stdout");
     command.add_option("--device", bake.device,
                        "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
+    command.add_option("--cache", bake.cache, "Scene bakes: the field cache folder (default: AOF_CACHE_DIR, "
+                                              "XDG_CACHE_HOME/aofield or ~/.cache/aofield)");
+    command.add_flag("--force", bake.force, "Scene bakes: rebake what the cache holds");
+    command.add_option("--max-error", bake.maxError,
+                       "Scene bakes: per occluder, the cheapest preset whose error against ray-traced ground truth, "
+                       "estimated after its bake, is at most this (AO units)")
+        ->check(CLI::Range(0.0, 1.0));
+    command.add_option("--devices", bake.devices,
+                       "Scene bakes: OpenCL devices to share the work, 'all' or a comma list of specs (#N, gpu, ...)");
+    command.add_option("--shard-index", bake.shardIndex,
+                       "Scene bakes: bake part i of N of the fields (else SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX)");
+    command.add_option("--shard-count", bake.shardCount, "Scene bakes: N (else SLURM_ARRAY_TASK_COUNT)");
     command
         .add_option("--sampler,--backend", bake.backend,
                     "What computes Omega and Upsilon at the sample points: opencl (depth cubes), embree (Embree "
@@ -68,8 +80,11 @@ class BakeOptions {
   // After parsing: the preset's values for every setting not given explicitly.
   void resolve() {
     const BakeSettings preset = bakePreset(preset_);
-    for (const auto& [option, copy] : fromPreset_)
+    for (const auto& [option, copy] : fromPreset_) {
       if (option->count() == 0) copy(preset, bake_.settings);
+      else bake_.settingsGiven = true;
+    }
+    bake_.settingsGiven = bake_.settingsGiven || presetOption_->count() > 0;
     bake_.settings.sampling.simplifier =
         simplifier_ == "openmesh" ? Simplifier::OpenMesh : Simplifier::MeshOptimizer;
     bake_.preset = preset_;
@@ -90,6 +105,7 @@ class BakeOptions {
   }
 
   BakeCommand& bake_;
+  CLI::Option* presetOption_ = nullptr;
   std::string preset_ = "default", simplifier_ = "meshoptimizer";
   std::vector<std::pair<CLI::Option*, std::function<void(const BakeSettings&, BakeSettings&)>>> fromPreset_;
 };
@@ -131,6 +147,8 @@ int runCli(int argc, char** argv) {
   renderCommand->add_option("--frames", render.frames, "Frames to render (for --stats)")->check(CLI::Range(1, 100000));
   renderCommand->add_flag("--stats", render.stats, "Print median G-buffer and field-pass GPU times");
   renderCommand->add_option("--device", render.device, "OpenCL device for fields baked on the fly");
+  renderCommand->add_option("--cache", render.cache,
+                            "Field cache folder: fields come from it (aof bake SCENE fills it) and are stored in it");
   renderCommand
       ->add_option("--mode", render.mode,
                    "shaded (fields), reference (ray-traced AO), error (|field - reference| heat map), or a comma "

@@ -1,6 +1,9 @@
+#include <aof/batch.h>
 #include <aof/error.h>
+#include <aof/field_cache.h>
 #include <aof/field_io.h>
 #include <aof/log.h>
+#include <aof/opencl_device.h>
 #include <aof/simplify.h>
 
 #include <chrono>
@@ -69,7 +72,109 @@ std::string bakeSummary(const std::string& source, const std::string& output, co
   return line;
 }
 
+namespace {
+
+bool isSceneFile(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".json";
+}
+
+std::vector<std::string> deviceList(const std::string& text) {
+  std::vector<std::string> specs;
+  if (text.empty()) return specs;
+  if (text == "all") {
+    const auto devices = listOpenClDevices();
+    if (devices.empty()) fail(ErrorKind::Device, "--devices all: no OpenCL device found");
+    for (std::size_t i = 0; i < devices.size(); ++i) specs.push_back("#" + std::to_string(i));
+    return specs;
+  }
+  for (std::size_t at = 0; at <= text.size();) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    if (comma == at) fail(ErrorKind::Usage, "--devices: empty entry in '", text, "'");
+    specs.push_back(text.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return specs;
+}
+
+const char* statusName(SceneBakeItem::Status status) {
+  return status == SceneBakeItem::Status::Baked ? "baked" : status == SceneBakeItem::Status::Cached ? "cached" : "other shard";
+}
+
+void runSceneBake(const BakeCommand& command) {
+  if (!command.output.empty())
+    fail(ErrorKind::Usage, "-o: a scene bake writes its fields to the cache (--cache), not to one file");
+  if (command.settingsGiven || command.fp16)
+    fail(ErrorKind::Usage, "bake settings come from the scene's objects[i].bake (docs/SCENES.md), not the command line");
+  const Scene scene = loadScene(command.mesh);
+  SceneBakeOptions options;
+  options.cacheDirectory = command.cache.empty() ? FieldCache::defaultDirectory() : command.cache;
+  options.force = command.force;
+  options.devices = deviceList(command.devices);
+  options.sampler = command.backend;
+  options.maxError = command.maxError;
+  resolveShard(command.shardIndex, command.shardCount, options);
+  const SceneBakeReport report = bakeScene(scene, options, [&](const SceneBakeItem& item) {
+    logInfo(std::string(statusName(item.status)) + " " + std::filesystem::path(item.mesh).filename().string() + " (" +
+            std::to_string(item.objects.size()) + (item.objects.size() == 1 ? " instance" : " instances") +
+            (item.status == SceneBakeItem::Status::Baked
+                 ? ", " + std::to_string(item.seconds).substr(0, 5) + " s on " + item.device
+                 : "") +
+            (item.preset.empty() ? ""
+                                 : ", preset " + item.preset + ", estimated error " +
+                                       std::to_string(item.estimatedError).substr(0, 6)) +
+            ")");
+  });
+  std::size_t baked = 0, cached = 0, elsewhere = 0;
+  for (const auto& item : report.items) {
+    baked += item.status == SceneBakeItem::Status::Baked;
+    cached += item.status == SceneBakeItem::Status::Cached;
+    elsewhere += item.status == SceneBakeItem::Status::OtherShard;
+  }
+  for (const auto& skip : report.skipped)
+    logInfo("skipped objects[" + std::to_string(skip.object) + "]" + (skip.name.empty() ? "" : " " + skip.name) + ": " +
+            skip.reason);
+  char summary[512];
+  std::snprintf(summary, sizeof summary,
+                "scene %s: %zu objects, %zu fields needed (%zu baked, %zu cached, %zu on other shards), %zu objects "
+                "skipped, %.2f s -> %s",
+                command.mesh.c_str(), scene.objects.size(), report.items.size(), baked, cached, elsewhere,
+                report.skipped.size(), report.seconds, options.cacheDirectory.c_str());
+  logInfo(summary);
+  if (command.json) {
+    nlohmann::json items = nlohmann::json::array(), skipped = nlohmann::json::array();
+    for (const auto& item : report.items)
+      items.push_back({{"mesh", item.mesh},
+                       {"objects", item.objects},
+                       {"status", statusName(item.status)},
+                       {"cacheKey", item.cacheKey},
+                       {"contentKey", item.contentKey},
+                       {"device", item.device},
+                       {"triangles", item.triangles},
+                       {"preset", item.preset},
+                       {"estimatedError", item.estimatedError},
+                       {"faceSize", item.settings.faceSize},
+                       {"seconds", item.seconds}});
+    for (const auto& skip : report.skipped)
+      skipped.push_back({{"object", skip.object}, {"name", skip.name}, {"reason", skip.reason}});
+    const nlohmann::json out = {{"scene", command.mesh},
+                                {"cache", options.cacheDirectory},
+                                {"shardIndex", options.shardIndex},
+                                {"shardCount", options.shardCount},
+                                {"fields", items},
+                                {"skipped", skipped},
+                                {"baked", baked},
+                                {"cached", cached},
+                                {"seconds", report.seconds}};
+    std::cout << out.dump(2) << "\n";
+  }
+}
+
+}  // namespace
+
 void runBake(const BakeCommand& command) {
+  if (isSceneFile(command.mesh)) return runSceneBake(command);
+  if (command.output.empty()) fail(ErrorKind::Usage, "-o,--output is required when baking a mesh");
   command.settings.validate();
   const Mesh mesh = loadMesh(command.mesh);
   auto backend = command.backend == "reference" ? makeReferenceBackend()

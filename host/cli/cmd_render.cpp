@@ -1,4 +1,5 @@
 #include <aof/error.h>
+#include <aof/field_cache.h>
 #include <aof/log.h>
 #include <aof/parallel.h>
 #include <aof/scene.h>
@@ -6,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <thread>
 
@@ -62,7 +64,9 @@ void runRender(const RenderCommand& command) {
   }
   Scene scene = loadScene(command.scene);
   if (!command.size.empty()) applyImageSize(scene, command.size);
-  const PreparedScene prepared = prepareScene(scene, command.device);
+  std::optional<FieldCache> cache;
+  if (!command.cache.empty()) cache.emplace(command.cache);
+  const PreparedScene prepared = prepareScene(scene, command.device, {}, cache ? &*cache : nullptr);
   gl::SceneRenderer renderer(prepared);
   gl::RenderOptions options;
   options.capIntegral = command.lookupTable ? gl::CapIntegral::LookupTable : gl::CapIntegral::ClosedForm;

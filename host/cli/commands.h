@@ -1,6 +1,7 @@
 // Internal: the CLI's subcommands, each a function of its parsed options.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <aof/bake.h>
@@ -13,6 +14,12 @@ struct BakeCommand {
   std::string mesh, output, device, backend = "opencl", preset = "default";
   BakeSettings settings;
   bool fp16 = false, json = false;
+  // A scene file instead of a mesh (docs/BATCH.md).
+  bool settingsGiven = false;
+  std::string cache, devices;
+  bool force = false;
+  double maxError = 0.0;
+  std::optional<std::uint32_t> shardIndex, shardCount;
 };
 struct QueryCommand {
   std::string field, points, output;
@@ -36,7 +43,7 @@ struct EvalCommand {
   bool json = false;
 };
 struct RenderCommand {
-  std::string scene, output, aoOutput, device;
+  std::string scene, output, aoOutput, device, cache;
   std::string mode = "shaded";  // shaded, reference, error
   std::string size;             // WxH overriding the scene's image size
   bool lookupTable = false, halfFloatTextures = false, stats = false;

@@ -121,6 +121,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   //    cube's texels.
   const auto simplifyStart = Clock::now();
   const Mesh occluder = simplifyMesh(mesh, settings.sampling.simplifyTriangles, settings.sampling.simplifier);
+  stats.simplifySeconds = secondsSince(simplifyStart);
   std::vector<double> triangles;
   triangles.reserve(occluder.triangles.size() * 9);
   for (const auto& tri : occluder.triangles) {
@@ -132,7 +133,6 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize),
                       isClosedOrientedSurface(occluder));
   stats.triangles = occluder.triangles.size();
-  stats.simplifySeconds = secondsSince(simplifyStart);
 
   // 3. Stored texels: r0 along each texel direction.
   const std::uint32_t size = settings.faceSize;

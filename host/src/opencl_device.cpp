@@ -85,6 +85,15 @@ FoundDevice findDevice(const std::string& requested) {
         if (d.description.type == type) return d;
     return devices.front();
   }
+  if (spec[0] == '#') {  // by position in `aof devices` order: tells identical devices apart
+    std::uint64_t index = 0;
+    const char* digits = spec.c_str() + 1;
+    char* end = nullptr;
+    index = std::strtoull(digits, &end, 10);
+    if (end == digits || *end != '\0' || index >= devices.size())
+      fail(ErrorKind::Device, "no OpenCL device ", spec, " (", devices.size(), " devices)");
+    return devices[index];
+  }
   const std::string wanted = lower(spec);
   for (const auto& d : devices)
     if (d.description.type == wanted) return d;
@@ -113,6 +122,13 @@ void checkLayouts(OpenClRuntime& runtime) {
 }
 
 }  // namespace
+
+const char* openClBuildOptions() { return kBuildOptions; }
+
+std::string openClDeviceClass(const std::string& spec) {
+  const DeviceDescription d = findDevice(spec).description;
+  return d.platform + ": " + d.name + " (" + d.version + ")";
+}
 
 const char* openClErrorName(int code) {
   switch (code) {

@@ -17,9 +17,11 @@ BakeSettings bakePreset(const std::string& name) {
     sampling.radialSamples = 6;
     sampling.coverageFaceSize = 16;
     sampling.simplifyTriangles = 500;
+    sampling.filterWidth = 0.5f;  // an 8 x 8 face's texels are wide enough to hide texel seams
   } else if (name == "high") {
-    settings.faceSize = 32;  // the only setting that lowered the error (more radial samples,
-                             // depth-cube texels or triangles did not)
+    sampling.supersampling = 2;  // the filter then integrates each texel's area: smooth at
+    sampling.filterWidth = 0.5f; // the default's roughness with less of its blur
+    sampling.radialSamples = 8;
   } else if (name != "default") {
     fail(ErrorKind::Usage, "unknown preset '", name, "' (draft, default or high)");
   }

@@ -1,12 +1,19 @@
 #include <aof/error.h>
 #include <aof/evaluate.h>
 #include <aof/field_io.h>
+#include <aof/field_frame.h>
+#include <aof/opencl_device.h>
+#include <aof/field_cache.h>
+#include <aof/presets.h>
 #include <aof/scene.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <optional>
+#include <limits>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -88,12 +95,23 @@ class Reader {
 };
 
 BakeSettings readBakeSettings(const Reader& r) {
-  r.onlyKeys({"faceSize", "supersampling", "radialSamples", "depthCube", "rFar", "rNear"});
+  r.onlyKeys({"preset", "faceSize", "supersampling", "radialSamples", "depthCube", "simplify", "filterWidth", "rFar",
+              "rNear"});
   BakeSettings s;
+  if (r.has("preset")) {
+    const std::string name = r.text("preset");
+    const auto& names = bakePresetNames();
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      r.error("preset", "unknown preset '" + name + "' (draft, default or high)");
+    s = bakePreset(name);
+  }
   s.faceSize = static_cast<std::uint32_t>(r.number("faceSize", s.faceSize, 1, 256));
   s.sampling.supersampling = static_cast<std::uint32_t>(r.number("supersampling", s.sampling.supersampling, 1, 8));
   s.sampling.radialSamples = static_cast<std::uint32_t>(r.number("radialSamples", s.sampling.radialSamples, 3, 64));
   s.sampling.coverageFaceSize = static_cast<std::uint32_t>(r.number("depthCube", s.sampling.coverageFaceSize, 4, 64));
+  s.sampling.simplifyTriangles =
+      static_cast<std::uint32_t>(r.number("simplify", s.sampling.simplifyTriangles, 0, 1e9));
+  s.sampling.filterWidth = static_cast<float>(r.number("filterWidth", s.sampling.filterWidth, 0, 4));
   s.rFar = static_cast<float>(r.number("rFar", s.rFar, 1.5, 1000));
   s.rNear = static_cast<float>(r.number("rNear", std::min<double>(s.rNear, 0.75 * s.rFar), 1, s.rFar));
   return s;
@@ -222,30 +240,107 @@ std::pair<double, double> verticalExtent(const SceneObject& object, const Mesh& 
 }
 }  // namespace
 
-PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress) {
-  PreparedScene prepared;
-  prepared.scene = scene;
-  std::unique_ptr<BakeBackend> backend;
+namespace {
+
+struct Sphere {
+  glm::dvec3 centre{0.0};
+  double radius = 0.0;
+};
+
+// A receiver's world bounding sphere: its mesh's bounding box, transformed.
+Sphere receiverBound(const SceneObject& object, const Mesh& mesh) {
+  glm::dvec3 low(1e300), high(-1e300);
+  for (const auto& p : mesh.positions) low = glm::min(low, p), high = glm::max(high, p);
+  return {object.toWorld(0.5 * (low + high)), 0.5 * glm::length(high - low) * object.scale};
+}
+
+// Distance from a point to the ground square (|x|, |z| <= size / 2 at y = height).
+double distanceToGround(const Scene& scene, const glm::dvec3& p) {
+  const double h = 0.5 * scene.groundSize;
+  const glm::dvec3 nearest(std::clamp(p.x, -h, h), scene.groundHeight, std::clamp(p.z, -h, h));
+  return glm::length(p - nearest);
+}
+
+}  // namespace
+
+std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes, std::size_t k) {
+  const SceneObject& occluder = scene.objects[k];
+  if (!occluder.casts) return "casts no occlusion (casts: false)";
+  if (!occluder.fieldPath.empty()) return "uses its baked field " + occluder.fieldPath;
+  const FieldFrame frame = computeFieldFrame(meshes[k]);
+  const glm::dvec3 centre = occluder.toWorld(frame.centre);
+  const double reach = frame.boundingRadius * occluder.scale * occluder.bake.rFar;
+  double nearest = std::numeric_limits<double>::infinity();
+  std::string nearestName;
+  if (scene.hasGround) {
+    nearest = distanceToGround(scene, centre);
+    nearestName = "the ground";
+  }
+  for (std::size_t j = 0; j < scene.objects.size(); ++j) {
+    if (j == k || !scene.objects[j].receives) continue;
+    const Sphere bound = receiverBound(scene.objects[j], meshes[j]);
+    const double distance = std::max(0.0, glm::length(bound.centre - centre) - bound.radius);
+    if (distance < nearest) {
+      nearest = distance;
+      nearestName = scene.objects[j].name.empty() ? "objects[" + std::to_string(j) + "]" : scene.objects[j].name;
+    }
+  }
+  if (nearest < reach) return std::nullopt;
+  std::ostringstream reason;
+  if (nearestName.empty()) {
+    reason << "no receiver in the scene";
+  } else {
+    reason << "no receiver within r_far (" << reach << "): the nearest, " << nearestName << ", is " << nearest
+           << " away";
+  }
+  return reason.str();
+}
+
+std::vector<Mesh> loadSceneMeshes(Scene& scene) {
+  std::vector<Mesh> meshes;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    SceneObject& object = prepared.scene.objects[i];
-    prepared.meshes.push_back(loadMesh(object.mesh));
+    SceneObject& object = scene.objects[i];
+    meshes.push_back(loadMesh(object.mesh));
     if (!object.restOn.empty()) {
       double top = scene.groundHeight;
       for (std::size_t j = 0; j < i; ++j)
-        if (prepared.scene.objects[j].name == object.restOn)
-          top = verticalExtent(prepared.scene.objects[j], prepared.meshes[j]).second;
-      object.translation.y += top - verticalExtent(object, prepared.meshes.back()).first;
+        if (scene.objects[j].name == object.restOn) top = verticalExtent(scene.objects[j], meshes[j]).second;
+      object.translation.y += top - verticalExtent(object, meshes.back()).first;
     }
+  }
+  return meshes;
+}
+
+PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress,
+                           const FieldCache* cache) {
+  PreparedScene prepared;
+  prepared.scene = scene;
+  prepared.meshes = loadSceneMeshes(prepared.scene);
+  std::unique_ptr<BakeBackend> backend;
+  std::string deviceClassName;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    SceneObject& object = prepared.scene.objects[i];
     std::optional<FieldEvaluator> field;
-    if (object.casts) {
+    const bool needed = !object.fieldPath.empty() || !fieldNotNeeded(prepared.scene, prepared.meshes, i);
+    if (object.casts && needed) {
       if (!object.fieldPath.empty()) {
         field.emplace(readField(object.fieldPath));
-        if (field->field().meshHash != meshHash(prepared.meshes.back()))
+        if (field->field().meshHash != meshHash(prepared.meshes[i]))
           fail(ErrorKind::Input, scene.path, ": objects[", i, "].field: ", object.fieldPath,
                " was baked from another mesh than ", object.mesh);
       } else {
-        if (!backend) backend = makeOpenClBackend(device);
-        field.emplace(bakeField(prepared.meshes.back(), object.bake, *backend, nullptr, progress));
+        // Through the cache when there is one: the key's device class is the device's own.
+        std::string key;
+        if (cache) {
+          if (deviceClassName.empty()) deviceClassName = openClDeviceClass(device);
+          key = bakeKey(prepared.meshes[i], object.bake, "opencl", deviceClassName);
+          if (auto cached = cache->load(key)) field.emplace(std::move(*cached));
+        }
+        if (!field) {
+          if (!backend) backend = makeOpenClBackend(device);
+          field.emplace(bakeField(prepared.meshes[i], object.bake, *backend, nullptr, progress));
+          if (cache) cache->store(key, field->field());
+        }
       }
     }
     prepared.fields.push_back(std::move(field));

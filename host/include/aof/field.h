@@ -22,7 +22,7 @@ struct BakeParameters {
   std::uint32_t radialSamples = 6;      // sample points per fine texel
   std::uint32_t coverageFaceSize = 24;  // depth-cube face size at each sample point
   float nearestDistance = 0.02f;        // first sample's distance outside the hull (bounding radii)
-  float filterWidth = 0.5f;             // Gaussian sigma of the low-pass filter, in stored texels
+  float filterWidth = 0.65f;            // Gaussian sigma of the low-pass filter, in stored texels
   std::uint32_t simplifyTriangles = 1000;  // occluder decimated to at most this many triangles (0: not)
   Simplifier simplifier = Simplifier::MeshOptimizer;  // which decimater, when simplifyTriangles > 0
 };

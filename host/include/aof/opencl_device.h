@@ -19,9 +19,17 @@ std::vector<DeviceDescription> listOpenClDevices();
 
 // Selects by `spec`: "" means the AOF_DEVICE environment variable, else the default (first
 // GPU, then accelerator, then CPU). A spec is a type ("gpu", "cpu", "accelerator") or a
-// case-insensitive substring of "platform: device". Throws aof::Error (Device) when nothing
+// case-insensitive substring of "platform: device", or "#N", the Nth device of
+// listOpenClDevices() (which tells identical devices apart). Throws aof::Error (Device) when nothing
 // matches, listing what exists.
 DeviceDescription selectOpenClDevice(const std::string& spec);
+
+// "platform: device (version)" of the device `spec` selects: what makes two devices give
+// identical fields (part of the field cache's key).
+std::string openClDeviceClass(const std::string& spec);
+
+// The options every program is built with (part of the field cache's key).
+const char* openClBuildOptions();
 
 // Translates an OpenCL error code to its name (CL_OUT_OF_RESOURCES, ...).
 const char* openClErrorName(int code);

@@ -59,7 +59,20 @@ struct PreparedScene {
   std::vector<Mesh> meshes;                           // per object
   std::vector<std::optional<FieldEvaluator>> fields;  // per object: set for casters
 };
-PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress = {});
+// Reads every object's mesh and applies `restOn` (the scene's placements change): one mesh
+// per object.
+std::vector<Mesh> loadSceneMeshes(Scene& scene);
+
+// Why object k needs no field (nullopt: it needs one): it casts nothing, it names a baked
+// field, or no receiver lies within its r_far (the field would add exactly 0 everywhere).
+// `meshes` as loadSceneMeshes gives them.
+std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes, std::size_t k);
+
+// Fields only for the casters that can reach a receiver (fieldNotNeeded). With a cache,
+// fields come from it when it holds them and are stored when baked.
+class FieldCache;
+PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress = {},
+                           const FieldCache* cache = nullptr);
 
 // Ray-traced ground truth for a scene's receivers: rays from a receiver hit any casting
 // object other than the receiver itself (the true union, not the product of fields).

@@ -1,0 +1,68 @@
+// Scene-driven batch bakes (docs/BATCH.md): bake only the fields a scene needs (occluders
+// that can reach a receiver within r_far, one field per distinct mesh and settings), through
+// the content-addressed cache, on every listed OpenCL device, or on one shard of the list.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <aof/bake.h>
+#include <aof/scene.h>
+
+namespace aof {
+
+struct SceneBakeOptions {
+  std::string cacheDirectory;        // FieldCache folder
+  bool force = false;                // rebake even what the cache holds
+  std::vector<std::string> devices;  // OpenCL device specs (opencl_device.h); empty: the default
+  std::string sampler = "opencl";    // opencl, embree or reference
+  std::uint32_t shardIndex = 0, shardCount = 1;
+  // > 0: per occluder, the cheapest preset (draft, default, high) whose error estimate is at
+  // most this (AO units); the estimate is measured after each bake (estimateFieldError).
+  double maxError = 0.0;
+};
+
+// One field the scene needs, shared by the objects (instances) listed.
+struct SceneBakeItem {
+  enum class Status { Baked, Cached, OtherShard };
+  std::string contentKey;  // device-independent: orders and shards the list
+  std::string cacheKey;    // the entry used or written (with the device class)
+  std::string mesh;
+  std::vector<std::size_t> objects;
+  std::size_t triangles = 0;
+  BakeSettings settings;
+  Status status = Status::OtherShard;
+  std::string device;
+  double seconds = 0.0;
+  std::string preset;            // with maxError: the preset chosen
+  double estimatedError = -1.0;  // with maxError: its estimate (-1: not estimated)
+};
+
+struct SceneBakeSkip {
+  std::size_t object = 0;
+  std::string name, reason;
+};
+
+struct SceneBakeReport {
+  std::vector<SceneBakeItem> items;  // in content-key order
+  std::vector<SceneBakeSkip> skipped;
+  double seconds = 0.0;
+};
+
+using SceneBakeProgress = std::function<void(const SceneBakeItem& item)>;
+SceneBakeReport bakeScene(const Scene& scene, const SceneBakeOptions& options, const SceneBakeProgress& done = {});
+
+// The field's error against ray-traced ground truth (Embree, 128 rays) at 200 shell receivers
+// 0.02 to 2 bounding radii off the hull: MAE over those whose true AO is at least 0.02. About
+// 0.05 s; what --max-error compares with its target.
+double estimateFieldError(const Mesh& mesh, const Field& field);
+
+// --shard-index / --shard-count when given, else SLURM_ARRAY_TASK_ID (minus
+// SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT, else Kubernetes' JOB_COMPLETION_INDEX (with
+// --shard-count). Throws aof::Error (Usage) for an index outside [0, count).
+void resolveShard(std::optional<std::uint32_t> index, std::optional<std::uint32_t> count, SceneBakeOptions& options);
+
+}  // namespace aof

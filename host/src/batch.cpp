@@ -1,0 +1,217 @@
+#include <aof/batch.h>
+#include <aof/error.h>
+#include <aof/eval.h>
+#include <aof/point_sets.h>
+#include <aof/presets.h>
+#include <aof/field_cache.h>
+#include <aof/field_frame.h>
+#include <aof/log.h>
+#include <aof/opencl_device.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <exception>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace aof {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// The object's settings with a preset's sampling resolution (face size, supersampling,
+// radial samples, depth cube, simplification, filter); its r_far, r_near and p stay.
+BakeSettings withPreset(const BakeSettings& object, const std::string& preset) {
+  BakeSettings settings = bakePreset(preset);
+  settings.rFar = object.rFar;
+  settings.rNear = object.rNear;
+  settings.p = object.p;
+  settings.maxBatchPoints = object.maxBatchPoints;
+  return settings;
+}
+
+std::string deviceClass(const std::string& spec, const std::string& sampler) {
+  if (sampler != "opencl") return sampler;  // the CPU paths: the same everywhere
+  return openClDeviceClass(spec);
+}
+
+std::unique_ptr<BakeBackend> makeBackend(const std::string& sampler, const std::string& spec) {
+  if (sampler == "reference") return makeReferenceBackend();
+  if (sampler == "embree") return makeEmbreeBackend();
+  return makeOpenClBackend(spec);
+}
+
+std::uint32_t environmentNumber(const char* name, bool* present) {
+  const char* text = std::getenv(name);
+  *present = text && *text;
+  if (!*present) return 0;
+  char* end = nullptr;
+  const unsigned long long value = std::strtoull(text, &end, 10);
+  if (*end != '\0' || value > 1000000)
+    fail(ErrorKind::Usage, name, "=", text, " is not a shard number");
+  return static_cast<std::uint32_t>(value);
+}
+
+}  // namespace
+
+double estimateFieldError(const Mesh& mesh, const Field& field) {
+  const RayTracedOccluder occluder(mesh);
+  const FieldEvaluator evaluator(field);
+  EvalReport report = evaluateAgainstGroundTruth(occluder, evaluator, makePointSet(mesh, PointSet::Shell, 200, 7), 128, 7);
+  summarise(report);
+  return report.fieldNear.mae;
+}
+
+void resolveShard(std::optional<std::uint32_t> index, std::optional<std::uint32_t> count, SceneBakeOptions& options) {
+  bool present = false;
+  if (!index) {
+    const std::uint32_t slurm = environmentNumber("SLURM_ARRAY_TASK_ID", &present);
+    if (present) {
+      bool hasMin = false, hasCount = false;
+      const std::uint32_t first = environmentNumber("SLURM_ARRAY_TASK_MIN", &hasMin);
+      const std::uint32_t slurmCount = environmentNumber("SLURM_ARRAY_TASK_COUNT", &hasCount);
+      if (slurm < first) fail(ErrorKind::Usage, "SLURM_ARRAY_TASK_ID ", slurm, " below SLURM_ARRAY_TASK_MIN ", first);
+      index = slurm - first;
+      if (!count && hasCount) count = slurmCount;
+    } else {
+      const std::uint32_t indexed = environmentNumber("JOB_COMPLETION_INDEX", &present);
+      if (present) index = indexed;
+    }
+  }
+  options.shardIndex = index.value_or(0);
+  options.shardCount = count.value_or(1);
+  if (options.shardCount < 1 || options.shardIndex >= options.shardCount)
+    fail(ErrorKind::Usage, "shard index ", options.shardIndex, " outside [0, ", options.shardCount,
+         ") (--shard-index, --shard-count, SLURM_ARRAY_TASK_*, JOB_COMPLETION_INDEX)");
+}
+
+SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, const SceneBakeProgress& done) {
+  const auto start = Clock::now();
+  Scene scene = input;
+  const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  const FieldCache cache(options.cacheDirectory);
+  const std::vector<std::string> devices = options.devices.empty() ? std::vector<std::string>{""} : options.devices;
+  std::vector<std::string> classes;
+  for (const auto& spec : devices) classes.push_back(deviceClass(spec, options.sampler));
+
+  // The fields needed, one per distinct mesh content and settings.
+  SceneBakeReport report;
+  std::map<std::string, std::size_t> byContent;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    if (const auto reason = fieldNotNeeded(scene, meshes, k)) {
+      report.skipped.push_back({k, scene.objects[k].name, *reason});
+      continue;
+    }
+    const std::string content = bakeKey(meshes[k], scene.objects[k].bake, options.sampler, "");
+    auto [slot, fresh] = byContent.emplace(content, report.items.size());
+    if (fresh) {
+      SceneBakeItem item;
+      item.contentKey = content;
+      item.mesh = scene.objects[k].mesh;
+      item.triangles = meshes[k].triangles.size();
+      item.settings = scene.objects[k].bake;
+      report.items.push_back(item);
+    }
+    report.items[slot->second].objects.push_back(k);
+  }
+  std::sort(report.items.begin(), report.items.end(),
+            [](const SceneBakeItem& a, const SceneBakeItem& b) { return a.contentKey < b.contentKey; });
+
+  // This shard's part; what the cache holds (for any device class present) is done.
+  std::vector<std::size_t> work;
+  for (std::size_t i = 0; i < report.items.size(); ++i) {
+    SceneBakeItem& item = report.items[i];
+    if (i % options.shardCount != options.shardIndex) continue;
+    const Mesh& mesh = meshes[item.objects.front()];
+    bool cached = false;
+    for (const std::string& preset : options.maxError > 0 ? bakePresetNames() : std::vector<std::string>{""}) {
+      const BakeSettings settings = preset.empty() ? item.settings : withPreset(item.settings, preset);
+      for (const auto& deviceClassName : classes) {
+        const std::string key = bakeKey(mesh, settings, options.sampler, deviceClassName);
+        if (options.force) continue;
+        const auto field = cache.load(key);
+        if (!field) continue;
+        const double estimate = preset.empty() ? -1.0 : estimateFieldError(mesh, *field);
+        if (!preset.empty() && estimate > options.maxError && preset != bakePresetNames().back()) break;
+        item.status = SceneBakeItem::Status::Cached;
+        item.cacheKey = key;
+        item.device = deviceClassName;
+        item.settings = settings;
+        item.preset = preset;
+        item.estimatedError = estimate;
+        cached = true;
+        break;
+      }
+      if (cached) break;
+    }
+    if (cached) {
+      if (done) done(item);
+    } else {
+      work.push_back(i);
+    }
+  }
+
+  // One thread per device, each taking the next field to bake.
+  std::atomic<std::size_t> next{0};
+  std::mutex reportMutex;
+  std::exception_ptr failure;
+  std::atomic<bool> stop{false};
+  auto worker = [&](std::size_t d) {
+    try {
+      auto backend = makeBackend(options.sampler, devices[d]);
+      for (std::size_t w = next++; w < work.size() && !stop; w = next++) {
+        SceneBakeItem& item = report.items[work[w]];
+        const auto bakeStart = Clock::now();
+        const Mesh& mesh = meshes[item.objects.front()];
+        BakeSettings settings = item.settings;
+        Field field;
+        std::string key, chosen;
+        double estimate = -1.0;
+        // With an error target: presets from the cheapest up, until the estimate meets it.
+        for (const std::string& preset : options.maxError > 0 ? bakePresetNames() : std::vector<std::string>{""}) {
+          settings = preset.empty() ? item.settings : withPreset(item.settings, preset);
+          key = bakeKey(mesh, settings, options.sampler, classes[d]);
+          const auto cached = options.force ? std::nullopt : cache.load(key);
+          field = cached ? *cached : bakeField(mesh, settings, *backend);
+          if (!cached) cache.store(key, field);
+          chosen = preset;
+          if (preset.empty()) break;
+          estimate = estimateFieldError(mesh, field);
+          if (estimate <= options.maxError) break;
+        }
+        std::lock_guard<std::mutex> lock(reportMutex);
+        item.settings = settings;
+        item.preset = chosen;
+        item.estimatedError = estimate;
+        item.status = SceneBakeItem::Status::Baked;
+        item.cacheKey = key;
+        item.device = backend->deviceName();
+        item.seconds = secondsSince(bakeStart);
+        if (done) done(item);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(reportMutex);
+      if (!failure) failure = std::current_exception();
+      stop = true;
+    }
+  };
+  const std::size_t threads = std::min(devices.size(), std::max<std::size_t>(work.size(), 1));
+  std::vector<std::thread> pool;
+  for (std::size_t d = 1; d < threads; ++d) pool.emplace_back(worker, d);
+  worker(0);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  report.seconds = secondsSince(start);
+  return report;
+}
+
+}  // namespace aof
