@@ -119,10 +119,10 @@ TEST_P(KernelVsReference, FieldsAgree) {
               meanAo / count);
   // Same samples to ~1e-5 sr, fitted in float vs double. Levenberg-Marquardt stops where
   // float can no longer resolve a decrease, earlier than double in ill-conditioned texels.
-  // Measured at the default supersampling (1, fewer samples per fit): max 8.8e-3 (beetle,
-  // one point; 3.8e-3 woody, both thin), mean 3.7e-5 or less; with supersampling 2 the max
-  // was 1.4e-3. The mean is the sharp check: a kernel bug moves it by orders of magnitude.
-  EXPECT_LT(maxDifference, 1.5e-2);
+  // Measured at the defaults: max 9.5e-4 (woody), mean 1e-5 or less; with the narrower
+  // filter of 0.5 the max was 8.8e-3 (beetle, one point), with supersampling 2 1.4e-3. The
+  // mean is the sharp check: a kernel bug moves it by orders of magnitude.
+  EXPECT_LT(maxDifference, 5e-3);
   EXPECT_LT(meanDifference / count, 5e-5);
 }
 

@@ -7,6 +7,9 @@
 
 #include "openmesh_mesh.h"
 
+#include <charconv>
+#include <iterator>
+#include <string_view>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -40,36 +43,52 @@ void checkDeclared(const std::string& path, const char* what, std::uint64_t coun
     fail(ErrorKind::Input, path, ": declares ", count, " ", what, " but the file holds only ", available, " bytes");
 }
 
-// OBJ has no declared counts: scan it once for what OpenMesh would silently drop.
+// OBJ has no declared counts: scan it once for what OpenMesh would silently drop. The whole
+// file at once and std::from_chars: an istringstream per line made this scan a third of
+// the time of loading the bunny.
 std::uint64_t prescanObj(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::uint64_t lineNumber = 0, vertices = 0, triangles = 0;
   std::int64_t maxIndex = 0;
   std::uint64_t maxIndexLine = 0;
-  while (std::getline(in, line)) {
+  const char* cursor = text.data();
+  const char* const end = text.data() + text.size();
+  auto isSpace = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; };
+  while (cursor < end) {
+    const char* lineEnd = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<std::size_t>(end - cursor)));
+    if (!lineEnd) lineEnd = end;
     ++lineNumber;
+    const std::string_view line(cursor, static_cast<std::size_t>(lineEnd - cursor));
+    cursor = lineEnd + 1;
     if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
-    std::istringstream fields(line.substr(2));
+    if (line[0] != 'v' && line[0] != 'f') continue;
+    // Whitespace-separated tokens after the keyword.
+    std::size_t at = 2;
+    auto nextToken = [&]() -> std::string_view {
+      while (at < line.size() && isSpace(line[at])) ++at;
+      const std::size_t from = at;
+      while (at < line.size() && !isSpace(line[at])) ++at;
+      return line.substr(from, at - from);
+    };
     if (line[0] == 'v') {
-      double xyz[3];
-      for (double& c : xyz) {
-        std::string token;
-        char* end = nullptr;
-        if (!(fields >> token) || (c = std::strtod(token.c_str(), &end), *end != '\0') || !std::isfinite(c) ||
+      for (int k = 0; k < 3; ++k) {
+        const std::string_view token = nextToken();
+        double c = 0.0;
+        const auto [ptr, error] = std::from_chars(token.data(), token.data() + token.size(), c);
+        if (token.empty() || error != std::errc() || ptr != token.data() + token.size() || !std::isfinite(c) ||
             std::fabs(c) > 1e30)
           fail(ErrorKind::Input, path, ":", lineNumber, ": vertex has a missing or non-finite coordinate");
       }
       ++vertices;
-    } else if (line[0] == 'f') {
-      std::string token;
+    } else {
       std::uint64_t corners = 0;
-      while (fields >> token) {
-        const std::string first = token.substr(0, token.find('/'));
-        char* end = nullptr;
-        const long long index = std::strtoll(first.c_str(), &end, 10);
-        if (first.empty() || *end != '\0' || index == 0)
-          fail(ErrorKind::Input, path, ":", lineNumber, ": bad vertex index '", token, "'");
+      for (std::string_view token = nextToken(); !token.empty(); token = nextToken()) {
+        const std::string_view first = token.substr(0, token.find('/'));
+        long long index = 0;
+        const auto [ptr, error] = std::from_chars(first.data(), first.data() + first.size(), index);
+        if (first.empty() || error != std::errc() || ptr != first.data() + first.size() || index == 0)
+          fail(ErrorKind::Input, path, ":", lineNumber, ": bad vertex index '", std::string(token), "'");
         const long long absolute = index > 0 ? index : static_cast<long long>(vertices) + 1 + index;
         if (absolute < 1)
           fail(ErrorKind::Input, path, ":", lineNumber, ": vertex index ", index, " out of range (", vertices,

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <optional>
 #include <limits>
+#include <map>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -298,9 +299,11 @@ std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<
 
 std::vector<Mesh> loadSceneMeshes(Scene& scene) {
   std::vector<Mesh> meshes;
+  std::map<std::string, std::size_t> loaded;  // instances of one file are read once
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     SceneObject& object = scene.objects[i];
-    meshes.push_back(loadMesh(object.mesh));
+    const auto [at, fresh] = loaded.emplace(object.mesh, meshes.size());
+    meshes.push_back(fresh ? loadMesh(object.mesh) : meshes[at->second]);
     if (!object.restOn.empty()) {
       double top = scene.groundHeight;
       for (std::size_t j = 0; j < i; ++j)
