@@ -145,6 +145,27 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
   for (const auto& item : bakeScene(scene, options).items) EXPECT_EQ(item.status, SceneBakeItem::Status::Cached);
 }
 
+// A scene bake takes its settings from the scene and writes to the cache: -o, bake settings
+// on the command line and a bad shard are one-line usage errors; a mesh bake needs -o.
+TEST(Batch, CommandLineErrors) {
+  test::TempDir dir;
+  test::writeText(dir.path("scene.json"), kBatchScene);
+  const std::string bake = "bake " + dir.path("scene.json") + " --cache " + dir.path("cache");
+  for (const auto& [extra, fragment] :
+       {std::pair<std::string, std::string>{" -o x.aof", "a scene bake writes its fields to the cache"},
+        {" --face-size 8", "bake settings come from the scene"},
+        {" --preset high", "bake settings come from the scene"},
+        {" --shard-index 3 --shard-count 2", "shard index 3 outside [0, 2)"},
+        {" --devices ,", "--devices: empty entry"}}) {
+    const auto result = test::runAof(bake + extra);
+    EXPECT_EQ(result.exitCode, 1) << extra << ": " << result.err;
+    EXPECT_NE(result.err.find(fragment), std::string::npos) << extra << ": " << result.err;
+  }
+  const auto noOutput = test::runAof("bake builtin:box");
+  EXPECT_EQ(noOutput.exitCode, 1);
+  EXPECT_NE(noOutput.err.find("-o,--output is required"), std::string::npos) << noOutput.err;
+}
+
 TEST(Batch, ShardsFromFlagsAndTheEnvironment) {
   SceneBakeOptions options;
   resolveShard(2u, 4u, options);

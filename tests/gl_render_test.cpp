@@ -136,6 +136,42 @@ TEST_F(GlRender, RandomFieldsNeverGiveNanPixels) {
   EXPECT_LT(a.maxError, 3e-4);
 }
 
+// The look-up table at its edges: synthetic fields whose Omega is exactly 2 pi (h = 1, the
+// table's last column) and 1e-4 sr (next to its first) at every distance, seen by ground and
+// sphere receivers whose normals sweep cos(beta) over [-1, 1] (both rows' edges). GL's
+// table against the CPU's closed form, every receiver pixel.
+TEST_F(GlRender, LookUpTableEdgesAgreeWithTheClosedForm) {
+  for (const double Omega : {2.0 * 3.141592653589793, 1e-4}) {
+    PreparedScene prepared;
+    prepared.scene = parseScene(test::kTestScene, "test.json");
+    prepared.scene.objects.resize(2);
+    prepared.scene.objects[0].translation = {-0.4, 0.6, 0.0};
+    prepared.scene.objects[0].scale = 0.3;
+    prepared.scene.objects[1].translation = {0.5, 0.5, 0.0};  // a receiving sphere beside it
+    prepared.scene.objects[1].scale = 0.4;
+    prepared.scene.objects[1].casts = false;
+    prepared.meshes = {loadMesh("builtin:sphere:subdivisions=2"), loadMesh("builtin:sphere:subdivisions=2")};
+    Field field;
+    field.faceSize = 2;
+    field.boundingRadius = 1.0;
+    field.A0 = 1.0f;
+    for (std::uint32_t t = 0; t < field.texelCount(); ++t) {
+      field.abcr0.insert(field.abcr0.end(), {0.0f, 0.0f, static_cast<float>(1.0 / Omega), 0.5f});
+      field.C0.insert(field.C0.end(), {0.0f, 0.0f, 0.0f});
+    }
+    prepared.fields.emplace_back(field);
+    prepared.fields.emplace_back(std::nullopt);
+    gl::SceneRenderer renderer(prepared);
+    gl::RenderOptions options;
+    options.capIntegral = gl::CapIntegral::LookupTable;
+    const Agreement a = compare(prepared, renderer.render(options));
+    std::printf("Omega %g: %zu receiver pixels, |GL table - CPU closed form| max %.6f (mean AO %.4f)\n", Omega,
+                a.pixels, a.maxError, a.meanAo);
+    EXPECT_GT(a.pixels, 5000u);
+    EXPECT_LT(a.maxError, 3e-4) << Omega;
+  }
+}
+
 // The same scene scaled by 1e-4 and 1e4 and moved 1e6 from the origin renders the same
 // occlusion: render space is relative to the camera's target (in double on the CPU), and
 // vertex buffers relative to each mesh's centre, so nothing large reaches a float. The GL

@@ -56,6 +56,9 @@ TEST(Scene, BadScenesNameTheKey) {
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "colour": [1, -1, 0]}]})", "objects[0].colour");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"faceSize": 0}}]})", "objects[0].bake.faceSize");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "restOn": "table"}]})", "objects[0].restOn");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"preset": "fastest"}}]})",
+                   "objects[0].bake.preset: unknown preset 'fastest'");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"simplify": -3}}]})", "objects[0].bake.simplify");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "spin": 3}]})", "objects[0].spin: unknown key");
   expectSceneError(R"({"image": {"width": 100000}, "objects": [)" + object + "]}", "image.width");
   expectSceneError(R"({"camera": {"eye": [1, 1, 1], "target": [1, 1, 1]}, "objects": [)" + object + "]}",
