@@ -91,6 +91,7 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
       {"negative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -7\n", "out of range"},
       {"twocorner.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "face with 2 vertices"},
       {"badindex.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", "bad vertex index"},
+      {"indented.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n  f 1 2 4311\n", "vertex index 4311 out of range"},  // fuzzing: an OpenMesh assertion
       {"huge.off", "OFF\n1000000 2000000 0\n0 0 0\n", "declares 1000000 vertices"},
       {"nocounts.off", "OFF\nhello\n", "no vertex and face counts"},
       {"corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2222222222222 0 1 2\n", "declares 2222222222222 corners"},  // fuzzing

@@ -59,8 +59,11 @@ std::uint64_t prescanObj(const std::string& path) {
     const char* lineEnd = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<std::size_t>(end - cursor)));
     if (!lineEnd) lineEnd = end;
     ++lineNumber;
-    const std::string_view line(cursor, static_cast<std::size_t>(lineEnd - cursor));
+    std::string_view line(cursor, static_cast<std::size_t>(lineEnd - cursor));
     cursor = lineEnd + 1;
+    // OpenMesh trims leading white space: so must the scan, or " f 1 2 9999" passes
+    // unchecked into an assertion in OpenMesh's reader (found by fuzz_mesh_loader).
+    while (!line.empty() && isSpace(line.front())) line.remove_prefix(1);
     if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
     if (line[0] != 'v' && line[0] != 'f') continue;
     // Whitespace-separated tokens after the keyword.
