@@ -68,6 +68,7 @@ add_library(aof STATIC
   host/src/field_io.cpp
   host/src/ground_truth.cpp
   host/src/log.cpp
+  host/src/mesh_bounds.cpp
   host/src/mesh_hash.cpp
   host/src/mesh_io.cpp
   host/src/mesh_topology.cpp

@@ -102,14 +102,10 @@ double hullExitDistance(const ConvexHull& hull, const glm::dvec3& origin, const 
 
 FieldFrame computeFieldFrame(const Mesh& mesh) {
   AOF_CHECK(!mesh.positions.empty());
-  glm::dvec3 low(std::numeric_limits<double>::infinity()), high(-std::numeric_limits<double>::infinity());
-  for (const auto& p : mesh.positions) {
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
+  const MeshBounds box = meshBounds(mesh);
   // Normalise to O(1) around the box centre so the hull is scale and offset invariant.
-  const glm::dvec3 boxCentre = 0.5 * (low + high);
-  const double boxScale = 0.5 * glm::length(high - low);
+  const glm::dvec3 boxCentre = box.centre();
+  const double boxScale = 0.5 * glm::length(box.size());
   if (!(boxScale > 0.0) || !(boxScale > 1e-12 * glm::length(boxCentre)))
     fail(ErrorKind::Input, mesh.source, ": mesh has zero extent (all vertices coincide)");
   std::vector<glm::dvec3> normalised;

@@ -23,13 +23,9 @@ struct RayTracedOccluder::Scene {
 };
 
 RayTracedOccluder::RayTracedOccluder(const Mesh& mesh) : scene_(std::make_unique<Scene>()) {
-  glm::dvec3 low(std::numeric_limits<double>::infinity()), high(-std::numeric_limits<double>::infinity());
-  for (const auto& p : mesh.positions) {
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
-  offset_ = 0.5 * (low + high);
-  radius_ = std::max(0.5 * glm::length(high - low), 1e-300);
+  const MeshBounds box = meshBounds(mesh);
+  offset_ = box.centre();
+  radius_ = std::max(0.5 * glm::length(box.size()), 1e-300);
   scene_->device = rtcNewDevice("threads=1");
   if (!scene_->device)
     fail(ErrorKind::Device, "Embree: cannot create a device (error ", rtcGetDeviceError(nullptr), ")");

@@ -250,9 +250,8 @@ struct Sphere {
 
 // A receiver's world bounding sphere: its mesh's bounding box, transformed.
 Sphere receiverBound(const SceneObject& object, const Mesh& mesh) {
-  glm::dvec3 low(1e300), high(-1e300);
-  for (const auto& p : mesh.positions) low = glm::min(low, p), high = glm::max(high, p);
-  return {object.toWorld(0.5 * (low + high)), 0.5 * glm::length(high - low) * object.scale};
+  const MeshBounds box = meshBounds(mesh);
+  return {object.toWorld(box.centre()), 0.5 * glm::length(box.size()) * object.scale};
 }
 
 // Distance from a point to the ground square (|x|, |z| <= size / 2 at y = height).

@@ -49,10 +49,9 @@ struct UnitFrame {
   glm::dvec3 centre{0.0};
   double extent = 1.0;
   explicit UnitFrame(const Mesh& mesh) {
-    glm::dvec3 low(DBL_MAX), high(-DBL_MAX);
-    for (const auto& p : mesh.positions) low = glm::min(low, p), high = glm::max(high, p);
-    centre = 0.5 * (low + high);
-    extent = std::max(glm::compMax(high - low), 1e-300);
+    const MeshBounds box = meshBounds(mesh);
+    centre = box.centre();
+    extent = std::max(glm::compMax(box.size()), 1e-300);
   }
   glm::dvec3 toUnit(const glm::dvec3& p) const { return (p - centre) / extent; }
   glm::dvec3 fromUnit(const glm::dvec3& p) const { return centre + extent * p; }

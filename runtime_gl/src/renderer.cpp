@@ -16,7 +16,6 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
-#include <limits>
 
 namespace aof::detail {
 extern const char* const kRuntimeHeaderSource;
@@ -207,9 +206,7 @@ struct SceneRenderer::Impl {
     shadeProgram = linkProgram({kPrelude, kScreenVertSource}, {kPrelude, kShadeFragSource}, "shading shader");
     for (const Mesh& mesh : scene.meshes) {
       // Relative to the bounding box's centre: a mesh far from its own origin keeps its detail.
-      glm::dvec3 low(std::numeric_limits<double>::max()), high(-std::numeric_limits<double>::max());
-      for (const auto& p : mesh.positions) low = glm::min(low, p), high = glm::max(high, p);
-      const glm::dvec3 centre = mesh.positions.empty() ? glm::dvec3(0.0) : 0.5 * (low + high);
+      const glm::dvec3 centre = mesh.positions.empty() ? glm::dvec3(0.0) : meshBounds(mesh).centre();
       Mesh local = mesh;
       for (auto& p : local.positions) p -= centre;
       meshCentres.push_back(centre);

@@ -34,6 +34,14 @@ bool isBuiltinMesh(const std::string& source);
 // triangles of one facing alone cover everything the whole mesh covers.
 bool isClosedOrientedSurface(const Mesh& mesh);
 
+// The axis-aligned box of the vertices (low > high, infinite, when there are none).
+struct MeshBounds {
+  glm::dvec3 low, high;
+  glm::dvec3 centre() const { return 0.5 * (low + high); }
+  glm::dvec3 size() const { return high - low; }
+};
+MeshBounds meshBounds(const Mesh& mesh);
+
 // A content hash of the triangles (positions and indices as read), for field provenance.
 std::uint64_t meshHash(const Mesh& mesh);
 
