@@ -177,9 +177,7 @@ void runBake(const BakeCommand& command) {
   if (command.output.empty()) fail(ErrorKind::Usage, "-o,--output is required when baking a mesh");
   command.settings.validate();
   const Mesh mesh = loadMesh(command.mesh);
-  auto backend = command.backend == "reference" ? makeReferenceBackend()
-                 : command.backend == "embree"  ? makeEmbreeBackend()
-                                                : makeOpenClBackend(command.device);
+  auto backend = makeBakeBackend(command.backend, command.device);
   BakeStats stats;
   Field field;
   {

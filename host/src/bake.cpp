@@ -107,6 +107,13 @@ void BakeSettings::validate() const {
   check(maxBatchPoints >= 1024, "batch size", static_cast<double>(maxBatchPoints), "[1024, ...)");
 }
 
+std::unique_ptr<BakeBackend> makeBakeBackend(const std::string& sampler, const std::string& deviceSpec) {
+  if (sampler == "opencl") return makeOpenClBackend(deviceSpec);
+  if (sampler == "embree") return makeEmbreeBackend();
+  if (sampler == "reference") return makeReferenceBackend();
+  fail(ErrorKind::Usage, "unknown sampler '", sampler, "' (opencl, embree or reference)");
+}
+
 Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& backend, BakeStats* statsOut,
                 const BakeProgress& progress) {
   settings.validate();

@@ -39,15 +39,36 @@ BakeSettings withPreset(const BakeSettings& object, const std::string& preset) {
   return settings;
 }
 
+// Walks the item's settings (with an error target, the presets from the cheapest up until
+// one's estimate meets it; the last is kept either way), each field from the cache or, with a
+// backend, baked and stored. Without a backend it only looks: false when a bake is needed.
+// Sets the item's key, settings, preset and estimate; *baked when it baked anything.
+bool settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& options, const FieldCache& cache,
+                const std::string& deviceClassName, BakeBackend* backend, bool* baked) {
+  const std::vector<std::string> presets = options.maxError > 0 ? bakePresetNames() : std::vector<std::string>{""};
+  const BakeSettings objectSettings = item.settings;
+  for (std::size_t k = 0; k < presets.size(); ++k) {
+    const BakeSettings settings = presets[k].empty() ? objectSettings : withPreset(objectSettings, presets[k]);
+    const std::string key = bakeKey(mesh, settings, options.sampler, deviceClassName);
+    std::optional<Field> field = options.force ? std::nullopt : cache.load(key);
+    if (!field) {
+      if (!backend) return false;
+      field = bakeField(mesh, settings, *backend);
+      cache.store(key, *field);
+      *baked = true;
+    }
+    item.settings = settings;
+    item.cacheKey = key;
+    item.preset = presets[k];
+    item.estimatedError = presets[k].empty() ? -1.0 : estimateFieldError(mesh, *field);
+    if (presets[k].empty() || item.estimatedError <= options.maxError) return true;
+  }
+  return true;
+}
+
 std::string deviceClass(const std::string& spec, const std::string& sampler) {
   if (sampler != "opencl") return sampler;  // the CPU paths: the same everywhere
   return openClDeviceClass(spec);
-}
-
-std::unique_ptr<BakeBackend> makeBackend(const std::string& sampler, const std::string& spec) {
-  if (sampler == "reference") return makeReferenceBackend();
-  if (sampler == "embree") return makeEmbreeBackend();
-  return makeOpenClBackend(spec);
 }
 
 std::uint32_t environmentNumber(const char* name, bool* present) {
@@ -132,26 +153,16 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
     SceneBakeItem& item = report.items[i];
     if (i % options.shardCount != options.shardIndex) continue;
     const Mesh& mesh = meshes[item.objects.front()];
-    bool cached = false;
-    for (const std::string& preset : options.maxError > 0 ? bakePresetNames() : std::vector<std::string>{""}) {
-      const BakeSettings settings = preset.empty() ? item.settings : withPreset(item.settings, preset);
-      for (const auto& deviceClassName : classes) {
-        const std::string key = bakeKey(mesh, settings, options.sampler, deviceClassName);
-        if (options.force) continue;
-        const auto field = cache.load(key);
-        if (!field) continue;
-        const double estimate = preset.empty() ? -1.0 : estimateFieldError(mesh, *field);
-        if (!preset.empty() && estimate > options.maxError && preset != bakePresetNames().back()) break;
+    bool cached = false, baked = false;
+    for (const auto& deviceClassName : classes) {
+      SceneBakeItem tried = item;
+      if (settleItem(tried, mesh, options, cache, deviceClassName, nullptr, &baked)) {
+        item = tried;
         item.status = SceneBakeItem::Status::Cached;
-        item.cacheKey = key;
         item.device = deviceClassName;
-        item.settings = settings;
-        item.preset = preset;
-        item.estimatedError = estimate;
         cached = true;
         break;
       }
-      if (cached) break;
     }
     if (cached) {
       if (done) done(item);
@@ -167,33 +178,14 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
   std::atomic<bool> stop{false};
   auto worker = [&](std::size_t d) {
     try {
-      auto backend = makeBackend(options.sampler, devices[d]);
+      auto backend = makeBakeBackend(options.sampler, devices[d]);
       for (std::size_t w = next++; w < work.size() && !stop; w = next++) {
         SceneBakeItem& item = report.items[work[w]];
         const auto bakeStart = Clock::now();
-        const Mesh& mesh = meshes[item.objects.front()];
-        BakeSettings settings = item.settings;
-        Field field;
-        std::string key, chosen;
-        double estimate = -1.0;
-        // With an error target: presets from the cheapest up, until the estimate meets it.
-        for (const std::string& preset : options.maxError > 0 ? bakePresetNames() : std::vector<std::string>{""}) {
-          settings = preset.empty() ? item.settings : withPreset(item.settings, preset);
-          key = bakeKey(mesh, settings, options.sampler, classes[d]);
-          const auto cached = options.force ? std::nullopt : cache.load(key);
-          field = cached ? *cached : bakeField(mesh, settings, *backend);
-          if (!cached) cache.store(key, field);
-          chosen = preset;
-          if (preset.empty()) break;
-          estimate = estimateFieldError(mesh, field);
-          if (estimate <= options.maxError) break;
-        }
+        bool baked = false;
+        settleItem(item, meshes[item.objects.front()], options, cache, classes[d], backend.get(), &baked);
         std::lock_guard<std::mutex> lock(reportMutex);
-        item.settings = settings;
-        item.preset = chosen;
-        item.estimatedError = estimate;
-        item.status = SceneBakeItem::Status::Baked;
-        item.cacheKey = key;
+        item.status = baked ? SceneBakeItem::Status::Baked : SceneBakeItem::Status::Cached;
         item.device = backend->deviceName();
         item.seconds = secondsSince(bakeStart);
         if (done) done(item);

@@ -80,6 +80,10 @@ std::unique_ptr<BakeBackend> makeReferenceBackend();
 // Omega and Upsilon by Embree rays through the depth-cube texel centres, the fit in double.
 std::unique_ptr<BakeBackend> makeEmbreeBackend();
 
+// By sampler name, as `aof bake --sampler` takes it: "opencl" (on the device `deviceSpec`
+// selects), "embree" or "reference"; any other name is a usage error.
+std::unique_ptr<BakeBackend> makeBakeBackend(const std::string& sampler, const std::string& deviceSpec);
+
 // The double-precision fit of the reference path, for backends that compute only coverage.
 void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& models);
 
