@@ -21,6 +21,9 @@ std::size_t countLines(const std::string& text) {
   return lines;
 }
 
+// The last line of stderr (warnings may come before it).
+std::string lastLine(const std::string& err) { return err.substr(err.rfind('\n', err.size() - 2) + 1); }
+
 void expectOneLineError(const test::CommandResult& result, int exitCode, const std::string& fragment) {
   EXPECT_EQ(result.exitCode, exitCode) << result.err;
   EXPECT_EQ(countLines(result.err), 1u) << result.err;
@@ -105,9 +108,8 @@ TEST(Cli, OutOfResourcesRetriesWithSmallerLaunches) {
   EXPECT_EQ(test::readText(dir.path("a.aof")), test::readText(dir.path("b.aof")));
   const auto failed = runAof(bake + dir.path("c.aof"), "AOF_FAULT_INJECT_LAUNCH_LIMIT=10");
   EXPECT_EQ(failed.exitCode, 3) << failed.err;
-  const std::string lastLine = failed.err.substr(failed.err.rfind('\n', failed.err.size() - 2) + 1);
-  EXPECT_EQ(lastLine.rfind("aof: error: ", 0), 0u) << failed.err;
-  EXPECT_NE(lastLine.find("CL_OUT_OF_RESOURCES"), std::string::npos) << failed.err;
+  EXPECT_EQ(lastLine(failed.err).rfind("aof: error: ", 0), 0u) << failed.err;
+  EXPECT_NE(lastLine(failed.err).find("CL_OUT_OF_RESOURCES"), std::string::npos) << failed.err;
   EXPECT_FALSE(std::filesystem::exists(dir.path("c.aof")));
 }
 
@@ -120,10 +122,9 @@ TEST(Cli, MissingOpenClAndKernelBuildFailure) {
                      "no OpenCL platform found");
   const auto failed = runAof(bake, "AOF_FAULT_INJECT_KERNEL_ERROR=1 POCL_CACHE_DIR=" + dir.path("cache"));
   EXPECT_EQ(failed.exitCode, 3) << failed.err;
-  const std::string lastLine = failed.err.substr(failed.err.rfind('\n', failed.err.size() - 2) + 1);
-  EXPECT_EQ(lastLine.rfind("aof: error: ", 0), 0u) << failed.err;
-  EXPECT_NE(lastLine.find("kernel build failed"), std::string::npos) << failed.err;
-  EXPECT_NE(lastLine.find("injected kernel build failure"), std::string::npos) << failed.err;
+  EXPECT_EQ(lastLine(failed.err).rfind("aof: error: ", 0), 0u) << failed.err;
+  EXPECT_NE(lastLine(failed.err).find("kernel build failed"), std::string::npos) << failed.err;
+  EXPECT_NE(lastLine(failed.err).find("injected kernel build failure"), std::string::npos) << failed.err;
   EXPECT_FALSE(std::filesystem::exists(dir.path("x.aof")));
 }
 
@@ -277,10 +278,12 @@ namespace {
 // only at the end, through a temporary file that SIGTERM and SIGINT remove.
 TEST(Cli, InterruptedBakeLeavesNothingBehind) {
   test::TempDir dir;
-  // (SIGINT cannot be tested this way: shells start background jobs with it ignored.)
+  // (SIGINT cannot be tested this way: shells start background jobs with it ignored.) The
+  // unsimplified bunny bakes for about 15 s: the kill at 1.5 s lands mid-bake on any machine
+  // this suite runs on (the default preset, 1.5 s, sometimes finished first).
   for (const char* signal : {"TERM", "KILL"}) {
     const std::string command = "( " + std::string(AOF_CLI_PATH) + " -q bake " +
-                                test::sharedMesh("stanford-bunny.obj") + " -o " + dir.path("bunny.aof") +
+                                test::sharedMesh("stanford-bunny.obj") + " --simplify 0 -o " + dir.path("bunny.aof") +
                                 " & pid=$!; sleep 1.5; kill -" + signal + " $pid; wait $pid ) 2>/dev/null";
     const int status = std::system(command.c_str());
     (void)status;

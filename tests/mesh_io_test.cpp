@@ -74,6 +74,22 @@ struct HostileCase {
   const char* fragment;
 };
 
+// The file is refused with a one-line input error that starts with its path and says why.
+void expectRejected(const test::TempDir& dir, const HostileCase& c) {
+  const std::string path = dir.path(c.name);
+  test::writeText(path, c.content);
+  try {
+    loadMesh(path);
+    ADD_FAILURE() << c.name << " was accepted";
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(error.kind(), ErrorKind::Input) << c.name;
+    EXPECT_NE(message.find(c.fragment), std::string::npos) << c.name << ": " << message;
+    EXPECT_EQ(message.rfind(path, 0), 0u) << "message must start with the file: " << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+  }
+}
+
 TEST(MeshIo, RejectsMalformedAndHostileFiles) {
   test::TempDir dir;
   std::string hugeStl(80, 'x');
@@ -122,20 +138,7 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
       {"tiny.stl", "abc", "too short"},
       {"mesh.xyz", "1 2 3\n", "unsupported mesh format '.xyz'"},
   };
-  for (const auto& c : cases) {
-    const std::string path = dir.path(c.name);
-    test::writeText(path, c.content);
-    try {
-      loadMesh(path);
-      ADD_FAILURE() << c.name << " was accepted";
-    } catch (const Error& error) {
-      const std::string message = error.what();
-      EXPECT_EQ(error.kind(), ErrorKind::Input) << c.name;
-      EXPECT_NE(message.find(c.fragment), std::string::npos) << c.name << ": " << message;
-      EXPECT_EQ(message.rfind(path, 0), 0u) << "message must start with the file: " << message;
-      EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
-    }
-  }
+  for (const auto& c : cases) expectRejected(dir, c);
   EXPECT_THROW(loadMesh(dir.path("absent.obj")), Error);
   EXPECT_THROW(loadMesh(dir.root()), Error);  // a folder
 }
@@ -187,17 +190,7 @@ TEST(MeshIo, BinaryPlyBodiesAreChecked) {
                         std::string(40, '\0'),
        "not supported"},
   };
-  for (const auto& c : cases) {
-    const std::string path = dir.path(c.name);
-    test::writeText(path, c.content);
-    try {
-      loadMesh(path);
-      ADD_FAILURE() << c.name << " was accepted";
-    } catch (const Error& error) {
-      EXPECT_EQ(error.kind(), ErrorKind::Input) << c.name;
-      EXPECT_NE(std::string(error.what()).find(c.fragment), std::string::npos) << c.name << ": " << error.what();
-    }
-  }
+  for (const auto& c : cases) expectRejected(dir, c);
 }
 
 TEST(MeshTopology, ClosedOrientedSurfaces) {
