@@ -4,23 +4,12 @@ the issue's targets, the peers as ratios to the OpenCL bake at equal error, and 
 
 Usage: bench/report.py [RESULTS_DIR]   (default docs/benchmarks)
 """
-import csv
 import os
 import sys
 
+from sweep import read_results  # bench/sweep.py, beside this script
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def load(results):
-    with open(os.path.join(results, "sweep.csv")) as f:
-        rows = list(csv.DictReader(f))
-    for row in rows:
-        for key, value in row.items():
-            try:
-                row[key] = float(value)
-            except ValueError:
-                pass
-    return rows
 
 
 def find(rows, mesh, setting):
@@ -38,7 +27,7 @@ def table(header, lines):
 
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "docs", "benchmarks")
-    rows = load(results)
+    rows = read_results(results)
     meshes = list(dict.fromkeys(r["mesh"] for r in rows))
     with open(os.path.join(results, "machine.txt")) as f:
         print("Machine: " + f.readline().strip() + "\n")

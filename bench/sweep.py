@@ -209,15 +209,7 @@ def main():
     aof = os.path.join(args.build, "aof")
     os.makedirs(args.out, exist_ok=True)
     if args.replot:
-        with open(os.path.join(args.out, "sweep.csv")) as f:
-            rows = list(csv.DictReader(f))
-        for r in rows:
-            for key, value in r.items():
-                try:
-                    r[key] = float(value)
-                except ValueError:
-                    pass
-        write_outputs(rows, args.out)
+        write_outputs(read_results(args.out), args.out)
         return
     with open(os.path.join(args.out, "machine.txt"), "w") as out:
         out.write(machine_description(aof) + "\n")
@@ -287,20 +279,24 @@ def main():
         shutil.rmtree(work, ignore_errors=True)
     if args.update and os.path.exists(os.path.join(args.out, "sweep.csv")):
         measured = {(r["mesh"], r["setting"]) for r in rows}
-        with open(os.path.join(args.out, "sweep.csv")) as f:
-            kept = [r for r in csv.DictReader(f) if (r["mesh"], r["setting"]) not in measured]
-        for r in kept:
-            for key, value in r.items():
-                try:
-                    r[key] = float(value) if "." in value else int(value)
-                except ValueError:
-                    pass
+        kept = [r for r in read_results(args.out) if (r["mesh"], r["setting"]) not in measured]
         order = {name: i for i, (name, _, _) in enumerate(SETTINGS)}
         mesh_order = {m: i for i, m in enumerate(dict.fromkeys([r["mesh"] for r in kept] + [r["mesh"] for r in rows]))}
         rows = sorted(kept + rows, key=lambda r: (mesh_order[r["mesh"]], order.get(r["setting"], 999)))
-        for r in rows:
-            r.pop("pareto", None)
     write_outputs(rows, args.out)
+
+
+def read_results(out_dir):
+    """OUT/sweep.csv's rows, numbers as numbers (bench/report.py reads them this way too)."""
+    def number(text):
+        for kind in (int, float):
+            try:
+                return kind(text)
+            except ValueError:
+                pass
+        return text
+    with open(os.path.join(out_dir, "sweep.csv")) as f:
+        return [{key: number(value) for key, value in row.items()} for row in csv.DictReader(f)]
 
 
 def write_outputs(rows, out_dir):
