@@ -110,7 +110,7 @@ def roughness_probe(aof, sampler, options, work, cache_dir):
     the unit sphere's field (these settings) on a 161 x 161 grid of the plane 1.3 below its
     centre, against the sphere's exact AO (a cap: the model is exact there). Returns the RMS
     of the discrete Laplacian of (field - exact) where the exact AO is at least 0.02, times
-    1000: 0.08 shows as blotches in the demo render, 0.045 and less do not."""
+    1000: filter 0.5 (0.077) shows blotches in the demo render, filter 0.65 (0.045) does not."""
     import numpy as np
     xs = np.linspace(-2.0, 2.0, 161)
     grid = os.path.join(work, "grid.csv")
