@@ -37,6 +37,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(meshoptimizer REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
@@ -79,6 +80,7 @@ add_library(aof STATIC
   host/src/primitives.cpp
   host/src/reference_backend.cpp
   host/src/scene.cpp
+  host/src/gltf_scene.cpp
   host/src/simplify.cpp
   host/src/scene_ground_truth.cpp
   host/src/triangle_bvh.cpp
@@ -88,7 +90,7 @@ target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(aof
   PUBLIC glm::glm
   PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL OpenMeshCore OpenMeshTools Qhull::qhull_r
-          nlohmann_json::nlohmann_json PkgConfig::XXHASH embree meshoptimizer::meshoptimizer)
+          nlohmann_json::nlohmann_json PkgConfig::XXHASH embree meshoptimizer::meshoptimizer TinyGLTF::TinyGLTF)
 find_package(Threads REQUIRED)
 target_link_libraries(aof PRIVATE Threads::Threads)
 
@@ -148,7 +150,7 @@ add_library(aof_fuzz_targets STATIC fuzz/fuzz_targets.cpp)
 target_include_directories(aof_fuzz_targets PUBLIC fuzz)
 target_link_libraries(aof_fuzz_targets PUBLIC aof)
 if(AOF_FUZZ)
-  foreach(target field_reader scene_parser points_csv mesh_loader)
+  foreach(target field_reader scene_parser gltf_scene points_csv mesh_loader)
     add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
     target_link_libraries(fuzz_${target} PRIVATE aof_fuzz_targets)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

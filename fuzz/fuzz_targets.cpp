@@ -50,6 +50,15 @@ int sceneParser(const std::uint8_t* data, std::size_t size) {
   return 0;
 }
 
+int gltfScene(const std::uint8_t* data, std::size_t size) {
+  try {
+    Scene scene = parseGltfScene(std::string(reinterpret_cast<const char*>(data), size), "fuzz.glb");
+    (void)loadSceneMeshes(scene);
+  } catch (const Error&) {
+  }
+  return 0;
+}
+
 int pointsCsv(const std::uint8_t* data, std::size_t size) {
   const TemporaryFile file(data, size, ".csv");
   try {

@@ -10,6 +10,8 @@ namespace aof::fuzz {
 
 int fieldReader(const std::uint8_t* data, std::size_t size);
 int sceneParser(const std::uint8_t* data, std::size_t size);
+// A glTF 2.0 scene, text or binary (by its first bytes), and its meshes.
+int gltfScene(const std::uint8_t* data, std::size_t size);
 int pointsCsv(const std::uint8_t* data, std::size_t size);
 // The first byte picks the format (OBJ, PLY, STL, OFF); the rest is the file.
 int meshLoader(const std::uint8_t* data, std::size_t size);

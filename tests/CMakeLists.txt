@@ -21,6 +21,7 @@ add_executable(aof_tests
   simplify_test.cpp
   extremes_test.cpp
   batch_test.cpp
+  gltf_scene_test.cpp
   test_support.cpp)
 find_package(PNG REQUIRED)
 target_link_libraries(aof_tests PRIVATE aof aof_gl aof_commands aof_fuzz_targets GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG)

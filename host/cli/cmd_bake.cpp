@@ -76,7 +76,7 @@ namespace {
 
 bool isSceneFile(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  return ext == ".json";
+  return ext == ".json" || isGltfScene(path);
 }
 
 std::vector<std::string> deviceList(const std::string& text) {

@@ -7,6 +7,8 @@
 #include <aof/presets.h>
 #include <aof/scene.h>
 
+#include "scene_options.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -123,6 +125,15 @@ std::string resolvePath(const std::string& base, const std::string& path) {
   return (std::filesystem::path(base).parent_path() / path).lexically_normal().string();
 }
 
+// The keys a scene object shares with a glTF node's `extras.aof`.
+void readObjectOptions(const Reader& r, const std::string& scenePath, SceneObject& o) {
+  o.casts = r.boolean("casts", o.casts);
+  o.receives = r.boolean("receives", o.receives);
+  o.colour = r.colour("colour", o.colour);
+  if (r.has("field")) o.fieldPath = resolvePath(scenePath, r.text("field"));
+  if (r.has("bake")) o.bake = readBakeSettings(r.child("bake"));
+}
+
 SceneObject readObject(const Reader& r, const std::string& scenePath) {
   r.onlyKeys(
       {"name", "mesh", "translation", "rotation", "scale", "casts", "receives", "colour", "field", "bake", "restOn"});
@@ -139,31 +150,13 @@ SceneObject readObject(const Reader& r, const std::string& scenePath) {
   }
   o.scale = r.number("scale", 1.0, 1e-6, 1e6);
   if (!(o.scale > 0)) r.error("scale", "expected a number > 0");
-  o.casts = r.boolean("casts", true);
-  o.receives = r.boolean("receives", true);
-  o.colour = r.colour("colour", o.colour);
-  if (r.has("field")) o.fieldPath = resolvePath(scenePath, r.text("field"));
-  if (r.has("bake")) o.bake = readBakeSettings(r.child("bake"));
+  readObjectOptions(r, scenePath, o);
   if (r.has("restOn")) o.restOn = r.text("restOn");
   return o;
 }
 
-}  // namespace
-
-Scene parseScene(const std::string& text, const std::string& path) {
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    fail(ErrorKind::Input, path, ": not valid JSON (byte ", e.byte, ")");
-  } catch (const Json::exception& e) {  // e.g. a number beyond double's range (found by fuzzing)
-    fail(ErrorKind::Input, path, ": not valid JSON (", e.what(), ")");
-  }
-  if (!root.is_object()) fail(ErrorKind::Input, path, ": expected a JSON object");
-  const Reader r(root, "", path);
-  r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground", "objects"});
-  Scene scene;
-  scene.path = path;
+// The keys a scene file shares with a glTF scene's `extras.aof`: all but `objects`.
+void readSceneOptions(const Reader& r, Scene& scene) {
   if (r.has("image")) {
     const Reader image = r.child("image");
     image.onlyKeys({"width", "height"});
@@ -192,8 +185,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
     scene.lightColour = light.colour("colour", {1, 1, 1});
   }
   if (r.has("ground")) {
-    if (root["ground"].is_boolean()) {
-      scene.hasGround = root["ground"].get<bool>();
+    if (r.node()["ground"].is_boolean()) {
+      scene.hasGround = r.node()["ground"].get<bool>();
     } else {
       const Reader ground = r.child("ground");
       ground.onlyKeys({"height", "size", "colour"});
@@ -202,6 +195,39 @@ Scene parseScene(const std::string& text, const std::string& path) {
       scene.groundColour = ground.colour("colour", scene.groundColour);
     }
   }
+}
+
+// The `aof` member of a glTF extras object (raw JSON text), if there is one.
+std::optional<Json> aofExtras(const std::string& extrasJson, const std::string& file, const std::string& key) {
+  if (extrasJson.empty()) return std::nullopt;
+  Json extras;
+  try {
+    extras = Json::parse(extrasJson);
+  } catch (const Json::exception& e) {
+    fail(ErrorKind::Input, file, ": ", key, ": not valid JSON (", e.what(), ")");
+  }
+  if (!extras.is_object() || !extras.contains("aof")) return std::nullopt;
+  if (!extras["aof"].is_object()) fail(ErrorKind::Input, file, ": ", key, ".aof: expected an object");
+  return extras["aof"];
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& text, const std::string& path) {
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    fail(ErrorKind::Input, path, ": not valid JSON (byte ", e.byte, ")");
+  } catch (const Json::exception& e) {  // e.g. a number beyond double's range (found by fuzzing)
+    fail(ErrorKind::Input, path, ": not valid JSON (", e.what(), ")");
+  }
+  if (!root.is_object()) fail(ErrorKind::Input, path, ": expected a JSON object");
+  const Reader r(root, "", path);
+  r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground", "objects"});
+  Scene scene;
+  scene.path = path;
+  readSceneOptions(r, scene);
   if (!r.has("objects") || !root["objects"].is_array() || root["objects"].empty())
     r.error("objects", "expected a non-empty array of objects");
   if (root["objects"].size() > 4096) r.error("objects", "more than 4096 objects");
@@ -217,7 +243,25 @@ Scene parseScene(const std::string& text, const std::string& path) {
   return scene;
 }
 
+void applySceneExtras(const std::string& extrasJson, const std::string& file, const std::string& key, Scene& scene) {
+  const std::optional<Json> options = aofExtras(extrasJson, file, key);
+  if (!options) return;
+  const Reader r(*options, key + ".aof", file);
+  r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground"});
+  readSceneOptions(r, scene);
+}
+
+void applyObjectExtras(const std::string& extrasJson, const std::string& file, const std::string& key,
+                       SceneObject& object) {
+  const std::optional<Json> options = aofExtras(extrasJson, file, key);
+  if (!options) return;
+  const Reader r(*options, key + ".aof", file);
+  r.onlyKeys({"casts", "receives", "colour", "field", "bake"});
+  readObjectOptions(r, file, object);
+}
+
 Scene loadScene(const std::string& path) {
+  if (isGltfScene(path)) return loadGltfScene(path);
   std::error_code error;
   const auto size = std::filesystem::file_size(path, error);
   if (error) fail(ErrorKind::Input, path, ": cannot read scene (", error.message(), ")");
@@ -302,7 +346,13 @@ std::vector<Mesh> loadSceneMeshes(Scene& scene) {
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     SceneObject& object = scene.objects[i];
     const auto [at, fresh] = loaded.emplace(object.mesh, meshes.size());
-    meshes.push_back(fresh ? loadMesh(object.mesh) : meshes[at->second]);
+    if (!fresh) {
+      meshes.push_back(meshes[at->second]);
+    } else if (scene.embeddedMeshes && scene.embeddedMeshes->count(object.mesh)) {
+      meshes.push_back(scene.embeddedMeshes->at(object.mesh));
+    } else {
+      meshes.push_back(loadMesh(object.mesh));
+    }
     if (!object.restOn.empty()) {
       double top = scene.groundHeight;
       for (std::size_t j = 0; j < i; ++j)

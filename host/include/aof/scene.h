@@ -2,6 +2,7 @@
 // rigid transform with uniform scale, each casting and/or receiving occlusion.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,12 +47,25 @@ struct Scene {
   double groundHeight = 0.0, groundSize = 20.0;
   glm::vec3 groundColour{0.75f, 0.75f, 0.72f};
   std::vector<SceneObject> objects;
+  // Meshes that live in the scene file itself (glTF), by the name objects[i].mesh gives them.
+  std::shared_ptr<const std::map<std::string, Mesh>> embeddedMeshes;
 };
 
-// Parses a scene file; paths are resolved relative to it. Throws aof::Error (Input) with a
+// Parses a scene file (JSON, or glTF 2.0 by extension); paths are resolved relative to it. Throws aof::Error (Input) with a
 // one-line message naming the file and the key (`objects[2].scale: ...`).
 Scene loadScene(const std::string& path);
 Scene parseScene(const std::string& json, const std::string& path);
+
+// glTF 2.0 scenes (.gltf, .glb; docs/SCENES.md): one object per node with a mesh, its
+// triangles read into the scene (instances of one mesh share them), placed by the node's
+// world transform; a non-uniform or mirrored one is applied to the vertices. Cameras,
+// materials' base colour and `extras.aof` (scene and node options) are read. Throws
+// aof::Error (Input) with one line naming the file and the glTF element.
+bool isGltfScene(const std::string& path);
+Scene loadGltfScene(const std::string& path);
+// From the file's bytes (binary when they start with "glTF"); external buffers are read
+// relative to `path`.
+Scene parseGltfScene(const std::string& bytes, const std::string& path);
 
 // A scene with its meshes read and the casters' fields loaded or baked.
 struct PreparedScene {

@@ -1,0 +1,426 @@
+// glTF 2.0 scenes through tinygltf: the node tree flattened into scene objects, meshes read
+// from their accessors with every offset, stride and index checked before it is used
+// (tinygltf checks the JSON, not what the accessors point at).
+#include <aof/error.h>
+#include <aof/log.h>
+#include <aof/scene.h>
+
+#include "scene_options.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+namespace aof {
+namespace {
+
+// Files a glTF may name (itself, its buffers, its images): bounded like mesh files, so a
+// hostile URI (a device, a huge file) cannot stall or exhaust the process.
+constexpr std::uint64_t kMaxFileBytes = 1ull << 30;
+constexpr std::size_t kMaxObjects = 4096;  // as scene files
+constexpr std::size_t kMaxTriangles = 1u << 26;
+
+bool boundedFileExists(const std::string& path, void*) {
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error);
+}
+
+std::string unexpandedPath(const std::string& path, void*) { return path; }
+
+bool readBoundedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    if (err) *err += path + ": not a regular file\n";
+    return false;
+  }
+  const std::uint64_t size = std::filesystem::file_size(path, error);
+  if (error || size > kMaxFileBytes) {
+    if (err) *err += path + ": unreadable or larger than 1 GiB\n";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->resize(size);
+  in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size));
+  if (!in && size > 0) {
+    if (err) *err += path + ": read failed\n";
+    return false;
+  }
+  return true;
+}
+
+bool refuseWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "writing is not supported\n";
+  return false;
+}
+
+// Images are irrelevant to occlusion: not decoded.
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+class GltfReader {
+ public:
+  GltfReader(const tinygltf::Model& model, std::string file) : model_(model), file_(std::move(file)) {}
+
+  template <typename... Parts>
+  [[noreturn]] void error(const Parts&... parts) const {
+    fail(ErrorKind::Input, file_, ": ", parts...);
+  }
+
+  // The accessor's elements as doubles, `components` per element, after checking that it
+  // lies inside its buffer view and buffer.
+  std::vector<double> accessor(int index, int type, const std::string& use, std::initializer_list<int> componentTypes,
+                               const char* componentNames) const {
+    if (index < 0 || static_cast<std::size_t>(index) >= model_.accessors.size())
+      error(use, ": accessor ", index, " does not exist");
+    const tinygltf::Accessor& a = model_.accessors[index];
+    const std::string name = "accessors[" + std::to_string(index) + "] (" + use + ")";
+    if (a.sparse.isSparse) error(name, ": sparse accessors are not supported");
+    if (a.type != type) error(name, ": type ", a.type, ", expected ", type == TINYGLTF_TYPE_VEC3 ? "VEC3" : "SCALAR");
+    if (std::find(componentTypes.begin(), componentTypes.end(), a.componentType) == componentTypes.end())
+      error(name, ": component type ", a.componentType, ", expected ", componentNames);
+    const int componentBytes = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+    const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+    if (a.count == 0) return {};
+    if (a.count > (1u << 28)) error(name, ": count ", a.count, " too large");
+    if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= model_.bufferViews.size())
+      error(name, ": buffer view ", a.bufferView, " does not exist");
+    const tinygltf::BufferView& view = model_.bufferViews[a.bufferView];
+    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model_.buffers.size())
+      error(name, ": buffer ", view.buffer, " does not exist");
+    const std::vector<unsigned char>& data = model_.buffers[view.buffer].data;
+    const std::uint64_t elementBytes = static_cast<std::uint64_t>(componentBytes) * components;
+    const std::uint64_t stride = view.byteStride ? view.byteStride : elementBytes;
+    if (stride < elementBytes || stride > 252) error(name, ": byte stride ", view.byteStride, " invalid");
+    if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
+      error(name, ": buffer view ", a.bufferView, " lies outside its buffer (", data.size(), " bytes)");
+    if (a.byteOffset > view.byteLength ||
+        (a.count - 1) * stride + elementBytes > view.byteLength - a.byteOffset)  // count and stride are bounded
+      error(name, ": ", a.count, " elements from offset ", a.byteOffset, " overrun buffer view ", a.bufferView, " (",
+            view.byteLength, " bytes)");
+    const unsigned char* base = data.data() + view.byteOffset + a.byteOffset;
+    std::vector<double> values(a.count * components);
+    for (std::size_t i = 0; i < a.count; ++i) {
+      for (int c = 0; c < components; ++c) {
+        const unsigned char* at = base + i * stride + static_cast<std::size_t>(c) * componentBytes;
+        values[i * components + c] = component(at, a.componentType);
+      }
+    }
+    return values;
+  }
+
+  // All triangles of a mesh's primitives, in the mesh's own coordinates.
+  Mesh mesh(int index) const {
+    const tinygltf::Mesh& m = model_.meshes[index];
+    Mesh mesh;
+    mesh.source = file_ + "#meshes[" + std::to_string(index) + "]" + (m.name.empty() ? "" : " (" + m.name + ")");
+    for (std::size_t p = 0; p < m.primitives.size(); ++p) {
+      const tinygltf::Primitive& primitive = m.primitives[p];
+      const std::string where = "meshes[" + std::to_string(index) + "].primitives[" + std::to_string(p) + "]";
+      const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN)
+        continue;  // points and lines occlude nothing
+      const auto position = primitive.attributes.find("POSITION");
+      if (position == primitive.attributes.end()) error(where, ": no POSITION attribute");
+      const std::vector<double> xyz = accessor(position->second, TINYGLTF_TYPE_VEC3, where + " POSITION",
+                                               {TINYGLTF_COMPONENT_TYPE_FLOAT}, "FLOAT (quantized positions are not supported)");
+      const std::size_t vertices = xyz.size() / 3;
+      std::vector<std::uint32_t> corners;
+      if (primitive.indices >= 0) {
+        const std::vector<double> indices =
+            accessor(primitive.indices, TINYGLTF_TYPE_SCALAR, where + " indices",
+                     {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                      TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+                     "unsigned integers");
+        for (double value : indices) {
+          if (!(value < static_cast<double>(vertices)))
+            error(where, ": index ", static_cast<std::uint64_t>(value), " >= ", vertices, " vertices");
+          corners.push_back(static_cast<std::uint32_t>(value));
+        }
+      } else {
+        for (std::size_t i = 0; i < vertices; ++i) corners.push_back(static_cast<std::uint32_t>(i));
+      }
+      const std::uint32_t first = static_cast<std::uint32_t>(mesh.positions.size());
+      for (std::size_t i = 0; i < vertices; ++i) {
+        const glm::dvec3 point(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+        if (!std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z) ||
+            std::fabs(point.x) > 1e30 || std::fabs(point.y) > 1e30 || std::fabs(point.z) > 1e30)
+          error(where, ": vertex ", i, " has a non-finite or huge coordinate");
+        mesh.positions.push_back(point);
+      }
+      auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        if (a == b || b == c || a == c) return;  // degenerate, as the mesh readers drop them
+        if (mesh.triangles.size() >= kMaxTriangles) error(where, ": more than ", kMaxTriangles, " triangles");
+        mesh.triangles.push_back({first + a, first + b, first + c});
+      };
+      if (mode == TINYGLTF_MODE_TRIANGLES) {
+        for (std::size_t i = 0; i + 2 < corners.size(); i += 3) add(corners[i], corners[i + 1], corners[i + 2]);
+      } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (std::size_t i = 0; i + 2 < corners.size(); ++i)
+          i % 2 ? add(corners[i + 1], corners[i], corners[i + 2]) : add(corners[i], corners[i + 1], corners[i + 2]);
+      } else {
+        for (std::size_t i = 1; i + 1 < corners.size(); ++i) add(corners[0], corners[i], corners[i + 1]);
+      }
+    }
+    return mesh;
+  }
+
+  glm::dmat4 localTransform(const tinygltf::Node& node, const std::string& where) const {
+    auto finite = [&](const std::vector<double>& values, std::size_t size, const char* key) {
+      if (values.empty()) return false;
+      if (values.size() != size) error(where, ".", key, ": expected ", size, " numbers");
+      for (double v : values)
+        if (!std::isfinite(v) || std::fabs(v) > 1e7) error(where, ".", key, ": a non-finite or huge number");
+      return true;
+    };
+    if (finite(node.matrix, 16, "matrix")) return glm::make_mat4(node.matrix.data());  // column-major, as glTF
+    glm::dmat4 transform(1.0);
+    if (finite(node.translation, 3, "translation"))
+      transform = glm::translate(transform, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
+    if (finite(node.rotation, 4, "rotation")) {
+      const glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);  // glTF: x, y, z, w
+      if (!(glm::length(q) > 1e-9)) error(where, ".rotation: zero quaternion");
+      transform = transform * glm::mat4_cast(glm::normalize(q));
+    }
+    if (finite(node.scale, 3, "scale"))
+      transform = glm::scale(transform, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
+    return transform;
+  }
+
+  glm::vec3 baseColour(int meshIndex) const {
+    for (const auto& primitive : model_.meshes[meshIndex].primitives) {
+      if (primitive.material < 0 || static_cast<std::size_t>(primitive.material) >= model_.materials.size()) continue;
+      const auto& factor = model_.materials[primitive.material].pbrMetallicRoughness.baseColorFactor;
+      if (factor.size() >= 3 && std::isfinite(factor[0]) && std::isfinite(factor[1]) && std::isfinite(factor[2]))
+        return glm::clamp(glm::vec3(factor[0], factor[1], factor[2]), 0.0f, 1.0f);
+    }
+    return glm::vec3(0.8f);
+  }
+
+  const tinygltf::Model& model() const { return model_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  static double component(const unsigned char* at, int type) {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_BYTE: return *reinterpret_cast<const std::int8_t*>(at);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *at;
+      case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t v; std::memcpy(&v, at, 2); return v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t v; std::memcpy(&v, at, 2); return v; }
+      case TINYGLTF_COMPONENT_TYPE_INT: { std::int32_t v; std::memcpy(&v, at, 4); return v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t v; std::memcpy(&v, at, 4); return v; }
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, at, 4); return v; }
+      case TINYGLTF_COMPONENT_TYPE_DOUBLE: { double v; std::memcpy(&v, at, 8); return v; }
+      default: return 0.0;
+    }
+  }
+
+  const tinygltf::Model& model_;
+  std::string file_;
+};
+
+// A rigid transform with uniform positive scale, when the matrix is one.
+bool asSimilarity(const glm::dmat4& m, SceneObject& object) {
+  const glm::dmat3 linear(m);
+  const double determinant = glm::determinant(linear);
+  if (!(determinant > 0)) return false;
+  const double scale = std::cbrt(determinant);
+  const glm::dmat3 rotation = linear / scale;
+  const glm::dmat3 gram = glm::transpose(rotation) * rotation;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (std::fabs(gram[i][j] - (i == j ? 1.0 : 0.0)) > 1e-6) return false;
+  object.rotation = glm::normalize(glm::quat_cast(rotation));
+  object.scale = scale;
+  return true;
+}
+
+// A camera framing every object, for a glTF without one: the objects' world bounding box
+// seen from above and in front.
+void frameObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
+  glm::dvec3 low(std::numeric_limits<double>::infinity()), high(-std::numeric_limits<double>::infinity());
+  for (const SceneObject& object : scene.objects) {
+    const MeshBounds box = meshBounds(meshes.at(object.mesh));
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::dvec3 p((corner & 1) ? box.high.x : box.low.x, (corner & 2) ? box.high.y : box.low.y,
+                         (corner & 4) ? box.high.z : box.low.z);
+      low = glm::min(low, object.toWorld(p));
+      high = glm::max(high, object.toWorld(p));
+    }
+  }
+  const glm::dvec3 centre = 0.5 * (low + high);
+  const double radius = std::max(0.5 * glm::length(high - low), 1e-6);
+  scene.target = centre;
+  scene.eye = centre + glm::normalize(glm::dvec3(0.6, 0.5, 1.0)) * (1.2 * radius / std::sin(glm::radians(0.5 * scene.fovYDegrees)));
+  scene.up = {0.0, 1.0, 0.0};
+}
+
+Scene buildScene(const tinygltf::Model& model, const std::string& path) {
+  const GltfReader reader(model, path);
+  for (const auto& extension : model.extensionsRequired)
+    reader.error("extensionsRequired: '", extension, "' is not supported");
+  if (model.scenes.empty()) reader.error("no scene");
+  const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
+  if (static_cast<std::size_t>(sceneIndex) >= model.scenes.size()) reader.error("scene ", sceneIndex, " does not exist");
+  const tinygltf::Scene& gltfScene = model.scenes[sceneIndex];
+
+  Scene scene;
+  scene.path = path;
+  scene.hasGround = false;  // a glTF scene models its own ground
+  auto meshes = std::make_shared<std::map<std::string, Mesh>>();
+  std::vector<bool> visited(model.nodes.size(), false);
+  bool haveCamera = false;
+  struct Pending {
+    int node;
+    glm::dmat4 parent;
+  };
+  std::vector<Pending> stack;
+  for (auto it = gltfScene.nodes.rbegin(); it != gltfScene.nodes.rend(); ++it) stack.push_back({*it, glm::dmat4(1.0)});
+  while (!stack.empty()) {
+    const Pending pending = stack.back();
+    stack.pop_back();
+    const std::string where = "nodes[" + std::to_string(pending.node) + "]";
+    if (pending.node < 0 || static_cast<std::size_t>(pending.node) >= model.nodes.size())
+      reader.error(where, " does not exist");
+    if (visited[pending.node]) reader.error(where, " is reached twice (the node graph is not a tree)");
+    visited[pending.node] = true;
+    const tinygltf::Node& node = model.nodes[pending.node];
+    const glm::dmat4 world = pending.parent * reader.localTransform(node, where);
+    for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) stack.push_back({*child, world});
+
+    if (node.camera >= 0 && !haveCamera && static_cast<std::size_t>(node.camera) < model.cameras.size() &&
+        model.cameras[node.camera].type == "perspective") {
+      const auto& perspective = model.cameras[node.camera].perspective;
+      const glm::dvec3 eye(world[3]);
+      const glm::dvec3 forward = glm::dmat3(world) * glm::dvec3(0, 0, -1), up = glm::dmat3(world) * glm::dvec3(0, 1, 0);
+      const double fov = glm::degrees(perspective.yfov);
+      if (glm::length(glm::cross(forward, up)) > 1e-9 && fov >= 1 && fov <= 170) {
+        scene.eye = eye;
+        scene.target = eye + glm::normalize(forward);
+        scene.up = glm::normalize(up);
+        scene.fovYDegrees = fov;
+        if (perspective.aspectRatio > 0.1 && perspective.aspectRatio < 10)
+          scene.height = std::max(1, static_cast<int>(std::lround(scene.width / perspective.aspectRatio)));
+        haveCamera = true;
+      }
+    }
+    if (node.mesh < 0) continue;
+    if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) reader.error(where, ".mesh ", node.mesh, " does not exist");
+    if (scene.objects.size() >= kMaxObjects) reader.error("more than ", kMaxObjects, " nodes with meshes");
+
+    const glm::dmat3 linear(world);
+    const double columns = glm::length(linear[0]) * glm::length(linear[1]) * glm::length(linear[2]);
+    if (!(std::fabs(glm::determinant(linear)) > 1e-9 * columns) || !(columns > 1e-30))
+      reader.error(where, ": singular world transform (a zero or flattening scale)");
+    SceneObject object;
+    object.name = node.name.empty() ? where : node.name;
+    object.translation = glm::dvec3(world[3]);
+    object.colour = reader.baseColour(node.mesh);
+    object.mesh = path + "#meshes[" + std::to_string(node.mesh) + "]";
+    if (!asSimilarity(world, object)) {
+      // A field is invariant only under similarities: the rest of the transform goes into
+      // this node's own copy of the vertices.
+      object.mesh += "@" + where;
+      object.rotation = glm::dquat(1, 0, 0, 0);
+      object.scale = 1.0;
+    }
+    for (int i = 0; i < 3; ++i)
+      if (!(std::fabs(object.translation[i]) <= 1e7)) reader.error(where, ": world translation beyond 1e7");
+    if (!(object.scale >= 1e-6 && object.scale <= 1e6)) reader.error(where, ": scale ", object.scale, " outside [1e-06, 1e+06]");
+    if (!meshes->count(object.mesh)) {
+      Mesh mesh = reader.mesh(node.mesh);
+      if (object.mesh.find('@') != std::string::npos) {
+        for (auto& p : mesh.positions) p = linear * p;
+      }
+      if (mesh.triangles.empty()) {
+        logWarning(path + ": " + where + ": mesh " + std::to_string(node.mesh) + " has no triangles; left out");
+        continue;
+      }
+      meshes->emplace(object.mesh, std::move(mesh));
+    }
+    applyObjectExtras(node.extras_json_string, path, where + ".extras", object);
+    scene.objects.push_back(std::move(object));
+  }
+  if (scene.objects.empty()) reader.error("no node with a triangle mesh in scene ", sceneIndex);
+  if (!haveCamera) frameObjects(scene, *meshes);
+  applySceneExtras(gltfScene.extras_json_string, path, "scenes[" + std::to_string(sceneIndex) + "].extras", scene);
+  scene.embeddedMeshes = std::move(meshes);
+  return scene;
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+bool isGltfScene(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".gltf" || ext == ".glb";
+}
+
+Scene parseGltfScene(const std::string& bytes, const std::string& path) {
+  if (bytes.size() > kMaxFileBytes) fail(ErrorKind::Input, path, ": larger than 1 GiB");
+  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (binary) {
+    // The container's header, before tinygltf trusts its lengths.
+    std::uint32_t header[5] = {0, 0, 0, 0, 0};
+    if (bytes.size() < sizeof header) fail(ErrorKind::Input, path, ": truncated GLB header");
+    std::memcpy(header, bytes.data(), sizeof header);
+    if (header[1] != 2) fail(ErrorKind::Input, path, ": GLB version ", header[1], " (only 2)");
+    if (header[2] != bytes.size())
+      fail(ErrorKind::Input, path, ": GLB length ", header[2], " but the file has ", bytes.size(), " bytes");
+    if (header[3] > bytes.size() - sizeof header || header[4] != 0x4E4F534A)
+      fail(ErrorKind::Input, path, ": GLB JSON chunk malformed");
+  }
+  tinygltf::TinyGLTF loader;
+  loader.SetStoreOriginalJSONForExtrasAndExtensions(true);
+  loader.SetImageLoader(skipImage, nullptr);
+  loader.SetFsCallbacks({boundedFileExists, unexpandedPath, readBoundedFile, refuseWrite, nullptr});
+  tinygltf::Model model;
+  std::string errors, warnings;
+  const std::string base = std::filesystem::path(path).parent_path().string();
+  bool ok = false;
+  try {
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &errors, &warnings,
+                                              reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              static_cast<unsigned int>(bytes.size()), base)
+                : loader.LoadASCIIFromString(&model, &errors, &warnings, bytes.data(),
+                                             static_cast<unsigned int>(bytes.size()), base);
+  } catch (const std::bad_alloc&) {
+    fail(ErrorKind::Input, path, ": out of memory while reading (corrupt lengths?)");
+  } catch (const std::exception& e) {
+    fail(ErrorKind::Input, path, ": ", e.what());
+  }
+  if (!ok) {
+    std::string first = errors.substr(0, errors.find('\n'));
+    if (first.empty()) first = "not a valid glTF 2.0 file";
+    fail(ErrorKind::Input, path, ": ", first);
+  }
+  return buildScene(model, path);
+}
+
+Scene loadGltfScene(const std::string& path) {
+  std::vector<unsigned char> bytes;
+  std::string error;
+  if (!readBoundedFile(&bytes, &error, path, nullptr))
+    fail(ErrorKind::Input, path, ": cannot read scene (", error.substr(error.find(": ") + 2, error.find('\n') - error.find(": ") - 2), ")");
+  return parseGltfScene(std::string(bytes.begin(), bytes.end()), path);
+}
+
+}  // namespace aof

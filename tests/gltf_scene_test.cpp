@@ -1,0 +1,346 @@
+// glTF 2.0 scenes: nodes become scene objects placed by their world transforms, instances of
+// a mesh share one field, a glTF scene bakes the same fields as the equivalent scene file, and
+// a malformed or hostile file is one line naming the file and the element.
+#include <aof/batch.h>
+#include <aof/error.h>
+#include <aof/mesh.h>
+#include <aof/scene.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace aof {
+namespace {
+
+using Json = nlohmann::json;
+
+// A glTF document with one buffer holding the meshes given (float positions, uint32 indices);
+// the caller adds nodes and scenes.
+struct GltfDocument {
+  Json json;
+  std::string buffer;
+  std::string bufferUri;  // for writeText with an external buffer: this URI instead of the .bin
+
+  void addMesh(const Mesh& mesh, const std::string& name) {
+    const std::size_t positionsAt = buffer.size();
+    for (const auto& p : mesh.positions)
+      for (int i = 0; i < 3; ++i) {
+        const float value = static_cast<float>(p[i]);
+        buffer.append(reinterpret_cast<const char*>(&value), 4);
+      }
+    const std::size_t indicesAt = buffer.size();
+    for (const auto& t : mesh.triangles) buffer.append(reinterpret_cast<const char*>(t.data()), 12);
+    const std::size_t views = json["bufferViews"].size(), accessors = json["accessors"].size();
+    json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", positionsAt}, {"byteLength", indicesAt - positionsAt}});
+    json["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", indicesAt}, {"byteLength", buffer.size() - indicesAt}});
+    const MeshBounds box = meshBounds(mesh);
+    json["accessors"].push_back({{"bufferView", views}, {"componentType", 5126}, {"count", mesh.positions.size()},
+                                 {"type", "VEC3"},
+                                 {"min", {float(box.low.x), float(box.low.y), float(box.low.z)}},
+                                 {"max", {float(box.high.x), float(box.high.y), float(box.high.z)}}});
+    json["accessors"].push_back(
+        {{"bufferView", views + 1}, {"componentType", 5125}, {"count", 3 * mesh.triangles.size()}, {"type", "SCALAR"}});
+    json["meshes"].push_back(
+        {{"name", name}, {"primitives", {{{"attributes", {{"POSITION", accessors}}}, {"indices", accessors + 1}}}}});
+  }
+
+  // Text glTF with the buffer beside it (external .bin) or as a data URI.
+  void writeText(const std::string& path, bool externalBuffer) {
+    Json document = header();
+    if (externalBuffer) {
+      const std::string bin = std::filesystem::path(path).replace_extension(".bin").string();
+      std::ofstream(bin, std::ios::binary) << buffer;
+      const std::string uri = bufferUri.empty() ? std::filesystem::path(bin).filename().string() : bufferUri;
+      document["buffers"] = {{{"byteLength", buffer.size()}, {"uri", uri}}};
+    } else {
+      document["buffers"] = {{{"byteLength", buffer.size()},
+                              {"uri", "data:application/octet-stream;base64," + base64(buffer)}}};
+    }
+    test::writeText(path, document.dump(1));
+  }
+
+  void writeBinary(const std::string& path) {
+    Json document = header();
+    document["buffers"] = {{{"byteLength", buffer.size()}}};
+    std::string text = document.dump();
+    while (text.size() % 4) text += ' ';
+    std::string bin = buffer;
+    while (bin.size() % 4) bin += '\0';
+    std::string out = "glTF";
+    auto word = [&](std::uint32_t value) { out.append(reinterpret_cast<const char*>(&value), 4); };
+    word(2);
+    word(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+    word(static_cast<std::uint32_t>(text.size()));
+    word(0x4E4F534A);
+    out += text;
+    word(static_cast<std::uint32_t>(bin.size()));
+    word(0x004E4942);
+    out += bin;
+    std::ofstream(path, std::ios::binary) << out;
+  }
+
+ private:
+  Json header() const {
+    Json document = json;
+    document["asset"] = {{"version", "2.0"}};
+    return document;
+  }
+  static std::string base64(const std::string& bytes) {
+    static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (std::size_t i = 0; i < bytes.size(); i += 3) {
+      std::uint32_t chunk = static_cast<unsigned char>(bytes[i]) << 16;
+      if (i + 1 < bytes.size()) chunk |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+      if (i + 2 < bytes.size()) chunk |= static_cast<unsigned char>(bytes[i + 2]);
+      out += digits[(chunk >> 18) & 63];
+      out += digits[(chunk >> 12) & 63];
+      out += i + 1 < bytes.size() ? digits[(chunk >> 6) & 63] : '=';
+      out += i + 2 < bytes.size() ? digits[chunk & 63] : '=';
+    }
+    return out;
+  }
+};
+
+// The mesh as a glTF stores it: positions rounded to float.
+Mesh asFloats(Mesh mesh) {
+  for (auto& p : mesh.positions) p = glm::dvec3(glm::vec3(p));
+  return mesh;
+}
+
+// A torus used by three nodes (two rigid with uniform scale, one a child of a moved parent,
+// one stretched), a floor quad that only receives, a sphere far away, and a camera.
+GltfDocument makeTestScene() {
+  GltfDocument doc;
+  doc.addMesh(makeBuiltinMesh("builtin:torus"), "torus");
+  Mesh floor;
+  floor.positions = {{-6, 0, -6}, {6, 0, -6}, {6, 0, 6}, {-6, 0, 6}};
+  floor.triangles = {{{0, 2, 1}}, {{0, 3, 2}}};
+  doc.addMesh(floor, "floor");
+  doc.addMesh(makeBuiltinMesh("builtin:sphere:subdivisions=2"), "ball");
+  const double s = std::sqrt(0.5);
+  doc.json["nodes"] = {
+      {{"name", "torus a"}, {"mesh", 0}, {"translation", {-2, 0.3, 0}}, {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
+      {{"name", "parent"}, {"translation", {2, 0, 0}}, {"children", {2}}},
+      {{"name", "torus b"}, {"mesh", 0}, {"translation", {0, 0.3, 0}}, {"rotation", {0, s, 0, s}}, {"scale", {0.5, 0.5, 0.5}},
+       {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}, {"blender", "ignored"}}}},
+      {{"name", "stretched"}, {"mesh", 0}, {"translation", {0, 0.3, -2.5}}, {"scale", {1, 2, 1}},
+       {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
+      {{"name", "floor"}, {"mesh", 1}, {"extras", {{"aof", {{"casts", false}}}}}},
+      {{"name", "far ball"}, {"mesh", 2}, {"translation", {400, 30, 0}}, {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
+      {{"name", "camera"}, {"camera", 0}, {"translation", {0, 3, 8}}}};
+  doc.json["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"aspectRatio", 2.0}}}}};
+  doc.json["scenes"] = {{{"nodes", {0, 1, 3, 4, 5, 6}}, {"extras", {{"aof", {{"ambient", {1, 1, 1}}}}}}}};
+  doc.json["scene"] = 0;
+  return doc;
+}
+
+const SceneObject& named(const Scene& scene, const std::string& name) {
+  for (const auto& object : scene.objects)
+    if (object.name == name) return object;
+  throw std::runtime_error("no object " + name);
+}
+
+TEST(GltfScene, NodesBecomeObjectsPlacedByTheirWorldTransforms) {
+  test::TempDir dir;
+  makeTestScene().writeBinary(dir.path("scene.glb"));
+  Scene scene = loadScene(dir.path("scene.glb"));
+  ASSERT_EQ(scene.objects.size(), 5u);
+  EXPECT_FALSE(scene.hasGround);
+  EXPECT_EQ(scene.ambient, glm::vec3(1.0f));
+  EXPECT_EQ(scene.width, 640);
+  EXPECT_EQ(scene.height, 320) << "the camera's aspect ratio";
+  EXPECT_NEAR(scene.fovYDegrees, glm::degrees(0.7), 1e-9);
+  EXPECT_NEAR(glm::length(scene.eye - glm::dvec3(0, 3, 8)), 0.0, 1e-12);
+  EXPECT_NEAR(glm::length(glm::normalize(scene.target - scene.eye) - glm::dvec3(0, 0, -1)), 0.0, 1e-12);
+  EXPECT_FALSE(named(scene, "floor").casts);
+  EXPECT_TRUE(named(scene, "floor").receives);
+  EXPECT_EQ(named(scene, "torus a").bake.faceSize, 8u) << "extras.aof.bake: the draft preset";
+
+  const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  const Mesh torus = asFloats(makeBuiltinMesh("builtin:torus"));
+  // torus b: parent translation (2, 0, 0), then its own T * R(90 degrees about y) * S(0.5).
+  const SceneObject& b = named(scene, "torus b");
+  const glm::dmat4 expected = glm::translate(glm::dmat4(1.0), glm::dvec3(2, 0.3, 0)) *
+                              glm::rotate(glm::dmat4(1.0), glm::radians(90.0), glm::dvec3(0, 1, 0)) *
+                              glm::scale(glm::dmat4(1.0), glm::dvec3(0.5));
+  EXPECT_EQ(b.mesh, named(scene, "torus a").mesh) << "instances share one mesh";
+  EXPECT_NEAR(b.scale, 0.5, 1e-12);
+  for (std::size_t i = 0; i < torus.positions.size(); i += 97)
+    EXPECT_NEAR(glm::length(b.toWorld(torus.positions[i]) - glm::dvec3(expected * glm::dvec4(torus.positions[i], 1.0))),
+                0.0, 1e-12);
+  // The stretched node: its scale is in its own copy of the vertices.
+  const SceneObject& stretched = named(scene, "stretched");
+  EXPECT_NE(stretched.mesh, named(scene, "torus a").mesh);
+  EXPECT_EQ(stretched.scale, 1.0);
+  const std::size_t k = &stretched - scene.objects.data();
+  for (std::size_t i = 0; i < torus.positions.size(); i += 97) {
+    const glm::dvec3 want = glm::dvec3(0, 0.3, -2.5) + torus.positions[i] * glm::dvec3(1, 2, 1);
+    EXPECT_NEAR(glm::length(stretched.toWorld(meshes[k].positions[i]) - want), 0.0, 1e-12);
+  }
+  EXPECT_EQ(meshHash(meshes[0]), meshHash(torus)) << "the glTF's triangles, as stored";
+}
+
+TEST(GltfScene, BinaryTextAndExternalBufferReadTheSame) {
+  test::TempDir dir;
+  GltfDocument doc = makeTestScene();
+  doc.writeBinary(dir.path("a.glb"));
+  doc.writeText(dir.path("b.gltf"), false);
+  doc.writeText(dir.path("c.gltf"), true);
+  std::vector<std::vector<std::uint64_t>> hashes;
+  for (const char* name : {"a.glb", "b.gltf", "c.gltf"}) {
+    Scene scene = loadScene(dir.path(name));
+    std::vector<std::uint64_t> row;
+    for (const Mesh& mesh : loadSceneMeshes(scene)) row.push_back(meshHash(mesh));
+    hashes.push_back(row);
+  }
+  EXPECT_EQ(hashes[0], hashes[1]);
+  EXPECT_EQ(hashes[0], hashes[2]);
+}
+
+// The same objects as a scene file (the torus written as an OBJ of the glTF's float
+// positions) bake byte-identical fields: the key is the mesh content, not where it came from.
+TEST(GltfScene, BakesTheFieldsTheEquivalentSceneFileBakes) {
+  test::TempDir dir;
+  makeTestScene().writeBinary(dir.path("scene.glb"));
+  const Scene gltf = loadScene(dir.path("scene.glb"));
+  SceneBakeOptions options;
+  options.cacheDirectory = dir.path("cache");
+  const SceneBakeReport report = bakeScene(gltf, options);
+  ASSERT_EQ(report.items.size(), 2u) << "the two rigid tori share a field; the stretched one has its own";
+  ASSERT_EQ(report.skipped.size(), 2u);
+  std::set<std::string> skipped;
+  for (const auto& skip : report.skipped) skipped.insert(skip.name);
+  EXPECT_EQ(skipped, (std::set<std::string>{"floor", "far ball"}));
+
+  const Mesh torus = asFloats(makeBuiltinMesh("builtin:torus"));
+  std::FILE* obj = std::fopen(dir.path("torus.obj").c_str(), "w");
+  for (const auto& p : torus.positions) std::fprintf(obj, "v %.9g %.9g %.9g\n", p.x, p.y, p.z);
+  for (const auto& t : torus.triangles) std::fprintf(obj, "f %u %u %u\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  std::fclose(obj);
+  const Scene json = parseScene(R"({"ground": false, "objects": [
+      {"name": "torus a", "mesh": "torus.obj", "translation": [-2, 0.3, 0], "bake": {"preset": "draft"}},
+      {"name": "floor", "mesh": "builtin:box:x=12,y=0.01,z=12", "casts": false}]})",
+                                dir.path("scene.json"));
+  const SceneBakeReport same = bakeScene(json, options);
+  ASSERT_EQ(same.items.size(), 1u);
+  EXPECT_EQ(same.items[0].status, SceneBakeItem::Status::Cached) << "the glTF's torus field, found by content";
+  bool found = false;
+  for (const auto& item : report.items) found = found || item.cacheKey == same.items[0].cacheKey;
+  EXPECT_TRUE(found);
+}
+
+// Edits a valid document, writes it and expects a one-line input error that names the file
+// and contains `needle`.
+void expectRejected(const std::string& what, const std::function<void(GltfDocument&)>& edit, const std::string& needle,
+                    bool binary = false) {
+  test::TempDir dir;
+  GltfDocument doc = makeTestScene();
+  edit(doc);
+  const std::string path = dir.path(binary ? "bad.glb" : "bad.gltf");
+  binary ? doc.writeBinary(path) : doc.writeText(path, true);
+  try {
+    Scene scene = loadScene(path);
+    (void)loadSceneMeshes(scene);
+    ADD_FAILURE() << what << ": accepted";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::Input) << what;
+    EXPECT_EQ(message.rfind(path, 0), 0u) << what << ": " << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << what << ": " << message;
+    EXPECT_NE(message.find(needle), std::string::npos) << what << ": " << message;
+  }
+}
+
+TEST(GltfScene, RejectsMalformedAndHostileFiles) {
+  expectRejected("accessor past its view", [](GltfDocument& d) { d.json["accessors"][0]["count"] = 100000; }, "overrun");
+  expectRejected("accessor offset past its view", [](GltfDocument& d) { d.json["accessors"][1]["byteOffset"] = 1u << 30; },
+                 "overrun");
+  expectRejected("view past its buffer", [](GltfDocument& d) { d.json["bufferViews"][0]["byteLength"] = 1u << 30; },
+                 "");
+  expectRejected("index out of range", [](GltfDocument& d) {
+    std::uint32_t big = 1u << 30;
+    std::memcpy(&d.buffer[d.json["bufferViews"][1]["byteOffset"].get<std::size_t>()], &big, 4);
+  }, "vertices");
+  expectRejected("missing accessor", [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["indices"] = 99; },
+                 "");
+  // Found by fuzzing: a negative accessor index was checked as if it were 0.
+  expectRejected("negative POSITION accessor",
+                 [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = -1; }, "");
+  expectRejected("float indices", [](GltfDocument& d) { d.json["accessors"][1]["componentType"] = 5126; }, "unsigned integers");
+  expectRejected("quantized positions", [](GltfDocument& d) { d.json["accessors"][0]["componentType"] = 5122; },
+                 "POSITION");
+  expectRejected("sparse accessor", [](GltfDocument& d) {
+    d.json["accessors"][0]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5125}}},
+                                        {"values", {{"bufferView", 0}}}};
+  }, "sparse");
+  expectRejected("node cycle", [](GltfDocument& d) { d.json["nodes"][2]["children"] = {1}; }, "not a tree");
+  expectRejected("missing node", [](GltfDocument& d) { d.json["scenes"][0]["nodes"].push_back(42); }, "");
+  expectRejected("required extension", [](GltfDocument& d) {
+    d.json["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    d.json["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  }, "KHR_draco_mesh_compression");
+  expectRejected("unknown aof key", [](GltfDocument& d) { d.json["nodes"][0]["extras"]["aof"]["shadow"] = 1; },
+                 "nodes[0].extras.aof.shadow: unknown key");
+  expectRejected("absurd bake setting", [](GltfDocument& d) { d.json["nodes"][0]["extras"]["aof"]["bake"]["faceSize"] = 1e9; },
+                 "faceSize");
+  expectRejected("singular transform", [](GltfDocument& d) { d.json["nodes"][0]["scale"] = {0, 0, 0}; }, "");
+  expectRejected("huge translation", [](GltfDocument& d) { d.json["nodes"][0]["translation"] = {1e300, 0, 0}; }, "");
+  expectRejected("external buffer is a folder", [](GltfDocument& d) { d.bufferUri = "."; }, "");
+  expectRejected("external buffer is a device", [](GltfDocument& d) { d.bufferUri = "/dev/zero"; }, "");
+  expectRejected("external buffer missing", [](GltfDocument& d) { d.bufferUri = "nowhere.bin"; }, "");
+  expectRejected("no scene", [](GltfDocument& d) { d.json.erase("scenes"); d.json.erase("scene"); }, "scene");
+
+  // The container itself.
+  test::TempDir dir;
+  const std::string glb = dir.path("x.glb");
+  makeTestScene().writeBinary(glb);
+  const std::string good = test::readText(glb);
+  auto rejects = [&](const std::string& what, std::string bytes, const std::string& needle) {
+    std::ofstream(glb, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      (void)loadScene(glb);
+      ADD_FAILURE() << what << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(glb, 0), 0u) << what << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << what << ": " << e.what();
+    }
+  };
+  rejects("truncated", good.substr(0, good.size() / 2), "length");
+  rejects("header only", good.substr(0, 10), "truncated");
+  std::string version = good;
+  version[4] = 1;
+  rejects("version 1", version, "version");
+  std::string chunk = good;
+  chunk[12] = char(0xff), chunk[13] = char(0xff), chunk[14] = char(0xff);
+  rejects("JSON chunk overruns", chunk, "chunk");
+  rejects("not glTF", "{ not json", "");
+  rejects("empty", "", "");
+}
+
+TEST(GltfScene, CommandLineBakesAndRendersAGlb) {
+  test::TempDir dir;
+  makeTestScene().writeBinary(dir.path("scene.glb"));
+  const auto bake = test::runAof("bake " + dir.path("scene.glb") + " --cache " + dir.path("cache"));
+  ASSERT_EQ(bake.exitCode, 0) << bake.err;
+  EXPECT_NE(bake.err.find("far ball: no receiver within r_far"), std::string::npos) << bake.err;
+  const auto render = test::runAof("render " + dir.path("scene.glb") + " --cache " + dir.path("cache") +
+                                   " --size 160x80 -o " + dir.path("scene.png"));
+  ASSERT_EQ(render.exitCode, 0) << render.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.path("scene.png")));
+}
+
+}  // namespace
+}  // namespace aof
