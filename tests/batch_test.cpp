@@ -4,6 +4,7 @@
 #include <aof/error.h>
 #include <aof/field_cache.h>
 #include <aof/field_io.h>
+#include <aof/presets.h>
 
 #include <gtest/gtest.h>
 
@@ -143,10 +144,74 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
     std::printf("%s: high, estimated error %.4f\n", item.mesh.c_str(), item.estimatedError);
   }
   for (const auto& item : bakeScene(scene, options).items) EXPECT_EQ(item.status, SceneBakeItem::Status::Cached);
+
+  // A render with the same target finds the fields the bake chose, and bakes nothing.
+  const auto files = cacheFiles(options.cacheDirectory);
+  const FieldCache cache(options.cacheDirectory);
+  for (const double target : {1e-4, 0.5}) {
+    const PreparedScene prepared = prepareScene(scene, "", {}, &cache, target);
+    const std::string expected = target < 0.1 ? "high" : "draft";
+    for (std::size_t k = 0; k < 4; ++k) {
+      ASSERT_TRUE(prepared.fields[k].has_value()) << k;
+      EXPECT_EQ(prepared.fields[k]->field().faceSize, bakePreset(expected).faceSize) << expected;
+      EXPECT_EQ(prepared.fields[k]->field().bake.radialSamples, bakePreset(expected).sampling.radialSamples) << expected;
+    }
+  }
+  EXPECT_EQ(cacheFiles(options.cacheDirectory), files);
 }
 
 // A scene bake takes its settings from the scene and writes to the cache: -o, bake settings
 // on the command line and a bad shard are one-line usage errors; a mesh bake needs -o.
+// No ground, a small box under a torus: every receiver lies within 2 bounding radii of the
+// torus, so its field's r_near and r_far shrink to what that needs; the render finds the
+// same field in the cache, and the occlusion on the box is no worse against ground truth
+// than with the preset's full range (its radial samples now cover only what is used).
+TEST(Batch, FieldRangeShrinksToWhatTheReceiversNeed) {
+  test::TempDir dir;
+  const Scene scene = parseScene(R"({"ground": false, "objects": [
+      {"name": "torus", "mesh": "builtin:torus", "translation": [0, 0.7, 0], "receives": false,
+       "bake": {"preset": "draft"}},
+      {"name": "table", "mesh": "builtin:box:x=2,y=0.2,z=2", "casts": false}]})",
+                                 dir.path("scene.json"));
+  SceneBakeOptions options;
+  options.cacheDirectory = dir.path("cache");
+  const SceneBakeReport report = bakeScene(scene, options);
+  ASSERT_EQ(report.items.size(), 1u);
+  const BakeSettings& baked = report.items[0].settings;
+  EXPECT_LT(baked.rNear, 2.0f);
+  EXPECT_GE(baked.rNear, 1.0f);
+  EXPECT_FLOAT_EQ(baked.rFar / baked.rNear, 8.0f / 6.0f) << "the fade keeps its proportions";
+  const auto files = cacheFiles(options.cacheDirectory);
+
+  const FieldCache cache(options.cacheDirectory);
+  const PreparedScene prepared = prepareScene(scene, "", {}, &cache);
+  ASSERT_TRUE(prepared.fields[0].has_value());
+  EXPECT_FLOAT_EQ(prepared.fields[0]->field().rFar, baked.rFar);
+  EXPECT_EQ(cacheFiles(options.cacheDirectory), files) << "the render baked nothing";
+
+  // The same occluder over the preset's full range, against ground truth on the table top.
+  const SceneObject& torus = prepared.scene.objects[0];
+  auto backend = makeOpenClBackend("");
+  const FieldEvaluator fullRange(bakeField(prepared.meshes[0], bakePreset("draft"), *backend));
+  const SceneGroundTruth truth(prepared);
+  double fittedError = 0, fullError = 0, meanTruth = 0;
+  int count = 0;
+  for (double x = -0.9; x <= 0.9; x += 0.15)
+    for (double z = -0.9; z <= 0.9; z += 0.15) {
+      const glm::dvec3 point(x, 0.1, z), up(0, 1, 0);
+      const double reference = truth.occlusion(point, up, 1, 1024, 11);
+      if (reference < 0.02) continue;
+      fittedError += std::fabs(sceneOcclusion(prepared, point, up, 1) - reference);
+      fullError += std::fabs(fullRange.occlusion(torus.toMesh(point), up) - reference);
+      meanTruth += reference;
+      ++count;
+    }
+  ASSERT_GT(count, 20);
+  std::printf("table top, %d points (mean A %.3f): MAE %.4f with r_far %.2f, %.4f with r_far 8\n", count,
+              meanTruth / count, fittedError / count, baked.rFar, fullError / count);
+  EXPECT_LE(fittedError / count, fullError / count + 0.002);
+}
+
 TEST(Batch, CommandLineErrors) {
   test::TempDir dir;
   test::writeText(dir.path("scene.json"), kBatchScene);

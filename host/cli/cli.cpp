@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <aof/presets.h>
+#include <aof/simplify.h>
 
 #include "commands.h"
 
@@ -45,8 +46,12 @@ class BakeOptions {
     setting(command.add_option("--inside-exponent", s.p, "Inside-hull blend exponent p"), &BakeSettings::p);
     command.add_option("--batch-points", s.maxBatchPoints, "Sample points per batch (bounds memory)")
         ->capture_default_str();
-    sampling(command.add_option("--simplify", s.sampling.simplifyTriangles,
-                                "Decimate the occluder to at most this many triangles first (0: no)"),
+    sampling(command
+                 .add_option("--simplify", s.sampling.simplifyTriangles,
+                             "Decimate the occluder first: to at most this many triangles (0: no), or 'auto': until "
+                             "the surface would move more than the depth cube resolves")
+                 ->transform(CLI::Transformer(std::map<std::string, std::string>{
+                     {"auto", std::to_string(kSimplifyToResolution)}})),
              &BakeParameters::simplifyTriangles);
     command
         .add_option("--simplifier", simplifier_,
@@ -55,6 +60,9 @@ class BakeOptions {
         ->capture_default_str();
     command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
     command.add_flag("--json", bake.json, "Print the bake's statistics as JSON on stdout");
+    command.add_flag("--simplification-error", bake.measureSimplification,
+                     "Measure what the simplification did to occlusion near the occluder (ray traced, ~0.1 s; "
+                     "scene bakes always do)");
     command.add_option("--device", bake.device,
                        "OpenCL device: gpu, cpu, accelerator or a name substring (env AOF_DEVICE)");
     command.add_option("--cache", bake.cache, "Scene bakes: the field cache folder (default: AOF_CACHE_DIR, "
@@ -149,6 +157,10 @@ int runCli(int argc, char** argv) {
   renderCommand->add_option("--device", render.device, "OpenCL device for fields baked on the fly");
   renderCommand->add_option("--cache", render.cache,
                             "Field cache folder: fields come from it (aof bake SCENE fills it) and are stored in it");
+  renderCommand
+      ->add_option("--max-error", render.maxError,
+                   "With --cache: the fields aof bake SCENE --max-error E chose (give the same E)")
+      ->check(CLI::Range(0.0, 1.0));
   renderCommand
       ->add_option("--mode", render.mode,
                    "shaded (fields), reference (ray-traced AO), error (|field - reference| heat map), or a comma "

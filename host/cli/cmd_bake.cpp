@@ -19,6 +19,11 @@
 namespace aof {
 namespace {
 
+nlohmann::json simplifyTargetJson(std::uint32_t target) {
+  if (target == kSimplifyToResolution) return "auto";
+  return target;
+}
+
 std::string humanBytes(double bytes) {
   const char* units[] = {"B", "KB", "MB", "GB"};
   int unit = 0;
@@ -60,13 +65,17 @@ class ProgressDisplay {
 
 std::string bakeSummary(const std::string& source, const std::string& output, const BakeStats& stats,
                         std::uint64_t fileBytes) {
-  char line[1024];
+  char simplified[160] = "";
+  if (stats.triangles < stats.inputTriangles)
+    std::snprintf(simplified, sizeof simplified, " (simplified from %llu, deviation %.2g bounding radii)",
+                  static_cast<unsigned long long>(stats.inputTriangles), stats.simplifyDeviation);
+  char line[1200];
   std::snprintf(line, sizeof line,
-                "baked %s on %s: %u texels (%u fine), %llu sample points, %llu triangles, %.2f s (coverage %.2f s, fit "
-                "%.2f s), %s -> %s, peak memory %s",
+                "baked %s on %s: %u texels (%u fine), %llu sample points, %llu triangles%s, %.2f s (coverage %.2f s, "
+                "fit %.2f s), %s -> %s, peak memory %s",
                 std::filesystem::path(source).filename().string().c_str(), stats.device.c_str(), stats.storedTexels,
                 stats.fineTexels, static_cast<unsigned long long>(stats.samplePoints),
-                static_cast<unsigned long long>(stats.triangles), stats.seconds, stats.coverageSeconds,
+                static_cast<unsigned long long>(stats.triangles), simplified, stats.seconds, stats.coverageSeconds,
                 stats.fitSeconds, humanBytes(fileBytes).c_str(), output.c_str(),
                 humanBytes(static_cast<double>(peakMemoryBytes())).c_str());
   return line;
@@ -101,6 +110,19 @@ const char* statusName(SceneBakeItem::Status status) {
   return status == SceneBakeItem::Status::Baked ? "baked" : status == SceneBakeItem::Status::Cached ? "cached" : "other shard";
 }
 
+// ", 69451 -> 1210 triangles (deviation 0.0073 bounding radii), A changed by 0.0011 near (mean A 0.19)"
+std::string simplificationNote(const SceneBakeItem& item) {
+  if (item.status != SceneBakeItem::Status::Baked || item.bakedTriangles >= item.triangles) return "";
+  char note[256];
+  int length = std::snprintf(note, sizeof note, ", %zu -> %llu triangles (deviation %.2g bounding radii)",
+                             item.triangles, static_cast<unsigned long long>(item.bakedTriangles),
+                             item.simplifyDeviation);
+  if (item.simplificationError.count > 0)
+    std::snprintf(note + length, sizeof note - length, ", A changed by %.4f near (mean A %.3f)",
+                  item.simplificationError.mae, item.simplificationError.meanReference);
+  return note;
+}
+
 void runSceneBake(const BakeCommand& command) {
   if (!command.output.empty())
     fail(ErrorKind::Usage, "-o: a scene bake writes its fields to the cache (--cache), not to one file");
@@ -123,7 +145,7 @@ void runSceneBake(const BakeCommand& command) {
             (item.preset.empty() ? ""
                                  : ", preset " + item.preset + ", estimated error " +
                                        std::to_string(item.estimatedError).substr(0, 6)) +
-            ")");
+            simplificationNote(item) + ")");
   });
   std::size_t baked = 0, cached = 0, elsewhere = 0;
   for (const auto& item : report.items) {
@@ -154,6 +176,13 @@ void runSceneBake(const BakeCommand& command) {
                        {"preset", item.preset},
                        {"estimatedError", item.estimatedError},
                        {"faceSize", item.settings.faceSize},
+                       {"bakedTriangles", item.bakedTriangles},
+                       {"simplifyDeviation", item.simplifyDeviation},
+                       {"simplificationError",
+                        {{"near", item.simplificationError.count},
+                         {"mae", item.simplificationError.mae},
+                         {"p95", item.simplificationError.p95},
+                         {"meanOcclusion", item.simplificationError.meanReference}}},
                        {"seconds", item.seconds}});
     for (const auto& skip : report.skipped)
       skipped.push_back({{"object", skip.object}, {"name", skip.name}, {"reason", skip.reason}});
@@ -187,6 +216,16 @@ void runBake(const BakeCommand& command) {
   writeField(command.output, field, command.fp16 ? PayloadFormat::Float16 : PayloadFormat::Float32);
   const std::uint64_t fileBytes = std::filesystem::file_size(command.output);
   logInfo(bakeSummary(command.mesh, command.output, stats, fileBytes));
+  ErrorStats simplificationError;
+  if (command.measureSimplification && stats.bakedOccluder) {
+    simplificationError = estimateSimplificationError(mesh, *stats.bakedOccluder);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "simplification changed A near the occluder by MAE %.4f, p95 %.4f (mean A %.3f, %zu receivers)",
+                  simplificationError.mae, simplificationError.p95, simplificationError.meanReference,
+                  simplificationError.count);
+    logInfo(line);
+  }
   if (command.json) {
     const auto& s = command.settings;
     const nlohmann::json report = {
@@ -200,13 +239,19 @@ void runBake(const BakeCommand& command) {
           {"supersampling", s.sampling.supersampling},
           {"radialSamples", s.sampling.radialSamples},
           {"depthCube", s.sampling.coverageFaceSize},
-          {"simplifyTriangles", s.sampling.simplifyTriangles},
+          {"simplifyTriangles", simplifyTargetJson(s.sampling.simplifyTriangles)},
           {"simplifier", simplifierName(s.sampling.simplifier)},
           {"fp16", command.fp16},
           {"rFar", s.rFar},
           {"rNear", s.rNear}}},
         {"meshTriangles", mesh.triangles.size()},
         {"bakedTriangles", stats.triangles},
+        {"simplifyDeviation", stats.simplifyDeviation},
+        {"simplificationError",
+         {{"near", simplificationError.count},
+          {"mae", simplificationError.mae},
+          {"p95", simplificationError.p95},
+          {"meanOcclusion", simplificationError.meanReference}}},
         {"samplePoints", stats.samplePoints},
         {"seconds", stats.seconds},
         {"simplifySeconds", stats.simplifySeconds},

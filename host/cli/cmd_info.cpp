@@ -1,4 +1,5 @@
 #include <aof/field_io.h>
+#include <aof/simplify.h>
 
 #include <algorithm>
 #include <cmath>
@@ -44,7 +45,9 @@ void runInfo(const std::string& fieldPath, bool json) {
         {"depthCubeFaceSize", field.bake.coverageFaceSize},
         {"nearestDistance", field.bake.nearestDistance},
         {"filterWidth", field.bake.filterWidth},
-        {"simplifyTriangles", field.bake.simplifyTriangles}}},
+        {"simplifyTriangles", field.bake.simplifyTriangles == kSimplifyToResolution
+                                  ? nlohmann::json("auto")
+                                  : nlohmann::json(field.bake.simplifyTriangles)}}},
       {"mesh", {{"triangles", field.meshTriangles}, {"hash", hash}}},
   };
   if (json) {

@@ -66,7 +66,8 @@ void runRender(const RenderCommand& command) {
   if (!command.size.empty()) applyImageSize(scene, command.size);
   std::optional<FieldCache> cache;
   if (!command.cache.empty()) cache.emplace(command.cache);
-  const PreparedScene prepared = prepareScene(scene, command.device, {}, cache ? &*cache : nullptr);
+  if (command.maxError > 0 && !cache) fail(ErrorKind::Usage, "--max-error needs --cache (the fields aof bake chose)");
+  const PreparedScene prepared = prepareScene(scene, command.device, {}, cache ? &*cache : nullptr, command.maxError);
   gl::SceneRenderer renderer(prepared);
   gl::RenderOptions options;
   options.capIntegral = command.lookupTable ? gl::CapIntegral::LookupTable : gl::CapIntegral::ClosedForm;

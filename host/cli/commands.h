@@ -14,6 +14,7 @@ struct BakeCommand {
   std::string mesh, output, device, backend = "opencl", preset = "default";
   BakeSettings settings;
   bool fp16 = false, json = false;
+  bool measureSimplification = false;  // mesh bakes: what simplification did to A (scene bakes always)
   // A scene file instead of a mesh (docs/BATCH.md).
   bool settingsGiven = false;
   std::string cache, devices;
@@ -44,6 +45,7 @@ struct EvalCommand {
 };
 struct RenderCommand {
   std::string scene, output, aoOutput, device, cache;
+  double maxError = 0.0;  // with cache: the fields aof bake --max-error chose
   std::string mode = "shaded";  // shaded, reference, error
   std::string size;             // WxH overriding the scene's image size
   bool lookupTable = false, halfFloatTextures = false, stats = false;

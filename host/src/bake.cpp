@@ -127,8 +127,13 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   // 2. The occluder in the field frame, simplified if asked; exact solid angles of the depth
   //    cube's texels.
   const auto simplifyStart = Clock::now();
-  const Mesh occluder = simplifyMesh(mesh, settings.sampling.simplifyTriangles, settings.sampling.simplifier);
+  Simplification simplified = simplifyForBake(mesh, settings.sampling, frame.boundingRadius);
+  const auto occluderHeld = std::make_shared<const Mesh>(std::move(simplified.mesh));
+  const Mesh& occluder = *occluderHeld;
+  if (occluder.triangles.size() < mesh.triangles.size()) stats.bakedOccluder = occluderHeld;
   stats.simplifySeconds = secondsSince(simplifyStart);
+  stats.inputTriangles = simplified.inputTriangles;
+  stats.simplifyDeviation = simplified.deviation / frame.boundingRadius;
   std::vector<double> triangles;
   triangles.reserve(occluder.triangles.size() * 9);
   for (const auto& tri : occluder.triangles) {

@@ -53,9 +53,14 @@ bool settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& o
     std::optional<Field> field = options.force ? std::nullopt : cache.load(key);
     if (!field) {
       if (!backend) return false;
-      field = bakeField(mesh, settings, *backend);
+      BakeStats stats;
+      field = bakeField(mesh, settings, *backend, &stats);
       cache.store(key, *field);
       *baked = true;
+      item.bakedTriangles = stats.triangles;
+      item.simplifyDeviation = stats.simplifyDeviation;
+      item.simplificationError =
+          stats.bakedOccluder ? estimateSimplificationError(mesh, *stats.bakedOccluder) : ErrorStats{};
     }
     item.settings = settings;
     item.cacheKey = key;
@@ -84,12 +89,25 @@ std::uint32_t environmentNumber(const char* name, bool* present) {
 
 }  // namespace
 
+std::optional<Field> findSettledField(const Mesh& mesh, const BakeSettings& settings, const SceneBakeOptions& options,
+                                      const FieldCache& cache, const std::string& deviceClassName) {
+  SceneBakeItem item;
+  item.settings = settings;
+  bool baked = false;
+  if (!settleItem(item, mesh, options, cache, deviceClassName, nullptr, &baked)) return std::nullopt;
+  return cache.load(item.cacheKey);
+}
+
 double estimateFieldError(const Mesh& mesh, const Field& field) {
   const RayTracedOccluder occluder(mesh);
   const FieldEvaluator evaluator(field);
   EvalReport report = evaluateAgainstGroundTruth(occluder, evaluator, makePointSet(mesh, PointSet::Shell, 200, 7), 128, 7);
   summarise(report);
   return report.fieldNear.mae;
+}
+
+ErrorStats estimateSimplificationError(const Mesh& full, const Mesh& simplified) {
+  return measureSimplificationEffect(full, simplified, makePointSet(full, PointSet::Shell, 200, 7), 256, 7).near;
 }
 
 void resolveShard(std::optional<std::uint32_t> index, std::optional<std::uint32_t> count, SceneBakeOptions& options) {
@@ -119,6 +137,7 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
   const auto start = Clock::now();
   Scene scene = input;
   const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  fitFieldRanges(scene, meshes);
   const FieldCache cache(options.cacheDirectory);
   const std::vector<std::string> devices = options.devices.empty() ? std::vector<std::string>{""} : options.devices;
   std::vector<std::string> classes;

@@ -64,4 +64,26 @@ void summarise(EvalReport& report) {
   report.fieldNear = errorStats(bakedNear, referenceNear);
 }
 
+SimplificationEffect measureSimplificationEffect(const Mesh& full, const Mesh& simplified,
+                                                 const std::vector<ReceiverPoint>& receivers, int rays,
+                                                 std::uint64_t seed, double nearThreshold) {
+  const RayTracedOccluder fullOccluder(full), simplifiedOccluder(simplified);
+  std::vector<double> reference(receivers.size()), approximation(receivers.size());
+  parallelFor(receivers.size(), [&](std::size_t i) {
+    const std::uint64_t pointSeed = seed * 0x9E3779B97F4A7C15ull + i;
+    const glm::dvec3 position(receivers[i].position), normal(receivers[i].normal);
+    reference[i] = fullOccluder.ambientOcclusion(position, normal, rays, pointSeed);
+    approximation[i] = simplifiedOccluder.ambientOcclusion(position, normal, rays, pointSeed);
+  });
+  std::vector<double> errors, references;
+  for (std::size_t i = 0; i < receivers.size(); ++i) {
+    if (reference[i] < nearThreshold) continue;
+    errors.push_back(std::fabs(approximation[i] - reference[i]));
+    references.push_back(reference[i]);
+  }
+  SimplificationEffect effect;
+  effect.near = errorStats(errors, references);
+  return effect;
+}
+
 }  // namespace aof

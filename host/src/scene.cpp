@@ -6,6 +6,9 @@
 #include <aof/field_cache.h>
 #include <aof/presets.h>
 #include <aof/scene.h>
+#include <aof/batch.h>
+#include <aof/log.h>
+#include <aof/simplify.h>
 
 #include "scene_options.h"
 
@@ -112,8 +115,13 @@ BakeSettings readBakeSettings(const Reader& r) {
   s.sampling.supersampling = static_cast<std::uint32_t>(r.number("supersampling", s.sampling.supersampling, 1, 8));
   s.sampling.radialSamples = static_cast<std::uint32_t>(r.number("radialSamples", s.sampling.radialSamples, 3, 64));
   s.sampling.coverageFaceSize = static_cast<std::uint32_t>(r.number("depthCube", s.sampling.coverageFaceSize, 4, 64));
-  s.sampling.simplifyTriangles =
-      static_cast<std::uint32_t>(r.number("simplify", s.sampling.simplifyTriangles, 0, 1e9));
+  if (r.has("simplify") && r.node()["simplify"].is_string()) {
+    if (r.node()["simplify"].get<std::string>() != "auto") r.error("simplify", "expected a triangle count or \"auto\"");
+    s.sampling.simplifyTriangles = kSimplifyToResolution;
+  } else {
+    s.sampling.simplifyTriangles =
+        static_cast<std::uint32_t>(r.number("simplify", s.sampling.simplifyTriangles, 0, 1e9));
+  }
   s.sampling.filterWidth = static_cast<float>(r.number("filterWidth", s.sampling.filterWidth, 0, 4));
   s.rFar = static_cast<float>(r.number("rFar", s.rFar, 1.5, 1000));
   s.rNear = static_cast<float>(r.number("rNear", std::min<double>(s.rNear, 0.75 * s.rFar), 1, s.rFar));
@@ -340,6 +348,47 @@ std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<
   return reason.str();
 }
 
+void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes) {
+  // The farthest distance, in the occluder's bounding radii, at which a receiver within its
+  // r_far can lie: per object, then the largest over the instances that share its field.
+  std::vector<double> farthest(scene.objects.size(), -1.0);
+  std::vector<std::string> fieldKeys(scene.objects.size());
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    const SceneObject& occluder = scene.objects[k];
+    if (!occluder.casts || !occluder.fieldPath.empty()) continue;
+    fieldKeys[k] = bakeKey(meshes[k], occluder.bake, "", "");
+    const FieldFrame frame = computeFieldFrame(meshes[k]);
+    const glm::dvec3 centre = occluder.toWorld(frame.centre);
+    const double unit = frame.boundingRadius * occluder.scale, reach = unit * occluder.bake.rFar;
+    double far = -1.0;
+    if (scene.hasGround && distanceToGround(scene, centre) < reach) {
+      const double h = 0.5 * scene.groundSize;
+      const glm::dvec3 corner(centre.x < 0 ? h : -h, scene.groundHeight, centre.z < 0 ? h : -h);
+      far = std::max(far, std::min(reach, glm::length(corner - centre)));
+    }
+    for (std::size_t j = 0; j < scene.objects.size(); ++j) {
+      if (j == k || !scene.objects[j].receives) continue;
+      const Sphere bound = receiverBound(scene.objects[j], meshes[j]);
+      const double toCentre = glm::length(bound.centre - centre);
+      if (toCentre - bound.radius < reach) far = std::max(far, std::min(reach, toCentre + bound.radius));
+    }
+    if (far >= 0) farthest[k] = far / unit;
+  }
+  std::map<std::string, double> shared;
+  for (std::size_t k = 0; k < scene.objects.size(); ++k)
+    if (farthest[k] >= 0) shared[fieldKeys[k]] = std::max(shared[fieldKeys[k]], farthest[k]);
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    if (farthest[k] < 0) continue;
+    BakeSettings& bake = scene.objects[k].bake;
+    // Quarter bounding radii, rounded up: small moves keep the settings, and so the cache key.
+    const double needed = std::max(1.0, std::ceil(4.0 * shared[fieldKeys[k]]) / 4.0);
+    if (needed >= bake.rNear) continue;
+    const double ratio = static_cast<double>(bake.rFar) / bake.rNear;
+    bake.rNear = static_cast<float>(needed);
+    bake.rFar = static_cast<float>(std::max(1.5, needed * ratio));
+  }
+}
+
 std::vector<Mesh> loadSceneMeshes(Scene& scene) {
   std::vector<Mesh> meshes;
   std::map<std::string, std::size_t> loaded;  // instances of one file are read once
@@ -364,10 +413,11 @@ std::vector<Mesh> loadSceneMeshes(Scene& scene) {
 }
 
 PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress,
-                           const FieldCache* cache) {
+                           const FieldCache* cache, double maxError) {
   PreparedScene prepared;
   prepared.scene = scene;
   prepared.meshes = loadSceneMeshes(prepared.scene);
+  fitFieldRanges(prepared.scene, prepared.meshes);
   std::unique_ptr<BakeBackend> backend;
   std::string deviceClassName;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -386,7 +436,17 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
         if (cache) {
           if (deviceClassName.empty()) deviceClassName = openClDeviceClass(device);
           key = bakeKey(prepared.meshes[i], object.bake, "opencl", deviceClassName);
-          if (auto cached = cache->load(key)) field.emplace(std::move(*cached));
+          if (maxError > 0) {
+            SceneBakeOptions options;
+            options.maxError = maxError;
+            if (auto settled = findSettledField(prepared.meshes[i], object.bake, options, *cache, deviceClassName))
+              field.emplace(std::move(*settled));
+            else
+              logWarning(object.name + ": no field for --max-error in the cache (aof bake --max-error fills it); "
+                                       "baking its own settings");
+          }
+          if (!field)
+            if (auto cached = cache->load(key)) field.emplace(std::move(*cached));
         }
         if (!field) {
           if (!backend) backend = makeOpenClBackend(device);

@@ -2,8 +2,12 @@
 #include <aof/simplify.h>
 
 #include "openmesh_mesh.h"
+#include "triangle_bvh.h"
+
+#include <aof/parallel.h>
 
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModHausdorffT.hh>
 #include <OpenMesh/Tools/Decimater/McDecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
@@ -15,7 +19,9 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <mutex>
 
 namespace aof {
@@ -57,7 +63,28 @@ struct UnitFrame {
   glm::dvec3 fromUnit(const glm::dvec3& p) const { return centre + extent * p; }
 };
 
-Mesh simplifyWithMeshOptimizer(const Mesh& mesh, std::size_t targetTriangles) {
+// The largest distance from the original's vertices (those its triangles use: files may hold
+// stray ones) to the simplified surface.
+double vertexDeviation(const Mesh& original, const Mesh& simplified) {
+  std::vector<double> triangles;
+  triangles.reserve(9 * simplified.triangles.size());
+  for (const auto& tri : simplified.triangles)
+    for (const std::uint32_t v : tri) triangles.insert(triangles.end(), {simplified.positions[v].x, simplified.positions[v].y, simplified.positions[v].z});
+  const TriangleBvh bvh(triangles);
+  std::vector<bool> used(original.positions.size(), false);
+  for (const auto& tri : original.triangles)
+    for (const std::uint32_t v : tri) used[v] = true;
+  std::vector<double> distances(original.positions.size(), 0.0);
+  parallelFor(original.positions.size(), [&](std::size_t v) {
+    if (used[v]) distances[v] = bvh.distance(original.positions[v]);
+  });
+  return distances.empty() ? 0.0 : *std::max_element(distances.begin(), distances.end());
+}
+
+// One meshopt_simplify pass: to the triangle target, or until its own error estimate (not a
+// bound: 1.1 to 2.7 times under the measured vertex deviation on the shared meshes) would
+// exceed targetError (mesh units; 0: none).
+Mesh meshOptimizerPass(const Mesh& mesh, std::size_t targetTriangles, double targetErrorMeshUnits) {
   const UnitFrame frame(mesh);
   std::vector<float> positions(3 * mesh.positions.size());
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
@@ -68,18 +95,37 @@ Mesh simplifyWithMeshOptimizer(const Mesh& mesh, std::size_t targetTriangles) {
   indices.reserve(3 * mesh.triangles.size());
   for (const auto& tri : mesh.triangles) indices.insert(indices.end(), tri.begin(), tri.end());
   std::vector<unsigned> simplified(indices.size());
-  // target_error FLT_MAX: the triangle count is the only limit.
-  const std::size_t count = meshopt_simplify(simplified.data(), indices.data(), indices.size(), positions.data(),
-                                             mesh.positions.size(), 3 * sizeof(float), 3 * targetTriangles, FLT_MAX);
+  // In the unit frame meshoptimizer's relative error is in units of the extent.
+  const float targetError = targetErrorMeshUnits > 0 ? static_cast<float>(targetErrorMeshUnits / frame.extent) : FLT_MAX;
+  const std::size_t count =
+      meshopt_simplify(simplified.data(), indices.data(), indices.size(), positions.data(), mesh.positions.size(),
+                       3 * sizeof(float), 3 * targetTriangles, targetError,
+                       targetErrorMeshUnits > 0 ? meshopt_SimplifyLockBorder : 0);
   simplified.resize(count);
   return compactMesh(mesh, simplified);
+}
+
+// With a deviation bound, meshoptimizer's estimate is checked against the measured vertex
+// deviation and the estimate's target tightened until the measurement meets the bound.
+Simplification simplifyWithMeshOptimizer(const Mesh& mesh, std::size_t targetTriangles, double maxDeviation) {
+  Simplification result;
+  double targetError = maxDeviation;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    result.mesh = meshOptimizerPass(mesh, targetTriangles, targetError);
+    result.deviation = vertexDeviation(mesh, result.mesh);
+    if (!(maxDeviation > 0) || result.deviation <= maxDeviation) return result;
+    targetError *= 0.9 * maxDeviation / result.deviation;
+  }
+  result.mesh = mesh;  // no pass met the bound: the mesh as it is
+  result.deviation = 0.0;
+  return result;
 }
 
 // McDecimaterT draws its candidate collapses from the C library's rand(): one at a time, from
 // a fixed seed, so that the result is deterministic.
 std::mutex randMutex;
 
-Mesh simplifyWithOpenMesh(const Mesh& mesh, std::size_t targetTriangles) {
+Simplification simplifyWithOpenMesh(const Mesh& mesh, std::size_t targetTriangles, double maxDeviation) {
   OmMesh om;
   std::vector<OmMesh::VertexHandle> vertices;
   vertices.reserve(mesh.positions.size());
@@ -97,18 +143,29 @@ Mesh simplifyWithOpenMesh(const Mesh& mesh, std::size_t targetTriangles) {
   om.request_face_normals();  // the normal-flipping module needs them
   om.update_face_normals();
   const std::size_t target = targetTriangles > kept.triangles.size() ? targetTriangles - kept.triangles.size() : 1;
+  // A deviation bound through ModHausdorffT, which keeps every original vertex within the
+  // tolerance of the face it now lies on (ModQuadricT's error is area-weighted: no distance).
+  const double tolerance = maxDeviation > 0 ? maxDeviation / frame.extent : 0.0;
   using Quadric = OpenMesh::Decimater::ModQuadricT<OmMesh>;
   using NormalFlipping = OpenMesh::Decimater::ModNormalFlippingT<OmMesh>;
+  using Hausdorff = OpenMesh::Decimater::ModHausdorffT<OmMesh>;
   // Two stages: the multiple-choice decimater (random candidates, no heap) takes large meshes
   // to four times the target about four times faster than the heap-ordered one, which then
-  // makes the last, most visible collapses in priority order.
-  if (om.n_faces() > 8 * target) {
+  // makes the last, most visible collapses in priority order. Not with a tolerance: after the
+  // multiple-choice stage vertices lay beyond the Hausdorff module's tolerance (0.032 against
+  // 0.0084 bounding radii on spot.obj).
+  if (om.n_faces() > 8 * target && tolerance == 0) {
     OpenMesh::Decimater::McDecimaterT<OmMesh> coarse(om);
     Quadric::Handle quadric;
     NormalFlipping::Handle normalFlipping;
+    Hausdorff::Handle hausdorff;
     coarse.add(quadric);
     coarse.module(quadric).unset_max_err();
     coarse.add(normalFlipping);
+    if (tolerance > 0) {
+      coarse.add(hausdorff);
+      coarse.module(hausdorff).set_tolerance(static_cast<float>(tolerance));
+    }
     if (!coarse.initialize()) fail(ErrorKind::Input, mesh.source, ": cannot initialise the decimater");
     coarse.set_samples(8);
     std::lock_guard<std::mutex> lock(randMutex);
@@ -119,13 +176,19 @@ Mesh simplifyWithOpenMesh(const Mesh& mesh, std::size_t targetTriangles) {
   OpenMesh::Decimater::DecimaterT<OmMesh> decimater(om);
   Quadric::Handle quadric;
   NormalFlipping::Handle normalFlipping;
+  Hausdorff::Handle hausdorff;
   decimater.add(quadric);
   decimater.module(quadric).unset_max_err();  // the only priority module (PITFALLS.md)
   decimater.add(normalFlipping);
+  if (tolerance > 0) {
+    decimater.add(hausdorff);
+    decimater.module(hausdorff).set_tolerance(static_cast<float>(tolerance));
+  }
   if (!decimater.initialize()) fail(ErrorKind::Input, mesh.source, ": cannot initialise the decimater");
   decimater.decimate_to_faces(0, target);
   om.garbage_collection();
-  Mesh result;
+  Simplification simplification;
+  Mesh& result = simplification.mesh;
   result.source = mesh.source;
   for (const auto vh : om.vertices()) {
     const auto& p = om.point(vh);
@@ -144,7 +207,8 @@ Mesh simplifyWithOpenMesh(const Mesh& mesh, std::size_t targetTriangles) {
     result.positions.insert(result.positions.end(), mesh.positions.begin(), mesh.positions.end());
     for (auto tri : kept.triangles) result.triangles.push_back({tri[0] + base, tri[1] + base, tri[2] + base});
   }
-  return result;
+  simplification.deviation = vertexDeviation(mesh, result);
+  return simplification;
 }
 
 }  // namespace
@@ -153,10 +217,35 @@ const char* simplifierName(Simplifier simplifier) {
   return simplifier == Simplifier::OpenMesh ? "openmesh" : "meshoptimizer";
 }
 
+Simplification simplifyMesh(const Mesh& mesh, std::size_t targetTriangles, double maxDeviation, Simplifier simplifier) {
+  Simplification result;
+  result.inputTriangles = mesh.triangles.size();
+  if ((targetTriangles == 0 && !(maxDeviation > 0)) || (targetTriangles > 0 && mesh.triangles.size() <= targetTriangles)) {
+    result.mesh = mesh;
+    return result;
+  }
+  const std::size_t target = targetTriangles > 0 ? targetTriangles : 1;
+  result = simplifier == Simplifier::OpenMesh ? simplifyWithOpenMesh(mesh, target, maxDeviation)
+                                              : simplifyWithMeshOptimizer(mesh, target, maxDeviation);
+  result.inputTriangles = mesh.triangles.size();
+  if (result.mesh.triangles.size() == mesh.triangles.size()) result.deviation = 0.0;
+  return result;
+}
+
 Mesh simplifyMesh(const Mesh& mesh, std::size_t targetTriangles, Simplifier simplifier) {
-  if (targetTriangles == 0 || mesh.triangles.size() <= targetTriangles) return mesh;
-  return simplifier == Simplifier::OpenMesh ? simplifyWithOpenMesh(mesh, targetTriangles)
-                                            : simplifyWithMeshOptimizer(mesh, targetTriangles);
+  if (targetTriangles == 0) return mesh;
+  return simplifyMesh(mesh, targetTriangles, 0.0, simplifier).mesh;
+}
+
+double resolvableDeviation(const BakeParameters& sampling) {
+  const double h = sampling.nearestDistance;
+  return std::sqrt(2.0 * h + h * h) / sampling.coverageFaceSize;
+}
+
+Simplification simplifyForBake(const Mesh& mesh, const BakeParameters& sampling, double boundingRadius) {
+  if (sampling.simplifyTriangles == kSimplifyToResolution)
+    return simplifyMesh(mesh, 0, resolvableDeviation(sampling) * boundingRadius, sampling.simplifier);
+  return simplifyMesh(mesh, sampling.simplifyTriangles, 0.0, sampling.simplifier);
 }
 
 }  // namespace aof

@@ -100,4 +100,57 @@ bool TriangleBvh::occluded(const glm::dvec3& origin, const glm::dvec3& direction
   return false;
 }
 
+namespace {
+
+double segmentDistance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double length2 = glm::dot(ab, ab);
+  const double t = length2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + t * ab));
+}
+
+// The plane's distance when the point projects inside the triangle, else the nearest edge's.
+double triangleDistance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  const glm::dvec3 normal = glm::cross(b - a, c - a);
+  const double area2 = glm::dot(normal, normal);
+  if (area2 > 0.0) {
+    const glm::dvec3 q = p - normal * (glm::dot(p - a, normal) / area2);
+    const bool inside = glm::dot(glm::cross(b - a, q - a), normal) >= 0.0 &&
+                        glm::dot(glm::cross(c - b, q - b), normal) >= 0.0 &&
+                        glm::dot(glm::cross(a - c, q - c), normal) >= 0.0;
+    if (inside) return std::fabs(glm::dot(p - a, normal)) / std::sqrt(area2);
+  }
+  return std::min({segmentDistance(p, a, b), segmentDistance(p, b, c), segmentDistance(p, c, a)});
+}
+
+double boxDistance(const glm::dvec3& p, const glm::dvec3& low, const glm::dvec3& high) {
+  return glm::length(glm::max(glm::max(low - p, p - high), glm::dvec3(0.0)));
+}
+
+}  // namespace
+
+double TriangleBvh::distance(const glm::dvec3& point) const {
+  double nearest = INFINITY;
+  if (order_.empty()) return nearest;
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (boxDistance(point, node.low, node.high) >= nearest) continue;
+    if (node.count == 0) {
+      // The nearer child last, so that it is searched first.
+      const std::uint32_t left = node.first, right = node.first + 1;
+      const bool leftNearer = boxDistance(point, nodes_[left].low, nodes_[left].high) <
+                              boxDistance(point, nodes_[right].low, nodes_[right].high);
+      stack[top++] = leftNearer ? right : left;
+      stack[top++] = leftNearer ? left : right;
+      continue;
+    }
+    for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
+      nearest = std::min(nearest, triangleDistance(point, vertices_[3 * i], vertices_[3 * i + 1], vertices_[3 * i + 2]));
+  }
+  return nearest;
+}
+
 }  // namespace aof

@@ -1,5 +1,5 @@
 // Internal: a bounding-volume hierarchy over triangles in double precision, for any-hit ray
-// queries (the reference path's coverage). Median split on the longest axis; leaves of <= 4.
+// queries (the reference path's coverage) and nearest-distance queries (simplification). Median split on the longest axis; leaves of <= 4.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +14,8 @@ class TriangleBvh {
   explicit TriangleBvh(const std::vector<double>& triangles);  // 9 doubles per triangle
   // True when the ray origin + t direction, t > 0, hits a triangle (edges inclusive).
   bool occluded(const glm::dvec3& origin, const glm::dvec3& direction) const;
+  // The distance from the point to the nearest triangle (infinite when there are none).
+  double distance(const glm::dvec3& point) const;
 
  private:
   struct Node {

@@ -30,7 +30,10 @@ struct BakeSettings {
 struct BakeStats {
   std::string device;
   std::uint32_t storedTexels = 0, fineTexels = 0, batches = 0;
-  std::uint64_t samplePoints = 0, triangles = 0;
+  std::uint64_t samplePoints = 0, triangles = 0;  // triangles baked (after simplification)
+  std::uint64_t inputTriangles = 0;
+  double simplifyDeviation = 0.0;  // Simplification::deviation, bounding radii
+  std::shared_ptr<const Mesh> bakedOccluder;  // the simplified mesh baked; null when not simplified
   std::uint32_t emptyTexels = 0, fallbackTexels = 0, clampedTexels = 0;
   double seconds = 0.0, simplifySeconds = 0.0, coverageSeconds = 0.0, fitSeconds = 0.0;
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <aof/bake.h>
+#include <aof/eval.h>
 #include <aof/scene.h>
 
 namespace aof {
@@ -39,6 +40,12 @@ struct SceneBakeItem {
   double seconds = 0.0;
   std::string preset;            // with maxError: the preset chosen
   double estimatedError = -1.0;  // with maxError: its estimate (-1: not estimated)
+  // When baked here: triangles baked, and when simplified, the decimater's deviation
+  // (bounding radii) and what it did to occlusion (estimateSimplificationError; count 0: not
+  // measured).
+  std::uint64_t bakedTriangles = 0;
+  double simplifyDeviation = 0.0;
+  ErrorStats simplificationError;
 };
 
 struct SceneBakeSkip {
@@ -55,10 +62,20 @@ struct SceneBakeReport {
 using SceneBakeProgress = std::function<void(const SceneBakeItem& item)>;
 SceneBakeReport bakeScene(const Scene& scene, const SceneBakeOptions& options, const SceneBakeProgress& done = {});
 
+// The field a scene bake with these options settled on for a mesh with these settings (the
+// preset --max-error chose, from the cache), when the cache holds it; nothing is baked.
+class FieldCache;
+std::optional<Field> findSettledField(const Mesh& mesh, const BakeSettings& settings, const SceneBakeOptions& options,
+                                      const FieldCache& cache, const std::string& deviceClassName);
+
 // The field's error against ray-traced ground truth (Embree, 128 rays) at 200 shell receivers
 // 0.02 to 2 bounding radii off the hull: MAE over those whose true AO is at least 0.02. About
 // 0.05 s; what --max-error compares with its target.
 double estimateFieldError(const Mesh& mesh, const Field& field);
+
+// What a bake's simplification did to occlusion: measureSimplificationEffect at the receivers
+// estimateFieldError uses, 256 rays each. About 0.1 s for a bunny.
+ErrorStats estimateSimplificationError(const Mesh& full, const Mesh& simplified);
 
 // --shard-index / --shard-count when given, else SLURM_ARRAY_TASK_ID (minus
 // SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT, else Kubernetes' JOB_COMPLETION_INDEX (with

@@ -40,4 +40,15 @@ ErrorStats errorStats(const std::vector<double>& errors, const std::vector<doubl
 // Fills the report's statistics from its points.
 void summarise(EvalReport& report);
 
+// What simplification alone does to occlusion: the ray-traced A of `simplified` against that
+// of `full` at the same receivers with the same rays (common random numbers: rays that both
+// meshes block or both miss cancel, so the difference is not Monte Carlo noise). Over the
+// receivers where the full mesh's A is at least `nearThreshold`.
+struct SimplificationEffect {
+  ErrorStats near;  // |A_simplified - A_full|, meanReference = mean A_full
+};
+SimplificationEffect measureSimplificationEffect(const Mesh& full, const Mesh& simplified,
+                                                 const std::vector<ReceiverPoint>& receivers, int rays,
+                                                 std::uint64_t seed, double nearThreshold = 0.02);
+
 }  // namespace aof

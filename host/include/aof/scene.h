@@ -77,16 +77,25 @@ struct PreparedScene {
 // per object.
 std::vector<Mesh> loadSceneMeshes(Scene& scene);
 
+// Shrinks each caster's r_near and r_far (keeping their ratio) to what the scene needs: when
+// every receiver within its r_far lies closer than r_near, r_near becomes the farthest such
+// distance (rounded up to a quarter bounding radius; the largest over instances that share a
+// field). Shading is unchanged, since no receiver reaches the fade, while the radial samples
+// and the proxy volume cover only distances that occur. Bakes and renders apply it alike, so
+// their cache keys agree.
+void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes);
+
 // Why object k needs no field (nullopt: it needs one): it casts nothing, it names a baked
 // field, or no receiver lies within its r_far (the field would add exactly 0 everywhere).
 // `meshes` as loadSceneMeshes gives them.
 std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes, std::size_t k);
 
-// Fields only for the casters that can reach a receiver (fieldNotNeeded). With a cache,
-// fields come from it when it holds them and are stored when baked.
+// Fields only for the casters that can reach a receiver (fieldNotNeeded), with the field
+// ranges fitFieldRanges gives. With a cache, fields come from it when it holds them and are
+// stored when baked; with maxError > 0, the field `aof bake --max-error` chose.
 class FieldCache;
 PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress = {},
-                           const FieldCache* cache = nullptr);
+                           const FieldCache* cache = nullptr, double maxError = 0.0);
 
 // Ray-traced ground truth for a scene's receivers: rays from a receiver hit any casting
 // object other than the receiver itself (the true union, not the product of fields).
