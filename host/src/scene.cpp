@@ -315,11 +315,23 @@ double distanceToGround(const Scene& scene, const glm::dvec3& p) {
 
 }  // namespace
 
-std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes, std::size_t k) {
+std::vector<FieldFrame> sceneFieldFrames(const Scene& scene, const std::vector<Mesh>& meshes) {
+  std::vector<FieldFrame> frames(scene.objects.size());
+  std::map<std::string, std::size_t> computed;  // instances of one mesh: one convex hull
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    if (!scene.objects[k].casts) continue;
+    const auto [at, fresh] = computed.emplace(scene.objects[k].mesh, k);
+    frames[k] = fresh ? computeFieldFrame(meshes[k]) : frames[at->second];
+  }
+  return frames;
+}
+
+std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes,
+                                          const std::vector<FieldFrame>& frames, std::size_t k) {
   const SceneObject& occluder = scene.objects[k];
   if (!occluder.casts) return "casts no occlusion (casts: false)";
   if (!occluder.fieldPath.empty()) return "uses its baked field " + occluder.fieldPath;
-  const FieldFrame frame = computeFieldFrame(meshes[k]);
+  const FieldFrame& frame = frames[k];
   const glm::dvec3 centre = occluder.toWorld(frame.centre);
   const double reach = frame.boundingRadius * occluder.scale * occluder.bake.rFar;
   double nearest = std::numeric_limits<double>::infinity();
@@ -348,7 +360,7 @@ std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<
   return reason.str();
 }
 
-void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes) {
+void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::vector<FieldFrame>& frames) {
   // The farthest distance, in the occluder's bounding radii, at which a receiver within its
   // r_far can lie: per object, then the largest over the instances that share its field.
   std::vector<double> farthest(scene.objects.size(), -1.0);
@@ -357,7 +369,7 @@ void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes) {
     const SceneObject& occluder = scene.objects[k];
     if (!occluder.casts || !occluder.fieldPath.empty()) continue;
     fieldKeys[k] = bakeKey(meshes[k], occluder.bake, "", "");
-    const FieldFrame frame = computeFieldFrame(meshes[k]);
+    const FieldFrame& frame = frames[k];
     const glm::dvec3 centre = occluder.toWorld(frame.centre);
     const double unit = frame.boundingRadius * occluder.scale, reach = unit * occluder.bake.rFar;
     double far = -1.0;
@@ -417,13 +429,14 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
   PreparedScene prepared;
   prepared.scene = scene;
   prepared.meshes = loadSceneMeshes(prepared.scene);
-  fitFieldRanges(prepared.scene, prepared.meshes);
+  const std::vector<FieldFrame> frames = sceneFieldFrames(prepared.scene, prepared.meshes);
+  fitFieldRanges(prepared.scene, prepared.meshes, frames);
   std::unique_ptr<BakeBackend> backend;
   std::string deviceClassName;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     SceneObject& object = prepared.scene.objects[i];
     std::optional<FieldEvaluator> field;
-    const bool needed = !object.fieldPath.empty() || !fieldNotNeeded(prepared.scene, prepared.meshes, i);
+    const bool needed = !object.fieldPath.empty() || !fieldNotNeeded(prepared.scene, prepared.meshes, frames, i);
     if (object.casts && needed) {
       if (!object.fieldPath.empty()) {
         field.emplace(readField(object.fieldPath));

@@ -14,6 +14,7 @@
 #include <aof/bake.h>
 #include <aof/evaluate.h>
 #include <aof/field.h>
+#include <aof/field_frame.h>
 #include <aof/mesh.h>
 
 namespace aof {
@@ -77,18 +78,23 @@ struct PreparedScene {
 // per object.
 std::vector<Mesh> loadSceneMeshes(Scene& scene);
 
+// Each caster's field frame (centre, bounding radius, hull), once per distinct mesh; empty
+// frames for objects that cast nothing.
+std::vector<FieldFrame> sceneFieldFrames(const Scene& scene, const std::vector<Mesh>& meshes);
+
 // Shrinks each caster's r_near and r_far (keeping their ratio) to what the scene needs: when
 // every receiver within its r_far lies closer than r_near, r_near becomes the farthest such
 // distance (rounded up to a quarter bounding radius; the largest over instances that share a
 // field). Shading is unchanged, since no receiver reaches the fade, while the radial samples
 // and the proxy volume cover only distances that occur. Bakes and renders apply it alike, so
 // their cache keys agree.
-void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes);
+void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::vector<FieldFrame>& frames);
 
 // Why object k needs no field (nullopt: it needs one): it casts nothing, it names a baked
 // field, or no receiver lies within its r_far (the field would add exactly 0 everywhere).
 // `meshes` as loadSceneMeshes gives them.
-std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes, std::size_t k);
+std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes,
+                                          const std::vector<FieldFrame>& frames, std::size_t k);
 
 // Fields only for the casters that can reach a receiver (fieldNotNeeded), with the field
 // ranges fitFieldRanges gives. With a cache, fields come from it when it holds them and are
