@@ -4,6 +4,9 @@
 #include <aof/error.h>
 #include <aof/field_cache.h>
 #include <aof/field_io.h>
+#include <aof/mesh.h>
+#include <aof/ground_truth.h>
+#include <aof/field_frame.h>
 #include <aof/presets.h>
 
 #include <gtest/gtest.h>
@@ -136,10 +139,14 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
     EXPECT_EQ(item.preset, "draft");
     EXPECT_GE(item.estimatedError, 0.0);
     EXPECT_LE(item.estimatedError, 0.5);
+    // Beyond 1 / sqrt(0.5) = 1.41 bounding radii A is at most 0.5: r_near 1.5, r_far 2.
+    EXPECT_FLOAT_EQ(item.settings.rNear, 1.5f);
+    EXPECT_FLOAT_EQ(item.settings.rFar, 2.0f);
   }
   options.maxError = 1e-4;  // below what the cap model itself can do
   for (const auto& item : bakeScene(scene, options).items) {
     EXPECT_EQ(item.preset, "high");
+    EXPECT_FLOAT_EQ(item.settings.rFar, 8.0f) << "1 / sqrt(1e-4) is beyond the preset's r_near";
     EXPECT_GT(item.estimatedError, 1e-4);
     std::printf("%s: high, estimated error %.4f\n", item.mesh.c_str(), item.estimatedError);
   }
@@ -210,6 +217,28 @@ TEST(Batch, FieldRangeShrinksToWhatTheReceiversNeed) {
   std::printf("table top, %d points (mean A %.3f): MAE %.4f with r_far %.2f, %.4f with r_far 8\n", count,
               meanTruth / count, fittedError / count, baked.rFar, fullError / count);
   EXPECT_LE(fittedError / count, fullError / count + 0.002);
+}
+
+// The bound --max-error shrinks r_near with: an occluder within its unit bounding sphere gives
+// A <= 1 / r^2 at r bounding radii from its centre, whatever the normal (ray traced).
+TEST(Batch, OcclusionBeyondRIsAtMostOneOverRSquared) {
+  for (const char* name : {"builtin:torus", "builtin:box:x=2,y=0.1,z=2"}) {
+    const Mesh mesh = loadMesh(name);
+    const FieldFrame frame = computeFieldFrame(mesh);
+    const RayTracedOccluder occluder(mesh);
+    double worst = 0.0;
+    for (double r : {1.5, 2.0, 3.0, 5.0}) {
+      for (int i = 0; i < 200; ++i) {
+        const double z = 1.0 - 2.0 * (i + 0.5) / 200, phi = 2.399963 * i;  // spiral directions
+        const glm::dvec3 w(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+        const glm::dvec3 point = frame.centre + r * frame.boundingRadius * w;
+        const double facing = occluder.ambientOcclusion(point, -w, 1024, i);  // normal towards the occluder
+        worst = std::max(worst, facing * r * r);
+      }
+    }
+    std::printf("%s: max A r^2 = %.3f\n", name, worst);
+    EXPECT_LE(worst, 1.0 + 0.05) << name;  // 1024 rays: a few hundredths of noise
+  }
 }
 
 TEST(Batch, CommandLineErrors) {

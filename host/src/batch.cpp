@@ -138,7 +138,7 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
   Scene scene = input;
   const std::vector<Mesh> meshes = loadSceneMeshes(scene);
   const std::vector<FieldFrame> frames = sceneFieldFrames(scene, meshes);
-  fitFieldRanges(scene, meshes, frames);
+  fitFieldRanges(scene, meshes, frames, options.maxError);
   const FieldCache cache(options.cacheDirectory);
   const std::vector<std::string> devices = options.devices.empty() ? std::vector<std::string>{""} : options.devices;
   std::vector<std::string> classes;

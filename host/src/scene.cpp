@@ -360,7 +360,8 @@ std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<
   return reason.str();
 }
 
-void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::vector<FieldFrame>& frames) {
+void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::vector<FieldFrame>& frames,
+                    double maxError) {
   // The farthest distance, in the occluder's bounding radii, at which a receiver within its
   // r_far can lie: per object, then the largest over the instances that share its field.
   std::vector<double> farthest(scene.objects.size(), -1.0);
@@ -392,8 +393,11 @@ void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::ve
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
     if (farthest[k] < 0) continue;
     BakeSettings& bake = scene.objects[k].bake;
+    // An occluder inside its unit bounding sphere subtends a cap of sin(alpha) <= 1 / r, so
+    // A <= 1 / r^2: past 1 / sqrt(maxError) the fade and the cut-off lose at most maxError.
+    const double distance = maxError > 0 ? std::min(shared[fieldKeys[k]], 1.0 / std::sqrt(maxError)) : shared[fieldKeys[k]];
     // Quarter bounding radii, rounded up: small moves keep the settings, and so the cache key.
-    const double needed = std::max(1.0, std::ceil(4.0 * shared[fieldKeys[k]]) / 4.0);
+    const double needed = std::max(1.0, std::ceil(4.0 * distance) / 4.0);
     if (needed >= bake.rNear) continue;
     const double ratio = static_cast<double>(bake.rFar) / bake.rNear;
     bake.rNear = static_cast<float>(needed);
@@ -430,7 +434,7 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
   prepared.scene = scene;
   prepared.meshes = loadSceneMeshes(prepared.scene);
   const std::vector<FieldFrame> frames = sceneFieldFrames(prepared.scene, prepared.meshes);
-  fitFieldRanges(prepared.scene, prepared.meshes, frames);
+  fitFieldRanges(prepared.scene, prepared.meshes, frames, maxError);
   std::unique_ptr<BakeBackend> backend;
   std::string deviceClassName;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {

@@ -86,9 +86,12 @@ std::vector<FieldFrame> sceneFieldFrames(const Scene& scene, const std::vector<M
 // every receiver within its r_far lies closer than r_near, r_near becomes the farthest such
 // distance (rounded up to a quarter bounding radius; the largest over instances that share a
 // field). Shading is unchanged, since no receiver reaches the fade, while the radial samples
-// and the proxy volume cover only distances that occur. Bakes and renders apply it alike, so
-// their cache keys agree.
-void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::vector<FieldFrame>& frames);
+// and the proxy volume cover only distances that occur. With an accuracy target (maxError >
+// 0, AO units), r_near is also at most 1 / sqrt(maxError) bounding radii, beyond which the
+// occluder's A is at most maxError. Bakes and renders apply it alike, so their cache keys
+// agree.
+void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::vector<FieldFrame>& frames,
+                    double maxError = 0.0);
 
 // Why object k needs no field (nullopt: it needs one): it casts nothing, it names a baked
 // field, or no receiver lies within its r_far (the field would add exactly 0 everywhere).
