@@ -31,6 +31,14 @@ TEST(Scene, RepositoryScenesParse) {
     EXPECT_FALSE(scene.objects.empty()) << name;
   }
   EXPECT_EQ(loadScene(std::string(AOF_SOURCE_DIR) + "/scenes/paper.json").objects.size(), 6u);
+  // The glTF example (scenes/make_tabletop_gltf.py): four nodes with meshes, three tori of
+  // which two share a mesh and the stretched one has its own.
+  Scene tabletop = loadScene(std::string(AOF_SOURCE_DIR) + "/scenes/tabletop.gltf");
+  ASSERT_EQ(tabletop.objects.size(), 4u);
+  EXPECT_FALSE(tabletop.objects[0].casts);
+  EXPECT_EQ(tabletop.objects[1].mesh, tabletop.objects[2].mesh);
+  EXPECT_NE(tabletop.objects[1].mesh, tabletop.objects[3].mesh);
+  EXPECT_EQ(loadSceneMeshes(tabletop)[1].triangles.size(), 2304u);
 }
 
 TEST(Scene, DemoFileMatchesTheEmbeddedDemo) {
