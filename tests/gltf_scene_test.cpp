@@ -43,11 +43,14 @@ struct GltfDocument {
     const std::size_t indicesAt = buffer.size();
     for (const auto& t : mesh.triangles) buffer.append(reinterpret_cast<const char*>(t.data()), 12);
     const std::size_t views = json["bufferViews"].size(), accessors = json["accessors"].size();
-    json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", positionsAt}, {"byteLength", indicesAt - positionsAt}});
+    json["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", positionsAt}, {"byteLength", indicesAt - positionsAt}});
     json["bufferViews"].push_back(
         {{"buffer", 0}, {"byteOffset", indicesAt}, {"byteLength", buffer.size() - indicesAt}});
     const MeshBounds box = meshBounds(mesh);
-    json["accessors"].push_back({{"bufferView", views}, {"componentType", 5126}, {"count", mesh.positions.size()},
+    json["accessors"].push_back({{"bufferView", views},
+                                 {"componentType", 5126},
+                                 {"count", mesh.positions.size()},
                                  {"type", "VEC3"},
                                  {"min", {float(box.low.x), float(box.low.y), float(box.low.z)}},
                                  {"max", {float(box.high.x), float(box.high.y), float(box.high.z)}}});
@@ -66,8 +69,8 @@ struct GltfDocument {
       const std::string uri = bufferUri.empty() ? std::filesystem::path(bin).filename().string() : bufferUri;
       document["buffers"] = {{{"byteLength", buffer.size()}, {"uri", uri}}};
     } else {
-      document["buffers"] = {{{"byteLength", buffer.size()},
-                              {"uri", "data:application/octet-stream;base64," + base64(buffer)}}};
+      document["buffers"] = {
+          {{"byteLength", buffer.size()}, {"uri", "data:application/octet-stream;base64," + base64(buffer)}}};
     }
     test::writeText(path, document.dump(1));
   }
@@ -131,17 +134,30 @@ GltfDocument makeTestScene() {
   doc.addMesh(floor, "floor");
   doc.addMesh(makeBuiltinMesh("builtin:sphere:subdivisions=2"), "ball");
   const double s = std::sqrt(0.5);
-  doc.json["nodes"] = {
-      {{"name", "torus a"}, {"mesh", 0}, {"translation", {-2, 0.3, 0}}, {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
-      {{"name", "parent"}, {"translation", {2, 0, 0}}, {"children", {2}}},
-      {{"name", "torus b"}, {"mesh", 0}, {"translation", {0, 0.3, 0}}, {"rotation", {0, s, 0, s}}, {"scale", {0.5, 0.5, 0.5}},
-       {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}, {"blender", "ignored"}}}},
-      {{"name", "stretched"}, {"mesh", 0}, {"translation", {0, 0.3, -2.5}}, {"scale", {1, 2, 1}},
-       {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
-      {{"name", "floor"}, {"mesh", 1}, {"extras", {{"aof", {{"casts", false}}}}}},
-      {{"name", "far ball"}, {"mesh", 2}, {"translation", {400, 30, 0}}, {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
-      {{"name", "camera"}, {"camera", 0}, {"translation", {0, 3, 8}}}};
-  doc.json["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"aspectRatio", 2.0}}}}};
+  doc.json["nodes"] = {{{"name", "torus a"},
+                        {"mesh", 0},
+                        {"translation", {-2, 0.3, 0}},
+                        {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
+                       {{"name", "parent"}, {"translation", {2, 0, 0}}, {"children", {2}}},
+                       {{"name", "torus b"},
+                        {"mesh", 0},
+                        {"translation", {0, 0.3, 0}},
+                        {"rotation", {0, s, 0, s}},
+                        {"scale", {0.5, 0.5, 0.5}},
+                        {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}, {"blender", "ignored"}}}},
+                       {{"name", "stretched"},
+                        {"mesh", 0},
+                        {"translation", {0, 0.3, -2.5}},
+                        {"scale", {1, 2, 1}},
+                        {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
+                       {{"name", "floor"}, {"mesh", 1}, {"extras", {{"aof", {{"casts", false}}}}}},
+                       {{"name", "far ball"},
+                        {"mesh", 2},
+                        {"translation", {400, 30, 0}},
+                        {"extras", {{"aof", {{"bake", {{"preset", "draft"}}}}}}}},
+                       {{"name", "camera"}, {"camera", 0}, {"translation", {0, 3, 8}}}};
+  doc.json["cameras"] = {
+      {{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"aspectRatio", 2.0}}}}};
   doc.json["scenes"] = {{{"nodes", {0, 1, 3, 4, 5, 6}}, {"extras", {{"aof", {{"ambient", {1, 1, 1}}}}}}}};
   doc.json["scene"] = 0;
   return doc;
@@ -265,43 +281,79 @@ void expectRejected(const std::string& what, const std::function<void(GltfDocume
 }
 
 TEST(GltfScene, RejectsMalformedAndHostileFiles) {
-  expectRejected("accessor past its view", [](GltfDocument& d) { d.json["accessors"][0]["count"] = 100000; }, "overrun");
-  expectRejected("accessor offset past its view", [](GltfDocument& d) { d.json["accessors"][1]["byteOffset"] = 1u << 30; },
-                 "overrun");
-  expectRejected("view past its buffer", [](GltfDocument& d) { d.json["bufferViews"][0]["byteLength"] = 1u << 30; },
-                 "");
-  expectRejected("index out of range", [](GltfDocument& d) {
-    std::uint32_t big = 1u << 30;
-    std::memcpy(&d.buffer[d.json["bufferViews"][1]["byteOffset"].get<std::size_t>()], &big, 4);
-  }, "vertices");
-  expectRejected("missing accessor", [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["indices"] = 99; },
-                 "");
+  expectRejected(
+      "accessor past its view", [](GltfDocument& d) { d.json["accessors"][0]["count"] = 100000; }, "overrun");
+  expectRejected(
+      "accessor offset past its view", [](GltfDocument& d) { d.json["accessors"][1]["byteOffset"] = 1u << 30; },
+      "overrun");
+  expectRejected(
+      "view past its buffer", [](GltfDocument& d) { d.json["bufferViews"][0]["byteLength"] = 1u << 30; }, "");
+  expectRejected(
+      "index out of range",
+      [](GltfDocument& d) {
+        std::uint32_t big = 1u << 30;
+        std::memcpy(&d.buffer[d.json["bufferViews"][1]["byteOffset"].get<std::size_t>()], &big, 4);
+      },
+      "vertices");
+  expectRejected(
+      "missing accessor", [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["indices"] = 99; }, "");
   // Found by fuzzing: a negative accessor index was checked as if it were 0.
-  expectRejected("negative POSITION accessor",
-                 [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = -1; }, "");
-  expectRejected("float indices", [](GltfDocument& d) { d.json["accessors"][1]["componentType"] = 5126; }, "unsigned integers");
-  expectRejected("quantized positions", [](GltfDocument& d) { d.json["accessors"][0]["componentType"] = 5122; },
-                 "POSITION");
-  expectRejected("sparse accessor", [](GltfDocument& d) {
-    d.json["accessors"][0]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5125}}},
-                                        {"values", {{"bufferView", 0}}}};
-  }, "sparse");
-  expectRejected("node cycle", [](GltfDocument& d) { d.json["nodes"][2]["children"] = {1}; }, "not a tree");
-  expectRejected("missing node", [](GltfDocument& d) { d.json["scenes"][0]["nodes"].push_back(42); }, "");
-  expectRejected("required extension", [](GltfDocument& d) {
-    d.json["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-    d.json["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-  }, "KHR_draco_mesh_compression");
-  expectRejected("unknown aof key", [](GltfDocument& d) { d.json["nodes"][0]["extras"]["aof"]["shadow"] = 1; },
-                 "nodes[0].extras.aof.shadow: unknown key");
-  expectRejected("absurd bake setting", [](GltfDocument& d) { d.json["nodes"][0]["extras"]["aof"]["bake"]["faceSize"] = 1e9; },
-                 "faceSize");
-  expectRejected("singular transform", [](GltfDocument& d) { d.json["nodes"][0]["scale"] = {0, 0, 0}; }, "");
-  expectRejected("huge translation", [](GltfDocument& d) { d.json["nodes"][0]["translation"] = {1e300, 0, 0}; }, "");
-  expectRejected("external buffer is a folder", [](GltfDocument& d) { d.bufferUri = "."; }, "");
-  expectRejected("external buffer is a device", [](GltfDocument& d) { d.bufferUri = "/dev/zero"; }, "");
-  expectRejected("external buffer missing", [](GltfDocument& d) { d.bufferUri = "nowhere.bin"; }, "");
-  expectRejected("no scene", [](GltfDocument& d) { d.json.erase("scenes"); d.json.erase("scene"); }, "scene");
+  expectRejected(
+      "negative POSITION accessor",
+      [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = -1; }, "");
+  expectRejected(
+      "float indices", [](GltfDocument& d) { d.json["accessors"][1]["componentType"] = 5126; }, "unsigned integers");
+  expectRejected(
+      "quantized positions", [](GltfDocument& d) { d.json["accessors"][0]["componentType"] = 5122; }, "POSITION");
+  expectRejected(
+      "sparse accessor",
+      [](GltfDocument& d) {
+        d.json["accessors"][0]["sparse"] = {
+            {"count", 1}, {"indices", {{"bufferView", 1}, {"componentType", 5125}}}, {"values", {{"bufferView", 0}}}};
+      },
+      "sparse");
+  expectRejected(
+      "node cycle", [](GltfDocument& d) { d.json["nodes"][2]["children"] = {1}; }, "not a tree");
+  expectRejected(
+      "missing node", [](GltfDocument& d) { d.json["scenes"][0]["nodes"].push_back(42); }, "");
+  expectRejected(
+      "required extension",
+      [](GltfDocument& d) {
+        d.json["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+        d.json["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+      },
+      "KHR_draco_mesh_compression");
+  expectRejected(
+      "unknown aof key", [](GltfDocument& d) { d.json["nodes"][0]["extras"]["aof"]["shadow"] = 1; },
+      "nodes[0].extras.aof.shadow: unknown key");
+  expectRejected(
+      "absurd bake setting", [](GltfDocument& d) { d.json["nodes"][0]["extras"]["aof"]["bake"]["faceSize"] = 1e9; },
+      "faceSize");
+  expectRejected(
+      "singular transform",
+      [](GltfDocument& d) {
+        d.json["nodes"][0]["scale"] = {0, 0, 0};
+      },
+      "");
+  expectRejected(
+      "huge translation",
+      [](GltfDocument& d) {
+        d.json["nodes"][0]["translation"] = {1e300, 0, 0};
+      },
+      "");
+  expectRejected(
+      "external buffer is a folder", [](GltfDocument& d) { d.bufferUri = "."; }, "");
+  expectRejected(
+      "external buffer is a device", [](GltfDocument& d) { d.bufferUri = "/dev/zero"; }, "");
+  expectRejected(
+      "external buffer missing", [](GltfDocument& d) { d.bufferUri = "nowhere.bin"; }, "");
+  expectRejected(
+      "no scene",
+      [](GltfDocument& d) {
+        d.json.erase("scenes");
+        d.json.erase("scene");
+      },
+      "scene");
 
   // The container itself.
   test::TempDir dir;

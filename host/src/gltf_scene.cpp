@@ -135,8 +135,9 @@ class GltfReader {
         continue;  // points and lines occlude nothing
       const auto position = primitive.attributes.find("POSITION");
       if (position == primitive.attributes.end()) error(where, ": no POSITION attribute");
-      const std::vector<double> xyz = accessor(position->second, TINYGLTF_TYPE_VEC3, where + " POSITION",
-                                               {TINYGLTF_COMPONENT_TYPE_FLOAT}, "FLOAT (quantized positions are not supported)");
+      const std::vector<double> xyz =
+          accessor(position->second, TINYGLTF_TYPE_VEC3, where + " POSITION", {TINYGLTF_COMPONENT_TYPE_FLOAT},
+                   "FLOAT (quantized positions are not supported)");
       const std::size_t vertices = xyz.size() / 3;
       std::vector<std::uint32_t> corners;
       if (primitive.indices >= 0) {
@@ -216,15 +217,42 @@ class GltfReader {
  private:
   static double component(const unsigned char* at, int type) {
     switch (type) {
-      case TINYGLTF_COMPONENT_TYPE_BYTE: return *reinterpret_cast<const std::int8_t*>(at);
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *at;
-      case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t v; std::memcpy(&v, at, 2); return v; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t v; std::memcpy(&v, at, 2); return v; }
-      case TINYGLTF_COMPONENT_TYPE_INT: { std::int32_t v; std::memcpy(&v, at, 4); return v; }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t v; std::memcpy(&v, at, 4); return v; }
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, at, 4); return v; }
-      case TINYGLTF_COMPONENT_TYPE_DOUBLE: { double v; std::memcpy(&v, at, 8); return v; }
-      default: return 0.0;
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+        return *reinterpret_cast<const std::int8_t*>(at);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return *at;
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        std::int16_t v;
+        std::memcpy(&v, at, 2);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        std::uint16_t v;
+        std::memcpy(&v, at, 2);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_INT: {
+        std::int32_t v;
+        std::memcpy(&v, at, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        std::uint32_t v;
+        std::memcpy(&v, at, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float v;
+        std::memcpy(&v, at, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
+        double v;
+        std::memcpy(&v, at, 8);
+        return v;
+      }
+      default:
+        return 0.0;
     }
   }
 
@@ -264,7 +292,8 @@ void frameObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
   const glm::dvec3 centre = 0.5 * (low + high);
   const double radius = std::max(0.5 * glm::length(high - low), 1e-6);
   scene.target = centre;
-  scene.eye = centre + glm::normalize(glm::dvec3(0.6, 0.5, 1.0)) * (1.2 * radius / std::sin(glm::radians(0.5 * scene.fovYDegrees)));
+  scene.eye = centre + glm::normalize(glm::dvec3(0.6, 0.5, 1.0)) *
+                           (1.2 * radius / std::sin(glm::radians(0.5 * scene.fovYDegrees)));
   scene.up = {0.0, 1.0, 0.0};
 }
 
@@ -274,7 +303,8 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
     reader.error("extensionsRequired: '", extension, "' is not supported");
   if (model.scenes.empty()) reader.error("no scene");
   const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
-  if (static_cast<std::size_t>(sceneIndex) >= model.scenes.size()) reader.error("scene ", sceneIndex, " does not exist");
+  if (static_cast<std::size_t>(sceneIndex) >= model.scenes.size())
+    reader.error("scene ", sceneIndex, " does not exist");
   const tinygltf::Scene& gltfScene = model.scenes[sceneIndex];
 
   Scene scene;
@@ -318,7 +348,8 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
       }
     }
     if (node.mesh < 0) continue;
-    if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) reader.error(where, ".mesh ", node.mesh, " does not exist");
+    if (static_cast<std::size_t>(node.mesh) >= model.meshes.size())
+      reader.error(where, ".mesh ", node.mesh, " does not exist");
     if (scene.objects.size() >= kMaxObjects) reader.error("more than ", kMaxObjects, " nodes with meshes");
 
     const glm::dmat3 linear(world);
@@ -339,7 +370,8 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
     }
     for (int i = 0; i < 3; ++i)
       if (!(std::fabs(object.translation[i]) <= 1e7)) reader.error(where, ": world translation beyond 1e7");
-    if (!(object.scale >= 1e-6 && object.scale <= 1e6)) reader.error(where, ": scale ", object.scale, " outside [1e-06, 1e+06]");
+    if (!(object.scale >= 1e-6 && object.scale <= 1e6))
+      reader.error(where, ": scale ", object.scale, " outside [1e-06, 1e+06]");
     if (!meshes->count(object.mesh)) {
       Mesh mesh = reader.mesh(node.mesh);
       if (object.mesh.find('@') != std::string::npos) {
@@ -419,7 +451,8 @@ Scene loadGltfScene(const std::string& path) {
   std::vector<unsigned char> bytes;
   std::string error;
   if (!readBoundedFile(&bytes, &error, path, nullptr))
-    fail(ErrorKind::Input, path, ": cannot read scene (", error.substr(error.find(": ") + 2, error.find('\n') - error.find(": ") - 2), ")");
+    fail(ErrorKind::Input, path, ": cannot read scene (",
+         error.substr(error.find(": ") + 2, error.find('\n') - error.find(": ") - 2), ")");
   return parseGltfScene(std::string(bytes.begin(), bytes.end()), path);
 }
 
