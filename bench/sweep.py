@@ -52,6 +52,8 @@ SETTINGS = [
     ("simplify 8000", "opencl", ["--simplify", "8000"]),
     ("simplify 1000 openmesh", "opencl", ["--simplifier", "openmesh"]),
     ("simplify 250 openmesh", "opencl", ["--simplify", "250", "--simplifier", "openmesh"]),
+    ("simplify auto", "opencl", ["--simplify", "auto"]),
+    ("simplify auto openmesh", "opencl", ["--simplify", "auto", "--simplifier", "openmesh"]),
     # Peers: the same sample points and fit, Omega and Upsilon from other samplers.
     ("embree default", "embree", []),
     ("embree full mesh", "embree", ["--simplify", "0"]),
