@@ -145,10 +145,10 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
   }
   options.maxError = 1e-4;  // below what the cap model itself can do
   for (const auto& item : bakeScene(scene, options).items) {
-    EXPECT_EQ(item.preset, "high");
+    EXPECT_EQ(item.preset, "high") << "the last step";
     EXPECT_FLOAT_EQ(item.settings.rFar, 8.0f) << "1 / sqrt(1e-4) is beyond the preset's r_near";
     EXPECT_GT(item.estimatedError, 1e-4);
-    std::printf("%s: high, estimated error %.4f\n", item.mesh.c_str(), item.estimatedError);
+    std::printf("%s: %s, estimated error %.4f\n", item.mesh.c_str(), item.preset.c_str(), item.estimatedError);
   }
   for (const auto& item : bakeScene(scene, options).items) EXPECT_EQ(item.status, SceneBakeItem::Status::Cached);
 
@@ -169,6 +169,29 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
 
 // A scene bake takes its settings from the scene and writes to the cache: -o, bake settings
 // on the command line and a bad shard are one-line usage errors; a mesh bake needs -o.
+// Where a preset's fixed triangle count is most of its error, the same preset simplified only
+// as far as its depth cube resolves meets a target the preset misses, at less cost than the
+// next preset: the teapot's draft estimate is 0.0181 (its 500 triangles change A by 0.0155),
+// draft auto's 0.0169, default's 0.0148.
+TEST(Batch, MaxErrorTakesTheAutoSimplifiedStepWhenItIsEnough) {
+  test::TempDir dir;
+  const Scene scene = parseScene(R"({"objects": [{"name": "teapot", "mesh": ")" + test::sharedMesh("teapot.obj") +
+                                     R"(", "scale": 0.3, "restOn": "ground"}]})",
+                                 dir.path("scene.json"));
+  SceneBakeOptions options;
+  options.cacheDirectory = dir.path("cache");
+  options.maxError = 0.0175;
+  const SceneBakeReport report = bakeScene(scene, options);
+  ASSERT_EQ(report.items.size(), 1u);
+  const SceneBakeItem& item = report.items[0];
+  std::printf("teapot: %s, estimated error %.4f, %llu triangles\n", item.preset.c_str(), item.estimatedError,
+              static_cast<unsigned long long>(item.bakedTriangles));
+  EXPECT_EQ(item.preset, "draft auto");
+  EXPECT_LE(item.estimatedError, 0.0175);
+  EXPECT_GT(item.bakedTriangles, 500u) << "more than draft's fixed 500";
+  EXPECT_EQ(cacheFiles(options.cacheDirectory).size(), 2u) << "draft, then draft auto";
+}
+
 // No ground, a small box under a torus: every receiver lies within 2 bounding radii of the
 // torus, so its field's r_near and r_far shrink to what that needs; the render finds the
 // same field in the cache, and the occlusion on the box is no worse against ground truth

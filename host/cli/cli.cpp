@@ -69,7 +69,8 @@ class BakeOptions {
                                               "XDG_CACHE_HOME/aofield or ~/.cache/aofield)");
     command.add_flag("--force", bake.force, "Scene bakes: rebake what the cache holds");
     command.add_option("--max-error", bake.maxError,
-                       "Scene bakes: per occluder, the cheapest preset whose error against ray-traced ground truth, "
+                       "Scene bakes: per occluder, the cheapest step (draft, draft auto, default, default auto, high) "
+                       "whose error against ray-traced ground truth, "
                        "estimated after its bake, is at most this (AO units)")
         ->check(CLI::Range(0.0, 1.0));
     command.add_option("--devices", bake.devices,

@@ -3,6 +3,7 @@
 #include <aof/eval.h>
 #include <aof/point_sets.h>
 #include <aof/presets.h>
+#include <aof/simplify.h>
 #include <aof/field_cache.h>
 #include <aof/field_frame.h>
 #include <aof/log.h>
@@ -28,10 +29,22 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// The object's settings with a preset's sampling resolution (face size, supersampling,
-// radial samples, depth cube, simplification, filter); its r_far, r_near and p stay.
-BakeSettings withPreset(const BakeSettings& object, const std::string& preset) {
-  BakeSettings settings = bakePreset(preset);
+// The steps --max-error climbs, cheapest first: draft and default, each then simplified only
+// as far as its depth cube cannot see ("draft auto"; a preset's fixed triangle count can be
+// much of a coarse field's error: the teapot's draft estimate 0.0181 becomes 0.0169 with a
+// quarter of default's texels), then high. Not "high auto": four times default's fine texels
+// times several times its triangles, for an error the cap model bounds anyway.
+const std::vector<std::string>& accuracySteps() {
+  static const std::vector<std::string> steps{"draft", "draft auto", "default", "default auto", "high"};
+  return steps;
+}
+
+// The object's settings with a step's sampling resolution (face size, supersampling, radial
+// samples, depth cube, simplification, filter); its r_far, r_near and p stay.
+BakeSettings withStep(const BakeSettings& object, const std::string& step) {
+  const bool automatic = step.size() > 5 && step.compare(step.size() - 5, 5, " auto") == 0;
+  BakeSettings settings = bakePreset(automatic ? step.substr(0, step.size() - 5) : step);
+  if (automatic) settings.sampling.simplifyTriangles = kSimplifyToResolution;
   settings.rFar = object.rFar;
   settings.rNear = object.rNear;
   settings.p = object.p;
@@ -39,16 +52,20 @@ BakeSettings withPreset(const BakeSettings& object, const std::string& preset) {
   return settings;
 }
 
-// Walks the item's settings (with an error target, the presets from the cheapest up until
-// one's estimate meets it; the last is kept either way), each field from the cache or, with a
+// Walks the item's settings (with an error target, the steps from the cheapest up until one's
+// estimate meets it; the last is kept either way), each field from the cache or, with a
 // backend, baked and stored. Without a backend it only looks: false when a bake is needed.
-// Sets the item's key, settings, preset and estimate; *baked when it baked anything.
+// Sets the item's key, settings, step and estimate; *baked when it baked anything.
 bool settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& options, const FieldCache& cache,
                 const std::string& deviceClassName, BakeBackend* backend, bool* baked) {
-  const std::vector<std::string> presets = options.maxError > 0 ? bakePresetNames() : std::vector<std::string>{""};
+  const std::vector<std::string> steps = options.maxError > 0 ? accuracySteps() : std::vector<std::string>{""};
   const BakeSettings objectSettings = item.settings;
-  for (std::size_t k = 0; k < presets.size(); ++k) {
-    const BakeSettings settings = presets[k].empty() ? objectSettings : withPreset(objectSettings, presets[k]);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const BakeSettings settings = steps[k].empty() ? objectSettings : withStep(objectSettings, steps[k]);
+    // An auto step after a preset that did not simplify this mesh would only lose triangles.
+    if (settings.sampling.simplifyTriangles == kSimplifyToResolution && k > 0 &&
+        mesh.triangles.size() <= withStep(objectSettings, steps[k - 1]).sampling.simplifyTriangles)
+      continue;
     const std::string key = bakeKey(mesh, settings, options.sampler, deviceClassName);
     std::optional<Field> field = options.force ? std::nullopt : cache.load(key);
     if (!field) {
@@ -64,9 +81,9 @@ bool settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& o
     }
     item.settings = settings;
     item.cacheKey = key;
-    item.preset = presets[k];
-    item.estimatedError = presets[k].empty() ? -1.0 : estimateFieldError(mesh, *field);
-    if (presets[k].empty() || item.estimatedError <= options.maxError) return true;
+    item.preset = steps[k];
+    item.estimatedError = steps[k].empty() ? -1.0 : estimateFieldError(mesh, *field);
+    if (steps[k].empty() || item.estimatedError <= options.maxError) return true;
   }
   return true;
 }

@@ -21,8 +21,9 @@ struct SceneBakeOptions {
   std::vector<std::string> devices;  // OpenCL device specs (opencl_device.h); empty: the default
   std::string sampler = "opencl";    // opencl, embree or reference
   std::uint32_t shardIndex = 0, shardCount = 1;
-  // > 0: per occluder, the cheapest preset (draft, default, high) whose error estimate is at
-  // most this (AO units); the estimate is measured after each bake (estimateFieldError).
+  // > 0: per occluder, the cheapest step (draft, draft auto, default, default auto, high: a
+  // preset, or it with simplify auto) whose error estimate is at most this (AO units); the
+  // estimate is measured after each bake (estimateFieldError).
   double maxError = 0.0;
 };
 
@@ -38,7 +39,7 @@ struct SceneBakeItem {
   Status status = Status::OtherShard;
   std::string device;
   double seconds = 0.0;
-  std::string preset;            // with maxError: the preset chosen
+  std::string preset;            // with maxError: the step chosen ("default", "draft auto", ...)
   double estimatedError = -1.0;  // with maxError: its estimate (-1: not estimated)
   // When baked here: triangles baked, and when simplified, the decimater's deviation
   // (bounding radii) and what it did to occlusion (estimateSimplificationError; count 0: not
