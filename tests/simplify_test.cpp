@@ -113,10 +113,18 @@ TEST_P(Simplify, ToWhatTheDepthCubeResolves) {
   EXPECT_GT(result.deviation, 0.0);
   EXPECT_LE(result.deviation, bound * 1.0001);
   const double measured = vertexDeviation(spot, result.mesh);
-  std::printf("%s: %zu -> %zu triangles, decimater's deviation %.5f, measured %.5f, bound %.5f (bounding radii)\n",
+  std::printf("%s: %zu -> %zu triangles, reported deviation %.5f, measured by brute force %.5f, bound %.5f (bounding radii)\n",
               simplifierName(GetParam()), spot.triangles.size(), result.mesh.triangles.size(),
               result.deviation / radius, measured / radius, bound / radius);
   EXPECT_LE(measured, bound) << "an original vertex is farther from the simplified surface than the depth cube resolves";
+  if (GetParam() == Simplifier::MeshOptimizer) {
+    // meshoptimizer's error estimate is not a bound: its first pass, aimed at the bound,
+    // leaves vertices beyond it, and a later pass with a tighter aim meets it.
+    std::printf("meshoptimizer: %d passes, the first left vertices %.5f away (%.2fx the bound)\n", result.passes,
+                result.firstPassDeviation / radius, result.firstPassDeviation / bound);
+    EXPECT_GT(result.passes, 1);
+    EXPECT_GT(result.firstPassDeviation, bound);
+  }
   // A coarser depth cube resolves less: fewer triangles; a finer one more.
   std::size_t previous = 0;
   for (std::uint32_t cube : {48u, 24u, 12u}) {

@@ -113,6 +113,7 @@ Simplification simplifyWithMeshOptimizer(const Mesh& mesh, std::size_t targetTri
   for (int attempt = 0; attempt < 6; ++attempt) {
     result.mesh = meshOptimizerPass(mesh, targetTriangles, targetError);
     result.deviation = vertexDeviation(mesh, result.mesh);
+    if (++result.passes == 1) result.firstPassDeviation = result.deviation;
     if (!(maxDeviation > 0) || result.deviation <= maxDeviation) return result;
     targetError *= 0.9 * maxDeviation / result.deviation;
   }

@@ -19,6 +19,10 @@ struct Simplification {
   // How far the surface moved: the largest distance from an input vertex to the simplified
   // surface, measured (mesh units; 0 when nothing was collapsed).
   double deviation = 0.0;
+  // meshoptimizer with a bound: the passes made and the first one's measured deviation (its
+  // own error estimate, the pass's target, is not a bound; later passes aim lower).
+  int passes = 0;
+  double firstPassDeviation = 0.0;
 };
 
 // Decimates by quadric edge collapses until `targetTriangles` (0: no target) or as far as
