@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -297,6 +298,67 @@ void frameObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
   scene.up = {0.0, 1.0, 0.0};
 }
 
+// The scene's camera from a node with a perspective camera (glTF cameras look down their
+// local -z with +y up); false when the node has none or it is unusable.
+bool placeCamera(const tinygltf::Model& model, const tinygltf::Node& node, const glm::dmat4& world, Scene& scene) {
+  if (node.camera < 0 || static_cast<std::size_t>(node.camera) >= model.cameras.size() ||
+      model.cameras[node.camera].type != "perspective")
+    return false;
+  const auto& perspective = model.cameras[node.camera].perspective;
+  const glm::dvec3 eye(world[3]);
+  const glm::dvec3 forward = glm::dmat3(world) * glm::dvec3(0, 0, -1), up = glm::dmat3(world) * glm::dvec3(0, 1, 0);
+  const double fov = glm::degrees(perspective.yfov);
+  if (!(glm::length(glm::cross(forward, up)) > 1e-9 && fov >= 1 && fov <= 170)) return false;
+  scene.eye = eye;
+  scene.target = eye + glm::normalize(forward);
+  scene.up = glm::normalize(up);
+  scene.fovYDegrees = fov;
+  if (perspective.aspectRatio > 0.1 && perspective.aspectRatio < 10)
+    scene.height = std::max(1, static_cast<int>(std::lround(scene.width / perspective.aspectRatio)));
+  return true;
+}
+
+// The object a node with a mesh places, its mesh read into `meshes` under the object's mesh
+// name the first time; nullopt (with a warning) when the mesh has no triangles.
+std::optional<SceneObject> nodeObject(const GltfReader& reader, const tinygltf::Node& node, const std::string& where,
+                                      const glm::dmat4& world, std::map<std::string, Mesh>& meshes) {
+  if (static_cast<std::size_t>(node.mesh) >= reader.model().meshes.size())
+    reader.error(where, ".mesh ", node.mesh, " does not exist");
+  const glm::dmat3 linear(world);
+  const double columns = glm::length(linear[0]) * glm::length(linear[1]) * glm::length(linear[2]);
+  if (!(std::fabs(glm::determinant(linear)) > 1e-9 * columns) || !(columns > 1e-30))
+    reader.error(where, ": singular world transform (a zero or flattening scale)");
+  SceneObject object;
+  object.name = node.name.empty() ? where : node.name;
+  object.translation = glm::dvec3(world[3]);
+  object.colour = reader.baseColour(node.mesh);
+  object.mesh = reader.file() + "#meshes[" + std::to_string(node.mesh) + "]";
+  const bool rigid = asSimilarity(world, object);
+  if (!rigid) {
+    // A field is invariant only under similarities: the rest of the transform goes into this
+    // node's own copy of the vertices.
+    object.mesh += "@" + where;
+    object.rotation = glm::dquat(1, 0, 0, 0);
+    object.scale = 1.0;
+  }
+  for (int i = 0; i < 3; ++i)
+    if (!(std::fabs(object.translation[i]) <= 1e7)) reader.error(where, ": world translation beyond 1e7");
+  if (!(object.scale >= 1e-6 && object.scale <= 1e6))
+    reader.error(where, ": scale ", object.scale, " outside [1e-06, 1e+06]");
+  if (!meshes.count(object.mesh)) {
+    Mesh mesh = reader.mesh(node.mesh);
+    if (!rigid)
+      for (auto& p : mesh.positions) p = linear * p;
+    if (mesh.triangles.empty()) {
+      logWarning(reader.file() + ": " + where + ": mesh " + std::to_string(node.mesh) + " has no triangles; left out");
+      return std::nullopt;
+    }
+    meshes.emplace(object.mesh, std::move(mesh));
+  }
+  applyObjectExtras(node.extras_json_string, reader.file(), where + ".extras", object);
+  return object;
+}
+
 Scene buildScene(const tinygltf::Model& model, const std::string& path) {
   const GltfReader reader(model, path);
   for (const auto& extension : model.extensionsRequired)
@@ -331,60 +393,10 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
     const glm::dmat4 world = pending.parent * reader.localTransform(node, where);
     for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) stack.push_back({*child, world});
 
-    if (node.camera >= 0 && !haveCamera && static_cast<std::size_t>(node.camera) < model.cameras.size() &&
-        model.cameras[node.camera].type == "perspective") {
-      const auto& perspective = model.cameras[node.camera].perspective;
-      const glm::dvec3 eye(world[3]);
-      const glm::dvec3 forward = glm::dmat3(world) * glm::dvec3(0, 0, -1), up = glm::dmat3(world) * glm::dvec3(0, 1, 0);
-      const double fov = glm::degrees(perspective.yfov);
-      if (glm::length(glm::cross(forward, up)) > 1e-9 && fov >= 1 && fov <= 170) {
-        scene.eye = eye;
-        scene.target = eye + glm::normalize(forward);
-        scene.up = glm::normalize(up);
-        scene.fovYDegrees = fov;
-        if (perspective.aspectRatio > 0.1 && perspective.aspectRatio < 10)
-          scene.height = std::max(1, static_cast<int>(std::lround(scene.width / perspective.aspectRatio)));
-        haveCamera = true;
-      }
-    }
+    if (!haveCamera) haveCamera = placeCamera(model, node, world, scene);
     if (node.mesh < 0) continue;
-    if (static_cast<std::size_t>(node.mesh) >= model.meshes.size())
-      reader.error(where, ".mesh ", node.mesh, " does not exist");
     if (scene.objects.size() >= kMaxObjects) reader.error("more than ", kMaxObjects, " nodes with meshes");
-
-    const glm::dmat3 linear(world);
-    const double columns = glm::length(linear[0]) * glm::length(linear[1]) * glm::length(linear[2]);
-    if (!(std::fabs(glm::determinant(linear)) > 1e-9 * columns) || !(columns > 1e-30))
-      reader.error(where, ": singular world transform (a zero or flattening scale)");
-    SceneObject object;
-    object.name = node.name.empty() ? where : node.name;
-    object.translation = glm::dvec3(world[3]);
-    object.colour = reader.baseColour(node.mesh);
-    object.mesh = path + "#meshes[" + std::to_string(node.mesh) + "]";
-    if (!asSimilarity(world, object)) {
-      // A field is invariant only under similarities: the rest of the transform goes into
-      // this node's own copy of the vertices.
-      object.mesh += "@" + where;
-      object.rotation = glm::dquat(1, 0, 0, 0);
-      object.scale = 1.0;
-    }
-    for (int i = 0; i < 3; ++i)
-      if (!(std::fabs(object.translation[i]) <= 1e7)) reader.error(where, ": world translation beyond 1e7");
-    if (!(object.scale >= 1e-6 && object.scale <= 1e6))
-      reader.error(where, ": scale ", object.scale, " outside [1e-06, 1e+06]");
-    if (!meshes->count(object.mesh)) {
-      Mesh mesh = reader.mesh(node.mesh);
-      if (object.mesh.find('@') != std::string::npos) {
-        for (auto& p : mesh.positions) p = linear * p;
-      }
-      if (mesh.triangles.empty()) {
-        logWarning(path + ": " + where + ": mesh " + std::to_string(node.mesh) + " has no triangles; left out");
-        continue;
-      }
-      meshes->emplace(object.mesh, std::move(mesh));
-    }
-    applyObjectExtras(node.extras_json_string, path, where + ".extras", object);
-    scene.objects.push_back(std::move(object));
+    if (auto object = nodeObject(reader, node, where, world, *meshes)) scene.objects.push_back(std::move(*object));
   }
   if (scene.objects.empty()) reader.error("no node with a triangle mesh in scene ", sceneIndex);
   if (!haveCamera) frameObjects(scene, *meshes);
