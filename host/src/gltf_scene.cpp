@@ -216,44 +216,23 @@ class GltfReader {
   const std::string& file() const { return file_; }
 
  private:
+  template <typename T>
+  static double load(const unsigned char* at) {
+    T value;
+    std::memcpy(&value, at, sizeof value);  // buffers need not be aligned
+    return static_cast<double>(value);
+  }
   static double component(const unsigned char* at, int type) {
     switch (type) {
-      case TINYGLTF_COMPONENT_TYPE_BYTE:
-        return *reinterpret_cast<const std::int8_t*>(at);
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return *at;
-      case TINYGLTF_COMPONENT_TYPE_SHORT: {
-        std::int16_t v;
-        std::memcpy(&v, at, 2);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        std::uint16_t v;
-        std::memcpy(&v, at, 2);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_INT: {
-        std::int32_t v;
-        std::memcpy(&v, at, 4);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-        std::uint32_t v;
-        std::memcpy(&v, at, 4);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-        float v;
-        std::memcpy(&v, at, 4);
-        return v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
-        double v;
-        std::memcpy(&v, at, 8);
-        return v;
-      }
-      default:
-        return 0.0;
+      case TINYGLTF_COMPONENT_TYPE_BYTE: return load<std::int8_t>(at);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return load<std::uint8_t>(at);
+      case TINYGLTF_COMPONENT_TYPE_SHORT: return load<std::int16_t>(at);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return load<std::uint16_t>(at);
+      case TINYGLTF_COMPONENT_TYPE_INT: return load<std::int32_t>(at);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load<std::uint32_t>(at);
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(at);
+      case TINYGLTF_COMPONENT_TYPE_DOUBLE: return load<double>(at);
+      default: return 0.0;
     }
   }
 
