@@ -69,7 +69,10 @@ double vertexDeviation(const Mesh& original, const Mesh& simplified) {
   std::vector<double> triangles;
   triangles.reserve(9 * simplified.triangles.size());
   for (const auto& tri : simplified.triangles)
-    for (const std::uint32_t v : tri) triangles.insert(triangles.end(), {simplified.positions[v].x, simplified.positions[v].y, simplified.positions[v].z});
+    for (const std::uint32_t v : tri) {
+      const glm::dvec3& p = simplified.positions[v];
+      triangles.insert(triangles.end(), {p.x, p.y, p.z});
+    }
   const TriangleBvh bvh(triangles);
   std::vector<bool> used(original.positions.size(), false);
   for (const auto& tri : original.triangles)
@@ -81,37 +84,50 @@ double vertexDeviation(const Mesh& original, const Mesh& simplified) {
   return distances.empty() ? 0.0 : *std::max_element(distances.begin(), distances.end());
 }
 
-// One meshopt_simplify pass: to the triangle target, or until its own error estimate (not a
-// bound: 1.1 to 2.7 times under the measured vertex deviation on the shared meshes) would
-// exceed targetError (mesh units; 0: none).
-Mesh meshOptimizerPass(const Mesh& mesh, std::size_t targetTriangles, double targetErrorMeshUnits) {
-  const UnitFrame frame(mesh);
-  std::vector<float> positions(3 * mesh.positions.size());
-  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-    const glm::dvec3 unit = frame.toUnit(mesh.positions[v]);
-    for (int k = 0; k < 3; ++k) positions[3 * v + k] = static_cast<float>(unit[k]);
+// meshoptimizer's input, built once for all passes: float positions in the unit frame and the
+// index list.
+class MeshOptimizerInput {
+ public:
+  explicit MeshOptimizerInput(const Mesh& mesh) : mesh_(mesh), frame_(mesh), positions_(3 * mesh.positions.size()) {
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      const glm::dvec3 unit = frame_.toUnit(mesh.positions[v]);
+      for (int k = 0; k < 3; ++k) positions_[3 * v + k] = static_cast<float>(unit[k]);
+    }
+    indices_.reserve(3 * mesh.triangles.size());
+    for (const auto& tri : mesh.triangles) indices_.insert(indices_.end(), tri.begin(), tri.end());
   }
-  std::vector<unsigned> indices;
-  indices.reserve(3 * mesh.triangles.size());
-  for (const auto& tri : mesh.triangles) indices.insert(indices.end(), tri.begin(), tri.end());
-  std::vector<unsigned> simplified(indices.size());
-  // In the unit frame meshoptimizer's relative error is in units of the extent.
-  const float targetError = targetErrorMeshUnits > 0 ? static_cast<float>(targetErrorMeshUnits / frame.extent) : FLT_MAX;
-  const std::size_t count =
-      meshopt_simplify(simplified.data(), indices.data(), indices.size(), positions.data(), mesh.positions.size(),
-                       3 * sizeof(float), 3 * targetTriangles, targetError,
-                       targetErrorMeshUnits > 0 ? meshopt_SimplifyLockBorder : 0);
-  simplified.resize(count);
-  return compactMesh(mesh, simplified);
-}
+
+  // One meshopt_simplify pass: to the triangle target, or until its own error estimate (not a
+  // bound: 1.1 to 2.7 times under the measured vertex deviation on the shared meshes) would
+  // exceed targetError (mesh units; 0: none).
+  Mesh pass(std::size_t targetTriangles, double targetErrorMeshUnits) const {
+    std::vector<unsigned> simplified(indices_.size());
+    // In the unit frame meshoptimizer's relative error is in units of the extent.
+    const float targetError =
+        targetErrorMeshUnits > 0 ? static_cast<float>(targetErrorMeshUnits / frame_.extent) : FLT_MAX;
+    const std::size_t count =
+        meshopt_simplify(simplified.data(), indices_.data(), indices_.size(), positions_.data(),
+                         mesh_.positions.size(), 3 * sizeof(float), 3 * targetTriangles, targetError,
+                         targetErrorMeshUnits > 0 ? meshopt_SimplifyLockBorder : 0);
+    simplified.resize(count);
+    return compactMesh(mesh_, simplified);
+  }
+
+ private:
+  const Mesh& mesh_;
+  const UnitFrame frame_;
+  std::vector<float> positions_;
+  std::vector<unsigned> indices_;
+};
 
 // With a deviation bound, meshoptimizer's estimate is checked against the measured vertex
 // deviation and the estimate's target tightened until the measurement meets the bound.
 Simplification simplifyWithMeshOptimizer(const Mesh& mesh, std::size_t targetTriangles, double maxDeviation) {
+  const MeshOptimizerInput input(mesh);
   Simplification result;
   double targetError = maxDeviation;
   for (int attempt = 0; attempt < 6; ++attempt) {
-    result.mesh = meshOptimizerPass(mesh, targetTriangles, targetError);
+    result.mesh = input.pass(targetTriangles, targetError);
     result.deviation = vertexDeviation(mesh, result.mesh);
     if (++result.passes == 1) result.firstPassDeviation = result.deviation;
     if (!(maxDeviation > 0) || result.deviation <= maxDeviation) return result;
@@ -159,14 +175,9 @@ Simplification simplifyWithOpenMesh(const Mesh& mesh, std::size_t targetTriangle
     OpenMesh::Decimater::McDecimaterT<OmMesh> coarse(om);
     Quadric::Handle quadric;
     NormalFlipping::Handle normalFlipping;
-    Hausdorff::Handle hausdorff;
     coarse.add(quadric);
     coarse.module(quadric).unset_max_err();
     coarse.add(normalFlipping);
-    if (tolerance > 0) {
-      coarse.add(hausdorff);
-      coarse.module(hausdorff).set_tolerance(static_cast<float>(tolerance));
-    }
     if (!coarse.initialize()) fail(ErrorKind::Input, mesh.source, ": cannot initialise the decimater");
     coarse.set_samples(8);
     std::lock_guard<std::mutex> lock(randMutex);
@@ -234,7 +245,6 @@ Simplification simplifyMesh(const Mesh& mesh, std::size_t targetTriangles, doubl
 }
 
 Mesh simplifyMesh(const Mesh& mesh, std::size_t targetTriangles, Simplifier simplifier) {
-  if (targetTriangles == 0) return mesh;
   return simplifyMesh(mesh, targetTriangles, 0.0, simplifier).mesh;
 }
 
