@@ -154,8 +154,8 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
   const auto start = Clock::now();
   Scene scene = input;
   const std::vector<Mesh> meshes = loadSceneMeshes(scene);
-  const std::vector<FieldFrame> frames = sceneFieldFrames(scene, meshes);
-  fitFieldRanges(scene, meshes, frames, options.maxError);
+  const SceneReach reach = measureSceneReach(scene, meshes);
+  fitFieldRanges(scene, meshes, reach, options.maxError);
   const FieldCache cache(options.cacheDirectory);
   const std::vector<std::string> devices = options.devices.empty() ? std::vector<std::string>{""} : options.devices;
   std::vector<std::string> classes;
@@ -165,7 +165,7 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
   SceneBakeReport report;
   std::map<std::string, std::size_t> byContent;
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
-    if (const auto reason = fieldNotNeeded(scene, meshes, frames, k)) {
+    if (const auto reason = fieldNotNeeded(scene, reach, k)) {
       report.skipped.push_back({k, scene.objects[k].name, *reason});
       continue;
     }

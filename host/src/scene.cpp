@@ -295,17 +295,6 @@ std::pair<double, double> verticalExtent(const SceneObject& object, const Mesh& 
 
 namespace {
 
-struct Sphere {
-  glm::dvec3 centre{0.0};
-  double radius = 0.0;
-};
-
-// A receiver's world bounding sphere: its mesh's bounding box, transformed.
-Sphere receiverBound(const SceneObject& object, const Mesh& mesh) {
-  const MeshBounds box = meshBounds(mesh);
-  return {object.toWorld(box.centre()), 0.5 * glm::length(box.size()) * object.scale};
-}
-
 // Distance from a point to the ground square (|x|, |z| <= size / 2 at y = height).
 double distanceToGround(const Scene& scene, const glm::dvec3& p) {
   const double h = 0.5 * scene.groundSize;
@@ -313,55 +302,81 @@ double distanceToGround(const Scene& scene, const glm::dvec3& p) {
   return glm::length(p - nearest);
 }
 
-}  // namespace
+// A receiver as seen from an occluder's field centre: the distances to its nearest and
+// farthest points (the ground square's, or a receiving object's bounding sphere's).
+struct ReceiverSpan {
+  std::string name;
+  double nearest = 0.0, farthest = 0.0;
+};
 
-std::vector<FieldFrame> sceneFieldFrames(const Scene& scene, const std::vector<Mesh>& meshes) {
-  std::vector<FieldFrame> frames(scene.objects.size());
-  std::map<std::string, std::size_t> computed;  // instances of one mesh: one convex hull
-  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
-    if (!scene.objects[k].casts) continue;
-    const auto [at, fresh] = computed.emplace(scene.objects[k].mesh, k);
-    frames[k] = fresh ? computeFieldFrame(meshes[k]) : frames[at->second];
-  }
-  return frames;
-}
-
-std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes,
-                                          const std::vector<FieldFrame>& frames, std::size_t k) {
-  const SceneObject& occluder = scene.objects[k];
-  if (!occluder.casts) return "casts no occlusion (casts: false)";
-  if (!occluder.fieldPath.empty()) return "uses its baked field " + occluder.fieldPath;
-  const FieldFrame& frame = frames[k];
-  const glm::dvec3 centre = occluder.toWorld(frame.centre);
-  const double reach = frame.boundingRadius * occluder.scale * occluder.bake.rFar;
-  double nearest = std::numeric_limits<double>::infinity();
-  std::string nearestName;
+// The receivers occluder k could shade: the ground first, then the other receiving objects.
+std::vector<ReceiverSpan> receiverSpans(const Scene& scene, const SceneReach& reach, std::size_t k) {
+  const glm::dvec3 centre = scene.objects[k].toWorld(reach.frames[k].centre);
+  std::vector<ReceiverSpan> spans;
   if (scene.hasGround) {
-    nearest = distanceToGround(scene, centre);
-    nearestName = "the ground";
+    const double h = 0.5 * scene.groundSize;
+    const glm::dvec3 corner(centre.x < 0 ? h : -h, scene.groundHeight, centre.z < 0 ? h : -h);  // the farthest
+    spans.push_back({"the ground", distanceToGround(scene, centre), glm::length(corner - centre)});
   }
   for (std::size_t j = 0; j < scene.objects.size(); ++j) {
     if (j == k || !scene.objects[j].receives) continue;
-    const Sphere bound = receiverBound(scene.objects[j], meshes[j]);
-    const double distance = std::max(0.0, glm::length(bound.centre - centre) - bound.radius);
-    if (distance < nearest) {
-      nearest = distance;
-      nearestName = scene.objects[j].name.empty() ? "objects[" + std::to_string(j) + "]" : scene.objects[j].name;
-    }
+    const double toCentre = glm::length(reach.boundCentres[j] - centre), radius = reach.boundRadii[j];
+    const std::string& name = scene.objects[j].name;
+    spans.push_back({name.empty() ? "objects[" + std::to_string(j) + "]" : name, std::max(0.0, toCentre - radius),
+                     toCentre + radius});
   }
-  if (nearest < reach) return std::nullopt;
+  return spans;
+}
+
+// How far occluder k's field reaches, world units.
+double fieldReach(const Scene& scene, const SceneReach& reach, std::size_t k) {
+  const SceneObject& occluder = scene.objects[k];
+  return reach.frames[k].boundingRadius * occluder.scale * occluder.bake.rFar;
+}
+
+}  // namespace
+
+SceneReach measureSceneReach(const Scene& scene, const std::vector<Mesh>& meshes) {
+  SceneReach reach;
+  reach.frames.resize(scene.objects.size());
+  reach.boundCentres.resize(scene.objects.size());
+  reach.boundRadii.resize(scene.objects.size());
+  std::map<std::string, std::size_t> computed;  // instances of one mesh: one convex hull
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    const SceneObject& object = scene.objects[k];
+    if (object.casts) {
+      const auto [at, fresh] = computed.emplace(object.mesh, k);
+      reach.frames[k] = fresh ? computeFieldFrame(meshes[k]) : reach.frames[at->second];
+    }
+    // The bounding sphere of the mesh's bounding box, placed.
+    const MeshBounds box = meshBounds(meshes[k]);
+    reach.boundCentres[k] = object.toWorld(box.centre());
+    reach.boundRadii[k] = 0.5 * glm::length(box.size()) * object.scale;
+  }
+  return reach;
+}
+
+std::optional<std::string> fieldNotNeeded(const Scene& scene, const SceneReach& reach, std::size_t k) {
+  const SceneObject& occluder = scene.objects[k];
+  if (!occluder.casts) return "casts no occlusion (casts: false)";
+  if (!occluder.fieldPath.empty()) return "uses its baked field " + occluder.fieldPath;
+  const double limit = fieldReach(scene, reach, k);
+  const std::vector<ReceiverSpan> spans = receiverSpans(scene, reach, k);
+  const auto nearest = std::min_element(spans.begin(), spans.end(), [](const ReceiverSpan& a, const ReceiverSpan& b) {
+    return a.nearest < b.nearest;
+  });
+  if (nearest != spans.end() && nearest->nearest < limit) return std::nullopt;
   std::ostringstream reason;
-  if (nearestName.empty()) {
+  if (nearest == spans.end()) {
     reason << "no receiver in the scene";
   } else {
-    reason << "no receiver within r_far (" << reach << "): the nearest, " << nearestName << ", is " << nearest
-           << " away";
+    reason << "no receiver within r_far (" << limit << "): the nearest, " << nearest->name << ", is "
+           << nearest->nearest << " away";
   }
   return reason.str();
 }
 
-void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::vector<FieldFrame>& frames,
-                    double maxError) {
+void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const SceneReach& reach, double maxError) {
   // The farthest distance, in the occluder's bounding radii, at which a receiver within its
   // r_far can lie: per object, then the largest over the instances that share its field.
   std::vector<double> farthest(scene.objects.size(), -1.0);
@@ -370,22 +385,11 @@ void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::ve
     const SceneObject& occluder = scene.objects[k];
     if (!occluder.casts || !occluder.fieldPath.empty()) continue;
     fieldKeys[k] = bakeKey(meshes[k], occluder.bake, "", "");
-    const FieldFrame& frame = frames[k];
-    const glm::dvec3 centre = occluder.toWorld(frame.centre);
-    const double unit = frame.boundingRadius * occluder.scale, reach = unit * occluder.bake.rFar;
+    const double limit = fieldReach(scene, reach, k);
     double far = -1.0;
-    if (scene.hasGround && distanceToGround(scene, centre) < reach) {
-      const double h = 0.5 * scene.groundSize;
-      const glm::dvec3 corner(centre.x < 0 ? h : -h, scene.groundHeight, centre.z < 0 ? h : -h);
-      far = std::max(far, std::min(reach, glm::length(corner - centre)));
-    }
-    for (std::size_t j = 0; j < scene.objects.size(); ++j) {
-      if (j == k || !scene.objects[j].receives) continue;
-      const Sphere bound = receiverBound(scene.objects[j], meshes[j]);
-      const double toCentre = glm::length(bound.centre - centre);
-      if (toCentre - bound.radius < reach) far = std::max(far, std::min(reach, toCentre + bound.radius));
-    }
-    if (far >= 0) farthest[k] = far / unit;
+    for (const ReceiverSpan& span : receiverSpans(scene, reach, k))
+      if (span.nearest < limit) far = std::max(far, std::min(limit, span.farthest));
+    if (far >= 0) farthest[k] = far / (reach.frames[k].boundingRadius * occluder.scale);
   }
   std::map<std::string, double> shared;
   for (std::size_t k = 0; k < scene.objects.size(); ++k)
@@ -395,7 +399,8 @@ void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::ve
     BakeSettings& bake = scene.objects[k].bake;
     // An occluder inside its unit bounding sphere subtends a cap of sin(alpha) <= 1 / r, so
     // A <= 1 / r^2: past 1 / sqrt(maxError) the fade and the cut-off lose at most maxError.
-    const double distance = maxError > 0 ? std::min(shared[fieldKeys[k]], 1.0 / std::sqrt(maxError)) : shared[fieldKeys[k]];
+    const double used = shared[fieldKeys[k]];
+    const double distance = maxError > 0 ? std::min(used, 1.0 / std::sqrt(maxError)) : used;
     // Quarter bounding radii, rounded up: small moves keep the settings, and so the cache key.
     const double needed = std::max(1.0, std::ceil(4.0 * distance) / 4.0);
     if (needed >= bake.rNear) continue;
@@ -433,14 +438,14 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
   PreparedScene prepared;
   prepared.scene = scene;
   prepared.meshes = loadSceneMeshes(prepared.scene);
-  const std::vector<FieldFrame> frames = sceneFieldFrames(prepared.scene, prepared.meshes);
-  fitFieldRanges(prepared.scene, prepared.meshes, frames, maxError);
+  const SceneReach reach = measureSceneReach(prepared.scene, prepared.meshes);
+  fitFieldRanges(prepared.scene, prepared.meshes, reach, maxError);
   std::unique_ptr<BakeBackend> backend;
   std::string deviceClassName;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     SceneObject& object = prepared.scene.objects[i];
     std::optional<FieldEvaluator> field;
-    const bool needed = !object.fieldPath.empty() || !fieldNotNeeded(prepared.scene, prepared.meshes, frames, i);
+    const bool needed = !object.fieldPath.empty() || !fieldNotNeeded(prepared.scene, reach, i);
     if (object.casts && needed) {
       if (!object.fieldPath.empty()) {
         field.emplace(readField(object.fieldPath));

@@ -78,9 +78,16 @@ struct PreparedScene {
 // per object.
 std::vector<Mesh> loadSceneMeshes(Scene& scene);
 
-// Each caster's field frame (centre, bounding radius, hull), once per distinct mesh; empty
-// frames for objects that cast nothing.
-std::vector<FieldFrame> sceneFieldFrames(const Scene& scene, const std::vector<Mesh>& meshes);
+// What the reach tests need of a placed scene, computed once: each caster's field frame
+// (centre, bounding radius, hull; once per distinct mesh, empty for objects that cast nothing)
+// and each object's world bounding sphere (of its mesh's bounding box).
+struct SceneReach {
+  std::vector<FieldFrame> frames;
+  std::vector<glm::dvec3> boundCentres;
+  std::vector<double> boundRadii;
+};
+// `meshes` as loadSceneMeshes gives them.
+SceneReach measureSceneReach(const Scene& scene, const std::vector<Mesh>& meshes);
 
 // Shrinks each caster's r_near and r_far (keeping their ratio) to what the scene needs: when
 // every receiver within its r_far lies closer than r_near, r_near becomes the farthest such
@@ -90,14 +97,11 @@ std::vector<FieldFrame> sceneFieldFrames(const Scene& scene, const std::vector<M
 // 0, AO units), r_near is also at most 1 / sqrt(maxError) bounding radii, beyond which the
 // occluder's A is at most maxError. Bakes and renders apply it alike, so their cache keys
 // agree.
-void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const std::vector<FieldFrame>& frames,
-                    double maxError = 0.0);
+void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const SceneReach& reach, double maxError = 0.0);
 
 // Why object k needs no field (nullopt: it needs one): it casts nothing, it names a baked
 // field, or no receiver lies within its r_far (the field would add exactly 0 everywhere).
-// `meshes` as loadSceneMeshes gives them.
-std::optional<std::string> fieldNotNeeded(const Scene& scene, const std::vector<Mesh>& meshes,
-                                          const std::vector<FieldFrame>& frames, std::size_t k);
+std::optional<std::string> fieldNotNeeded(const Scene& scene, const SceneReach& reach, std::size_t k);
 
 // Fields only for the casters that can reach a receiver (fieldNotNeeded), with the field
 // ranges fitFieldRanges gives. With a cache, fields come from it when it holds them and are
