@@ -54,12 +54,15 @@ BakeSettings withStep(const BakeSettings& object, const std::string& step) {
 
 // Walks the item's settings (with an error target, the steps from the cheapest up until one's
 // estimate meets it; the last is kept either way), each field from the cache or, with a
-// backend, baked and stored. Without a backend it only looks: false when a bake is needed.
-// Sets the item's key, settings, step and estimate; *baked when it baked anything.
-bool settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& options, const FieldCache& cache,
-                const std::string& deviceClassName, BakeBackend* backend, bool* baked) {
+// backend, baked and stored. Without a backend it only looks: nullopt when a bake is needed.
+// Returns the field settled on; sets the item's key, settings, step and estimate; *baked when
+// it baked anything.
+std::optional<Field> settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& options,
+                                const FieldCache& cache, const std::string& deviceClassName, BakeBackend* backend,
+                                bool* baked) {
   const std::vector<std::string> steps = options.maxError > 0 ? accuracySteps() : std::vector<std::string>{""};
   const BakeSettings objectSettings = item.settings;
+  std::optional<Field> settled;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const BakeSettings settings = steps[k].empty() ? objectSettings : withStep(objectSettings, steps[k]);
     // An auto step after a preset that did not simplify this mesh would only lose triangles.
@@ -69,7 +72,7 @@ bool settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& o
     const std::string key = bakeKey(mesh, settings, options.sampler, deviceClassName);
     std::optional<Field> field = options.force ? std::nullopt : cache.load(key);
     if (!field) {
-      if (!backend) return false;
+      if (!backend) return std::nullopt;
       BakeStats stats;
       field = bakeField(mesh, settings, *backend, &stats);
       cache.store(key, *field);
@@ -83,9 +86,10 @@ bool settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& o
     item.cacheKey = key;
     item.preset = steps[k];
     item.estimatedError = steps[k].empty() ? -1.0 : estimateFieldError(mesh, *field);
-    if (steps[k].empty() || item.estimatedError <= options.maxError) return true;
+    settled = std::move(field);
+    if (steps[k].empty() || item.estimatedError <= options.maxError) break;
   }
-  return true;
+  return settled;
 }
 
 std::string deviceClass(const std::string& spec, const std::string& sampler) {
@@ -111,8 +115,7 @@ std::optional<Field> findSettledField(const Mesh& mesh, const BakeSettings& sett
   SceneBakeItem item;
   item.settings = settings;
   bool baked = false;
-  if (!settleItem(item, mesh, options, cache, deviceClassName, nullptr, &baked)) return std::nullopt;
-  return cache.load(item.cacheKey);
+  return settleItem(item, mesh, options, cache, deviceClassName, nullptr, &baked);
 }
 
 double estimateFieldError(const Mesh& mesh, const Field& field) {
@@ -193,7 +196,7 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
     bool cached = false, baked = false;
     for (const auto& deviceClassName : classes) {
       SceneBakeItem tried = item;
-      if (settleItem(tried, mesh, options, cache, deviceClassName, nullptr, &baked)) {
+      if (settleItem(tried, mesh, options, cache, deviceClassName, nullptr, &baked).has_value()) {
         item = tried;
         item.status = SceneBakeItem::Status::Cached;
         item.device = deviceClassName;
