@@ -138,7 +138,8 @@ add_library(aof_commands STATIC
   host/cli/cmd_devices.cpp
   host/cli/cmd_info.cpp
   host/cli/cmd_query.cpp
-  host/cli/cmd_render.cpp)
+  host/cli/cmd_render.cpp
+  host/cli/json_forms.cpp)
 target_link_libraries(aof_commands PUBLIC aof aof_gl PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(aof_cli host/cli/main.cpp)

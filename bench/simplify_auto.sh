@@ -35,7 +35,7 @@ name, target, median, out = sys.argv[1:]
 bake = json.load(open(out + "/bake.json"))
 label = {"0": "none", "1000": "1000 triangles", "auto": "auto (meshoptimizer)", "auto-openmesh": "auto (OpenMesh)"}[target]
 effect = bake["simplificationError"]
-change = "%.4f" % effect["mae"] if effect["near"] else "-"
+change = "%.4f" % effect["mae"] if effect["points"] else "-"
 cells = []
 for s in ("shell", "ground"):
     near = json.load(open("%s/%s.json" % (out, s)))["field"]["near"]

@@ -17,17 +17,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "json_forms.h"
 
 namespace aof {
 namespace {
 
 void checkRays(int rays) {
   if (rays < 1 || rays > (1 << 20)) fail(ErrorKind::Usage, "--rays ", rays, " outside [1, 1048576]");
-}
-
-nlohmann::ordered_json statsJson(const ErrorStats& s) {
-  return {{"points", s.count}, {"meanReferenceAo", s.meanReference}, {"mae", s.mae}, {"rmse", s.rmse}, {"p95", s.p95},
-          {"max", s.max}};
 }
 
 void printRow(const char* label, const ErrorStats& s) {

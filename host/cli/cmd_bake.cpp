@@ -15,14 +15,10 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "json_forms.h"
 
 namespace aof {
 namespace {
-
-nlohmann::json simplifyTargetJson(std::uint32_t target) {
-  if (target == kSimplifyToResolution) return "auto";
-  return target;
-}
 
 std::string humanBytes(double bytes) {
   const char* units[] = {"B", "KB", "MB", "GB"};
@@ -178,11 +174,7 @@ void runSceneBake(const BakeCommand& command) {
                        {"faceSize", item.settings.faceSize},
                        {"bakedTriangles", item.bakedTriangles},
                        {"simplifyDeviation", item.simplifyDeviation},
-                       {"simplificationError",
-                        {{"near", item.simplificationError.count},
-                         {"mae", item.simplificationError.mae},
-                         {"p95", item.simplificationError.p95},
-                         {"meanOcclusion", item.simplificationError.meanReference}}},
+                       {"simplificationError", statsJson(item.simplificationError)},
                        {"seconds", item.seconds}});
     for (const auto& skip : report.skipped)
       skipped.push_back({{"object", skip.object}, {"name", skip.name}, {"reason", skip.reason}});
@@ -247,11 +239,7 @@ void runBake(const BakeCommand& command) {
         {"meshTriangles", mesh.triangles.size()},
         {"bakedTriangles", stats.triangles},
         {"simplifyDeviation", stats.simplifyDeviation},
-        {"simplificationError",
-         {{"near", simplificationError.count},
-          {"mae", simplificationError.mae},
-          {"p95", simplificationError.p95},
-          {"meanOcclusion", simplificationError.meanReference}}},
+        {"simplificationError", statsJson(simplificationError)},
         {"samplePoints", stats.samplePoints},
         {"seconds", stats.seconds},
         {"simplifySeconds", stats.simplifySeconds},

@@ -1,5 +1,4 @@
 #include <aof/field_io.h>
-#include <aof/simplify.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "json_forms.h"
 
 namespace aof {
 
@@ -45,9 +45,7 @@ void runInfo(const std::string& fieldPath, bool json) {
         {"depthCubeFaceSize", field.bake.coverageFaceSize},
         {"nearestDistance", field.bake.nearestDistance},
         {"filterWidth", field.bake.filterWidth},
-        {"simplifyTriangles", field.bake.simplifyTriangles == kSimplifyToResolution
-                                  ? nlohmann::json("auto")
-                                  : nlohmann::json(field.bake.simplifyTriangles)}}},
+        {"simplifyTriangles", simplifyTargetJson(field.bake.simplifyTriangles)}}},
       {"mesh", {{"triangles", field.meshTriangles}, {"hash", hash}}},
   };
   if (json) {

@@ -1,0 +1,17 @@
+#include "json_forms.h"
+
+#include <aof/simplify.h>
+
+namespace aof {
+
+nlohmann::ordered_json statsJson(const ErrorStats& s) {
+  return {{"points", s.count}, {"meanReferenceAo", s.meanReference}, {"mae", s.mae}, {"rmse", s.rmse}, {"p95", s.p95},
+          {"max", s.max}};
+}
+
+nlohmann::json simplifyTargetJson(std::uint32_t target) {
+  if (target == kSimplifyToResolution) return "auto";
+  return target;
+}
+
+}  // namespace aof
