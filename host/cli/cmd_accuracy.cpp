@@ -41,7 +41,7 @@ void runReference(const ReferenceCommand& command) {
   std::vector<double> ao(points.size());
   parallelFor(points.size(), [&](std::size_t i) {
     ao[i] = occluder.ambientOcclusion(points[i].position, points[i].normal, command.rays,
-                                      command.seed * 0x9E3779B97F4A7C15ull + i);
+                                      receiverSeed(command.seed, i));
   });
   std::string output = std::string(kPointsCsvHeader) + ",ao\n";
   char value[32];
@@ -108,9 +108,9 @@ void runSceneEval(const EvalCommand& command) {
     const glm::dvec3 n = glm::normalize(glm::dvec3(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]));
     const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
     PointEvaluation& e = report.points[k];
-    e.reference = truth.occlusion(p, n, receiver, command.rays, command.seed * 0x9E3779B97F4A7C15ull + i);
+    e.reference = truth.occlusion(p, n, receiver, command.rays, receiverSeed(command.seed, i));
     e.capModel = truth.exactCapModel(p, n, receiver, 4 * command.rays,
-                                     (command.seed * 0x9E3779B97F4A7C15ull + i) ^ 0x5851F42D4C957F2Dull);
+                                     receiverSeed(command.seed, i) ^ 0x5851F42D4C957F2Dull);
     e.field = out.occlusion[i];
   });
   summarise(report);

@@ -35,7 +35,7 @@ EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const F
   report.points.resize(receivers.size());
   parallelFor(receivers.size(), [&](std::size_t i) {
     const ReceiverPoint& r = receivers[i];
-    const std::uint64_t pointSeed = seed * 0x9E3779B97F4A7C15ull + i;  // independent of threading
+    const std::uint64_t pointSeed = receiverSeed(seed, i);
     PointEvaluation& e = report.points[i];
     e.reference = occluder.ambientOcclusion(r.position, r.normal, rays, pointSeed);
     const SolidAngle exact = occluder.solidAngle(r.position, 4 * rays, pointSeed ^ 0x5851F42D4C957F2Dull);
@@ -70,7 +70,7 @@ SimplificationEffect measureSimplificationEffect(const Mesh& full, const Mesh& s
   const RayTracedOccluder fullOccluder(full), simplifiedOccluder(simplified);
   std::vector<double> reference(receivers.size()), approximation(receivers.size());
   parallelFor(receivers.size(), [&](std::size_t i) {
-    const std::uint64_t pointSeed = seed * 0x9E3779B97F4A7C15ull + i;
+    const std::uint64_t pointSeed = receiverSeed(seed, i);
     const glm::dvec3 position(receivers[i].position), normal(receivers[i].normal);
     reference[i] = fullOccluder.ambientOcclusion(position, normal, rays, pointSeed);
     approximation[i] = simplifiedOccluder.ambientOcclusion(position, normal, rays, pointSeed);

@@ -30,6 +30,10 @@ struct EvalReport {
   std::vector<PointEvaluation> points;
 };
 
+// Receiver i's ray seed in a run seeded with `seed`: per receiver, so results do not depend
+// on how receivers are split across threads.
+inline std::uint64_t receiverSeed(std::uint64_t seed, std::size_t i) { return seed * 0x9E3779B97F4A7C15ull + i; }
+
 // Evaluates at `receivers` (mesh coordinates): `rays` for A, 4 x `rays` over the sphere
 // for Omega and Upsilon; deterministic for the same arguments (per-point seeds).
 EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const FieldEvaluator& field,
