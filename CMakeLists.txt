@@ -75,6 +75,7 @@ add_library(aof STATIC
   host/src/mesh_topology.cpp
   host/src/opencl_backend.cpp
   host/src/opencl_device.cpp
+  host/src/occluder_clusters.cpp
   host/src/point_sets.cpp
   host/src/points_csv.cpp
   host/src/primitives.cpp

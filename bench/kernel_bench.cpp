@@ -27,17 +27,6 @@ aof::BakeBackend& backend() {
   return *instance;
 }
 
-// Triangles in the field frame, as the bake hands them to the backend.
-std::vector<double> fieldTriangles(const aof::Mesh& mesh, const aof::FieldFrame& frame) {
-  std::vector<double> triangles;
-  for (const auto& tri : mesh.triangles)
-    for (const std::uint32_t v : tri) {
-      const glm::dvec3 p = frame.toField(mesh.positions[v]);
-      triangles.insert(triangles.end(), {p.x, p.y, p.z});
-    }
-  return triangles;
-}
-
 // 4096 sample points as the default bake places them: random directions, distances from the
 // hull spaced geometrically from 0.02 to r_far.
 std::vector<double> samplePoints(const aof::FieldFrame& frame) {
@@ -59,7 +48,7 @@ void coverageBenchmark(benchmark::State& state, const std::string& meshSource) {
   const aof::Mesh mesh = aof::loadMesh(meshSource);
   const aof::FieldFrame frame = aof::computeFieldFrame(mesh);
   const std::vector<double> points = samplePoints(frame);
-  backend().setOccluder(fieldTriangles(mesh, frame), aof::makeCubeTexelTable(cubeSize), true);
+  backend().setOccluder(aof::fieldOccluder(mesh, frame), aof::makeCubeTexelTable(cubeSize));
   std::vector<double> coverage;
   for (auto _ : state) {
     backend().computeCoverage(points, coverage, true, {});
@@ -89,7 +78,7 @@ void CoverageNearLargeFace(benchmark::State& state) {
   const auto cubeSize = static_cast<std::uint32_t>(state.range(0));
   const aof::Mesh mesh = aof::loadMesh("builtin:box");
   const aof::FieldFrame frame = aof::computeFieldFrame(mesh);
-  backend().setOccluder(fieldTriangles(mesh, frame), aof::makeCubeTexelTable(cubeSize), true);
+  backend().setOccluder(aof::fieldOccluder(mesh, frame), aof::makeCubeTexelTable(cubeSize));
   std::vector<double> points;
   for (int i = 0; i < 4096; ++i) {
     const glm::dvec3 w = glm::normalize(glm::dvec3(1.0, 0.3 * std::sin(i * 0.37), 0.3 * std::cos(i * 0.53)));

@@ -32,12 +32,24 @@ typedef struct {
   float Omega, upsilonX, upsilonY, upsilonZ;
 } AofRowPrefix;
 
-/* An occluder triangle in the field frame, with a bounding sphere (centre, radius) that lets
- * the rasteriser reject sub-texel triangles after one projection instead of three. */
+/* The occluder as the coverage kernel reads it: clusters (meshoptimizer meshlets) of at most
+ * AOF_CLUSTER_MAX_VERTICES vertices and AOF_CLUSTER_MAX_TRIANGLES triangles, each with a
+ * bounding sphere and a normal cone. Cluster triangles are three local vertex indices packed
+ * into one word (a | b << 8 | c << 16). */
+#define AOF_CLUSTER_MAX_VERTICES 64
+#define AOF_CLUSTER_MAX_TRIANGLES 64
+
 typedef struct {
-  float v0x, v0y, v0z, v1x, v1y, v1z, v2x, v2y, v2z;
-  float centreX, centreY, centreZ, radius;
-} AofTriangle;
+  float x, y, z, unused;
+} AofClusterVertex;
+
+typedef struct {
+  float centreX, centreY, centreZ, radius; /* contains the cluster's vertices as rounded */
+  /* Every triangle's unit normal (b - a) x (c - a) lies within asin(sinSpread) of the axis;
+   * sinSpread >= 1: no such cone (normals spread over a hemisphere or more). */
+  float axisX, axisY, axisZ, sinSpread;
+  aof_u32 vertexOffset, vertexCount, triangleOffset, triangleCount;
+} AofCluster;
 
 /* A sample point in the field frame (bounding radii, relative to the centre o). */
 typedef struct {

@@ -35,5 +35,6 @@ __kernel void aofLayoutProbe(__global uint* sizes) {
   sizes[2] = (uint)sizeof(AofCoverage);
   sizes[3] = (uint)sizeof(AofFitTask);
   sizes[4] = (uint)sizeof(AofTexelFit);
-  sizes[5] = (uint)sizeof(AofTriangle);
+  sizes[5] = (uint)sizeof(AofCluster);
+  sizes[6] = (uint)sizeof(AofClusterVertex);
 }

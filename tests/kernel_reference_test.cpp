@@ -25,16 +25,6 @@ BakeSettings smallSettings() {
   return settings;
 }
 
-std::vector<double> fieldFrameTriangles(const Mesh& mesh, const FieldFrame& frame) {
-  std::vector<double> triangles;
-  for (const auto& tri : mesh.triangles)
-    for (auto v : tri) {
-      const glm::dvec3 p = frame.toField(mesh.positions[v]);
-      triangles.insert(triangles.end(), {p.x, p.y, p.z});
-    }
-  return triangles;
-}
-
 class KernelVsReference : public ::testing::TestWithParam<const char*> {};
 
 // Coverage: both compute "the ray through the texel centre hits a triangle"; they may differ
@@ -42,13 +32,13 @@ class KernelVsReference : public ::testing::TestWithParam<const char*> {};
 TEST_P(KernelVsReference, CoverageAgrees) {
   const Mesh mesh = loadMesh(test::sharedMesh(GetParam()));
   const FieldFrame frame = computeFieldFrame(mesh);
-  const auto triangles = fieldFrameTriangles(mesh, frame);
+  const OccluderGeometry occluder = fieldOccluder(mesh, frame);
   const std::uint32_t cubeSize = 16;
   const CubeTexelTable table = makeCubeTexelTable(cubeSize);
   auto opencl = makeOpenClBackend("");
   auto reference = makeReferenceBackend();
-  opencl->setOccluder(triangles, table, isClosedOrientedSurface(mesh));
-  reference->setOccluder(triangles, table, false);
+  opencl->setOccluder(occluder, table);
+  reference->setOccluder(occluder, table);
   std::mt19937 random(7);
   std::normal_distribution<double> gaussian;
   std::vector<double> points;
@@ -82,7 +72,7 @@ TEST_P(KernelVsReference, CoverageAgrees) {
 
   // The Embree peer computes the same quantity (texel-centre rays) in float.
   auto embree = makeEmbreeBackend();
-  embree->setOccluder(triangles, table, false);
+  embree->setOccluder(occluder, table);
   std::vector<double> peer;
   embree->computeCoverage(points, peer, true, {});
   std::size_t peerIdentical = 0;

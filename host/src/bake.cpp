@@ -84,6 +84,23 @@ Neighbourhood footprint(std::uint32_t texel, const BakeSettings& settings, const
 
 }  // namespace
 
+std::vector<double> OccluderGeometry::soup() const {
+  std::vector<double> result;
+  result.reserve(9 * triangles.size());
+  for (const auto& tri : triangles)
+    for (const std::uint32_t v : tri) result.insert(result.end(), {positions[v].x, positions[v].y, positions[v].z});
+  return result;
+}
+
+OccluderGeometry fieldOccluder(const Mesh& mesh, const FieldFrame& frame) {
+  OccluderGeometry occluder;
+  occluder.positions.reserve(mesh.positions.size());
+  for (const glm::dvec3& p : mesh.positions) occluder.positions.push_back(frame.toField(p));
+  occluder.triangles = mesh.triangles;
+  occluder.closedSurface = isClosedOrientedSurface(mesh);
+  return occluder;
+}
+
 void BakeSettings::validate() const {
   auto check = [](bool ok, const char* what, double value, const char* range) {
     if (!ok) fail(ErrorKind::Usage, what, " = ", value, " is outside ", range);
@@ -134,16 +151,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   stats.simplifySeconds = secondsSince(simplifyStart);
   stats.inputTriangles = simplified.inputTriangles;
   stats.simplifyDeviation = simplified.deviation / frame.boundingRadius;
-  std::vector<double> triangles;
-  triangles.reserve(occluder.triangles.size() * 9);
-  for (const auto& tri : occluder.triangles) {
-    for (const std::uint32_t vertex : tri) {
-      const glm::dvec3 p = frame.toField(occluder.positions[vertex]);
-      triangles.insert(triangles.end(), {p.x, p.y, p.z});
-    }
-  }
-  backend.setOccluder(triangles, makeCubeTexelTable(settings.sampling.coverageFaceSize),
-                      isClosedOrientedSurface(occluder));
+  backend.setOccluder(fieldOccluder(occluder, frame), makeCubeTexelTable(settings.sampling.coverageFaceSize));
   stats.triangles = occluder.triangles.size();
 
   // 3. Stored texels: r0 along each texel direction.

@@ -1,27 +1,167 @@
-// A peer for the OpenCL depth cubes (issue 5): the same sample points and the same fit, with
-// Omega and Upsilon from Embree rays through every depth-cube texel centre, what an engineer
-// would write instead of rasterising.
+// The Embree peer for the OpenCL depth cubes (issue 12): the same sample points and the same
+// fit, with Omega and Upsilon from Embree rays through every depth-cube texel centre, written
+// as fast as Embree allows: per sample point, 16-ray packets over 4 x 4 texel tiles of one
+// cube face (one origin, neighbouring directions: coherent), rtcOccluded16 with the coherent
+// context flag, one worker per core. The scene is built for speed (no robust flag, high
+// build quality): this is the strongest CPU ray caster the project knows how to write, the
+// peer every "x faster than Embree" is measured against.
 #include <aof/bake.h>
-#include <aof/ground_truth.h>
+#include <aof/error.h>
 
+#include <embree3/rtcore.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
 #include <memory>
-
-#include "ray_coverage.h"
+#include <thread>
+#include <vector>
 
 namespace aof {
+namespace {
 
-std::unique_ptr<BakeBackend> makeEmbreeBackend() {
-  return std::make_unique<RayCastBackend>("Embree 3 ray casting (CPU)", [](const std::vector<double>& triangles) {
-    Mesh soup;
-    soup.source = "occluder";
-    for (std::size_t i = 0; i < triangles.size() / 3; ++i)
-      soup.positions.push_back({triangles[3 * i], triangles[3 * i + 1], triangles[3 * i + 2]});
-    for (std::uint32_t t = 0; t < triangles.size() / 9; ++t) soup.triangles.push_back({3 * t, 3 * t + 1, 3 * t + 2});
-    std::shared_ptr<const RayTracedOccluder> occluder = std::make_shared<RayTracedOccluder>(soup);
-    return RayCastBackend::Occluded([occluder](const glm::dvec3& origin, const glm::dvec3& direction) {
-      return occluder->occluded(origin, direction);
-    });
-  });
+constexpr int kPacket = 16;  // rays per packet: a 4 x 4 tile of texels
+constexpr int kTileSide = 4;
+
+// One packet's rays: the directions of up to 16 texel centres of a tile and their texels.
+struct RayTile {
+  alignas(64) float dirX[kPacket], dirY[kPacket], dirZ[kPacket];
+  alignas(64) int valid[kPacket];  // -1 for a texel of the tile, 0 past the face's edge
+  std::uint32_t texel[kPacket];
+};
+
+std::vector<RayTile> makeRayTiles(const CubeTexelTable& table) {
+  const std::uint32_t size = table.faceSize;
+  const std::uint32_t tilesPerSide = (size + kTileSide - 1) / kTileSide;
+  std::vector<RayTile> tiles;
+  tiles.reserve(6u * tilesPerSide * tilesPerSide);
+  for (std::uint32_t face = 0; face < 6; ++face)
+    for (std::uint32_t tileRow = 0; tileRow < tilesPerSide; ++tileRow)
+      for (std::uint32_t tileColumn = 0; tileColumn < tilesPerSide; ++tileColumn) {
+        RayTile tile{};
+        for (int k = 0; k < kPacket; ++k) {
+          const std::uint32_t column = tileColumn * kTileSide + k % kTileSide;
+          const std::uint32_t row = tileRow * kTileSide + k / kTileSide;
+          const bool inside = column < size && row < size;
+          const std::uint32_t texel = face * size * size + std::min(row, size - 1) * size + std::min(column, size - 1);
+          tile.valid[k] = inside ? -1 : 0;
+          tile.texel[k] = texel;
+          tile.dirX[k] = static_cast<float>(table.centreDirection[texel].x);
+          tile.dirY[k] = static_cast<float>(table.centreDirection[texel].y);
+          tile.dirZ[k] = static_cast<float>(table.centreDirection[texel].z);
+        }
+        tiles.push_back(tile);
+      }
+  return tiles;
 }
+
+class EmbreePacketBackend final : public BakeBackend {
+ public:
+  EmbreePacketBackend() {
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) fail(ErrorKind::Device, "Embree: cannot create a device (error ", rtcGetDeviceError(nullptr), ")");
+  }
+  ~EmbreePacketBackend() override {
+    if (scene_) rtcReleaseScene(scene_);
+    rtcReleaseDevice(device_);
+  }
+
+  std::string deviceName() const override { return "Embree 3 ray packets (CPU)"; }
+
+  void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) override {
+    if (scene_) rtcReleaseScene(scene_);
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), occluder.positions.size()));
+    for (std::size_t v = 0; v < occluder.positions.size(); ++v)
+      for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(occluder.positions[v][k]);
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), occluder.triangles.size()));
+    for (std::size_t t = 0; t < occluder.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) indices[3 * t + k] = occluder.triangles[t][k];
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene_, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene_);
+    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) fail(ErrorKind::Device, "Embree: scene build failed");
+    table_ = table;
+    tiles_ = makeRayTiles(table);
+  }
+
+  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool,
+                       const std::function<void(std::uint64_t)>& pointsDone) override {
+    const std::size_t count = points.size() / 4;
+    coverage.assign(4 * count, 0.0);
+    // Points are handed out in small chunks: near points cost more than far ones.
+    constexpr std::size_t kChunk = 16;
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);  // Embree wants these on every tracing thread
+      _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      RTCRay16 rays;
+      for (std::size_t begin; (begin = next.fetch_add(kChunk)) < count;) {
+        for (std::size_t i = begin; i < std::min(begin + kChunk, count); ++i) tracePoint(&points[4 * i], context, rays, &coverage[4 * i]);
+      }
+    };
+    const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 64u));
+    std::vector<std::thread> workers;
+    for (unsigned t = 1; t < threads; ++t) workers.emplace_back(worker);
+    worker();
+    for (auto& w : workers) w.join();
+    if (pointsDone) pointsDone(count);
+  }
+
+  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
+    fitTexelsReference(problem, models);
+  }
+
+ private:
+  void tracePoint(const double* point, RTCIntersectContext& context, RTCRay16& rays, double* out) const {
+    const float ox = static_cast<float>(point[0]), oy = static_cast<float>(point[1]), oz = static_cast<float>(point[2]);
+    for (int k = 0; k < kPacket; ++k) {
+      rays.org_x[k] = ox;
+      rays.org_y[k] = oy;
+      rays.org_z[k] = oz;
+      rays.tnear[k] = 0.0f;
+      rays.time[k] = 0.0f;
+      rays.mask[k] = 0xFFFFFFFFu;
+      rays.id[k] = static_cast<unsigned>(k);
+      rays.flags[k] = 0;
+    }
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    for (const RayTile& tile : tiles_) {
+      std::copy(tile.dirX, tile.dirX + kPacket, rays.dir_x);
+      std::copy(tile.dirY, tile.dirY + kPacket, rays.dir_y);
+      std::copy(tile.dirZ, tile.dirZ + kPacket, rays.dir_z);
+      std::fill(rays.tfar, rays.tfar + kPacket, std::numeric_limits<float>::infinity());
+      rtcOccluded16(tile.valid, scene_, &context, &rays);
+      for (int k = 0; k < kPacket; ++k) {
+        if (!(tile.valid[k] && rays.tfar[k] < 0.0f)) continue;  // Embree sets tfar to -inf on a hit
+        const std::uint32_t texel = tile.texel[k];
+        const double solidAngle = table_.solidAngle[texel];
+        sum[0] += solidAngle;
+        for (int c = 0; c < 3; ++c) sum[1 + c] += solidAngle * table_.meanDirection[texel][c];
+      }
+    }
+    std::copy(sum, sum + 4, out);
+  }
+
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  CubeTexelTable table_;
+  std::vector<RayTile> tiles_;
+};
+
+}  // namespace
+
+std::unique_ptr<BakeBackend> makeEmbreeBackend() { return std::make_unique<EmbreePacketBackend>(); }
 
 }  // namespace aof

@@ -18,6 +18,9 @@ struct OpenClRuntime {
   cl::CommandQueue queue;
   cl::Program program;
   std::string deviceName;
+  // The coverage kernel's work layout (kernels/coverage.cl): one work-item per sample point
+  // (CPUs) or one work-group per sample point (GPUs and accelerators).
+  bool pointPerWorkItem = false;
 };
 
 // Finds the device by spec and returns its runtime, building the program on first use.

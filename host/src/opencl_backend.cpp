@@ -1,4 +1,5 @@
 // The bake's OpenCL backend: coverage (kernels/coverage.cl) and fit (kernels/fit.cl).
+#include "occluder_clusters.h"
 #include "opencl.h"
 
 #include <aof/bake.h>
@@ -38,26 +39,6 @@ cl::Buffer upload(cl::Context& context, const std::vector<T>& data) {
                     const_cast<T*>(data.data()));
 }
 
-// The device triangle: float vertices and a bounding sphere that contains them as rounded.
-AofTriangle boundedTriangle(const double* v) {
-  AofTriangle t;
-  float* out = &t.v0x;
-  for (int i = 0; i < 9; ++i) out[i] = static_cast<float>(v[i]);
-  double centre[3];
-  for (int k = 0; k < 3; ++k) centre[k] = (double(out[k]) + out[3 + k] + out[6 + k]) / 3.0;
-  t.centreX = static_cast<float>(centre[0]);
-  t.centreY = static_cast<float>(centre[1]);
-  t.centreZ = static_cast<float>(centre[2]);
-  double radius2 = 0.0;
-  for (int corner = 0; corner < 3; ++corner) {
-    double d2 = 0.0;
-    for (int k = 0; k < 3; ++k) d2 += std::pow(double(out[3 * corner + k]) - double((&t.centreX)[k]), 2);
-    radius2 = std::max(radius2, d2);
-  }
-  t.radius = static_cast<float>(std::sqrt(radius2) * (1.0 + 1e-5) + 1e-7);
-  return t;
-}
-
 // Per depth-cube row (face, row), the running sums over its texels, accumulated in double.
 std::vector<AofRowPrefix> makeRowPrefix(const CubeTexelTable& table) {
   const std::uint32_t size = table.faceSize;
@@ -92,15 +73,16 @@ class OpenClBackend final : public BakeBackend {
 
   std::string deviceName() const override { return runtime_.deviceName; }
 
-  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table, bool closedSurface) override {
-    std::vector<AofTriangle> trianglesF(triangles.size() / 9);
-    for (std::size_t t = 0; t < trianglesF.size(); ++t) trianglesF[t] = boundedTriangle(&triangles[9 * t]);
-    closedSurface_ = closedSurface;
+  void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) override {
+    const OccluderClusters clusters = buildOccluderClusters(occluder);
+    closedSurface_ = occluder.closedSurface;
     const std::vector<AofRowPrefix> rowPrefix = makeRowPrefix(table);
-    triangleCount_ = static_cast<cl_uint>(trianglesF.size());
+    clusterCount_ = static_cast<cl_uint>(clusters.clusters.size());
     coverageFaceSize_ = table.faceSize;
     try {
-      triangles_ = upload(runtime_.context, trianglesF);
+      clusters_ = upload(runtime_.context, clusters.clusters);
+      clusterVertices_ = upload(runtime_.context, clusters.vertices);
+      clusterTriangles_ = upload(runtime_.context, clusters.triangles);
       rowPrefix_ = upload(runtime_.context, rowPrefix);
     } catch (const cl::Error& error) {
       rethrowOpenCl(error, runtime_.deviceName);
@@ -120,21 +102,28 @@ class OpenClBackend final : public BakeBackend {
       cl::Buffer pointBuffer = upload(runtime_.context, pointsF);
       cl::Buffer coverageBuffer(runtime_.context, CL_MEM_WRITE_ONLY,
                                 std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
-      coverageKernel_.setArg(0, triangles_);
-      coverageKernel_.setArg(1, triangleCount_);
-      coverageKernel_.setArg(2, static_cast<cl_uint>(closedSurface_ && outsideHull));
-      coverageKernel_.setArg(3, pointBuffer);
-      coverageKernel_.setArg(4, static_cast<cl_uint>(count));
-      coverageKernel_.setArg(5, rowPrefix_);
-      coverageKernel_.setArg(6, coverageFaceSize_);
-      coverageKernel_.setArg(7, coverageBuffer);
+      coverageKernel_.setArg(0, clusters_);
+      coverageKernel_.setArg(1, clusterCount_);
+      coverageKernel_.setArg(2, clusterVertices_);
+      coverageKernel_.setArg(3, clusterTriangles_);
+      coverageKernel_.setArg(4, static_cast<cl_int>(closedSurface_ && outsideHull ? -1 : 0));
+      coverageKernel_.setArg(5, pointBuffer);
+      coverageKernel_.setArg(6, static_cast<cl_uint>(count));
+      coverageKernel_.setArg(7, rowPrefix_);
+      coverageKernel_.setArg(8, coverageFaceSize_);
+      coverageKernel_.setArg(9, coverageBuffer);
       for (std::size_t offset = 0; offset < count;) {
         const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
         try {
           if (launch > faultInjectionLaunchLimit()) throw cl::Error(CL_OUT_OF_RESOURCES, "injected (tests)");
-          runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
-                                              cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
-                                              cl::NDRange(AOF_LOCAL_SIZE));
+          // Work-item layout: one work-item per point; work-group layout: one group per point.
+          if (runtime_.pointPerWorkItem)
+            runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
+                                                cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
+                                                cl::NDRange(AOF_LOCAL_SIZE));
+          else
+            runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset * AOF_LOCAL_SIZE),
+                                                cl::NDRange(launch * AOF_LOCAL_SIZE), cl::NDRange(AOF_LOCAL_SIZE));
           runtime_.queue.finish();
         } catch (const cl::Error& error) {
           // A launch too large for the device (resources, or a GPU watchdog reported as
@@ -214,8 +203,8 @@ class OpenClBackend final : public BakeBackend {
  private:
   OpenClRuntime& runtime_;
   cl::Kernel coverageKernel_, fitKernel_;
-  cl::Buffer triangles_, rowPrefix_;
-  cl_uint triangleCount_ = 0, coverageFaceSize_ = 0;
+  cl::Buffer clusters_, clusterVertices_, clusterTriangles_, rowPrefix_;
+  cl_uint clusterCount_ = 0, coverageFaceSize_ = 0;
   std::size_t pointsPerLaunch_ = kPointsPerLaunch;
   bool closedSurface_ = false;
 };

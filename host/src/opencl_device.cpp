@@ -105,8 +105,31 @@ FoundDevice findDevice(const std::string& requested) {
   fail(ErrorKind::Device, "no OpenCL device matches '", spec, "' (available: ", available.str(), ")");
 }
 
+// One work-item per sample point on CPUs (PoCL runs work-items one after another: private
+// bits, no atomics), one work-group per point elsewhere. AOF_COVERAGE_LAYOUT=item or group
+// overrides it: the tests run both layouts on the CI's CPU device.
+bool pointPerWorkItem(const DeviceDescription& device) {
+  if (const char* layout = std::getenv("AOF_COVERAGE_LAYOUT"); layout && *layout) {
+    if (std::string(layout) == "item") return true;
+    if (std::string(layout) == "group") return false;
+    fail(ErrorKind::Usage, "AOF_COVERAGE_LAYOUT=", layout, ": expected item or group");
+  }
+  return device.type == "cpu";
+}
+
+// The work-group layout on a CPU device is a test of its logic, not a way to run it: PoCL
+// 3.1 (LLVM 15) miscompiles its barrier regions when optimising (writes to local memory lost
+// when one function is inlined into two barrier regions; reduced to a 30-line kernel, see
+// docs/BENCHMARKS.md), so there it is built without optimisation.
+std::string buildOptions(const DeviceDescription& device, bool pointPerWorkItem) {
+  std::string options = kBuildOptions;
+  if (pointPerWorkItem) options += " -DAOF_POINT_PER_WORK_ITEM";
+  else if (device.type == "cpu") options += " -cl-opt-disable";
+  return options;
+}
+
 void checkLayouts(OpenClRuntime& runtime) {
-  constexpr int kStructs = 6;
+  constexpr int kStructs = 7;
   cl::Buffer sizes(runtime.context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * kStructs);
   cl::Kernel probe(runtime.program, "aofLayoutProbe");
   probe.setArg(0, sizes);
@@ -114,7 +137,8 @@ void checkLayouts(OpenClRuntime& runtime) {
   cl_uint device[kStructs];
   runtime.queue.enqueueReadBuffer(sizes, CL_TRUE, 0, sizeof device, device);
   const cl_uint host[kStructs] = {sizeof(AofRowPrefix), sizeof(AofSamplePoint), sizeof(AofCoverage),
-                                  sizeof(AofFitTask),   sizeof(AofTexelFit),    sizeof(AofTriangle)};
+                                  sizeof(AofFitTask),   sizeof(AofTexelFit),    sizeof(AofCluster),
+                                  sizeof(AofClusterVertex)};
   for (int i = 0; i < kStructs; ++i)
     if (device[i] != host[i])
       fail(ErrorKind::Device, runtime.deviceName, ": struct layout ", i, " is ", device[i], " bytes on the device but ",
@@ -127,7 +151,7 @@ const char* openClBuildOptions() { return kBuildOptions; }
 
 std::string openClDeviceClass(const std::string& spec) {
   const DeviceDescription d = findDevice(spec).description;
-  return d.platform + ": " + d.name + " (" + d.version + ")";
+  return d.platform + ": " + d.name + " (" + d.version + ")" + (pointPerWorkItem(d) ? "" : " [work-group layout]");
 }
 
 const char* openClErrorName(int code) {
@@ -180,6 +204,7 @@ OpenClRuntime& openClRuntime(const std::string& spec) {
   auto runtime = std::make_unique<OpenClRuntime>();
   runtime->device = found.device;
   runtime->deviceName = found.description.platform + ": " + found.description.name;
+  runtime->pointPerWorkItem = pointPerWorkItem(found.description);
   try {
     runtime->context = cl::Context(runtime->device);
     runtime->queue = cl::CommandQueue(runtime->context, runtime->device);
@@ -189,7 +214,7 @@ OpenClRuntime& openClRuntime(const std::string& spec) {
       source += "\n#error injected kernel build failure\n";
     runtime->program = cl::Program(runtime->context, source);
     try {
-      runtime->program.build({runtime->device}, kBuildOptions);
+      runtime->program.build({runtime->device}, buildOptions(found.description, runtime->pointPerWorkItem).c_str());
     } catch (const cl::Error& error) {
       const std::string log = runtime->program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(runtime->device);
       std::istringstream lines(log);

@@ -46,8 +46,8 @@ class RayCastBackend final : public BakeBackend {
 
   std::string deviceName() const override { return name_; }
 
-  void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table, bool) override {
-    occluded_ = factory_(triangles);
+  void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) override {
+    occluded_ = factory_(occluder.soup());
     table_ = table;
   }
 

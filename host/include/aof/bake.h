@@ -3,6 +3,7 @@
 // double-precision reference path.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -14,6 +15,8 @@
 #include <aof/mesh.h>
 
 namespace aof {
+
+struct FieldFrame;
 
 struct BakeSettings {
   std::uint32_t faceSize = 16;  // stored cube map face
@@ -62,13 +65,25 @@ struct TexelModel {
   std::uint32_t flags = 0;
 };
 
+// The occluder as a backend sees it: positions in the field frame (bounding radii), triangles,
+// and whether they form a closed oriented surface (isClosedOrientedSurface).
+struct OccluderGeometry {
+  std::vector<glm::dvec3> positions;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  bool closedSurface = false;
+
+  std::vector<double> soup() const;  // 9 doubles per triangle
+};
+
+// The mesh in the field frame (FieldFrame::toField), with its closedness.
+OccluderGeometry fieldOccluder(const Mesh& mesh, const FieldFrame& frame);
+
 class BakeBackend {
  public:
   virtual ~BakeBackend() = default;
   virtual std::string deviceName() const = 0;
-  // Triangles in the field frame, 9 doubles each; the depth-cube texel table; whether the
-  // triangles form a closed oriented surface (isClosedOrientedSurface).
-  virtual void setOccluder(const std::vector<double>& triangles, const CubeTexelTable& table, bool closedSurface) = 0;
+  // The occluder and the depth-cube texel table every later coverage uses.
+  virtual void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) = 0;
   // points: 4 doubles each (x, y, z, r); writes 4 doubles each (Omega, integral of w dw).
   // outsideHull: every point lies outside the occluder's convex hull, so a backend may use
   // what that implies (one facing of a closed surface covers all).

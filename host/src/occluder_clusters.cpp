@@ -1,0 +1,106 @@
+#include "occluder_clusters.h"
+
+#include <aof/error.h>
+
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace aof {
+namespace {
+
+// Favours clusters whose normals agree (cone culling) over the tightest spheres, as
+// meshoptimizer's documentation suggests for back-face culling.
+constexpr float kConeWeight = 0.25f;
+
+// A sphere around the vertices as floats: the centroid and the largest distance, grown by a
+// relative margin that covers the device's float arithmetic on them.
+void boundingSphere(const std::vector<glm::dvec3>& points, AofCluster& cluster) {
+  glm::dvec3 centre(0.0);
+  for (const glm::dvec3& p : points) centre += p;
+  centre /= static_cast<double>(points.size());
+  const glm::dvec3 centreF(static_cast<float>(centre.x), static_cast<float>(centre.y), static_cast<float>(centre.z));
+  double radius = 0.0;
+  for (const glm::dvec3& p : points) radius = std::max(radius, glm::length(p - centreF));
+  cluster.centreX = static_cast<float>(centreF.x);
+  cluster.centreY = static_cast<float>(centreF.y);
+  cluster.centreZ = static_cast<float>(centreF.z);
+  cluster.radius = static_cast<float>(radius * (1.0 + 1e-5) + 1e-6 * (1.0 + glm::length(centreF)));
+}
+
+// The cone around the unit normals (b - a) x (c - a) of the cluster's non-degenerate
+// triangles: their mean direction and the sine of the widest angle to it, rounded up; 2 when
+// the normals are not within a hemisphere of the mean.
+void normalCone(const std::vector<glm::dvec3>& normals, AofCluster& cluster) {
+  glm::dvec3 sum(0.0);
+  for (const glm::dvec3& n : normals) sum += n;
+  cluster.axisX = cluster.axisY = cluster.axisZ = 0.0f;
+  cluster.sinSpread = 2.0f;
+  if (normals.empty() || !(glm::length(sum) > 0.0)) return;
+  const glm::dvec3 axis = glm::normalize(sum);
+  double cosMin = 1.0;
+  for (const glm::dvec3& n : normals) cosMin = std::min(cosMin, glm::dot(n, axis));
+  if (!(cosMin > 0.05)) return;
+  const double sinSpread = std::sqrt(std::max(0.0, 1.0 - cosMin * cosMin));
+  cluster.axisX = static_cast<float>(axis.x);
+  cluster.axisY = static_cast<float>(axis.y);
+  cluster.axisZ = static_cast<float>(axis.z);
+  cluster.sinSpread = static_cast<float>(std::min(1.0, sinSpread * (1.0 + 1e-4) + 1e-4));
+}
+
+}  // namespace
+
+OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
+  OccluderClusters result;
+  const std::size_t vertexCount = occluder.positions.size();
+  std::vector<float> positions(3 * vertexCount);
+  for (std::size_t v = 0; v < vertexCount; ++v)
+    for (int k = 0; k < 3; ++k) positions[3 * v + k] = static_cast<float>(occluder.positions[v][k]);
+  std::vector<unsigned> indices;
+  indices.reserve(3 * occluder.triangles.size());
+  for (const auto& tri : occluder.triangles) {
+    for (const std::uint32_t v : tri) AOF_CHECK(v < vertexCount);
+    indices.insert(indices.end(), tri.begin(), tri.end());
+  }
+  if (indices.empty()) return result;
+  const std::size_t bound =
+      meshopt_buildMeshletsBound(indices.size(), AOF_CLUSTER_MAX_VERTICES, AOF_CLUSTER_MAX_TRIANGLES);
+  std::vector<meshopt_Meshlet> meshlets(bound);
+  std::vector<unsigned> meshletVertices(bound * AOF_CLUSTER_MAX_VERTICES);
+  std::vector<unsigned char> meshletTriangles(bound * AOF_CLUSTER_MAX_TRIANGLES * 3);
+  meshlets.resize(meshopt_buildMeshlets(meshlets.data(), meshletVertices.data(), meshletTriangles.data(),
+                                        indices.data(), indices.size(), positions.data(), vertexCount,
+                                        3 * sizeof(float), AOF_CLUSTER_MAX_VERTICES, AOF_CLUSTER_MAX_TRIANGLES,
+                                        kConeWeight));
+  std::vector<glm::dvec3> points, normals;
+  for (const meshopt_Meshlet& meshlet : meshlets) {
+    AofCluster cluster{};
+    cluster.vertexOffset = static_cast<aof_u32>(result.vertices.size());
+    cluster.vertexCount = meshlet.vertex_count;
+    cluster.triangleOffset = static_cast<aof_u32>(result.triangles.size());
+    cluster.triangleCount = meshlet.triangle_count;
+    points.clear();
+    normals.clear();
+    for (unsigned k = 0; k < meshlet.vertex_count; ++k) {
+      const unsigned v = meshletVertices[meshlet.vertex_offset + k];
+      const glm::dvec3 p(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+      result.vertices.push_back({positions[3 * v], positions[3 * v + 1], positions[3 * v + 2], 0.0f});
+      points.push_back(p);
+    }
+    for (unsigned t = 0; t < meshlet.triangle_count; ++t) {
+      const unsigned char* corner = &meshletTriangles[meshlet.triangle_offset + 3 * t];
+      result.triangles.push_back(corner[0] | corner[1] << 8 | corner[2] << 16);
+      const glm::dvec3 normal = glm::cross(points[corner[1]] - points[corner[0]], points[corner[2]] - points[corner[0]]);
+      if (glm::length(normal) > 0.0) normals.push_back(glm::normalize(normal));
+    }
+    boundingSphere(points, cluster);
+    normalCone(normals, cluster);
+    result.clusters.push_back(cluster);
+  }
+  return result;
+}
+
+}  // namespace aof
