@@ -79,6 +79,7 @@ add_library(aof STATIC
   host/src/point_sets.cpp
   host/src/points_csv.cpp
   host/src/primitives.cpp
+  host/src/radial_samples.cpp
   host/src/reference_backend.cpp
   host/src/scene.cpp
   host/src/gltf_scene.cpp

@@ -36,14 +36,15 @@ typedef struct {
  * AOF_CLUSTER_MAX_VERTICES vertices and AOF_CLUSTER_MAX_TRIANGLES triangles, each with a
  * bounding sphere and a normal cone. Cluster triangles are three local vertex indices packed
  * into one word (a | b << 8 | c << 16). */
-#define AOF_CLUSTER_MAX_VERTICES 64
-#define AOF_CLUSTER_MAX_TRIANGLES 64
+#define AOF_CLUSTER_MAX_VERTICES 48
+#define AOF_CLUSTER_MAX_TRIANGLES 32
 
 typedef struct {
   float x, y, z, unused;
 } AofClusterVertex;
 
 typedef struct {
+  float lowX, lowY, lowZ, highX, highY, highZ; /* the vertices' bounding box */
   float centreX, centreY, centreZ, radius; /* contains the cluster's vertices as rounded */
   /* Every triangle's unit normal (b - a) x (c - a) lies within asin(sinSpread) of the axis;
    * sinSpread >= 1: no such cone (normals spread over a hemisphere or more). */

@@ -59,6 +59,20 @@ static inline void aofFaceComponents(uint face, float x, float y, float z, float
   }
 }
 
+/* floor and ceil of a small x (|x| < 2^24) from its truncation, exactly: PoCL's floor and
+ * ceil are branchy library code. */
+static inline int aofFloor(float x) {
+  int t = (int)x;
+  return t - (x < (float)t ? 1 : 0);
+}
+static inline int aofCeil(float x) {
+  int t = (int)x;
+  return t + (x > (float)t ? 1 : 0);
+}
+/* min and max without fmin's NaN rules (the operands are never NaN here): one instruction. */
+static inline float aofMin(float a, float b) { return a < b ? a : b; }
+static inline float aofMax(float a, float b) { return a > b ? a : b; }
+
 /* Texel coordinate (texel i's centre at i) of face coordinate u in [-1, 1]. */
 static inline float aofTexelCoord(float u, float halfSize) { return (u + 1.0f) * halfSize - 0.5f; }
 
@@ -81,63 +95,114 @@ static inline void aofEdgesOnFace(const float* n, uint face, uint size, AofEdges
   }
 }
 
-/* Bits [from, to] of a 32-bit word, 0 <= from <= to <= 31. */
-static inline uint aofBitRange(int from, int to) {
-  return (0xffffffffu >> (uint)(31 - to)) & (0xffffffffu << (uint)from);
-}
+/* The coverage bits: one 64-bit row per face row (faces of up to 64 texels), row r = face *
+ * size + j, bit i = column i; AOF_MASK_ROWS rows with padding, so that 8 consecutive rows
+ * can be read and written at once from any row of the cube. The work-item layout keeps
+ * them in private memory as ulong; the work-group layout in local memory as pairs of 32-bit
+ * words (low, high) for atomic_or, which OpenCL 1.2 has for 32 bits only. */
+#define AOF_MASK_ROWS (6 * AOF_MAX_COVERAGE_FACE + 8)
 
 #ifdef AOF_POINT_PER_WORK_ITEM
 #define AOF_MASK_SPACE
-#define AOF_MASK_OR(word, bits) (*(word) |= (bits))
+typedef ulong AofMaskWord;
+static inline ulong8 aofLoadRows8(const ulong* mask, uint row) { return vload8(0, mask + row); }
+static inline ulong aofLoadRow(const ulong* mask, uint row) { return mask[row]; }
+static inline void aofOrRows8(ulong* mask, uint row, ulong8 bits) {
+  vstore8(vload8(0, mask + row) | bits, 0, mask + row);
+}
 #else
 #define AOF_MASK_SPACE __local
-#define AOF_MASK_OR(word, bits) atomic_or((word), (bits))
+typedef uint AofMaskWord;
+static inline ulong aofLoadRow(__local const uint* mask, uint row) {
+  return (ulong)mask[2u * row] | ((ulong)mask[2u * row + 1u] << 32);
+}
+static inline ulong8 aofLoadRows8(__local const uint* mask, uint row) {
+  return (ulong8)(aofLoadRow(mask, row), aofLoadRow(mask, row + 1u), aofLoadRow(mask, row + 2u),
+                  aofLoadRow(mask, row + 3u), aofLoadRow(mask, row + 4u), aofLoadRow(mask, row + 5u),
+                  aofLoadRow(mask, row + 6u), aofLoadRow(mask, row + 7u));
+}
+static inline void aofOrRow(__local uint* mask, uint row, ulong bits) {
+  if ((uint)bits != 0u) atomic_or(mask + 2u * row, (uint)bits);
+  if ((uint)(bits >> 32) != 0u) atomic_or(mask + 2u * row + 1u, (uint)(bits >> 32));
+}
+static inline void aofOrRows8(__local uint* mask, uint row, ulong8 bits) {
+  aofOrRow(mask, row, bits.s0);
+  aofOrRow(mask, row + 1u, bits.s1);
+  aofOrRow(mask, row + 2u, bits.s2);
+  aofOrRow(mask, row + 3u, bits.s3);
+  aofOrRow(mask, row + 4u, bits.s4);
+  aofOrRow(mask, row + 5u, bits.s5);
+  aofOrRow(mask, row + 6u, bits.s6);
+  aofOrRow(mask, row + 7u, bits.s7);
+}
 #endif
 
-/* True when every texel centre of row `row` (a face row's words) in [i0, i1] is covered. */
-static inline bool aofSpanCovered(AOF_MASK_SPACE const uint* row, int i0, int i1) {
-  for (int w = i0 >> 5; w <= (i1 >> 5); ++w) {
-    uint bits = aofBitRange(max(i0, 32 * w) - 32 * w, min(i1, 32 * w + 31) - 32 * w);
-    if ((row[w] & bits) != bits) return false;
+/* Bits [first, last] of a row, 0 <= first <= last <= 63. */
+static inline ulong aofSpanBits(int first, int last) {
+  return (0xffffffffffffffffUL >> (uint)(63 - last)) & (0xffffffffffffffffUL << (uint)first);
+}
+
+/* The same per row, where first <= last; 0 elsewhere. Shift counts are taken modulo 64 in
+ * OpenCL C, so the empty rows' counts are harmless before the final mask. */
+static inline ulong8 aofSpanBits8(int8 first, int8 last) {
+  ulong8 bits = ((ulong8)(0xffffffffffffffffUL) >> convert_ulong8(63 - last)) &
+                ((ulong8)(0xffffffffffffffffUL) << convert_ulong8(first));
+  return bits & as_ulong8(convert_long8(first <= last));
+}
+
+static inline int8 aofFloor8(float8 x) {
+  int8 t = convert_int8(x); /* towards zero */
+  return t + (x < convert_float8(t)); /* a true comparison is -1 */
+}
+static inline int8 aofCeil8(float8 x) {
+  int8 t = convert_int8(x);
+  return t - (x > convert_float8(t));
+}
+
+/* Row j0 + k in lane k. */
+#define AOF_LANES8 ((int8)(0, 1, 2, 3, 4, 5, 6, 7))
+
+/* True when every texel centre of box [i0, i1] x [j0, j1] of `face` is covered. */
+static inline bool aofBoxCovered(AOF_MASK_SPACE const AofMaskWord* mask, uint face, int i0, int i1,
+                                 int j0, int j1, uint size) {
+  ulong bits = aofSpanBits(i0, i1);
+  uint row0 = face * size;
+  for (int j = j0; j <= j1; j += 8) {
+    ulong8 rows = aofLoadRows8(mask, row0 + (uint)j);
+    /* rows past j1 count as covered */
+    long8 covered = ((rows & bits) == (ulong8)(bits)) | convert_long8(AOF_LANES8 > j1 - j);
+    if (!all(covered)) return false;
   }
   return true;
 }
 
-static inline bool aofBoxCovered(AOF_MASK_SPACE const uint* mask, uint face, int i0, int i1,
-                                 int j0, int j1, uint size) {
-  uint wordsPerRow = AOF_COVERAGE_WORDS_PER_ROW(size);
-  for (int j = j0; j <= j1; ++j)
-    if (!aofSpanCovered(mask + (face * size + (uint)j) * wordsPerRow, i0, i1)) return false;
-  return true;
-}
-
-/* Covers, row by row, the texel centres of box [i0, i1] x [j0, j1] of `face` where all three
- * edge functions are >= 0. Each edge bounds the row's span on one side: A > 0 from its
- * crossing t = -(B j + C) / A onwards, A < 0 up to it, A = 0 all or nothing. */
-static void aofRasteriseBox(AOF_MASK_SPACE uint* mask, uint face, const AofEdges* edges, int i0,
+/* Covers, eight rows at a time, the texel centres of box [i0, i1] x [j0, j1] of `face` where
+ * all three edge functions are >= 0. Each edge bounds a row's span on one side: A > 0 from
+ * its crossing t = -(B j + C) / A onwards, A < 0 up to it, A = 0 all or nothing. The lanes
+ * compute exactly what a row at a time would. */
+static void aofRasteriseBox(AOF_MASK_SPACE AofMaskWord* mask, uint face, const AofEdges* edges, int i0,
                             int i1, int j0, int j1, uint size) {
-  uint wordsPerRow = AOF_COVERAGE_WORDS_PER_ROW(size);
   float low = (float)i0 - 1.0f, high = (float)i1 + 1.0f;
-  for (int j = j0; j <= j1; ++j) {
-    float from = low, to = high;
+  /* -1 / A: the same float, negated, for an edge and its negation */
+  float negInverse[3];
+  for (int k = 0; k < 3; ++k) negInverse[k] = edges->A[k] == 0.0f ? 0.0f : -1.0f / edges->A[k];
+  uint row0 = face * size;
+  for (int j = j0; j <= j1; j += 8) {
+    float8 rowIndex = convert_float8((int8)(j) + AOF_LANES8);
+    float8 from = (float8)(low), to = (float8)(high);
     for (int k = 0; k < 3; ++k) {
-      float rowValue = edges->B[k] * (float)j + edges->C[k];
+      float8 rowValue = edges->B[k] * rowIndex + edges->C[k];
+      /* the crossing -(rowValue / A) is the same float for an edge and its negation */
+      float8 t = rowValue * negInverse[k];
       float A = edges->A[k];
-      if (A == 0.0f) {
-        if (rowValue < 0.0f) to = low; /* empty */
-      } else {
-        /* -(rowValue / A) is the same float for an edge and its negation */
-        float t = -(rowValue / A);
-        if (A > 0.0f) from = fmax(from, t);
-        else to = fmin(to, t);
-      }
+      if (A > 0.0f) from = select(from, t, t > from);
+      else if (A < 0.0f) to = select(to, t, t < to);
+      else to = select(to, (float8)(low), rowValue < 0.0f); /* parallel to the rows */
     }
-    int first = max(i0, (int)ceil(fmin(from, high)));
-    int last = min(i1, (int)floor(fmax(to, low)));
-    if (first > last) continue;
-    AOF_MASK_SPACE uint* row = mask + (face * size + (uint)j) * wordsPerRow;
-    for (int w = first >> 5; w <= (last >> 5); ++w)
-      AOF_MASK_OR(row + w, aofBitRange(max(first, 32 * w) - 32 * w, min(last, 32 * w + 31) - 32 * w));
+    int8 first = max((int8)(i0), aofCeil8(select(from, (float8)(high), from > high)));
+    int8 last = min((int8)(i1), aofFloor8(select(to, (float8)(low), to < low)));
+    last = select(last, (int8)(i0 - 1), AOF_LANES8 > j1 - j); /* rows past the box: empty */
+    aofOrRows8(mask, row0 + (uint)j, aofSpanBits8(first, last));
   }
 }
 
@@ -145,10 +210,10 @@ static void aofRasteriseBox(AOF_MASK_SPACE uint* mask, uint face, const AofEdges
 static inline bool aofClampBox(float xMin, float xMax, float yMin, float yMax, uint size,
                                int* i0, int* i1, int* j0, int* j1) {
   float limit = (float)size;
-  *i0 = (int)ceil(fmax(xMin - AOF_BOX_SLACK, -1.0f));
-  *i1 = (int)floor(fmin(xMax + AOF_BOX_SLACK, limit));
-  *j0 = (int)ceil(fmax(yMin - AOF_BOX_SLACK, -1.0f));
-  *j1 = (int)floor(fmin(yMax + AOF_BOX_SLACK, limit));
+  *i0 = aofCeil(aofMax(xMin - AOF_BOX_SLACK, -1.0f));
+  *i1 = aofFloor(aofMin(xMax + AOF_BOX_SLACK, limit));
+  *j0 = aofCeil(aofMax(yMin - AOF_BOX_SLACK, -1.0f));
+  *j1 = aofFloor(aofMin(yMax + AOF_BOX_SLACK, limit));
   *i0 = max(*i0, 0);
   *j0 = max(*j0, 0);
   *i1 = min(*i1, (int)size - 1);
@@ -179,7 +244,7 @@ static inline AofProjected aofProjectVertex(__global const AofClusterVertex* ver
 /* Rasterises triangle (a, b, c) (projected vertices of the current cluster). keepFacing < 0
  * keeps only triangles with det(a, b, c) < 0 (a closed oriented occluder seen from outside its
  * hull: one facing covers all), 0 keeps both. */
-static void aofRasteriseTriangle(AOF_MASK_SPACE uint* mask, const AofProjected* a,
+static void aofRasteriseTriangle(AOF_MASK_SPACE AofMaskWord* mask, const AofProjected* a,
                                  const AofProjected* b, const AofProjected* c, int keepFacing,
                                  uint size) {
   int i0, i1, j0, j1;
@@ -192,8 +257,8 @@ static void aofRasteriseTriangle(AOF_MASK_SPACE uint* mask, const AofProjected* 
                           (b->texelY - a->texelY) * (c->texelX - a->texelX);
       if (!(orientation > 0.0f)) return;
     }
-    if (aofClampBox(fmin(a->texelX, fmin(b->texelX, c->texelX)), fmax(a->texelX, fmax(b->texelX, c->texelX)),
-                    fmin(a->texelY, fmin(b->texelY, c->texelY)), fmax(a->texelY, fmax(b->texelY, c->texelY)),
+    if (aofClampBox(aofMin(a->texelX, aofMin(b->texelX, c->texelX)), aofMax(a->texelX, aofMax(b->texelX, c->texelX)),
+                    aofMin(a->texelY, aofMin(b->texelY, c->texelY)), aofMax(a->texelY, aofMax(b->texelY, c->texelY)),
                     size, &i0, &i1, &j0, &j1))
       return;
     if (aofBoxCovered(mask, a->face, i0, i1, j0, j1, size)) return;
@@ -253,69 +318,93 @@ static void aofRasteriseTriangle(AOF_MASK_SPACE uint* mask, const AofProjected* 
   }
 }
 
-/* True when nothing of cluster `cluster` can change the coverage at p: its bounding sphere
- * projects into one face on a box that holds no texel centre or only covered ones, or (with
- * keepFacing < 0) its normal cone shows that every triangle faces away from p. Conservative. */
-static bool aofClusterSkipped(AOF_MASK_SPACE const uint* mask, __global const AofCluster* cluster,
+/* The texel box on `face` that holds the projection of the axis-aligned box [low, high]
+ * (relative to p); false when the box does not reach the face. In a face's frame the box is
+ * still axis-aligned: its extent along e_u, e_v, e_m comes from signed components of low and
+ * high, and u = cu / cm is extreme at its corners, or unbounded where it crosses cm = 0. */
+static bool aofBoxOnFace(const float* low, const float* high, uint face, uint size, int* i0,
+                         int* i1, int* j0, int* j1) {
+  float cuLow, cvLow, cmLow, cuHigh, cvHigh, cmHigh;
+  aofFaceComponents(face, low[0], low[1], low[2], &cuLow, &cvLow, &cmLow);
+  aofFaceComponents(face, high[0], high[1], high[2], &cuHigh, &cvHigh, &cmHigh);
+  /* a negated component swaps the bounds */
+  float t;
+  if (cuLow > cuHigh) { t = cuLow; cuLow = cuHigh; cuHigh = t; }
+  if (cvLow > cvHigh) { t = cvLow; cvLow = cvHigh; cvHigh = t; }
+  if (cmLow > cmHigh) { t = cmLow; cmLow = cmHigh; cmHigh = t; }
+  if (!(cmHigh > 0.0f)) return false;
+  float uMin, uMax, vMin, vMax;
+  if (cmLow > 0.0f) {
+    uMin = cuLow / (cuLow >= 0.0f ? cmHigh : cmLow);
+    uMax = cuHigh / (cuHigh >= 0.0f ? cmLow : cmHigh);
+    vMin = cvLow / (cvLow >= 0.0f ? cmHigh : cmLow);
+    vMax = cvHigh / (cvHigh >= 0.0f ? cmLow : cmHigh);
+  } else {
+    uMin = cuLow >= 0.0f ? cuLow / cmHigh : -INFINITY;
+    uMax = cuHigh <= 0.0f ? cuHigh / cmHigh : INFINITY;
+    vMin = cvLow >= 0.0f ? cvLow / cmHigh : -INFINITY;
+    vMax = cvHigh <= 0.0f ? cvHigh / cmHigh : INFINITY;
+  }
+  float halfSize = 0.5f * (float)size;
+  /* Slack for the rounding of these divisions against the vertices' own projections. */
+  float slack = 1.0e-5f * halfSize;
+  return !aofClampBox(aofTexelCoord(uMin, halfSize) - slack, aofTexelCoord(uMax, halfSize) + slack,
+                      aofTexelCoord(vMin, halfSize) - slack, aofTexelCoord(vMax, halfSize) + slack, size, i0,
+                      i1, j0, j1);
+}
+
+/* True when nothing of cluster `cluster` can change the coverage at p: on every face its
+ * bounding box projects onto a texel box that holds no texel centre or only covered ones,
+ * or (with keepFacing < 0) its normal cone shows that every triangle faces away from p.
+ * Conservative. */
+static bool aofClusterSkipped(AOF_MASK_SPACE const AofMaskWord* mask, __global const AofCluster* cluster,
                               float px, float py, float pz, int keepFacing, uint size) {
-  float qx = cluster->centreX - px, qy = cluster->centreY - py, qz = cluster->centreZ - pz;
-  float rho = cluster->radius;
-  float distance2 = qx * qx + qy * qy + qz * qz;
-  if (!(distance2 > 1.0001f * rho * rho)) return false; /* p in or at the sphere */
-  float distance = sqrt(distance2);
+  float low[3] = {cluster->lowX - px, cluster->lowY - py, cluster->lowZ - pz};
+  float high[3] = {cluster->highX - px, cluster->highY - py, cluster->highZ - pz};
+  if (low[0] <= 0.0f && high[0] >= 0.0f && low[1] <= 0.0f && high[1] >= 0.0f && low[2] <= 0.0f &&
+      high[2] >= 0.0f)
+    return false; /* p in the box */
   if (keepFacing < 0 && cluster->sinSpread < 1.0f) {
-    /* Every point x of the sphere is within asin(rho / |q|) of q's direction; with every unit
-     * normal within asin(sinSpread) of the axis, (x - p).n > 0 for all when the margin holds. */
+    float qx = cluster->centreX - px, qy = cluster->centreY - py, qz = cluster->centreZ - pz;
+    float rho = cluster->radius;
+    float distance = sqrt(qx * qx + qy * qy + qz * qz);
+    /* Every point x of the sphere has (x - p).axis >= along - rho and |x - p| <= |q| + rho;
+     * with every unit normal n within asin(sinSpread) of the axis, (x - p).n > 0 for all when
+     * the margin holds: every triangle faces away. */
     float along = qx * cluster->axisX + qy * cluster->axisY + qz * cluster->axisZ;
     float sinSpread = cluster->sinSpread;
     if (along > sinSpread * distance + rho * (1.0f + sinSpread) + 1.0e-5f * (distance + rho)) return true;
   }
-  float sinTheta = rho / distance;
-  if (!(sinTheta < 0.5f)) return false;
-  float theta = asin(sinTheta) * 1.0001f + 1.0e-6f;
-  float ax = fabs(qx), ay = fabs(qy), az = fabs(qz);
-  float cosPhi = fmax(ax, fmax(ay, az)) / distance, sinPhi = sqrt(fmax(0.0f, 1.0f - cosPhi * cosPhi));
-  /* The gnomonic projection stretches arc length by at most 1 / cos^2 of the angle to the face
-   * axis: the cap projects within theta / cos^2(phi + theta) of its centre's projection. */
-  float cosBound = cosPhi * cos(theta) - sinPhi * sin(theta);
-  if (!(cosBound > 0.3f)) return false;
-  uint face;
-  float u, v;
-  aofFaceCoords(qx, qy, qz, &face, &u, &v);
-  float reach = theta / (cosBound * cosBound) + 1.0e-5f;
-  if (!(fabs(u) + reach < 1.0f && fabs(v) + reach < 1.0f)) return false;
-  float halfSize = 0.5f * (float)size;
-  float x = aofTexelCoord(u, halfSize), y = aofTexelCoord(v, halfSize), r = reach * halfSize;
-  int i0, i1, j0, j1;
-  if (aofClampBox(x - r, x + r, y - r, y + r, size, &i0, &i1, &j0, &j1)) return true;
-  return aofBoxCovered(mask, face, i0, i1, j0, j1, size);
+  for (uint face = 0u; face < 6u; ++face) {
+    int i0, i1, j0, j1;
+    if (aofBoxOnFace(low, high, face, size, &i0, &i1, &j0, &j1) && !aofBoxCovered(mask, face, i0, i1, j0, j1, size))
+      return false;
+  }
+  return true;
 }
+
+/* Clusters sorted by distance per sample point, up to this many (more: in their order). */
+#define AOF_SORTED_CLUSTERS 256
 
 /* Loads cluster triangle k's corners, packed local vertex indices a | b << 8 | c << 16. */
 #define AOF_CORNER(packed, k) (((packed) >> (8u * (k))) & 0xffu)
 
-#ifdef AOF_POINT_PER_WORK_ITEM
-
-/* The covered texels of one span of row bits, summed through the row's prefix table. */
-static void aofReduceRows(const uint* mask, uint words, uint wordsPerRow, uint size,
-                          __global const AofRowPrefix* rowPrefix, float* sum) {
-  for (uint k = 0u; k < words; ++k) {
-    uint bits = mask[k];
-    uint row = k / wordsPerRow, column0 = 32u * (k - row * wordsPerRow);
-    __global const AofRowPrefix* prefix = rowPrefix + row * (size + 1u) + column0;
-    while (bits != 0u) {
-      uint first = 31u - clz(bits & (0u - bits));
-      uint above = ~bits & (0xffffffffu << first); /* clear bits at or above the span's start */
-      uint end = above == 0u ? 32u : 31u - clz(above & (0u - above));
-      bits = end == 32u ? 0u : bits & (0xffffffffu << end);
-      AofRowPrefix from = prefix[first], to = prefix[end];
-      sum[0] += to.Omega - from.Omega;
-      sum[1] += to.upsilonX - from.upsilonX;
-      sum[2] += to.upsilonY - from.upsilonY;
-      sum[3] += to.upsilonZ - from.upsilonZ;
-    }
+/* Adds the covered texels of one row, span by span, through the row's prefix table. */
+static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix, float* sum) {
+  while (bits != 0UL) {
+    uint first = 63u - (uint)clz(bits & (0UL - bits));
+    ulong above = ~bits & (0xffffffffffffffffUL << first); /* clear bits from the span's start */
+    uint end = above == 0UL ? 64u : 63u - (uint)clz(above & (0UL - above));
+    bits = end == 64u ? 0UL : bits & (0xffffffffffffffffUL << end);
+    AofRowPrefix from = prefix[first], to = prefix[end];
+    sum[0] += to.Omega - from.Omega;
+    sum[1] += to.upsilonX - from.upsilonX;
+    sum[2] += to.upsilonY - from.upsilonY;
+    sum[3] += to.upsilonZ - from.upsilonZ;
   }
 }
+
+#ifdef AOF_POINT_PER_WORK_ITEM
 
 /* keepFacing: -1 keeps triangles with det < 0 only (closed oriented occluder, points outside
  * its hull), 0 keeps all. */
@@ -327,14 +416,32 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, uint cluste
                                 __global AofCoverage* coverage) {
   uint id = (uint)get_global_id(0);
   if (id >= pointCount) return;
-  uint mask[AOF_MAX_COVERAGE_WORDS];
-  uint words = AOF_COVERAGE_WORDS(cubeSize);
-  for (uint k = 0u; k < words; ++k) mask[k] = 0u;
+  ulong mask[AOF_MASK_ROWS];
+  uint rows = 6u * cubeSize;
+  for (uint r = 0u; r < rows + 8u; ++r) mask[r] = 0UL;
   float px = points[id].x, py = points[id].y, pz = points[id].z;
   float halfSize = 0.5f * (float)cubeSize;
   AofProjected projected[AOF_CLUSTER_MAX_VERTICES];
-  for (uint m = 0u; m < clusterCount; ++m) {
+  /* Nearest clusters first: they cover most, and what they cover saturates, so that the
+   * farther clusters are skipped whole (insertion sort of the distances to their spheres). */
+  ushort order[AOF_SORTED_CLUSTERS];
+  float distance[AOF_SORTED_CLUSTERS];
+  uint sorted = clusterCount <= AOF_SORTED_CLUSTERS ? clusterCount : 0u;
+  for (uint m = 0u; m < sorted; ++m) {
     __global const AofCluster* cluster = clusters + m;
+    float dx = cluster->centreX - px, dy = cluster->centreY - py, dz = cluster->centreZ - pz;
+    float d = sqrt(dx * dx + dy * dy + dz * dz) - cluster->radius;
+    uint at = m;
+    while (at > 0u && distance[at - 1u] > d) {
+      distance[at] = distance[at - 1u];
+      order[at] = order[at - 1u];
+      --at;
+    }
+    distance[at] = d;
+    order[at] = (ushort)m;
+  }
+  for (uint m = 0u; m < clusterCount; ++m) {
+    __global const AofCluster* cluster = clusters + (sorted ? (uint)order[m] : m);
     if (aofClusterSkipped(mask, cluster, px, py, pz, keepFacing, cubeSize)) continue;
     uint vertexCount = cluster->vertexCount, triangleCount = cluster->triangleCount;
     __global const AofClusterVertex* clusterVertices = vertices + cluster->vertexOffset;
@@ -349,7 +456,7 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, uint cluste
   }
   /* Reduce span by span, in row order: deterministic for a given device. */
   float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  aofReduceRows(mask, words, AOF_COVERAGE_WORDS_PER_ROW(cubeSize), cubeSize, rowPrefix, sum);
+  for (uint r = 0u; r < rows; ++r) aofReduceRow(mask[r], rowPrefix + r * (cubeSize + 1u), sum);
   AofCoverage result;
   result.Omega = sum[0];
   result.upsilonX = sum[1];
@@ -365,15 +472,15 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
     __global const uint* triangles, int keepFacing, __global const AofSamplePoint* points,
     uint pointCount, __global const AofRowPrefix* rowPrefix, uint cubeSize,
     __global AofCoverage* coverage) {
-  __local uint mask[AOF_MAX_COVERAGE_WORDS];
+  __local uint mask[2 * AOF_MASK_ROWS];
   __local AofProjected projected[AOF_CLUSTER_MAX_VERTICES];
   __local float partial[4 * AOF_LOCAL_SIZE];
   __local int skip;
   /* get_group_id leaves out the launch offset; get_global_id includes it */
   uint id = (uint)get_global_id(0) / AOF_LOCAL_SIZE, lane = (uint)get_local_id(0);
   uint pointIndex = min(id, pointCount - 1u);
-  uint words = AOF_COVERAGE_WORDS(cubeSize);
-  for (uint k = lane; k < words; k += AOF_LOCAL_SIZE) mask[k] = 0u;
+  uint rows = 6u * cubeSize;
+  for (uint k = lane; k < 2u * (rows + 8u); k += AOF_LOCAL_SIZE) mask[k] = 0u;
   float px = points[pointIndex].x, py = points[pointIndex].y, pz = points[pointIndex].z;
   float halfSize = 0.5f * (float)cubeSize;
   barrier(CLK_LOCAL_MEM_FENCE);
@@ -395,25 +502,8 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
   }
   /* Each lane reduces whole rows (every lane the same rows for a given cube size), then a
    * fixed tree adds the lanes' sums: deterministic for a given device. */
-  uint wordsPerRow = AOF_COVERAGE_WORDS_PER_ROW(cubeSize);
   float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  for (uint row = lane; row < 6u * cubeSize; row += AOF_LOCAL_SIZE) {
-    for (uint w = 0u; w < wordsPerRow; ++w) {
-      uint bits = mask[row * wordsPerRow + w];
-      __global const AofRowPrefix* prefix = rowPrefix + row * (cubeSize + 1u) + 32u * w;
-      while (bits != 0u) {
-        uint first = 31u - clz(bits & (0u - bits));
-        uint above = ~bits & (0xffffffffu << first);
-        uint end = above == 0u ? 32u : 31u - clz(above & (0u - above));
-        bits = end == 32u ? 0u : bits & (0xffffffffu << end);
-        AofRowPrefix from = prefix[first], to = prefix[end];
-        sum[0] += to.Omega - from.Omega;
-        sum[1] += to.upsilonX - from.upsilonX;
-        sum[2] += to.upsilonY - from.upsilonY;
-        sum[3] += to.upsilonZ - from.upsilonZ;
-      }
-    }
-  }
+  for (uint r = lane; r < rows; r += AOF_LOCAL_SIZE) aofReduceRow(aofLoadRow(mask, r), rowPrefix + r * (cubeSize + 1u), sum);
   for (int k = 0; k < 4; ++k) partial[4u * lane + (uint)k] = sum[k];
   barrier(CLK_LOCAL_MEM_FENCE);
   for (uint stride = AOF_LOCAL_SIZE / 2u; stride > 0u; stride >>= 1) {

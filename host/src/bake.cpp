@@ -2,6 +2,7 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
 #include <aof/kernel_math.h>
+#include <aof/radial_samples.h>
 #include <aof/simplify.h>
 
 #include <algorithm>
@@ -18,18 +19,6 @@ constexpr double kFourPi = 12.566370614359172;
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-// Radii of a fine texel's samples: from nearestDistance outside the hull to rFar, spaced
-// logarithmically in the distance from the hull (dense near the surface, sparse far away).
-void radialSamples(double r0, const BakeSettings& settings, double* radii) {
-  const std::uint32_t count = settings.sampling.radialSamples;
-  const double nearest = settings.sampling.nearestDistance;
-  const double farthest = std::max(static_cast<double>(settings.rFar) - r0, nearest);
-  for (std::uint32_t k = 0; k < count; ++k) {
-    const double fraction = count > 1 ? static_cast<double>(k) / (count - 1) : 0.0;
-    radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);
-  }
-}
 
 struct Neighbourhood {
   std::vector<std::uint32_t> fine;  // global fine texel indices
@@ -167,7 +156,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   const std::uint32_t radialCount = settings.sampling.radialSamples;
   std::vector<double> fineRadii(static_cast<std::size_t>(fineCount) * radialCount);
   for (std::uint32_t f = 0; f < fineCount; ++f)
-    radialSamples(frame.r0(fine.centreDirection[f]), settings, &fineRadii[static_cast<std::size_t>(f) * radialCount]);
+    radialSampleRadii(frame.r0(fine.centreDirection[f]), settings, &fineRadii[static_cast<std::size_t>(f) * radialCount]);
 
   // 5. Low-pass footprints of the stored texels.
   std::vector<Neighbourhood> footprints(storedCount);

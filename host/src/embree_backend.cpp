@@ -17,34 +17,36 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
 namespace aof {
 namespace {
 
-constexpr int kPacket = 16;  // rays per packet: a 4 x 4 tile of texels
-constexpr int kTileSide = 4;
+constexpr int kMaxPacket = 16;
 
-// One packet's rays: the directions of up to 16 texel centres of a tile and their texels.
+// One packet's rays: the directions of the texel centres of a tile (4 x 4 for 16 rays, 4 x 2
+// for 8) and their texels.
 struct RayTile {
-  alignas(64) float dirX[kPacket], dirY[kPacket], dirZ[kPacket];
-  alignas(64) int valid[kPacket];  // -1 for a texel of the tile, 0 past the face's edge
-  std::uint32_t texel[kPacket];
+  alignas(64) float dirX[kMaxPacket], dirY[kMaxPacket], dirZ[kMaxPacket];
+  alignas(64) int valid[kMaxPacket];  // -1 for a texel of the tile, 0 past the face's edge
+  std::uint32_t texel[kMaxPacket];
 };
 
-std::vector<RayTile> makeRayTiles(const CubeTexelTable& table) {
+std::vector<RayTile> makeRayTiles(const CubeTexelTable& table, int packet) {
   const std::uint32_t size = table.faceSize;
-  const std::uint32_t tilesPerSide = (size + kTileSide - 1) / kTileSide;
+  const std::uint32_t tileWidth = 4, tileHeight = packet / 4;
+  const std::uint32_t tileColumns = (size + tileWidth - 1) / tileWidth, tileRows = (size + tileHeight - 1) / tileHeight;
   std::vector<RayTile> tiles;
-  tiles.reserve(6u * tilesPerSide * tilesPerSide);
+  tiles.reserve(6u * tileColumns * tileRows);
   for (std::uint32_t face = 0; face < 6; ++face)
-    for (std::uint32_t tileRow = 0; tileRow < tilesPerSide; ++tileRow)
-      for (std::uint32_t tileColumn = 0; tileColumn < tilesPerSide; ++tileColumn) {
+    for (std::uint32_t tileRow = 0; tileRow < tileRows; ++tileRow)
+      for (std::uint32_t tileColumn = 0; tileColumn < tileColumns; ++tileColumn) {
         RayTile tile{};
-        for (int k = 0; k < kPacket; ++k) {
-          const std::uint32_t column = tileColumn * kTileSide + k % kTileSide;
-          const std::uint32_t row = tileRow * kTileSide + k / kTileSide;
+        for (int k = 0; k < packet; ++k) {
+          const std::uint32_t column = tileColumn * tileWidth + k % tileWidth;
+          const std::uint32_t row = tileRow * tileHeight + k / tileWidth;
           const bool inside = column < size && row < size;
           const std::uint32_t texel = face * size * size + std::min(row, size - 1) * size + std::min(column, size - 1);
           tile.valid[k] = inside ? -1 : 0;
@@ -60,7 +62,8 @@ std::vector<RayTile> makeRayTiles(const CubeTexelTable& table) {
 
 class EmbreePacketBackend final : public BakeBackend {
  public:
-  EmbreePacketBackend() {
+  explicit EmbreePacketBackend(int packet) : packet_(packet) {
+    if (packet != 8 && packet != 16) fail(ErrorKind::Usage, "Embree packets of ", packet, " rays (8 or 16)");
     device_ = rtcNewDevice(nullptr);
     if (!device_) fail(ErrorKind::Device, "Embree: cannot create a device (error ", rtcGetDeviceError(nullptr), ")");
   }
@@ -69,7 +72,10 @@ class EmbreePacketBackend final : public BakeBackend {
     rtcReleaseDevice(device_);
   }
 
-  std::string deviceName() const override { return "Embree 3 ray packets (CPU)"; }
+  std::string deviceName() const override {
+    return "Embree 3 ray packets of " + std::to_string(packet_) + " (CPU, " +
+           std::to_string(std::thread::hardware_concurrency()) + " threads)";
+  }
 
   void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) override {
     if (scene_) rtcReleaseScene(scene_);
@@ -90,7 +96,7 @@ class EmbreePacketBackend final : public BakeBackend {
     rtcCommitScene(scene_);
     if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) fail(ErrorKind::Device, "Embree: scene build failed");
     table_ = table;
-    tiles_ = makeRayTiles(table);
+    tiles_ = makeRayTiles(table, packet_);
   }
 
   void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool,
@@ -106,9 +112,11 @@ class EmbreePacketBackend final : public BakeBackend {
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      RTCRay16 rays;
       for (std::size_t begin; (begin = next.fetch_add(kChunk)) < count;) {
-        for (std::size_t i = begin; i < std::min(begin + kChunk, count); ++i) tracePoint(&points[4 * i], context, rays, &coverage[4 * i]);
+        for (std::size_t i = begin; i < std::min(begin + kChunk, count); ++i) {
+          if (packet_ == 16) tracePoint<RTCRay16, 16>(&points[4 * i], context, &coverage[4 * i]);
+          else tracePoint<RTCRay8, 8>(&points[4 * i], context, &coverage[4 * i]);
+        }
       }
     };
     const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 64u));
@@ -124,7 +132,16 @@ class EmbreePacketBackend final : public BakeBackend {
   }
 
  private:
-  void tracePoint(const double* point, RTCIntersectContext& context, RTCRay16& rays, double* out) const {
+  static void occluded(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRay16& rays) {
+    rtcOccluded16(valid, scene, &context, &rays);
+  }
+  static void occluded(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRay8& rays) {
+    rtcOccluded8(valid, scene, &context, &rays);
+  }
+
+  template <typename Packet, int kPacket>
+  void tracePoint(const double* point, RTCIntersectContext& context, double* out) const {
+    alignas(64) Packet rays;
     const float ox = static_cast<float>(point[0]), oy = static_cast<float>(point[1]), oz = static_cast<float>(point[2]);
     for (int k = 0; k < kPacket; ++k) {
       rays.org_x[k] = ox;
@@ -142,7 +159,7 @@ class EmbreePacketBackend final : public BakeBackend {
       std::copy(tile.dirY, tile.dirY + kPacket, rays.dir_y);
       std::copy(tile.dirZ, tile.dirZ + kPacket, rays.dir_z);
       std::fill(rays.tfar, rays.tfar + kPacket, std::numeric_limits<float>::infinity());
-      rtcOccluded16(tile.valid, scene_, &context, &rays);
+      occluded(tile.valid, scene_, context, rays);
       for (int k = 0; k < kPacket; ++k) {
         if (!(tile.valid[k] && rays.tfar[k] < 0.0f)) continue;  // Embree sets tfar to -inf on a hit
         const std::uint32_t texel = tile.texel[k];
@@ -154,6 +171,7 @@ class EmbreePacketBackend final : public BakeBackend {
     std::copy(sum, sum + 4, out);
   }
 
+  int packet_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   CubeTexelTable table_;
@@ -162,6 +180,6 @@ class EmbreePacketBackend final : public BakeBackend {
 
 }  // namespace
 
-std::unique_ptr<BakeBackend> makeEmbreeBackend() { return std::make_unique<EmbreePacketBackend>(); }
+std::unique_ptr<BakeBackend> makeEmbreeBackend(int packetRays) { return std::make_unique<EmbreePacketBackend>(packetRays); }
 
 }  // namespace aof

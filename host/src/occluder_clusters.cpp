@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 namespace aof {
@@ -19,6 +20,14 @@ constexpr float kConeWeight = 0.25f;
 // A sphere around the vertices as floats: the centroid and the largest distance, grown by a
 // relative margin that covers the device's float arithmetic on them.
 void boundingSphere(const std::vector<glm::dvec3>& points, AofCluster& cluster) {
+  glm::dvec3 low(INFINITY), high(-INFINITY);
+  for (const glm::dvec3& p : points) low = glm::min(low, p), high = glm::max(high, p);
+  cluster.lowX = static_cast<float>(low.x);  // the points are floats: exact
+  cluster.lowY = static_cast<float>(low.y);
+  cluster.lowZ = static_cast<float>(low.z);
+  cluster.highX = static_cast<float>(high.x);
+  cluster.highY = static_cast<float>(high.y);
+  cluster.highZ = static_cast<float>(high.z);
   glm::dvec3 centre(0.0);
   for (const glm::dvec3& p : points) centre += p;
   centre /= static_cast<double>(points.size());

@@ -95,8 +95,9 @@ class BakeBackend {
 // OpenCL device chosen by `deviceSpec` (see opencl_device.h); throws aof::Error (Device).
 std::unique_ptr<BakeBackend> makeOpenClBackend(const std::string& deviceSpec);
 std::unique_ptr<BakeBackend> makeReferenceBackend();
-// Omega and Upsilon by Embree rays through the depth-cube texel centres, the fit in double.
-std::unique_ptr<BakeBackend> makeEmbreeBackend();
+// Omega and Upsilon by Embree rays through the depth-cube texel centres (coherent packets of
+// 8 or 16 rays over tiles of one face, every core), the fit in double.
+std::unique_ptr<BakeBackend> makeEmbreeBackend(int packetRays = 16);
 
 // By sampler name, as `aof bake --sampler` takes it: "opencl" (on the device `deviceSpec`
 // selects), "embree" or "reference"; any other name is a usage error.
