@@ -1,5 +1,6 @@
-// Coverage of a bake's sample points: the OpenCL kernel on the occluder the bake bakes against
-// the Embree packet peer on the full mesh (and on the same occluder), both in this process,
+// Coverage of a bake's sample points: the OpenCL kernel on the occluder the bake bakes (its
+// levels of detail by distance) against the Embree packet peer on the full mesh (and on the
+// same levels), all in this process,
 // one after the other, with medians of repeated runs (issue 12). The sample points are the
 // bake's own (bakeSamplePoints), at the settings given; the default is the `default` preset.
 //   build/bench/coverage_bench [--reps N] [--depth-cube N] [--face-size N] [--radial-samples N]
@@ -13,6 +14,8 @@
 #include <aof/mesh.h>
 #include <aof/radial_samples.h>
 #include <aof/simplify.h>
+
+#include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -52,14 +55,16 @@ struct Row {
   double setupSeconds;
 };
 
-Row measure(const std::string& name, aof::BakeBackend& backend, const aof::OccluderGeometry& occluder,
-            const aof::CubeTexelTable& table, const std::vector<double>& points, int reps,
-            std::vector<double>& coverage) {
+// Coverage of `points` on `levels` (each point on the level pointLevels says; all on level 0
+// when empty), after a warm-up.
+Row measure(const std::string& name, aof::BakeBackend& backend, const std::vector<aof::OccluderGeometry>& levels,
+            const std::vector<std::uint8_t>& pointLevels, const aof::CubeTexelTable& table,
+            const std::vector<double>& points, int reps, std::vector<double>& coverage) {
   const auto start = Clock::now();
-  backend.setOccluder(occluder, table);
+  backend.setOccluderLevels(levels, table);
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
-  const Timing timing = timeRuns(reps, [&] { backend.computeCoverage(points, coverage, true, {}); });
-  return {name, occluder.triangles.size(), timing, setup};
+  const Timing timing = timeRuns(reps, [&] { backend.computeCoverage(points, pointLevels, coverage, true, {}); });
+  return {name, levels[0].triangles.size(), timing, setup};
 }
 
 std::size_t disagreements(const std::vector<double>& a, const std::vector<double>& b) {
@@ -112,17 +117,25 @@ int main(int argc, char** argv) {
       const aof::FieldFrame frame = aof::computeFieldFrame(mesh);
       const std::vector<double> points = aof::bakeSamplePoints(frame, settings);
       const aof::CubeTexelTable table = aof::makeCubeTexelTable(settings.sampling.coverageFaceSize);
-      const aof::Simplification simplified = aof::simplifyForBake(mesh, settings.sampling, frame.boundingRadius);
-      const aof::OccluderGeometry full = aof::fieldOccluder(mesh, frame), baked = aof::fieldOccluder(simplified.mesh, frame);
+      // The bake's occluder levels and the level each sample point sees, as bakeField does it.
+      const std::vector<aof::OccluderGeometry> levels = aof::bakeOccluderLevels(mesh, frame, settings);
+      std::vector<std::uint8_t> pointLevels;
+      for (std::size_t i = 0; i < points.size(); i += 4) {
+        const glm::dvec3 x(points[i], points[i + 1], points[i + 2]);
+        pointLevels.push_back(aof::levelForDistance(levels, points[i + 3] - frame.r0(glm::normalize(x))));
+      }
+      const std::vector<aof::OccluderGeometry> full = {aof::fieldOccluder(mesh, frame)};
       std::vector<double> kernelCoverage, peerCoverage, fullCoverage, scratch;
       std::vector<Row> rows;
-      rows.push_back(measure("opencl", *opencl, baked, table, points, reps, kernelCoverage));
-      rows.push_back(measure("embree 16-ray packets, full mesh", *embree16, full, table, points, reps, fullCoverage));
-      rows.push_back(measure("embree 8-ray packets, full mesh", *embree8, full, table, points, reps, scratch));
-      rows.push_back(measure("embree 16-ray packets, baked mesh", *embree16, baked, table, points, reps, peerCoverage));
+      rows.push_back(measure("opencl, the bake's levels", *opencl, levels, pointLevels, table, points, reps, kernelCoverage));
+      rows.push_back(measure("embree 16-ray packets, full mesh", *embree16, full, {}, table, points, reps, fullCoverage));
+      rows.push_back(measure("embree 8-ray packets, full mesh", *embree8, full, {}, table, points, reps, scratch));
+      rows.push_back(measure("embree 16-ray, the bake's levels", *embree16, levels, pointLevels, table, points, reps,
+                             peerCoverage));
       if (reference) {
         auto referenceBackend = aof::makeReferenceBackend();
-        rows.push_back(measure("reference (double), baked mesh", *referenceBackend, baked, table, points, 1, scratch));
+        rows.push_back(
+            measure("reference (double), the levels", *referenceBackend, levels, pointLevels, table, points, 1, scratch));
       }
       const double texels = static_cast<double>(points.size() / 4) * aof::cubeTexelCount(table.faceSize);
       const std::string name = path.substr(path.find_last_of('/') + 1);
@@ -131,10 +144,10 @@ int main(int argc, char** argv) {
                     row.triangles, row.coverage.median, row.coverage.low, row.coverage.high, row.setupSeconds,
                     texels / row.coverage.median / 1e6);
       const double strongest = std::min(rows[1].coverage.median, rows[2].coverage.median);
-      std::printf("%-22s %zu sample points; strongest peer on the full mesh / OpenCL: %.2fx (16-ray %.2fx, 8-ray "
-                  "%.2fx); peer on the baked mesh / OpenCL: %.2fx; points where OpenCL and the peer on the baked "
-                  "mesh differ by > 1e-4 sr: %zu\n",
-                  name.c_str(), points.size() / 4, strongest / rows[0].coverage.median,
+      std::printf("%-22s %zu sample points, %zu levels; strongest peer on the full mesh / OpenCL: %.2fx (16-ray "
+                  "%.2fx, 8-ray %.2fx); peer on the same levels / OpenCL: %.2fx; points where OpenCL and the peer "
+                  "on the same levels differ by > 1e-4 sr: %zu\n",
+                  name.c_str(), points.size() / 4, levels.size(), strongest / rows[0].coverage.median,
                   rows[1].coverage.median / rows[0].coverage.median, rows[2].coverage.median / rows[0].coverage.median,
                   rows[3].coverage.median / rows[0].coverage.median, disagreements(kernelCoverage, peerCoverage));
     }

@@ -52,6 +52,12 @@ typedef struct {
   aof_u32 vertexOffset, vertexCount, triangleOffset, triangleCount;
 } AofCluster;
 
+/* One level of detail of the occluder: a range of clusters, and whether that level is a
+ * closed oriented surface (one facing covers all from outside the hull). */
+typedef struct {
+  aof_u32 clusterBegin, clusterCount, closedSurface, unused;
+} AofLevel;
+
 /* A sample point in the field frame (bounding radii, relative to the centre o). */
 typedef struct {
   float x, y, z, r;

@@ -406,16 +406,20 @@ static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix,
 
 #ifdef AOF_POINT_PER_WORK_ITEM
 
-/* keepFacing: -1 keeps triangles with det < 0 only (closed oriented occluder, points outside
- * its hull), 0 keeps all. */
-__kernel void aofRenderCoverage(__global const AofCluster* clusters, uint clusterCount,
-                                __global const AofClusterVertex* vertices,
-                                __global const uint* triangles, int keepFacing,
+/* Point i sees the occluder's level pointLevels[i]; outsideHull: every point lies outside the
+ * convex hull, so a closed oriented level needs only the triangles with det < 0. */
+__kernel void aofRenderCoverage(__global const AofCluster* clusters, __global const AofClusterVertex* vertices,
+                                __global const uint* triangles, __global const AofLevel* levels,
+                                __global const uchar* pointLevels, uint outsideHull,
                                 __global const AofSamplePoint* points, uint pointCount,
                                 __global const AofRowPrefix* rowPrefix, uint cubeSize,
                                 __global AofCoverage* coverage) {
   uint id = (uint)get_global_id(0);
   if (id >= pointCount) return;
+  AofLevel level = levels[pointLevels[id]];
+  clusters += level.clusterBegin;
+  uint clusterCount = level.clusterCount;
+  int keepFacing = outsideHull != 0u && level.closedSurface != 0u ? -1 : 0;
   ulong mask[AOF_MASK_ROWS];
   uint rows = 6u * cubeSize;
   for (uint r = 0u; r < rows + 8u; ++r) mask[r] = 0UL;
@@ -468,10 +472,10 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, uint cluste
 #else /* one work-group per sample point */
 
 __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRenderCoverage(
-    __global const AofCluster* clusters, uint clusterCount, __global const AofClusterVertex* vertices,
-    __global const uint* triangles, int keepFacing, __global const AofSamplePoint* points,
-    uint pointCount, __global const AofRowPrefix* rowPrefix, uint cubeSize,
-    __global AofCoverage* coverage) {
+    __global const AofCluster* clusters, __global const AofClusterVertex* vertices,
+    __global const uint* triangles, __global const AofLevel* levels, __global const uchar* pointLevels,
+    uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
+    __global const AofRowPrefix* rowPrefix, uint cubeSize, __global AofCoverage* coverage) {
   __local uint mask[2 * AOF_MASK_ROWS];
   __local AofProjected projected[AOF_CLUSTER_MAX_VERTICES];
   __local float partial[4 * AOF_LOCAL_SIZE];
@@ -479,6 +483,10 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
   /* get_group_id leaves out the launch offset; get_global_id includes it */
   uint id = (uint)get_global_id(0) / AOF_LOCAL_SIZE, lane = (uint)get_local_id(0);
   uint pointIndex = min(id, pointCount - 1u);
+  AofLevel level = levels[pointLevels[pointIndex]];
+  clusters += level.clusterBegin;
+  uint clusterCount = level.clusterCount;
+  int keepFacing = outsideHull != 0u && level.closedSurface != 0u ? -1 : 0;
   uint rows = 6u * cubeSize;
   for (uint k = lane; k < 2u * (rows + 8u); k += AOF_LOCAL_SIZE) mask[k] = 0u;
   float px = points[pointIndex].x, py = points[pointIndex].y, pz = points[pointIndex].z;

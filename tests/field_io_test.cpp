@@ -36,6 +36,8 @@ Field goldenField() {
   field.bake.filterWidth = 0.5f;
   field.bake.simplifyTriangles = 2000;
   field.bake.simplifier = Simplifier::MeshOptimizer;
+  // The golden files predate levels of detail: their zero at offset 120 reads as off.
+  field.bake.distanceLevels = false;
   for (int i = 0; i < 24; ++i) field.abcr0.push_back((i + 1) * 0.125f - 1.0f);
   for (int i = 0; i < 18; ++i) field.C0.push_back(i * 0.0625f - 0.5f);
   for (int t = 0; t < 6; ++t) field.abcr0[4 * t + 3] = 0.25f * t;  // r0 >= 0
@@ -82,9 +84,37 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
     EXPECT_EQ(decoded.C0, goldenField().C0);
     EXPECT_EQ(decoded.centre, goldenField().centre);
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
+    EXPECT_FALSE(decoded.bake.distanceLevels);
   }
   EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 128u + 42u * 4u + 8u);
   EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 128u + 42u * 2u + 8u);
+}
+
+// The level-of-detail setting is the u32 at offset 120: 1 for on, and nothing else moves.
+TEST(FieldFormat, DistanceLevelsFlagAtOffset120) {
+  Field field = goldenField();
+  field.bake.distanceLevels = true;
+  const auto on = encodeField(field, PayloadFormat::Float32);
+  const auto off = encodeField(goldenField(), PayloadFormat::Float32);
+  ASSERT_EQ(on.size(), off.size());
+  EXPECT_EQ(on[120], 1);
+  EXPECT_EQ(off[120], 0);
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i + 8 < on.size(); ++i) differing += on[i] != off[i];  // before the checksum
+  EXPECT_EQ(differing, 1u);
+  EXPECT_TRUE(decodeField(on, "on.aof").bake.distanceLevels);
+  // Any other value is rejected, with the field named.
+  auto bad = on;
+  bad[120] = 2;
+  const std::uint64_t checksum = XXH3_64bits(bad.data(), bad.size() - 8);
+  std::memcpy(bad.data() + bad.size() - 8, &checksum, 8);
+  try {
+    decodeField(bad, "bad.aof");
+    ADD_FAILURE() << "a level-of-detail setting of 2 was accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("bad.aof: unknown level-of-detail setting 2"), std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {

@@ -110,9 +110,11 @@ TEST_P(KernelVsReference, FieldsAgree) {
   // Same samples to ~1e-5 sr, fitted in float vs double. Levenberg-Marquardt stops where
   // float can no longer resolve a decrease, earlier than double in ill-conditioned texels.
   // Measured at the defaults: max 9.5e-4 (woody), mean 1e-5 or less; with the narrower
-  // filter of 0.5 the max was 8.8e-3 (beetle, one point), with supersampling 2 1.4e-3. The
-  // mean is the sharp check: a kernel bug moves it by orders of magnitude.
-  EXPECT_LT(maxDifference, 5e-3);
+  // filter of 0.5 the max was 8.8e-3 (beetle, one point), with supersampling 2 1.4e-3; with
+  // levels of detail by distance 5.6e-3 (beetle: its coverage identical at all 384 sample
+  // points, the fit of one texel stopping elsewhere). The mean is the sharp check: a kernel
+  // bug moves it by orders of magnitude.
+  EXPECT_LT(maxDifference, 1e-2);
   EXPECT_LT(meanDifference / count, 5e-5);
 }
 

@@ -58,6 +58,12 @@ class BakeOptions {
                     "Decimater for --simplify: meshoptimizer (fast) or openmesh (OpenMesh's Decimater)")
         ->check(CLI::IsMember({"meshoptimizer", "openmesh"}))
         ->capture_default_str();
+    sampling(command
+                 .add_option("--lod", s.sampling.distanceLevels,
+                             "Level of detail by distance: far sample points see the occluder simplified as far "
+                             "as their depth cubes cannot resolve (on or off)")
+                 ->transform(CLI::Transformer(std::map<std::string, std::string>{{"on", "1"}, {"off", "0"}})),
+             &BakeParameters::distanceLevels);
     command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
     command.add_flag("--json", bake.json, "Print the bake's statistics as JSON on stdout");
     command.add_flag("--simplification-error", bake.measureSimplification,

@@ -197,15 +197,23 @@ void runBake(const BakeCommand& command) {
   if (isSceneFile(command.mesh)) return runSceneBake(command);
   if (command.output.empty()) fail(ErrorKind::Usage, "-o,--output is required when baking a mesh");
   command.settings.validate();
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  const auto loadStart = Clock::now();
   const Mesh mesh = loadMesh(command.mesh);
+  const double loadSeconds = since(loadStart);
+  const auto deviceStart = Clock::now();
   auto backend = makeBakeBackend(command.backend, command.device);
+  const double deviceSeconds = since(deviceStart);
   BakeStats stats;
   Field field;
   {
     ProgressDisplay progress("bake " + std::filesystem::path(command.mesh).filename().string());
     field = bakeField(mesh, command.settings, *backend, &stats, std::ref(progress));
   }
+  const auto writeStart = Clock::now();
   writeField(command.output, field, command.fp16 ? PayloadFormat::Float16 : PayloadFormat::Float32);
+  const double writeSeconds = since(writeStart);
   const std::uint64_t fileBytes = std::filesystem::file_size(command.output);
   logInfo(bakeSummary(command.mesh, command.output, stats, fileBytes));
   ErrorStats simplificationError;
@@ -220,6 +228,12 @@ void runBake(const BakeCommand& command) {
   }
   if (command.json) {
     const auto& s = command.settings;
+    nlohmann::json levels = nlohmann::json::array();
+    for (const auto& level : stats.levels)
+      levels.push_back({{"triangles", level.triangles},
+                        {"deviation", level.deviation},
+                        {"minDistance", level.minDistance},
+                        {"samplePoints", level.samplePoints}});
     const nlohmann::json report = {
         {"mesh", command.mesh},
         {"output", command.output},
@@ -233,18 +247,32 @@ void runBake(const BakeCommand& command) {
           {"depthCube", s.sampling.coverageFaceSize},
           {"simplifyTriangles", simplifyTargetJson(s.sampling.simplifyTriangles)},
           {"simplifier", simplifierName(s.sampling.simplifier)},
+          {"distanceLevels", s.sampling.distanceLevels},
           {"fp16", command.fp16},
           {"rFar", s.rFar},
           {"rNear", s.rNear}}},
         {"meshTriangles", mesh.triangles.size()},
         {"bakedTriangles", stats.triangles},
         {"simplifyDeviation", stats.simplifyDeviation},
+        {"distanceLevels", levels},
         {"simplificationError", statsJson(simplificationError)},
         {"samplePoints", stats.samplePoints},
         {"seconds", stats.seconds},
         {"simplifySeconds", stats.simplifySeconds},
         {"coverageSeconds", stats.coverageSeconds},
         {"fitSeconds", stats.fitSeconds},
+        // Every phase of the command: reading the mesh, the device (OpenCL platform, context,
+        // program from PoCL's cache or built), the bake's own phases, writing the field.
+        {"phases",
+         {{"loadMesh", loadSeconds},
+          {"device", deviceSeconds},
+          {"fieldFrame", stats.frameSeconds},
+          {"simplify", stats.simplifySeconds},
+          {"occluder", stats.occluderSeconds},
+          {"tables", stats.tableSeconds},
+          {"coverage", stats.coverageSeconds},
+          {"fit", stats.fitSeconds},
+          {"write", writeSeconds}}},
         {"fileBytes", fileBytes},
         {"peakMemoryBytes", peakMemoryBytes()}};
     std::cout << report.dump(2) << "\n";

@@ -45,7 +45,8 @@ void runInfo(const std::string& fieldPath, bool json) {
         {"depthCubeFaceSize", field.bake.coverageFaceSize},
         {"nearestDistance", field.bake.nearestDistance},
         {"filterWidth", field.bake.filterWidth},
-        {"simplifyTriangles", simplifyTargetJson(field.bake.simplifyTriangles)}}},
+        {"simplifyTriangles", simplifyTargetJson(field.bake.simplifyTriangles)},
+        {"distanceLevels", field.bake.distanceLevels}}},
       {"mesh", {{"triangles", field.meshTriangles}, {"hash", hash}}},
   };
   if (json) {
@@ -62,9 +63,10 @@ void runInfo(const std::string& fieldPath, bool json) {
   std::printf("  radii         r0 %.3f..%.3f, fade from r_near %.3g to r_far %.3g (bounding radii)\n", r0Min, r0Max,
               field.rNear, field.rFar);
   std::printf("  inside hull   A0 %.4f, p %.3g\n", field.A0, field.p);
-  std::printf("  bake          supersampling %u, %u radial samples, depth cube %u, nearest %.3g, filter %.3g\n",
+  std::printf("  bake          supersampling %u, %u radial samples, depth cube %u, nearest %.3g, filter %.3g, "
+              "levels of detail by distance %s\n",
               field.bake.supersampling, field.bake.radialSamples, field.bake.coverageFaceSize,
-              field.bake.nearestDistance, field.bake.filterWidth);
+              field.bake.nearestDistance, field.bake.filterWidth, field.bake.distanceLevels ? "on" : "off");
   std::printf("  mesh          %u triangles, hash %s\n", field.meshTriangles, hash);
 }
 

@@ -73,6 +73,42 @@ Neighbourhood footprint(std::uint32_t texel, const BakeSettings& settings, const
 
 }  // namespace
 
+std::vector<OccluderGeometry> bakeOccluderLevels(const Mesh& mesh, const FieldFrame& frame, const BakeSettings& settings,
+                                                 Simplification* base) {
+  Simplification simplified = simplifyForBake(mesh, settings.sampling, frame.boundingRadius);
+  std::vector<DistanceLevel> levels = distanceLevels(simplified.mesh, simplified.deviation / frame.boundingRadius,
+                                                     settings.sampling, settings.rFar, frame.boundingRadius);
+  std::vector<OccluderGeometry> geometry;
+  for (const DistanceLevel& level : levels) {
+    geometry.push_back(fieldOccluder(level.mesh, frame));
+    geometry.back().deviation = level.deviation;
+    geometry.back().minDistance = level.minDistance;
+  }
+  if (base) *base = std::move(simplified);
+  return geometry;
+}
+
+std::uint8_t levelForDistance(const std::vector<OccluderGeometry>& levels, double hullDistance) {
+  std::uint8_t level = 0;
+  while (level + 1u < levels.size() && levels[level + 1u].minDistance <= hullDistance) ++level;
+  return level;
+}
+
+void BakeBackend::coverAndFit(const std::vector<double>& points, const std::vector<std::uint8_t>& levels,
+                              FitProblem& problem, std::vector<TexelModel>& models, const PointsDone& pointsDone,
+                              double& coverageSeconds, double& fitSeconds) {
+  std::vector<double> coverage;
+  const auto coverageStart = Clock::now();
+  computeCoverage(points, levels, coverage, true, pointsDone);
+  coverageSeconds += secondsSince(coverageStart);
+  problem.points = &points;
+  problem.coverage = &coverage;
+  const auto fitStart = Clock::now();
+  fitTexels(problem, models);
+  fitSeconds += secondsSince(fitStart);
+  problem.coverage = nullptr;
+}
+
 std::vector<double> OccluderGeometry::soup() const {
   std::vector<double> result;
   result.reserve(9 * triangles.size());
@@ -129,18 +165,26 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
 
   // 1. Field frame: centre, bounding radius, convex hull (field units).
   const FieldFrame frame = computeFieldFrame(mesh);
+  stats.frameSeconds = secondsSince(start);
 
-  // 2. The occluder in the field frame, simplified if asked; exact solid angles of the depth
-  //    cube's texels.
+  // 2. The occluder in the field frame, simplified if asked, and its levels of detail by
+  //    distance for the far samples (simplify.h).
   const auto simplifyStart = Clock::now();
-  Simplification simplified = simplifyForBake(mesh, settings.sampling, frame.boundingRadius);
+  Simplification simplified;
+  std::vector<OccluderGeometry> levelGeometry = bakeOccluderLevels(mesh, frame, settings, &simplified);
   const auto occluderHeld = std::make_shared<const Mesh>(std::move(simplified.mesh));
   const Mesh& occluder = *occluderHeld;
   if (occluder.triangles.size() < mesh.triangles.size()) stats.bakedOccluder = occluderHeld;
-  stats.simplifySeconds = secondsSince(simplifyStart);
   stats.inputTriangles = simplified.inputTriangles;
   stats.simplifyDeviation = simplified.deviation / frame.boundingRadius;
-  backend.setOccluder(fieldOccluder(occluder, frame), makeCubeTexelTable(settings.sampling.coverageFaceSize));
+  stats.simplifySeconds = secondsSince(simplifyStart);
+  for (const OccluderGeometry& level : levelGeometry)
+    stats.levels.push_back({level.triangles.size(), level.deviation, level.minDistance, 0});
+  //    The depth cube's texels, exact solid angles.
+  const auto occluderStart = Clock::now();
+  backend.setOccluderLevels(levelGeometry, makeCubeTexelTable(settings.sampling.coverageFaceSize));
+  stats.occluderSeconds = secondsSince(occluderStart);
+  const auto tableStart = Clock::now();
   stats.triangles = occluder.triangles.size();
 
   // 3. Stored texels: r0 along each texel direction.
@@ -155,12 +199,21 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   const std::uint32_t fineCount = cubeTexelCount(fineSize);
   const std::uint32_t radialCount = settings.sampling.radialSamples;
   std::vector<double> fineRadii(static_cast<std::size_t>(fineCount) * radialCount);
-  for (std::uint32_t f = 0; f < fineCount; ++f)
-    radialSampleRadii(frame.r0(fine.centreDirection[f]), settings, &fineRadii[static_cast<std::size_t>(f) * radialCount]);
+  std::vector<std::uint8_t> fineLevels(fineRadii.size(), 0);  // the level each sample sees
+  for (std::uint32_t f = 0; f < fineCount; ++f) {
+    const double hullDistance = frame.r0(fine.centreDirection[f]);
+    radialSampleRadii(hullDistance, settings, &fineRadii[static_cast<std::size_t>(f) * radialCount]);
+    for (std::uint32_t k = 0; k < radialCount; ++k) {
+      const std::size_t i = static_cast<std::size_t>(f) * radialCount + k;
+      fineLevels[i] = levelForDistance(levelGeometry, fineRadii[i] - hullDistance);
+    }
+  }
 
   // 5. Low-pass footprints of the stored texels.
   std::vector<Neighbourhood> footprints(storedCount);
   for (std::uint32_t t = 0; t < storedCount; ++t) footprints[t] = footprint(t, settings, fine, fineSize);
+
+  stats.tableSeconds = secondsSince(tableStart);
 
   // 6. Batches of stored texels, sized so that their fine texels' samples fit the bound.
   std::vector<TexelModel> models(storedCount);
@@ -184,28 +237,22 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
       ++batchEnd;
     }
     std::vector<double> points;
+    std::vector<std::uint8_t> pointLevels;
     points.reserve(fineList.size() * radialCount * 4);
     for (const std::uint32_t f : fineList) {
       for (std::uint32_t k = 0; k < radialCount; ++k) {
-        const double r = fineRadii[static_cast<std::size_t>(f) * radialCount + k];
-        const glm::dvec3 x = r * fine.centreDirection[f];
-        points.insert(points.end(), {x.x, x.y, x.z, r});
+        const std::size_t i = static_cast<std::size_t>(f) * radialCount + k;
+        const glm::dvec3 x = fineRadii[i] * fine.centreDirection[f];
+        points.insert(points.end(), {x.x, x.y, x.z, fineRadii[i]});
+        pointLevels.push_back(fineLevels[i]);
+        ++stats.levels[fineLevels[i]].samplePoints;
       }
     }
-    std::vector<double> coverage;
-    const auto coverageStart = Clock::now();
-    backend.computeCoverage(points, coverage, true, [&](std::uint64_t done) {
-      pointsDone += done;
-      estimatedTotal = std::max(estimatedTotal, pointsDone);
-      if (progress) progress(pointsDone, estimatedTotal);
-    });
-    stats.coverageSeconds += secondsSince(coverageStart);
     stats.samplePoints += points.size() / 4;
 
     FitProblem problem;
     problem.radialCount = radialCount;
     problem.points = &points;
-    problem.coverage = &coverage;
     for (std::uint32_t t = batchBegin; t < batchEnd; ++t) {
       FitProblem::Task task;
       task.neighbourBegin = static_cast<std::uint32_t>(problem.fineIndex.size());
@@ -222,9 +269,14 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
       problem.tasks.push_back(task);
     }
     std::vector<TexelModel> batchModels;
-    const auto fitStart = Clock::now();
-    backend.fitTexels(problem, batchModels);
-    stats.fitSeconds += secondsSince(fitStart);
+    backend.coverAndFit(
+        points, pointLevels, problem, batchModels,
+        [&](std::uint64_t done) {
+          pointsDone += done;
+          estimatedTotal = std::max(estimatedTotal, pointsDone);
+          if (progress) progress(pointsDone, estimatedTotal);
+        },
+        stats.coverageSeconds, stats.fitSeconds);
     AOF_CHECK(batchModels.size() == batchEnd - batchBegin);
     std::copy(batchModels.begin(), batchModels.end(), models.begin() + batchBegin);
     for (const std::uint32_t f : fineList) localIndex[f] = UINT32_MAX;

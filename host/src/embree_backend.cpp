@@ -68,7 +68,7 @@ class EmbreePacketBackend final : public BakeBackend {
     if (!device_) fail(ErrorKind::Device, "Embree: cannot create a device (error ", rtcGetDeviceError(nullptr), ")");
   }
   ~EmbreePacketBackend() override {
-    if (scene_) rtcReleaseScene(scene_);
+    for (RTCScene scene : scenes_) rtcReleaseScene(scene);
     rtcReleaseDevice(device_);
   }
 
@@ -77,30 +77,16 @@ class EmbreePacketBackend final : public BakeBackend {
            std::to_string(std::thread::hardware_concurrency()) + " threads)";
   }
 
-  void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) override {
-    if (scene_) rtcReleaseScene(scene_);
-    scene_ = rtcNewScene(device_);
-    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), occluder.positions.size()));
-    for (std::size_t v = 0; v < occluder.positions.size(); ++v)
-      for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(occluder.positions[v][k]);
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), occluder.triangles.size()));
-    for (std::size_t t = 0; t < occluder.triangles.size(); ++t)
-      for (int k = 0; k < 3; ++k) indices[3 * t + k] = occluder.triangles[t][k];
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(scene_, geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(scene_);
-    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) fail(ErrorKind::Device, "Embree: scene build failed");
+  void setOccluderLevels(const std::vector<OccluderGeometry>& levels, const CubeTexelTable& table) override {
+    for (RTCScene scene : scenes_) rtcReleaseScene(scene);
+    scenes_.clear();
+    for (const OccluderGeometry& level : levels) scenes_.push_back(buildScene(level));
     table_ = table;
     tiles_ = makeRayTiles(table, packet_);
   }
 
-  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool,
-                       const std::function<void(std::uint64_t)>& pointsDone) override {
+  void computeCoverage(const std::vector<double>& points, const std::vector<std::uint8_t>& levels,
+                       std::vector<double>& coverage, bool, const PointsDone& pointsDone) override {
     const std::size_t count = points.size() / 4;
     coverage.assign(4 * count, 0.0);
     // Points are handed out in small chunks: near points cost more than far ones.
@@ -114,8 +100,9 @@ class EmbreePacketBackend final : public BakeBackend {
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
       for (std::size_t begin; (begin = next.fetch_add(kChunk)) < count;) {
         for (std::size_t i = begin; i < std::min(begin + kChunk, count); ++i) {
-          if (packet_ == 16) tracePoint<RTCRay16, 16>(&points[4 * i], context, &coverage[4 * i]);
-          else tracePoint<RTCRay8, 8>(&points[4 * i], context, &coverage[4 * i]);
+          RTCScene scene = scenes_[levels.empty() ? 0 : levels[i]];
+          if (packet_ == 16) tracePoint<RTCRay16, 16>(scene, &points[4 * i], context, &coverage[4 * i]);
+          else tracePoint<RTCRay8, 8>(scene, &points[4 * i], context, &coverage[4 * i]);
         }
       }
     };
@@ -140,7 +127,7 @@ class EmbreePacketBackend final : public BakeBackend {
   }
 
   template <typename Packet, int kPacket>
-  void tracePoint(const double* point, RTCIntersectContext& context, double* out) const {
+  void tracePoint(RTCScene scene, const double* point, RTCIntersectContext& context, double* out) const {
     alignas(64) Packet rays;
     const float ox = static_cast<float>(point[0]), oy = static_cast<float>(point[1]), oz = static_cast<float>(point[2]);
     for (int k = 0; k < kPacket; ++k) {
@@ -159,7 +146,7 @@ class EmbreePacketBackend final : public BakeBackend {
       std::copy(tile.dirY, tile.dirY + kPacket, rays.dir_y);
       std::copy(tile.dirZ, tile.dirZ + kPacket, rays.dir_z);
       std::fill(rays.tfar, rays.tfar + kPacket, std::numeric_limits<float>::infinity());
-      occluded(tile.valid, scene_, context, rays);
+      occluded(tile.valid, scene, context, rays);
       for (int k = 0; k < kPacket; ++k) {
         if (!(tile.valid[k] && rays.tfar[k] < 0.0f)) continue;  // Embree sets tfar to -inf on a hit
         const std::uint32_t texel = tile.texel[k];
@@ -172,8 +159,28 @@ class EmbreePacketBackend final : public BakeBackend {
   }
 
   int packet_;
+  RTCScene buildScene(const OccluderGeometry& occluder) const {
+    RTCScene scene = rtcNewScene(device_);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), occluder.positions.size()));
+    for (std::size_t v = 0; v < occluder.positions.size(); ++v)
+      for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(occluder.positions[v][k]);
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), occluder.triangles.size()));
+    for (std::size_t t = 0; t < occluder.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) indices[3 * t + k] = occluder.triangles[t][k];
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene);
+    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) fail(ErrorKind::Device, "Embree: scene build failed");
+    return scene;
+  }
+
   RTCDevice device_ = nullptr;
-  RTCScene scene_ = nullptr;
+  std::vector<RTCScene> scenes_;  // per level
   CubeTexelTable table_;
   std::vector<RayTile> tiles_;
 };

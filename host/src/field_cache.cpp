@@ -70,6 +70,7 @@ std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::s
   h.value(p.filterWidth);
   h.value(p.simplifyTriangles);
   h.value(static_cast<std::uint32_t>(p.simplifier));
+  h.value(static_cast<std::uint32_t>(p.distanceLevels));
   h.text(sampler);
   h.text(detail::kKernelSource);
   h.text(openClBuildOptions());

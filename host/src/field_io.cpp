@@ -79,6 +79,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   out.put<std::uint64_t>(payloadBytesFor(field.faceSize, format));
   out.put<std::uint32_t>(field.bake.simplifyTriangles);
   out.put<std::uint32_t>(static_cast<std::uint32_t>(field.bake.simplifier));
+  out.put<std::uint32_t>(field.bake.distanceLevels ? 1u : 0u);
   out.data.resize(kFieldHeaderBytes, 0);  // reserved, zero
   auto putValue = [&](float value, const char* what, std::size_t index) {
     if (format == PayloadFormat::Float16) {
@@ -139,6 +140,9 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   if (simplifier > static_cast<std::uint32_t>(Simplifier::MeshOptimizer))
     fail(ErrorKind::Input, name, ": unknown simplifier ", simplifier, " (0 OpenMesh, 1 meshoptimizer)");
   field.bake.simplifier = static_cast<Simplifier>(simplifier);
+  const auto distanceLevels = in.get<std::uint32_t>();  // files from before levels of detail hold 0 here
+  if (distanceLevels > 1) fail(ErrorKind::Input, name, ": unknown level-of-detail setting ", distanceLevels, " (0 or 1)");
+  field.bake.distanceLevels = distanceLevels == 1;
   const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format);
   if (payloadBytes != expectedPayload)
     fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",

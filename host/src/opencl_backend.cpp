@@ -9,6 +9,7 @@
 #include <aof/opencl_device.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -73,73 +74,45 @@ class OpenClBackend final : public BakeBackend {
 
   std::string deviceName() const override { return runtime_.deviceName; }
 
-  void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) override {
-    const OccluderClusters clusters = buildOccluderClusters(occluder);
-    closedSurface_ = occluder.closedSurface;
-    const std::vector<AofRowPrefix> rowPrefix = makeRowPrefix(table);
-    clusterCount_ = static_cast<cl_uint>(clusters.clusters.size());
+  void setOccluderLevels(const std::vector<OccluderGeometry>& levels, const CubeTexelTable& table) override {
+    AOF_CHECK(!levels.empty() && levels.size() <= 255);
+    // Every level's clusters in one set of buffers; a level is a range of clusters.
+    OccluderClusters all;
+    std::vector<AofLevel> levelTable;
+    for (const OccluderGeometry& level : levels) {
+      OccluderClusters clusters = buildOccluderClusters(level);
+      const auto vertexBase = static_cast<aof_u32>(all.vertices.size());
+      const auto triangleBase = static_cast<aof_u32>(all.triangles.size());
+      levelTable.push_back({static_cast<aof_u32>(all.clusters.size()), static_cast<aof_u32>(clusters.clusters.size()),
+                            level.closedSurface ? 1u : 0u, 0u});
+      for (AofCluster cluster : clusters.clusters) {
+        cluster.vertexOffset += vertexBase;
+        cluster.triangleOffset += triangleBase;
+        all.clusters.push_back(cluster);
+      }
+      all.vertices.insert(all.vertices.end(), clusters.vertices.begin(), clusters.vertices.end());
+      all.triangles.insert(all.triangles.end(), clusters.triangles.begin(), clusters.triangles.end());
+    }
+    levelCount_ = levels.size();
     coverageFaceSize_ = table.faceSize;
     try {
-      clusters_ = upload(runtime_.context, clusters.clusters);
-      clusterVertices_ = upload(runtime_.context, clusters.vertices);
-      clusterTriangles_ = upload(runtime_.context, clusters.triangles);
-      rowPrefix_ = upload(runtime_.context, rowPrefix);
+      clusters_ = upload(runtime_.context, all.clusters);
+      clusterVertices_ = upload(runtime_.context, all.vertices);
+      clusterTriangles_ = upload(runtime_.context, all.triangles);
+      levels_ = upload(runtime_.context, levelTable);
+      rowPrefix_ = upload(runtime_.context, makeRowPrefix(table));
     } catch (const cl::Error& error) {
       rethrowOpenCl(error, runtime_.deviceName);
     }
   }
 
-  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool outsideHull,
-                       const std::function<void(std::uint64_t)>& pointsDone) override {
+  void computeCoverage(const std::vector<double>& points, const std::vector<std::uint8_t>& levels,
+                       std::vector<double>& coverage, bool outsideHull, const PointsDone& pointsDone) override {
     const std::size_t count = points.size() / 4;
-    std::vector<AofSamplePoint> pointsF(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      pointsF[i] = {static_cast<float>(points[4 * i]), static_cast<float>(points[4 * i + 1]),
-                    static_cast<float>(points[4 * i + 2]), static_cast<float>(points[4 * i + 3])};
-    }
     std::vector<AofCoverage> result(count);
     try {
-      cl::Buffer pointBuffer = upload(runtime_.context, pointsF);
-      cl::Buffer coverageBuffer(runtime_.context, CL_MEM_WRITE_ONLY,
-                                std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
-      coverageKernel_.setArg(0, clusters_);
-      coverageKernel_.setArg(1, clusterCount_);
-      coverageKernel_.setArg(2, clusterVertices_);
-      coverageKernel_.setArg(3, clusterTriangles_);
-      coverageKernel_.setArg(4, static_cast<cl_int>(closedSurface_ && outsideHull ? -1 : 0));
-      coverageKernel_.setArg(5, pointBuffer);
-      coverageKernel_.setArg(6, static_cast<cl_uint>(count));
-      coverageKernel_.setArg(7, rowPrefix_);
-      coverageKernel_.setArg(8, coverageFaceSize_);
-      coverageKernel_.setArg(9, coverageBuffer);
-      for (std::size_t offset = 0; offset < count;) {
-        const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
-        try {
-          if (launch > faultInjectionLaunchLimit()) throw cl::Error(CL_OUT_OF_RESOURCES, "injected (tests)");
-          // Work-item layout: one work-item per point; work-group layout: one group per point.
-          if (runtime_.pointPerWorkItem)
-            runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
-                                                cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
-                                                cl::NDRange(AOF_LOCAL_SIZE));
-          else
-            runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset * AOF_LOCAL_SIZE),
-                                                cl::NDRange(launch * AOF_LOCAL_SIZE), cl::NDRange(AOF_LOCAL_SIZE));
-          runtime_.queue.finish();
-        } catch (const cl::Error& error) {
-          // A launch too large for the device (resources, or a GPU watchdog reported as
-          // out of resources): retry this part in smaller launches, down to one work-group.
-          const bool resources = error.err() == CL_OUT_OF_RESOURCES || error.err() == CL_OUT_OF_HOST_MEMORY ||
-                                 error.err() == CL_MEM_OBJECT_ALLOCATION_FAILURE;
-          if (!resources || pointsPerLaunch_ <= AOF_LOCAL_SIZE) throw;
-          pointsPerLaunch_ = std::max<std::size_t>(pointsPerLaunch_ / 4, AOF_LOCAL_SIZE);
-          logWarning(runtime_.deviceName + ": " + openClErrorName(error.err()) + " on a launch of " +
-                     std::to_string(launch) + " sample points; retrying in launches of " +
-                     std::to_string(pointsPerLaunch_));
-          continue;
-        }
-        offset += launch;
-        if (pointsDone) pointsDone(launch);
-      }
+      cl::Buffer pointBuffer = uploadPoints(points);
+      cl::Buffer coverageBuffer = runCoverage(pointBuffer, levels, count, outsideHull, pointsDone);
       runtime_.queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, count * sizeof(AofCoverage), result.data());
     } catch (const cl::Error& error) {
       rethrowOpenCl(error, runtime_.deviceName);
@@ -154,6 +127,97 @@ class OpenClBackend final : public BakeBackend {
   }
 
   void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
+    try {
+      const std::vector<float> coverage(problem.coverage->begin(), problem.coverage->end());
+      runFit(problem, uploadPoints(*problem.points), upload(runtime_.context, coverage), models);
+    } catch (const cl::Error& error) {
+      rethrowOpenCl(error, runtime_.deviceName);
+    }
+  }
+
+  // The coverage stays on the device, where the fit reads it (AofCoverage and the fit's four
+  // floats per sample are one layout, as are AofSamplePoint and its points).
+  void coverAndFit(const std::vector<double>& points, const std::vector<std::uint8_t>& levels, FitProblem& problem,
+                   std::vector<TexelModel>& models, const PointsDone& pointsDone, double& coverageSeconds,
+                   double& fitSeconds) override {
+    using Clock = std::chrono::steady_clock;
+    try {
+      const auto coverageStart = Clock::now();
+      cl::Buffer pointBuffer = uploadPoints(points);
+      cl::Buffer coverageBuffer = runCoverage(pointBuffer, levels, points.size() / 4, true, pointsDone);
+      const auto fitStart = Clock::now();
+      coverageSeconds += std::chrono::duration<double>(fitStart - coverageStart).count();
+      problem.points = &points;
+      runFit(problem, pointBuffer, coverageBuffer, models);
+      fitSeconds += std::chrono::duration<double>(Clock::now() - fitStart).count();
+    } catch (const cl::Error& error) {
+      rethrowOpenCl(error, runtime_.deviceName);
+    }
+  }
+
+ private:
+  cl::Buffer uploadPoints(const std::vector<double>& points) {
+    const std::size_t count = points.size() / 4;
+    std::vector<AofSamplePoint> pointsF(count);
+    for (std::size_t i = 0; i < count; ++i)
+      pointsF[i] = {static_cast<float>(points[4 * i]), static_cast<float>(points[4 * i + 1]),
+                    static_cast<float>(points[4 * i + 2]), static_cast<float>(points[4 * i + 3])};
+    return upload(runtime_.context, pointsF);
+  }
+
+  // Runs the coverage kernel over `count` points in launches of at most pointsPerLaunch_;
+  // returns the coverage buffer (AofCoverage per point), complete.
+  cl::Buffer runCoverage(const cl::Buffer& pointBuffer, const std::vector<std::uint8_t>& levels, std::size_t count,
+                         bool outsideHull, const PointsDone& pointsDone) {
+    for (const std::uint8_t level : levels) AOF_CHECK(level < levelCount_);
+    std::vector<std::uint8_t> pointLevels(levels);
+    pointLevels.resize(count, 0);
+    cl::Buffer levelBuffer = upload(runtime_.context, pointLevels);
+    cl::Buffer coverageBuffer(runtime_.context, CL_MEM_READ_WRITE, std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
+    coverageKernel_.setArg(0, clusters_);
+    coverageKernel_.setArg(1, clusterVertices_);
+    coverageKernel_.setArg(2, clusterTriangles_);
+    coverageKernel_.setArg(3, levels_);
+    coverageKernel_.setArg(4, levelBuffer);
+    coverageKernel_.setArg(5, static_cast<cl_uint>(outsideHull ? 1 : 0));
+    coverageKernel_.setArg(6, pointBuffer);
+    coverageKernel_.setArg(7, static_cast<cl_uint>(count));
+    coverageKernel_.setArg(8, rowPrefix_);
+    coverageKernel_.setArg(9, coverageFaceSize_);
+    coverageKernel_.setArg(10, coverageBuffer);
+    for (std::size_t offset = 0; offset < count;) {
+      const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
+      try {
+        if (launch > faultInjectionLaunchLimit()) throw cl::Error(CL_OUT_OF_RESOURCES, "injected (tests)");
+        // Work-item layout: one work-item per point; work-group layout: one group per point.
+        if (runtime_.pointPerWorkItem)
+          runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
+                                              cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
+                                              cl::NDRange(AOF_LOCAL_SIZE));
+        else
+          runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset * AOF_LOCAL_SIZE),
+                                              cl::NDRange(launch * AOF_LOCAL_SIZE), cl::NDRange(AOF_LOCAL_SIZE));
+        runtime_.queue.finish();
+      } catch (const cl::Error& error) {
+        // A launch too large for the device (resources, or a GPU watchdog reported as out of
+        // resources): retry this part in smaller launches, down to one work-group.
+        const bool resources = error.err() == CL_OUT_OF_RESOURCES || error.err() == CL_OUT_OF_HOST_MEMORY ||
+                               error.err() == CL_MEM_OBJECT_ALLOCATION_FAILURE;
+        if (!resources || pointsPerLaunch_ <= AOF_LOCAL_SIZE) throw;
+        pointsPerLaunch_ = std::max<std::size_t>(pointsPerLaunch_ / 4, AOF_LOCAL_SIZE);
+        logWarning(runtime_.deviceName + ": " + openClErrorName(error.err()) + " on a launch of " +
+                   std::to_string(launch) + " sample points; retrying in launches of " +
+                   std::to_string(pointsPerLaunch_));
+        continue;
+      }
+      offset += launch;
+      if (pointsDone) pointsDone(launch);
+    }
+    return coverageBuffer;
+  }
+
+  void runFit(const FitProblem& problem, const cl::Buffer& pointBuffer, const cl::Buffer& coverageBuffer,
+              std::vector<TexelModel>& models) {
     const std::size_t taskCount = problem.tasks.size();
     std::vector<AofFitTask> tasks(taskCount);
     for (std::size_t i = 0; i < taskCount; ++i) {
@@ -161,31 +225,22 @@ class OpenClBackend final : public BakeBackend {
       tasks[i] = {t.neighbourBegin, t.neighbourEnd, static_cast<float>(t.rMin), static_cast<float>(t.rMax)};
     }
     const std::vector<float> weights(problem.fineWeight.begin(), problem.fineWeight.end());
-    const std::vector<float> points(problem.points->begin(), problem.points->end());
-    const std::vector<float> coverage(problem.coverage->begin(), problem.coverage->end());
     std::vector<AofTexelFit> fits(taskCount);
-    try {
-      cl::Buffer taskBuffer = upload(runtime_.context, tasks);
-      cl::Buffer indexBuffer = upload(runtime_.context, problem.fineIndex);
-      cl::Buffer weightBuffer = upload(runtime_.context, weights);
-      cl::Buffer pointBuffer = upload(runtime_.context, points);
-      cl::Buffer coverageBuffer = upload(runtime_.context, coverage);
-      cl::Buffer fitBuffer(runtime_.context, CL_MEM_WRITE_ONLY,
-                           std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
-      fitKernel_.setArg(0, taskBuffer);
-      fitKernel_.setArg(1, static_cast<cl_uint>(taskCount));
-      fitKernel_.setArg(2, indexBuffer);
-      fitKernel_.setArg(3, weightBuffer);
-      fitKernel_.setArg(4, static_cast<cl_uint>(problem.radialCount));
-      fitKernel_.setArg(5, pointBuffer);
-      fitKernel_.setArg(6, coverageBuffer);
-      fitKernel_.setArg(7, fitBuffer);
-      runtime_.queue.enqueueNDRangeKernel(fitKernel_, cl::NullRange, cl::NDRange(roundUp(taskCount, AOF_LOCAL_SIZE)),
-                                          cl::NDRange(AOF_LOCAL_SIZE));
-      runtime_.queue.enqueueReadBuffer(fitBuffer, CL_TRUE, 0, taskCount * sizeof(AofTexelFit), fits.data());
-    } catch (const cl::Error& error) {
-      rethrowOpenCl(error, runtime_.deviceName);
-    }
+    cl::Buffer taskBuffer = upload(runtime_.context, tasks);
+    cl::Buffer indexBuffer = upload(runtime_.context, problem.fineIndex);
+    cl::Buffer weightBuffer = upload(runtime_.context, weights);
+    cl::Buffer fitBuffer(runtime_.context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
+    fitKernel_.setArg(0, taskBuffer);
+    fitKernel_.setArg(1, static_cast<cl_uint>(taskCount));
+    fitKernel_.setArg(2, indexBuffer);
+    fitKernel_.setArg(3, weightBuffer);
+    fitKernel_.setArg(4, static_cast<cl_uint>(problem.radialCount));
+    fitKernel_.setArg(5, pointBuffer);
+    fitKernel_.setArg(6, coverageBuffer);
+    fitKernel_.setArg(7, fitBuffer);
+    runtime_.queue.enqueueNDRangeKernel(fitKernel_, cl::NullRange, cl::NDRange(roundUp(taskCount, AOF_LOCAL_SIZE)),
+                                        cl::NDRange(AOF_LOCAL_SIZE));
+    runtime_.queue.enqueueReadBuffer(fitBuffer, CL_TRUE, 0, taskCount * sizeof(AofTexelFit), fits.data());
     models.resize(taskCount);
     for (std::size_t i = 0; i < taskCount; ++i) {
       const auto& f = fits[i];
@@ -200,13 +255,12 @@ class OpenClBackend final : public BakeBackend {
     }
   }
 
- private:
   OpenClRuntime& runtime_;
   cl::Kernel coverageKernel_, fitKernel_;
-  cl::Buffer clusters_, clusterVertices_, clusterTriangles_, rowPrefix_;
-  cl_uint clusterCount_ = 0, coverageFaceSize_ = 0;
+  cl::Buffer clusters_, clusterVertices_, clusterTriangles_, levels_, rowPrefix_;
+  std::size_t levelCount_ = 0;
+  cl_uint coverageFaceSize_ = 0;
   std::size_t pointsPerLaunch_ = kPointsPerLaunch;
-  bool closedSurface_ = false;
 };
 
 }  // namespace

@@ -129,7 +129,7 @@ std::string buildOptions(const DeviceDescription& device, bool pointPerWorkItem)
 }
 
 void checkLayouts(OpenClRuntime& runtime) {
-  constexpr int kStructs = 7;
+  constexpr int kStructs = 8;
   cl::Buffer sizes(runtime.context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * kStructs);
   cl::Kernel probe(runtime.program, "aofLayoutProbe");
   probe.setArg(0, sizes);
@@ -138,7 +138,7 @@ void checkLayouts(OpenClRuntime& runtime) {
   runtime.queue.enqueueReadBuffer(sizes, CL_TRUE, 0, sizeof device, device);
   const cl_uint host[kStructs] = {sizeof(AofRowPrefix), sizeof(AofSamplePoint), sizeof(AofCoverage),
                                   sizeof(AofFitTask),   sizeof(AofTexelFit),    sizeof(AofCluster),
-                                  sizeof(AofClusterVertex)};
+                                  sizeof(AofClusterVertex), sizeof(AofLevel)};
   for (int i = 0; i < kStructs; ++i)
     if (device[i] != host[i])
       fail(ErrorKind::Device, runtime.deviceName, ": struct layout ", i, " is ", device[i], " bytes on the device but ",

@@ -15,7 +15,7 @@
 namespace aof {
 
 // points: 4 per sample (x, y, z, r); coverage: 4 per sample (Omega, integral of w dw).
-// occluded(origin, direction) says whether the ray hits the occluder.
+// occluded(point index, origin, direction) says whether the ray hits the occluder.
 template <typename Occluded>
 void rayCastCoverage(const std::vector<double>& points, const CubeTexelTable& table, Occluded occluded,
                      std::vector<double>& coverage) {
@@ -25,7 +25,7 @@ void rayCastCoverage(const std::vector<double>& points, const CubeTexelTable& ta
     const glm::dvec3 origin(points[4 * i], points[4 * i + 1], points[4 * i + 2]);
     double sum[4] = {0, 0, 0, 0};
     for (std::size_t t = 0; t < table.solidAngle.size(); ++t) {
-      if (!occluded(origin, table.centreDirection[t])) continue;
+      if (!occluded(i, origin, table.centreDirection[t])) continue;
       sum[0] += table.solidAngle[t];
       for (int k = 0; k < 3; ++k) sum[1 + k] += table.solidAngle[t] * table.meanDirection[t][k];
     }
@@ -46,14 +46,17 @@ class RayCastBackend final : public BakeBackend {
 
   std::string deviceName() const override { return name_; }
 
-  void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) override {
-    occluded_ = factory_(occluder.soup());
+  void setOccluderLevels(const std::vector<OccluderGeometry>& levels, const CubeTexelTable& table) override {
+    casters_.clear();
+    for (const OccluderGeometry& level : levels) casters_.push_back(factory_(level.soup()));
     table_ = table;
   }
 
-  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool,
-                       const std::function<void(std::uint64_t)>& pointsDone) override {
-    rayCastCoverage(points, table_, occluded_, coverage);
+  void computeCoverage(const std::vector<double>& points, const std::vector<std::uint8_t>& levels,
+                       std::vector<double>& coverage, bool, const PointsDone& pointsDone) override {
+    rayCastCoverage(points, table_, [&](std::size_t point, const glm::dvec3& origin, const glm::dvec3& direction) {
+      return casters_[levels.empty() ? 0 : levels[point]](origin, direction);
+    }, coverage);
     if (pointsDone) pointsDone(points.size() / 4);
   }
 
@@ -64,7 +67,7 @@ class RayCastBackend final : public BakeBackend {
  private:
   std::string name_;
   CasterFactory factory_;
-  Occluded occluded_;
+  std::vector<Occluded> casters_;  // per level
   CubeTexelTable table_;
 };
 

@@ -101,8 +101,8 @@ class Reader {
 };
 
 BakeSettings readBakeSettings(const Reader& r) {
-  r.onlyKeys({"preset", "faceSize", "supersampling", "radialSamples", "depthCube", "simplify", "filterWidth", "rFar",
-              "rNear"});
+  r.onlyKeys({"preset", "faceSize", "supersampling", "radialSamples", "depthCube", "simplify", "lod", "filterWidth",
+              "rFar", "rNear"});
   BakeSettings s;
   if (r.has("preset")) {
     const std::string name = r.text("preset");
@@ -121,6 +121,10 @@ BakeSettings readBakeSettings(const Reader& r) {
   } else {
     s.sampling.simplifyTriangles =
         static_cast<std::uint32_t>(r.number("simplify", s.sampling.simplifyTriangles, 0, 1e9));
+  }
+  if (r.has("lod")) {
+    if (!r.node()["lod"].is_boolean()) r.error("lod", "expected true or false");
+    s.sampling.distanceLevels = r.node()["lod"].get<bool>();
   }
   s.sampling.filterWidth = static_cast<float>(r.number("filterWidth", s.sampling.filterWidth, 0, 4));
   s.rFar = static_cast<float>(r.number("rFar", s.rFar, 1.5, 1000));

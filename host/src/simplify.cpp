@@ -248,9 +248,44 @@ Mesh simplifyMesh(const Mesh& mesh, std::size_t targetTriangles, Simplifier simp
   return simplifyMesh(mesh, targetTriangles, 0.0, simplifier).mesh;
 }
 
+double resolvableDeviationAt(double distance, std::uint32_t coverageFaceSize) {
+  return std::sqrt(2.0 * distance + distance * distance) / coverageFaceSize;
+}
+
+double distanceResolving(double deviation, std::uint32_t coverageFaceSize) {
+  const double silhouette = deviation * coverageFaceSize;  // sqrt(2 h + h^2) at that distance
+  return std::sqrt(1.0 + silhouette * silhouette) - 1.0;
+}
+
 double resolvableDeviation(const BakeParameters& sampling) {
-  const double h = sampling.nearestDistance;
-  return std::sqrt(2.0 * h + h * h) / sampling.coverageFaceSize;
+  return resolvableDeviationAt(sampling.nearestDistance, sampling.coverageFaceSize);
+}
+
+std::vector<DistanceLevel> distanceLevels(Mesh base, double baseDeviation, const BakeParameters& sampling, float rFar,
+                                          double boundingRadius) {
+  std::vector<DistanceLevel> levels(1);
+  levels[0].mesh = std::move(base);
+  levels[0].deviation = baseDeviation;
+  if (!sampling.distanceLevels) return levels;
+  const std::uint32_t cube = sampling.coverageFaceSize, radial = sampling.radialSamples;
+  // The hull distances of the radial samples (radialSampleRadii), at their smallest: with r0
+  // at most one bounding radius, sample k is at least this far out.
+  const double nearest = sampling.nearestDistance, farthest = std::max(static_cast<double>(rFar) - 1.0, 1.0 * nearest);
+  for (std::uint32_t k = 1; k < radial; ++k) {
+    const double distance = nearest * std::pow(farthest / nearest, static_cast<double>(k) / (radial - 1));
+    const double bound = kLevelTexelFraction * resolvableDeviationAt(distance, cube);
+    const DistanceLevel& previous = levels.back();
+    if (bound < 1.25 * previous.deviation || previous.mesh.triangles.size() <= kMinLevelTriangles) continue;
+    const Simplification coarser =
+        simplifyMesh(levels[0].mesh, 0, (bound - baseDeviation) * boundingRadius, Simplifier::MeshOptimizer);
+    if (4 * coarser.mesh.triangles.size() > 3 * previous.mesh.triangles.size()) continue;
+    DistanceLevel level;
+    level.mesh = coarser.mesh;
+    level.deviation = baseDeviation + coarser.deviation / boundingRadius;
+    level.minDistance = distanceResolving(level.deviation / kLevelTexelFraction, cube);
+    levels.push_back(std::move(level));
+  }
+  return levels;
 }
 
 Simplification simplifyForBake(const Mesh& mesh, const BakeParameters& sampling, double boundingRadius) {

@@ -38,7 +38,18 @@ struct BakeStats {
   double simplifyDeviation = 0.0;  // Simplification::deviation, bounding radii
   std::shared_ptr<const Mesh> bakedOccluder;  // the simplified mesh baked; null when not simplified
   std::uint32_t emptyTexels = 0, fallbackTexels = 0, clampedTexels = 0;
-  double seconds = 0.0, simplifySeconds = 0.0, coverageSeconds = 0.0, fitSeconds = 0.0;
+  // The levels of detail by distance (level 0: the occluder baked) and the points each served.
+  struct Level {
+    std::uint64_t triangles = 0;
+    double deviation = 0.0, minDistance = 0.0;  // bounding radii
+    std::uint64_t samplePoints = 0;
+  };
+  std::vector<Level> levels;
+  // Wall time of the bake and of its phases: the field frame (hull, centre), simplification,
+  // handing the occluder to the backend, the texel tables, footprints and radii, coverage and
+  // the fit (their sum is at most `seconds`).
+  double seconds = 0.0, frameSeconds = 0.0, simplifySeconds = 0.0, occluderSeconds = 0.0, tableSeconds = 0.0,
+         coverageSeconds = 0.0, fitSeconds = 0.0;
 };
 
 // Called with (sample points done, total sample points).
@@ -71,6 +82,8 @@ struct OccluderGeometry {
   std::vector<glm::dvec3> positions;
   std::vector<std::array<std::uint32_t, 3>> triangles;
   bool closedSurface = false;
+  double deviation = 0.0;    // bounding radii: how far it is from the input mesh (0: it is the input)
+  double minDistance = 0.0;  // bounding radii from the hull: the nearest sample points it serves
 
   std::vector<double> soup() const;  // 9 doubles per triangle
 };
@@ -78,18 +91,49 @@ struct OccluderGeometry {
 // The mesh in the field frame (FieldFrame::toField), with its closedness.
 OccluderGeometry fieldOccluder(const Mesh& mesh, const FieldFrame& frame);
 
+// What a bake samples, level by level, in the field frame: level 0 what simplifyForBake
+// makes of the mesh (returned in `base` too, when given), then its levels of detail by
+// distance (distanceLevels in simplify.h).
+struct Simplification;
+std::vector<OccluderGeometry> bakeOccluderLevels(const Mesh& mesh, const FieldFrame& frame, const BakeSettings& settings,
+                                                 Simplification* base = nullptr);
+
+// The level a sample point `hullDistance` bounding radii outside the hull sees: the
+// coarsest whose minDistance is at most that.
+std::uint8_t levelForDistance(const std::vector<OccluderGeometry>& levels, double hullDistance);
+
+// Called with the number of sample points just finished.
+using PointsDone = std::function<void(std::uint64_t)>;
+
 class BakeBackend {
  public:
   virtual ~BakeBackend() = default;
   virtual std::string deviceName() const = 0;
-  // The occluder and the depth-cube texel table every later coverage uses.
-  virtual void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) = 0;
-  // points: 4 doubles each (x, y, z, r); writes 4 doubles each (Omega, integral of w dw).
-  // outsideHull: every point lies outside the occluder's convex hull, so a backend may use
-  // what that implies (one facing of a closed surface covers all).
-  virtual void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool outsideHull,
-                               const std::function<void(std::uint64_t)>& pointsDone) = 0;
+  // The occluder and the depth-cube texel table every later coverage uses: levels of detail,
+  // level 0 the occluder itself, later ones coarser versions for far sample points.
+  virtual void setOccluderLevels(const std::vector<OccluderGeometry>& levels, const CubeTexelTable& table) = 0;
+  void setOccluder(const OccluderGeometry& occluder, const CubeTexelTable& table) {
+    setOccluderLevels({occluder}, table);
+  }
+  // points: 4 doubles each (x, y, z, r); levels: the occluder level each point sees (empty:
+  // level 0 for all); writes 4 doubles each (Omega, integral of w dw). outsideHull: every
+  // point lies outside the occluder's convex hull, so a backend may use what that implies
+  // (one facing of a closed surface covers all).
+  virtual void computeCoverage(const std::vector<double>& points, const std::vector<std::uint8_t>& levels,
+                               std::vector<double>& coverage, bool outsideHull, const PointsDone& pointsDone) = 0;
+  void computeCoverage(const std::vector<double>& points, std::vector<double>& coverage, bool outsideHull,
+                       const PointsDone& pointsDone) {
+    computeCoverage(points, {}, coverage, outsideHull, pointsDone);
+  }
   virtual void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) = 0;
+
+  // One batch of the bake: coverage at the points outside the hull, then the fit of
+  // `problem` on those points and that coverage (problem.points is set, problem.coverage is
+  // filled here). This default goes through the host; a device backend overrides it to keep
+  // the coverage where it computed it. Adds the seconds each took to the two counters.
+  virtual void coverAndFit(const std::vector<double>& points, const std::vector<std::uint8_t>& levels,
+                           FitProblem& problem, std::vector<TexelModel>& models, const PointsDone& pointsDone,
+                           double& coverageSeconds, double& fitSeconds);
 };
 
 // OpenCL device chosen by `deviceSpec` (see opencl_device.h); throws aof::Error (Device).

@@ -25,6 +25,9 @@ struct BakeParameters {
   float filterWidth = 0.65f;            // Gaussian sigma of the low-pass filter, in stored texels
   std::uint32_t simplifyTriangles = 1000;  // occluder decimated to at most this many triangles (0: not)
   Simplifier simplifier = Simplifier::MeshOptimizer;  // which decimater, when simplifyTriangles > 0
+  // Level of detail by distance: sample points far from the occluder see coarser versions
+  // of it, simplified only as far as their depth cubes cannot resolve (docs/BAKE.md).
+  bool distanceLevels = true;
 };
 
 struct Field {

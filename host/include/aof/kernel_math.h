@@ -40,6 +40,7 @@ typedef double aof_real;
 
 static_assert(sizeof(AofCluster) == 72, "AofCluster layout");
 static_assert(sizeof(AofClusterVertex) == 16, "AofClusterVertex layout");
+static_assert(sizeof(AofLevel) == 16, "AofLevel layout");
 static_assert(sizeof(AofRowPrefix) == 16, "AofRowPrefix layout");
 static_assert(sizeof(AofSamplePoint) == 16, "AofSamplePoint layout");
 static_assert(sizeof(AofCoverage) == 16, "AofCoverage layout");

@@ -36,6 +36,34 @@ Simplification simplifyMesh(const Mesh& mesh, std::size_t targetTriangles, doubl
 // sqrt(2 h R + h^2) away; R is one bounding radius, h = nearestDistance.
 double resolvableDeviation(const BakeParameters& sampling);
 
+// The same bound for a sample point `distance` bounding radii outside the hull.
+double resolvableDeviationAt(double distance, std::uint32_t coverageFaceSize);
+
+// The hull distance from which resolvableDeviationAt is at least `deviation` (bounding radii).
+double distanceResolving(double deviation, std::uint32_t coverageFaceSize);
+
+// Level of detail by distance (issue 12): a sample point h bounding radii outside the hull
+// sees a depth-cube texel h-fold wider on the occluder, so far samples may see a coarser
+// occluder. Level 0 is `base` (what simplifyForBake made, its deviation from the input mesh
+// in bounding radii); each later one, made for the distance of one radial sample, is `base`
+// simplified further, as far as its deviation from the input mesh (the base's plus its own
+// from the base's vertices) stays below what the depth cube resolves there; `minDistance`
+// is where that starts. A level that would save less than a quarter of the previous one's
+// triangles is not made, nor any after one of kMinLevelTriangles or fewer.
+struct DistanceLevel {
+  Mesh mesh;
+  double deviation = 0.0;    // bounding radii, from the input mesh
+  double minDistance = 0.0;  // bounding radii from the hull
+};
+constexpr std::size_t kMinLevelTriangles = 48;
+// A level deviates by at most this fraction of resolvableDeviationAt its nearest samples:
+// a quarter texel. Half a texel (what --simplify auto allows the nearest samples) raised the
+// field's error on the ground under spot and the teapot by 8%; a quarter left every shared
+// mesh's error within 1% (bench/lod_effect.sh, docs/BAKE.md).
+constexpr double kLevelTexelFraction = 0.5;
+std::vector<DistanceLevel> distanceLevels(Mesh base, double baseDeviation, const BakeParameters& sampling, float rFar,
+                                          double boundingRadius);
+
 // What bakeField bakes: the settings' simplification (a triangle target, or with
 // kSimplifyToResolution the resolvable deviation) of a mesh whose bounding radius is given.
 Simplification simplifyForBake(const Mesh& mesh, const BakeParameters& sampling, double boundingRadius);
