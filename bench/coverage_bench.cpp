@@ -4,7 +4,7 @@
 // one after the other, with medians of repeated runs (issue 12). The sample points are the
 // bake's own (bakeSamplePoints), at the settings given; the default is the `default` preset.
 //   build/bench/coverage_bench [--reps N] [--depth-cube N] [--face-size N] [--radial-samples N]
-//                              [--simplify N] [--reference] MESH...
+//                              [--simplify N] [--reference] [--kernel-only] MESH...
 // Prints one line per mesh and sampler, and the ratios, and checks that the kernel and the
 // peer agree on the same occluder (points whose Omega differs by more than 1e-4 sr).
 #include <aof/bake.h>
@@ -78,7 +78,7 @@ std::size_t disagreements(const std::vector<double>& a, const std::vector<double
 int main(int argc, char** argv) {
   aof::BakeSettings settings;
   int reps = 7;
-  bool reference = false;
+  bool reference = false, kernelOnly = false;
   std::vector<std::string> meshes;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -95,11 +95,12 @@ int main(int argc, char** argv) {
     else if (arg == "--radial-samples") settings.sampling.radialSamples = value();
     else if (arg == "--simplify") settings.sampling.simplifyTriangles = value();
     else if (arg == "--reference") reference = true;
+    else if (arg == "--kernel-only") kernelOnly = true;
     else meshes.push_back(arg);
   }
   if (meshes.empty()) {
     std::fprintf(stderr, "usage: coverage_bench [--reps N] [--depth-cube N] [--face-size N] [--radial-samples N] "
-                         "[--simplify N] [--reference] MESH...\n");
+                         "[--simplify N] [--reference] [--kernel-only] MESH...\n");
     return 1;
   }
   try {
@@ -128,6 +129,11 @@ int main(int argc, char** argv) {
       std::vector<double> kernelCoverage, peerCoverage, fullCoverage, scratch;
       std::vector<Row> rows;
       rows.push_back(measure("opencl, the bake's levels", *opencl, levels, pointLevels, table, points, reps, kernelCoverage));
+      const std::string name = path.substr(path.find_last_of('/') + 1);
+      if (kernelOnly) {  // for profiling the kernel alone
+        std::printf("%-22s opencl %.4f s median, %.4f min\n", name.c_str(), rows[0].coverage.median, rows[0].coverage.low);
+        continue;
+      }
       rows.push_back(measure("embree 16-ray packets, full mesh", *embree16, full, {}, table, points, reps, fullCoverage));
       rows.push_back(measure("embree 8-ray packets, full mesh", *embree8, full, {}, table, points, reps, scratch));
       rows.push_back(measure("embree 16-ray, the bake's levels", *embree16, levels, pointLevels, table, points, reps,
@@ -138,7 +144,6 @@ int main(int argc, char** argv) {
             measure("reference (double), the levels", *referenceBackend, levels, pointLevels, table, points, 1, scratch));
       }
       const double texels = static_cast<double>(points.size() / 4) * aof::cubeTexelCount(table.faceSize);
-      const std::string name = path.substr(path.find_last_of('/') + 1);
       for (const Row& row : rows)
         std::printf("%-22s %-34s %9zu %10.4f %10.4f %10.4f %9.4f %10.1f\n", name.c_str(), row.sampler.c_str(),
                     row.triangles, row.coverage.median, row.coverage.low, row.coverage.high, row.setupSeconds,

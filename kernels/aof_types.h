@@ -33,15 +33,12 @@ typedef struct {
 } AofRowPrefix;
 
 /* The occluder as the coverage kernel reads it: clusters (meshoptimizer meshlets) of at most
- * AOF_CLUSTER_MAX_VERTICES vertices and AOF_CLUSTER_MAX_TRIANGLES triangles, each with a
- * bounding sphere and a normal cone. Cluster triangles are three local vertex indices packed
- * into one word (a | b << 8 | c << 16). */
+ * AOF_CLUSTER_MAX_TRIANGLES triangles, each with a bounding box, a bounding sphere and a
+ * normal cone. A cluster's triangles are corner soups in blocks of AOF_SOUP_BLOCK
+ * (kernels/coverage.cl), padded to whole blocks, from float index soupOffset on. */
 #define AOF_CLUSTER_MAX_VERTICES 48
 #define AOF_CLUSTER_MAX_TRIANGLES 32
-
-typedef struct {
-  float x, y, z, unused;
-} AofClusterVertex;
+#define AOF_SOUP_BLOCK 16
 
 typedef struct {
   float lowX, lowY, lowZ, highX, highY, highZ; /* the vertices' bounding box */
@@ -49,7 +46,7 @@ typedef struct {
   /* Every triangle's unit normal (b - a) x (c - a) lies within asin(sinSpread) of the axis;
    * sinSpread >= 1: no such cone (normals spread over a hemisphere or more). */
   float axisX, axisY, axisZ, sinSpread;
-  aof_u32 vertexOffset, vertexCount, triangleOffset, triangleCount;
+  aof_u32 soupOffset, triangleCount;
 } AofCluster;
 
 /* One level of detail of the occluder: a range of clusters, and whether that level is a
@@ -57,6 +54,18 @@ typedef struct {
 typedef struct {
   aof_u32 clusterBegin, clusterCount, closedSurface, unused;
 } AofLevel;
+
+/* The counters of a coverage statistics build (AOF_COVERAGE_STATS), per level of detail. */
+#define AOF_STAT_POINTS 0
+#define AOF_STAT_CLUSTERS 1         /* clusters tested */
+#define AOF_STAT_CLUSTERS_KEPT 2    /* ... and not skipped */
+#define AOF_STAT_TRIANGLES 3        /* triangles of the kept clusters, filtered */
+#define AOF_STAT_SPANNING 4         /* candidates spanning faces */
+#define AOF_STAT_COVERED 5          /* one-face candidates whose box was covered already */
+#define AOF_STAT_RASTERISED 6       /* one-face candidates rasterised */
+#define AOF_STAT_ROWS 7             /* ... their box rows */
+#define AOF_STAT_COUNT 10
+#define AOF_STAT_LEVELS 16
 
 /* A sample point in the field frame (bounding radii, relative to the centre o). */
 typedef struct {

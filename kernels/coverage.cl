@@ -2,9 +2,9 @@
  *
  * At each sample point p every triangle of the occluder is rasterised into a small cube map
  * around p: a texel is covered when the ray through its centre hits a triangle. Visibility is
- * binary, so the cube keeps coverage bits only (no depth), one bit per texel, rows of a face
- * in whole 32-bit words; the covered texels are then reduced to Omega and the solid-angle
- * weighted sum of their directions.
+ * binary, so the cube keeps coverage bits only (no depth), one 64-bit row per face row; the
+ * covered texels are then reduced to Omega and the solid-angle weighted sum of their
+ * directions, and the result stays on the device for the fit (fit.cl).
  *
  * The rasteriser is built for throughput (issue 12):
  *  - Edge functions need no projection and no clipping. With a, b, c the corners relative to
@@ -13,17 +13,21 @@
  *    cube face d = e_m + u e_u + v e_v, so each edge function is linear in the face's texel
  *    coordinates, with coefficients that are signed components of the edge's normal.
  *  - Each texel row of a face is covered in one span, bounded by each edge's crossing of the
- *    row, and set with two word operations (Masked Occlusion Culling's per-scanline masks,
- *    Hasselgren et al. 2016, exact where a look-up table of quantised edges would round).
+ *    row, eight rows at a time (Masked Occlusion Culling's per-scanline masks, Hasselgren et
+ *    al. 2016, exact where a look-up table of quantised edges would round).
  *  - Shared edges are watertight: without contraction to fma, b x a is bitwise -(a x b) and
  *    every later step is symmetric under negation, so a texel centre on an edge shared by two
  *    triangles is covered by at least one of them.
- *  - Triangles come in clusters (meshoptimizer meshlets of at most 64 vertices and 64
- *    triangles). A cluster is skipped when its bounding sphere's projection holds no texel
- *    centre, or only texel centres already covered (coverage saturates: Masked Occlusion
- *    Culling's early out), or, for a closed oriented occluder seen from outside its hull,
- *    when its normal cone shows every triangle faces away. Vertices are projected once per
- *    cluster and point, not once per triangle corner.
+ *  - Triangles come in clusters (meshoptimizer meshlets) with a bounding box, sphere and
+ *    normal cone. A cluster is skipped when its box projects, on every face, onto texels
+ *    already covered or onto no texel centre (coverage saturates: Masked Occlusion Culling's
+ *    early out), or, for a closed oriented occluder seen from outside its hull, when its
+ *    normal cone shows every triangle faces away. Clusters are taken nearest first, so that
+ *    what the near ones cover saturates early.
+ *  - On CPUs the triangles of a cluster are filtered sixteen at a time in vector registers:
+ *    each corner's face and texel coordinates, the facing, the texel box and whether it holds
+ *    a texel centre. Corners are projected per triangle, in SIMD, rather than once per vertex
+ *    and gathered: the triangles are stored as corner soups in blocks of 16 for that.
  *  - A triangle whose corners project onto one face is bounded by their texel box; a box
  *    holding no texel centre, or only covered ones, costs a few comparisons. Triangles
  *    spanning faces are bounded per face by their corners in front of the face plane and the
@@ -33,10 +37,19 @@
  *  - AOF_POINT_PER_WORK_ITEM (CPUs): one work-item per sample point, the cube's bits in
  *    private memory, no barriers and no atomics;
  *  - otherwise (GPUs): one work-group per sample point, AOF_LOCAL_SIZE lanes share the
- *    cube's bits in local memory; lane k projects cluster vertex k and rasterises cluster
- *    triangle k (clusters have at most AOF_LOCAL_SIZE of each), and the lanes reduce the
- *    bits together. */
+ *    cube's bits in local memory; lane k rasterises triangle k of each cluster (clusters have
+ *    at most AOF_LOCAL_SIZE triangles), and the lanes reduce the bits together. */
 #include "aof_device.h"
+
+/* AOF_COVERAGE_STATS (a profiling build, AOF_COVERAGE_STATS=1 in the environment): counts of
+ * what the work-item layout did, per level of detail, in `statistics`. */
+#ifdef AOF_COVERAGE_STATS
+#define AOF_COUNT(what) atomic_inc(statistics + AOF_STAT_COUNT * pointLevels[id] + (what))
+#define AOF_COUNT_MORE(what, count) atomic_add(statistics + AOF_STAT_COUNT * pointLevels[id] + (what), (count))
+#else
+#define AOF_COUNT(what)
+#define AOF_COUNT_MORE(what, count)
+#endif
 
 /* Watertightness needs b x a == -(a x b) bit for bit: no implicit a * b + c contraction. */
 #pragma OPENCL FP_CONTRACT OFF
@@ -76,23 +89,34 @@ static inline float aofMax(float a, float b) { return a > b ? a : b; }
 /* Texel coordinate (texel i's centre at i) of face coordinate u in [-1, 1]. */
 static inline float aofTexelCoord(float u, float halfSize) { return (u + 1.0f) * halfSize - 0.5f; }
 
-/* A triangle's edge functions on one face, in texel coordinates: E_k(i, j) = A_k i + B_k j +
- * C_k >= 0 for the texel centres the triangle covers. */
+/* A triangle's three edge normals s (a x b), s (b x c), s (c x a), component by component:
+ * x holds the three normals' x components, and so on. */
 typedef struct {
-  float A[3], B[3], C[3];
+  float3 x, y, z;
+} AofEdgeNormals;
+
+/* Its edge functions on one face, in texel coordinates, edge k in component k:
+ * E_k(i, j) = A_k i + B_k j + C_k >= 0 for the texel centres the triangle covers. */
+typedef struct {
+  float3 A, B, C;
 } AofEdges;
 
-/* n: the three edge normals s (a x b), s (b x c), s (c x a), 3 floats each. */
-static inline void aofEdgesOnFace(const float* n, uint face, uint size, AofEdges* edges) {
-  float halfSize = 0.5f * (float)size, halfSizeLess = 0.5f * (float)(size - 1u);
-  for (int k = 0; k < 3; ++k) {
-    float nu, nv, nm;
-    aofFaceComponents(face, n[3 * k], n[3 * k + 1], n[3 * k + 2], &nu, &nv, &nm);
-    /* E = n.(e_m + u e_u + v e_v) with u = (2 i + 1) / size - 1, times size / 2 */
-    edges->A[k] = nu;
-    edges->B[k] = nv;
-    edges->C[k] = halfSize * nm - halfSizeLess * (nu + nv);
+static inline AofEdges aofEdgesOnFace(const AofEdgeNormals* n, uint face, uint size) {
+  float3 nu, nv, nm;
+  switch (face) { /* aofFaceComponents, for the three normals at once */
+    case 0u: nu = -n->z; nv = -n->y; nm = n->x; break;
+    case 1u: nu = n->z; nv = -n->y; nm = -n->x; break;
+    case 2u: nu = n->x; nv = n->z; nm = n->y; break;
+    case 3u: nu = n->x; nv = -n->z; nm = -n->y; break;
+    case 4u: nu = n->x; nv = -n->y; nm = n->z; break;
+    default: nu = -n->x; nv = -n->y; nm = -n->z; break;
   }
+  /* E = n.(e_m + u e_u + v e_v) with u = (2 i + 1) / size - 1, times size / 2 */
+  AofEdges edges;
+  edges.A = nu;
+  edges.B = nv;
+  edges.C = (0.5f * (float)size) * nm - (0.5f * (float)(size - 1u)) * (nu + nv);
+  return edges;
 }
 
 /* The coverage bits: one 64-bit row per face row (faces of up to 64 texels), row r = face *
@@ -183,22 +207,29 @@ static inline bool aofBoxCovered(AOF_MASK_SPACE const AofMaskWord* mask, uint fa
 static void aofRasteriseBox(AOF_MASK_SPACE AofMaskWord* mask, uint face, const AofEdges* edges, int i0,
                             int i1, int j0, int j1, uint size) {
   float low = (float)i0 - 1.0f, high = (float)i1 + 1.0f;
-  /* -1 / A: the same float, negated, for an edge and its negation */
-  float negInverse[3];
-  for (int k = 0; k < 3; ++k) negInverse[k] = edges->A[k] == 0.0f ? 0.0f : -1.0f / edges->A[k];
+  /* -1 / A: the same float, negated, for an edge and its negation (0 where A = 0) */
+  float3 A = edges->A;
+  float3 negInverse = select((float3)(0.0f), -1.0f / A, A != 0.0f);
+  /* each edge bounds a side: from below where A > 0, from above where A < 0 (lane masks of
+   * -1 or 0, since a scalar comparison gives 1) */
+  int3 below = A > 0.0f, above = A < 0.0f, parallel = A == 0.0f;
   uint row0 = face * size;
   for (int j = j0; j <= j1; j += 8) {
     float8 rowIndex = convert_float8((int8)(j) + AOF_LANES8);
     float8 from = (float8)(low), to = (float8)(high);
-    for (int k = 0; k < 3; ++k) {
-      float8 rowValue = edges->B[k] * rowIndex + edges->C[k];
-      /* the crossing -(rowValue / A) is the same float for an edge and its negation */
-      float8 t = rowValue * negInverse[k];
-      float A = edges->A[k];
-      if (A > 0.0f) from = select(from, t, t > from);
-      else if (A < 0.0f) to = select(to, t, t < to);
-      else to = select(to, (float8)(low), rowValue < 0.0f); /* parallel to the rows */
-    }
+    float8 rowValue, t;
+    /* the crossing -(rowValue / A) is the same float for an edge and its negation; an edge
+     * parallel to the rows (A = 0) empties the rows outside it */
+#define AOF_EDGE_ROWS(k)                                                                       \
+    rowValue = edges->B.s##k * rowIndex + edges->C.s##k;                                        \
+    t = rowValue * negInverse.s##k;                                                             \
+    from = select(from, t, (t > from) & below.s##k);                                            \
+    to = select(to, t, (t < to) & above.s##k);                                                  \
+    to = select(to, (float8)(low), (rowValue < 0.0f) & parallel.s##k);
+    AOF_EDGE_ROWS(0)
+    AOF_EDGE_ROWS(1)
+    AOF_EDGE_ROWS(2)
+#undef AOF_EDGE_ROWS
     int8 first = max((int8)(i0), aofCeil8(select(from, (float8)(high), from > high)));
     int8 last = min((int8)(i1), aofFloor8(select(to, (float8)(low), to < low)));
     last = select(last, (int8)(i0 - 1), AOF_LANES8 > j1 - j); /* rows past the box: empty */
@@ -221,77 +252,74 @@ static inline bool aofClampBox(float xMin, float xMax, float yMin, float yMax, u
   return *i0 > *i1 || *j0 > *j1;
 }
 
-/* The projected vertices of one cluster at one sample point: position relative to p, the face
- * its direction falls on and its texel coordinates there. */
-typedef struct {
-  float x, y, z, texelX, texelY;
-  uint face;
-} AofProjected;
 
-static inline AofProjected aofProjectVertex(__global const AofClusterVertex* vertex, float px,
-                                            float py, float pz, float halfSize) {
-  AofProjected out;
-  out.x = vertex->x - px;
-  out.y = vertex->y - py;
-  out.z = vertex->z - pz;
-  float u, v;
-  aofFaceCoords(out.x, out.y, out.z, &out.face, &u, &v);
-  out.texelX = aofTexelCoord(u, halfSize);
-  out.texelY = aofTexelCoord(v, halfSize);
-  return out;
+/* A cluster's triangles are corner soups in blocks of AOF_SOUP_BLOCK: block b holds, for its
+ * triangles t, a.x[t], a.y[t], a.z[t], b.x[t], ..., c.z[t] (9 runs of AOF_SOUP_BLOCK floats). */
+#define AOF_SOUP_FLOATS (9 * AOF_SOUP_BLOCK)
+
+/* Corner k (0, 1, 2) of triangle t of a cluster's soup, relative to p. */
+static inline float3 aofCorner(__global const float* soup, uint t, uint k, float3 p) {
+  __global const float* block = soup + (t / AOF_SOUP_BLOCK) * AOF_SOUP_FLOATS + t % AOF_SOUP_BLOCK;
+  return (float3)(block[(3u * k) * AOF_SOUP_BLOCK], block[(3u * k + 1u) * AOF_SOUP_BLOCK],
+                  block[(3u * k + 2u) * AOF_SOUP_BLOCK]) - p;
 }
 
-/* Rasterises triangle (a, b, c) (projected vertices of the current cluster). keepFacing < 0
- * keeps only triangles with det(a, b, c) < 0 (a closed oriented occluder seen from outside its
- * hull: one facing covers all), 0 keeps both. */
-static void aofRasteriseTriangle(AOF_MASK_SPACE AofMaskWord* mask, const AofProjected* a,
-                                 const AofProjected* b, const AofProjected* c, int keepFacing,
+/* The edge normals s (a x b), s (b x c), s (c x a) of a triangle with s = sign det(a, b, c);
+ * false for an edge-on triangle (det = 0) or one that keepFacing < 0 culls (det > 0). The
+ * three cross products at once, each component the same expression as one at a time (for
+ * the shared edges' bitwise negation). */
+static inline bool aofEdgeNormals(float3 a, float3 b, float3 c, int keepFacing, AofEdgeNormals* n) {
+  float3 x = (float3)(a.x, b.x, c.x), y = (float3)(a.y, b.y, c.y), z = (float3)(a.z, b.z, c.z);
+  float3 xNext = x.yzx, yNext = y.yzx, zNext = z.yzx; /* b, c, a */
+  n->x = y * zNext - z * yNext;
+  n->y = z * xNext - x * zNext;
+  n->z = x * yNext - y * xNext;
+  float det = a.x * n->x.y + a.y * n->y.y + a.z * n->z.y; /* a . (b x c) */
+  if (det == 0.0f || (keepFacing < 0 && det > 0.0f)) return false;
+  if (det < 0.0f) {
+    n->x = -n->x;
+    n->y = -n->y;
+    n->z = -n->z;
+  }
+  return true;
+}
+
+/* A triangle whose corners project onto `face`, within texel box [i0, i1] x [j0, j1]. */
+static void aofRasteriseOnFace(AOF_MASK_SPACE AofMaskWord* mask, float3 a, float3 b, float3 c, int keepFacing,
+                               uint face, int i0, int i1, int j0, int j1, uint size) {
+  AofEdgeNormals n;
+  if (!aofEdgeNormals(a, b, c, keepFacing, &n)) return;
+  AofEdges edges = aofEdgesOnFace(&n, face, size);
+  aofRasteriseBox(mask, face, &edges, i0, i1, j0, j1, size);
+}
+
+/* A triangle spanning faces: per face it may enter (it is not wholly outside one of the four
+ * planes that bound the face's pyramid), the box of the corners in front of the face's
+ * plane, opened towards the side where an edge passes behind that plane (its projection runs
+ * off to infinity there); a box already covered is skipped like a one-face triangle's. */
+static void aofRasteriseSpanning(AOF_MASK_SPACE AofMaskWord* mask, float3 a, float3 b, float3 c, int keepFacing,
                                  uint size) {
-  int i0, i1, j0, j1;
-  bool oneFace = a->face == b->face && a->face == c->face;
-  if (oneFace) {
-    /* Cheap tests first: the facing from the projected corners (on every face det < 0 is a
-     * counter-clockwise projection in texel coordinates), the box, the saturated box. */
-    if (keepFacing < 0) {
-      float orientation = (b->texelX - a->texelX) * (c->texelY - a->texelY) -
-                          (b->texelY - a->texelY) * (c->texelX - a->texelX);
-      if (!(orientation > 0.0f)) return;
-    }
-    if (aofClampBox(aofMin(a->texelX, aofMin(b->texelX, c->texelX)), aofMax(a->texelX, aofMax(b->texelX, c->texelX)),
-                    aofMin(a->texelY, aofMin(b->texelY, c->texelY)), aofMax(a->texelY, aofMax(b->texelY, c->texelY)),
-                    size, &i0, &i1, &j0, &j1))
-      return;
-    if (aofBoxCovered(mask, a->face, i0, i1, j0, j1, size)) return;
-  }
-  /* The edge normals and the orientation s = sign det(a, b, c). */
-  float n[9];
-  n[0] = a->y * b->z - a->z * b->y;
-  n[1] = a->z * b->x - a->x * b->z;
-  n[2] = a->x * b->y - a->y * b->x;
-  n[3] = b->y * c->z - b->z * c->y;
-  n[4] = b->z * c->x - b->x * c->z;
-  n[5] = b->x * c->y - b->y * c->x;
-  n[6] = c->y * a->z - c->z * a->y;
-  n[7] = c->z * a->x - c->x * a->z;
-  n[8] = c->x * a->y - c->y * a->x;
-  float det = a->x * n[3] + a->y * n[4] + a->z * n[5];
-  if (det == 0.0f || (keepFacing < 0 && det > 0.0f)) return; /* edge-on, or culled */
-  if (det < 0.0f)
-    for (int k = 0; k < 9; ++k) n[k] = -n[k];
-  AofEdges edges;
-  if (oneFace) {
-    aofEdgesOnFace(n, a->face, size, &edges);
-    aofRasteriseBox(mask, a->face, &edges, i0, i1, j0, j1, size);
-    return;
-  }
-  /* Spanning faces: per face, the box of the corners in front of its plane, opened towards
-   * the side where an edge passes behind the plane (its projection runs off to infinity). */
-  const AofProjected* corner[3] = {a, b, c};
+  AofEdgeNormals n;
+  if (!aofEdgeNormals(a, b, c, keepFacing, &n)) return;
+  float3 corner[3] = {a, b, c};
   float halfSize = 0.5f * (float)size;
   for (uint face = 0u; face < 6u; ++face) {
     float cu[3], cv[3], cm[3];
-    for (int k = 0; k < 3; ++k) aofFaceComponents(face, corner[k]->x, corner[k]->y, corner[k]->z, &cu[k], &cv[k], &cm[k]);
+    for (int k = 0; k < 3; ++k) aofFaceComponents(face, corner[k].x, corner[k].y, corner[k].z, &cu[k], &cv[k], &cm[k]);
     if (!(cm[0] > 0.0f || cm[1] > 0.0f || cm[2] > 0.0f)) continue;
+    bool outside = true; /* all corners beyond one bounding plane cm = +-cu or cm = +-cv */
+#define AOF_BEYOND(expression) (expression(0) < 0.0f && expression(1) < 0.0f && expression(2) < 0.0f)
+#define AOF_MINUS_U(k) (cm[k] - cu[k])
+#define AOF_PLUS_U(k) (cm[k] + cu[k])
+#define AOF_MINUS_V(k) (cm[k] - cv[k])
+#define AOF_PLUS_V(k) (cm[k] + cv[k])
+    outside = AOF_BEYOND(AOF_MINUS_U) || AOF_BEYOND(AOF_PLUS_U) || AOF_BEYOND(AOF_MINUS_V) || AOF_BEYOND(AOF_PLUS_V);
+#undef AOF_BEYOND
+#undef AOF_MINUS_U
+#undef AOF_PLUS_U
+#undef AOF_MINUS_V
+#undef AOF_PLUS_V
+    if (outside) continue;
     float xMin = INFINITY, xMax = -INFINITY, yMin = INFINITY, yMax = -INFINITY;
     for (int k = 0; k < 3; ++k) {
       int l = k == 2 ? 0 : k + 1;
@@ -312,8 +340,10 @@ static void aofRasteriseTriangle(AOF_MASK_SPACE AofMaskWord* mask, const AofProj
         if (!(dv > 0.0f)) yMin = -INFINITY;
       }
     }
+    int i0, i1, j0, j1;
     if (aofClampBox(xMin, xMax, yMin, yMax, size, &i0, &i1, &j0, &j1)) continue;
-    aofEdgesOnFace(n, face, size, &edges);
+    if (aofBoxCovered(mask, face, i0, i1, j0, j1, size)) continue;
+    AofEdges edges = aofEdgesOnFace(&n, face, size);
     aofRasteriseBox(mask, face, &edges, i0, i1, j0, j1, size);
   }
 }
@@ -383,11 +413,9 @@ static bool aofClusterSkipped(AOF_MASK_SPACE const AofMaskWord* mask, __global c
   return true;
 }
 
+
 /* Clusters sorted by distance per sample point, up to this many (more: in their order). */
 #define AOF_SORTED_CLUSTERS 256
-
-/* Loads cluster triangle k's corners, packed local vertex indices a | b << 8 | c << 16. */
-#define AOF_CORNER(packed, k) (((packed) >> (8u * (k))) & 0xffu)
 
 /* Adds the covered texels of one row, span by span, through the row's prefix table. */
 static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix, float* sum) {
@@ -404,18 +432,73 @@ static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix,
   }
 }
 
+
 #ifdef AOF_POINT_PER_WORK_ITEM
+
+/* ---- CPUs: sixteen triangles at a time ---- */
+
+/* Face, and texel coordinates on it, of sixteen directions, as aofFaceCoords gives them; the
+ * lanes of a direction 0 get face 0 and no finite coordinates (their triangles are edge-on). */
+static inline void aofProject16(float16 x, float16 y, float16 z, float halfSize, int16* face, float16* tx,
+                                float16* ty) {
+  float16 ax = fabs(x), ay = fabs(y), az = fabs(z);
+  int16 isX = (ax >= ay) & (ax >= az);
+  int16 isY = ~isX & (ay >= az);
+  int16 negative = select(select(z < 0.0f, y < 0.0f, isY), x < 0.0f, isX);
+  float16 major = select(select(az, ay, isY), ax, isX);
+  /* sc and tc of GL's Table 8.19: +x (-z, -y), -x (z, -y), +y (x, z), -y (x, -z), +z (x, -y),
+   * -z (-x, -y) */
+  float16 sc = select(select(select(x, -x, negative), x, isY), select(-z, z, negative), isX);
+  float16 tc = select(-y, select(z, -z, negative), isY);
+  *face = select(select((int16)(4), (int16)(2), isY), (int16)(0), isX) + (negative & 1);
+  *tx = (sc / major + 1.0f) * halfSize - 0.5f;
+  *ty = (tc / major + 1.0f) * halfSize - 0.5f;
+}
+
+static inline float16 aofMin16(float16 a, float16 b) { return select(a, b, b < a); }
+static inline float16 aofMax16(float16 a, float16 b) { return select(a, b, b > a); }
+static inline int16 aofFloor16(float16 x) {
+  int16 t = convert_int16(x);
+  return t + (x < convert_float16(t));
+}
+static inline int16 aofCeil16(float16 x) {
+  int16 t = convert_int16(x);
+  return t - (x > convert_float16(t));
+}
+
+/* Rows row.s0 .. row.sf of the mask (indices within it). */
+static inline ulong16 aofGatherRows16(const ulong* mask, int16 row) {
+  return (ulong16)(mask[row.s0], mask[row.s1], mask[row.s2], mask[row.s3], mask[row.s4], mask[row.s5], mask[row.s6],
+                   mask[row.s7], mask[row.s8], mask[row.s9], mask[row.sa], mask[row.sb], mask[row.sc], mask[row.sd],
+                   mask[row.se], mask[row.sf]);
+}
+
+/* aofSpanBits, lane by lane (lanes with first > last: any value; shift counts are taken
+ * modulo 64 in OpenCL C). */
+static inline ulong16 aofSpanBits16(int16 first, int16 last) {
+  return ((ulong16)(0xffffffffffffffffUL) >> convert_ulong16(63 - last)) &
+         ((ulong16)(0xffffffffffffffffUL) << convert_ulong16(first));
+}
+
+/* Bit k set where lane k of m (0 or -1) is set. */
+static inline uint aofLaneBits16(int16 m) {
+  int16 weighted = m & (int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768);
+  int8 a = weighted.lo | weighted.hi;
+  int4 b = a.lo | a.hi;
+  int2 c = b.lo | b.hi;
+  return (uint)(c.x | c.y);
+}
 
 /* Point i sees the occluder's level pointLevels[i]; outsideHull: every point lies outside the
  * convex hull, so a closed oriented level needs only the triangles with det < 0. */
-__kernel void aofRenderCoverage(__global const AofCluster* clusters, __global const AofClusterVertex* vertices,
-                                __global const uint* triangles, __global const AofLevel* levels,
-                                __global const uchar* pointLevels, uint outsideHull,
+__kernel void aofRenderCoverage(__global const AofCluster* clusters, __global const float* soup,
+                                __global const AofLevel* levels, __global const uchar* pointLevels, uint outsideHull,
                                 __global const AofSamplePoint* points, uint pointCount,
                                 __global const AofRowPrefix* rowPrefix, uint cubeSize,
-                                __global AofCoverage* coverage) {
+                                __global AofCoverage* coverage, __global uint* statistics) {
   uint id = (uint)get_global_id(0);
   if (id >= pointCount) return;
+  AOF_COUNT(AOF_STAT_POINTS);
   AofLevel level = levels[pointLevels[id]];
   clusters += level.clusterBegin;
   uint clusterCount = level.clusterCount;
@@ -424,8 +507,8 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
   uint rows = 6u * cubeSize;
   for (uint r = 0u; r < rows + 8u; ++r) mask[r] = 0UL;
   float px = points[id].x, py = points[id].y, pz = points[id].z;
+  float3 p = (float3)(px, py, pz);
   float halfSize = 0.5f * (float)cubeSize;
-  AofProjected projected[AOF_CLUSTER_MAX_VERTICES];
   /* Nearest clusters first: they cover most, and what they cover saturates, so that the
    * farther clusters are skipped whole (insertion sort of the distances to their spheres). */
   ushort order[AOF_SORTED_CLUSTERS];
@@ -444,18 +527,78 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
     distance[at] = d;
     order[at] = (ushort)m;
   }
+  /* The filter's verdict on one cluster's triangles: face (6: spanning faces) and texel box. */
+  int boxFace[AOF_CLUSTER_MAX_TRIANGLES], boxI0[AOF_CLUSTER_MAX_TRIANGLES], boxI1[AOF_CLUSTER_MAX_TRIANGLES],
+      boxJ0[AOF_CLUSTER_MAX_TRIANGLES], boxJ1[AOF_CLUSTER_MAX_TRIANGLES];
+  float slackLow = -AOF_BOX_SLACK, limit = (float)cubeSize;
   for (uint m = 0u; m < clusterCount; ++m) {
     __global const AofCluster* cluster = clusters + (sorted ? (uint)order[m] : m);
+    AOF_COUNT(AOF_STAT_CLUSTERS);
     if (aofClusterSkipped(mask, cluster, px, py, pz, keepFacing, cubeSize)) continue;
-    uint vertexCount = cluster->vertexCount, triangleCount = cluster->triangleCount;
-    __global const AofClusterVertex* clusterVertices = vertices + cluster->vertexOffset;
-    for (uint v = 0u; v < vertexCount; ++v)
-      projected[v] = aofProjectVertex(clusterVertices + v, px, py, pz, halfSize);
-    __global const uint* clusterTriangles = triangles + cluster->triangleOffset;
-    for (uint t = 0u; t < triangleCount; ++t) {
-      uint packed = clusterTriangles[t];
-      aofRasteriseTriangle(mask, &projected[AOF_CORNER(packed, 0u)], &projected[AOF_CORNER(packed, 1u)],
-                           &projected[AOF_CORNER(packed, 2u)], keepFacing, cubeSize);
+    __global const float* clusterSoup = soup + cluster->soupOffset;
+    uint triangleCount = cluster->triangleCount;
+    AOF_COUNT(AOF_STAT_CLUSTERS_KEPT);
+    AOF_COUNT_MORE(AOF_STAT_TRIANGLES, triangleCount);
+    for (uint block = 0u; block * AOF_SOUP_BLOCK < triangleCount; ++block) {
+      __global const float* corners = clusterSoup + block * AOF_SOUP_FLOATS;
+      float16 ax = vload16(0, corners) - px, ay = vload16(1, corners) - py, az = vload16(2, corners) - pz;
+      float16 bx = vload16(3, corners) - px, by = vload16(4, corners) - py, bz = vload16(5, corners) - pz;
+      float16 cx = vload16(6, corners) - px, cy = vload16(7, corners) - py, cz = vload16(8, corners) - pz;
+      /* det(a, b, c) exactly as aofEdgeNormals computes it, so that both agree on every
+       * triangle: edge-on ones (0) drop out, and a closed level's det > 0 ones. */
+      float16 det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
+      int16 kept = keepFacing < 0 ? det < 0.0f : det != 0.0f;
+      int16 face0, face1, face2;
+      float16 x0, y0, x1, y1, x2, y2;
+      aofProject16(ax, ay, az, halfSize, &face0, &x0, &y0);
+      aofProject16(bx, by, bz, halfSize, &face1, &x1, &y1);
+      aofProject16(cx, cy, cz, halfSize, &face2, &x2, &y2);
+      int16 oneFace = (face0 == face1) & (face0 == face2);
+      int16 i0 = max(aofCeil16(aofMax16(aofMin16(x0, aofMin16(x1, x2)) + slackLow, (float16)(-1.0f))), 0);
+      int16 i1 = min(aofFloor16(aofMin16(aofMax16(x0, aofMax16(x1, x2)) - slackLow, (float16)(limit))), (int)cubeSize - 1);
+      int16 j0 = max(aofCeil16(aofMax16(aofMin16(y0, aofMin16(y1, y2)) + slackLow, (float16)(-1.0f))), 0);
+      int16 j1 = min(aofFloor16(aofMin16(aofMax16(y0, aofMax16(y1, y2)) - slackLow, (float16)(limit))), (int)cubeSize - 1);
+      int16 onFace = oneFace & (i0 <= i1) & (j0 <= j1) & kept;
+      uint lanes = triangleCount - block * AOF_SOUP_BLOCK;
+      uint candidates = aofLaneBits16(onFace | (~oneFace & kept)) & (lanes >= 16u ? 0xffffu : (1u << lanes) - 1u);
+      /* Boxes of one or two rows whose texel centres are all covered already drop out here,
+       * sixteen at a time (rows read lane by lane); the rest are tested again below. */
+      int16 lowBox = onFace & (j1 - j0 <= 1);
+      if ((aofLaneBits16(lowBox) & candidates) != 0u) {
+        /* every lane reads inside the mask, whatever its box (empty or from a degenerate corner) */
+        int16 row = clamp(face0, 0, 5) * (int)cubeSize + clamp(j0, 0, (int)cubeSize - 1);
+        int16 next = row + clamp(j1 - j0, 0, 1);
+        ulong16 first = aofGatherRows16(mask, row), second = aofGatherRows16(mask, next);
+        ulong16 bits = aofSpanBits16(i0, i1);
+        long16 covered = ((first & bits) == bits) & ((second & bits) == bits);
+        candidates &= ~aofLaneBits16(lowBox & convert_int16(covered));
+      }
+      vstore16(select((int16)(6), face0, oneFace), block, boxFace);
+      vstore16(i0, block, boxI0);
+      vstore16(i1, block, boxI1);
+      vstore16(j0, block, boxJ0);
+      vstore16(j1, block, boxJ1);
+      /* The candidates, one at a time. */
+      while (candidates != 0u) {
+        uint lane = 31u - clz(candidates & (0u - candidates));
+        candidates &= candidates - 1u;
+        uint t = block * AOF_SOUP_BLOCK + lane;
+        float3 a = aofCorner(clusterSoup, t, 0u, p), b = aofCorner(clusterSoup, t, 1u, p),
+               c = aofCorner(clusterSoup, t, 2u, p);
+        uint face = (uint)boxFace[t];
+        if (face != 6u && boxI1[t] - boxI0[t] <= 1 && boxJ1[t] - boxJ0[t] <= 1) AOF_COUNT(AOF_STAT_COUNT - 2);
+        if (face == 6u) {
+          AOF_COUNT(AOF_STAT_SPANNING);
+          aofRasteriseSpanning(mask, a, b, c, keepFacing, cubeSize);
+        } else if (!aofBoxCovered(mask, face, boxI0[t], boxI1[t], boxJ0[t], boxJ1[t], cubeSize)) {
+          AOF_COUNT(AOF_STAT_RASTERISED);
+          if (boxI1[t] == boxI0[t] && boxJ1[t] == boxJ0[t]) AOF_COUNT(AOF_STAT_COUNT - 1);
+          AOF_COUNT_MORE(AOF_STAT_ROWS, boxJ1[t] - boxJ0[t] + 1);
+          aofRasteriseOnFace(mask, a, b, c, keepFacing, face, boxI0[t], boxI1[t], boxJ0[t], boxJ1[t], cubeSize);
+        } else {
+          AOF_COUNT(AOF_STAT_COVERED);
+        }
+      }
     }
   }
   /* Reduce span by span, in row order: deterministic for a given device. */
@@ -471,13 +614,39 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
 
 #else /* one work-group per sample point */
 
+/* One triangle on one lane: its corners' faces and texel coordinates, the facing (closed
+ * occluder: on every face det < 0 is a counter-clockwise projection in texel coordinates),
+ * the box, the saturated box, then the edges. */
+static void aofRasteriseTriangle(AOF_MASK_SPACE AofMaskWord* mask, float3 a, float3 b, float3 c, int keepFacing,
+                                 uint size) {
+  float halfSize = 0.5f * (float)size;
+  uint faceA, faceB, faceC;
+  float ua, va, ub, vb, uc, vc;
+  aofFaceCoords(a.x, a.y, a.z, &faceA, &ua, &va);
+  aofFaceCoords(b.x, b.y, b.z, &faceB, &ub, &vb);
+  aofFaceCoords(c.x, c.y, c.z, &faceC, &uc, &vc);
+  if (faceA != faceB || faceA != faceC) {
+    aofRasteriseSpanning(mask, a, b, c, keepFacing, size);
+    return;
+  }
+  float xa = aofTexelCoord(ua, halfSize), ya = aofTexelCoord(va, halfSize);
+  float xb = aofTexelCoord(ub, halfSize), yb = aofTexelCoord(vb, halfSize);
+  float xc = aofTexelCoord(uc, halfSize), yc = aofTexelCoord(vc, halfSize);
+  if (keepFacing < 0 && !((xb - xa) * (yc - ya) - (yb - ya) * (xc - xa) > 0.0f)) return;
+  int i0, i1, j0, j1;
+  if (aofClampBox(aofMin(xa, aofMin(xb, xc)), aofMax(xa, aofMax(xb, xc)), aofMin(ya, aofMin(yb, yc)),
+                  aofMax(ya, aofMax(yb, yc)), size, &i0, &i1, &j0, &j1))
+    return;
+  if (aofBoxCovered(mask, faceA, i0, i1, j0, j1, size)) return;
+  aofRasteriseOnFace(mask, a, b, c, keepFacing, faceA, i0, i1, j0, j1, size);
+}
+
 __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRenderCoverage(
-    __global const AofCluster* clusters, __global const AofClusterVertex* vertices,
-    __global const uint* triangles, __global const AofLevel* levels, __global const uchar* pointLevels,
-    uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
-    __global const AofRowPrefix* rowPrefix, uint cubeSize, __global AofCoverage* coverage) {
+    __global const AofCluster* clusters, __global const float* soup, __global const AofLevel* levels,
+    __global const uchar* pointLevels, uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
+    __global const AofRowPrefix* rowPrefix, uint cubeSize, __global AofCoverage* coverage,
+    __global uint* statistics) {
   __local uint mask[2 * AOF_MASK_ROWS];
-  __local AofProjected projected[AOF_CLUSTER_MAX_VERTICES];
   __local float partial[4 * AOF_LOCAL_SIZE];
   __local int skip;
   /* get_group_id leaves out the launch offset; get_global_id includes it */
@@ -490,21 +659,16 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
   uint rows = 6u * cubeSize;
   for (uint k = lane; k < 2u * (rows + 8u); k += AOF_LOCAL_SIZE) mask[k] = 0u;
   float px = points[pointIndex].x, py = points[pointIndex].y, pz = points[pointIndex].z;
-  float halfSize = 0.5f * (float)cubeSize;
+  float3 p = (float3)(px, py, pz);
   barrier(CLK_LOCAL_MEM_FENCE);
   for (uint m = 0u; m < clusterCount; ++m) {
     __global const AofCluster* cluster = clusters + m;
     if (lane == 0u) skip = aofClusterSkipped(mask, cluster, px, py, pz, keepFacing, cubeSize) ? 1 : 0;
     barrier(CLK_LOCAL_MEM_FENCE);
-    int skipped = skip;
-    if (!skipped && lane < cluster->vertexCount)
-      projected[lane] = aofProjectVertex(vertices + cluster->vertexOffset + lane, px, py, pz, halfSize);
-    barrier(CLK_LOCAL_MEM_FENCE);
-    if (!skipped && lane < cluster->triangleCount) {
-      uint packed = triangles[cluster->triangleOffset + lane];
-      AofProjected a = projected[AOF_CORNER(packed, 0u)], b = projected[AOF_CORNER(packed, 1u)],
-                   c = projected[AOF_CORNER(packed, 2u)];
-      aofRasteriseTriangle(mask, &a, &b, &c, keepFacing, cubeSize);
+    if (!skip && lane < cluster->triangleCount) {
+      __global const float* clusterSoup = soup + cluster->soupOffset;
+      aofRasteriseTriangle(mask, aofCorner(clusterSoup, lane, 0u, p), aofCorner(clusterSoup, lane, 1u, p),
+                           aofCorner(clusterSoup, lane, 2u, p), keepFacing, cubeSize);
     }
     barrier(CLK_LOCAL_MEM_FENCE);
   }

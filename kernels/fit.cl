@@ -36,6 +36,5 @@ __kernel void aofLayoutProbe(__global uint* sizes) {
   sizes[3] = (uint)sizeof(AofFitTask);
   sizes[4] = (uint)sizeof(AofTexelFit);
   sizes[5] = (uint)sizeof(AofCluster);
-  sizes[6] = (uint)sizeof(AofClusterVertex);
-  sizes[7] = (uint)sizeof(AofLevel);
+  sizes[6] = (uint)sizeof(AofLevel);
 }

@@ -87,21 +87,23 @@ OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
   std::vector<glm::dvec3> points, normals;
   for (const meshopt_Meshlet& meshlet : meshlets) {
     AofCluster cluster{};
-    cluster.vertexOffset = static_cast<aof_u32>(result.vertices.size());
-    cluster.vertexCount = meshlet.vertex_count;
-    cluster.triangleOffset = static_cast<aof_u32>(result.triangles.size());
+    cluster.soupOffset = static_cast<aof_u32>(result.soup.size());
     cluster.triangleCount = meshlet.triangle_count;
+    const std::size_t blocks = (meshlet.triangle_count + AOF_SOUP_BLOCK - 1) / AOF_SOUP_BLOCK;
+    result.soup.resize(result.soup.size() + blocks * 9 * AOF_SOUP_BLOCK, 0.0f);
+    float* soup = result.soup.data() + cluster.soupOffset;
     points.clear();
     normals.clear();
     for (unsigned k = 0; k < meshlet.vertex_count; ++k) {
       const unsigned v = meshletVertices[meshlet.vertex_offset + k];
-      const glm::dvec3 p(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
-      result.vertices.push_back({positions[3 * v], positions[3 * v + 1], positions[3 * v + 2], 0.0f});
-      points.push_back(p);
+      points.emplace_back(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
     }
     for (unsigned t = 0; t < meshlet.triangle_count; ++t) {
       const unsigned char* corner = &meshletTriangles[meshlet.triangle_offset + 3 * t];
-      result.triangles.push_back(corner[0] | corner[1] << 8 | corner[2] << 16);
+      float* block = soup + (t / AOF_SOUP_BLOCK) * 9 * AOF_SOUP_BLOCK + t % AOF_SOUP_BLOCK;
+      for (int k = 0; k < 3; ++k)
+        for (int axis = 0; axis < 3; ++axis)
+          block[(3 * k + axis) * AOF_SOUP_BLOCK] = static_cast<float>(points[corner[k]][axis]);
       const glm::dvec3 normal = glm::cross(points[corner[1]] - points[corner[0]], points[corner[2]] - points[corner[0]]);
       if (glm::length(normal) > 0.0) normals.push_back(glm::normalize(normal));
     }

@@ -1,6 +1,7 @@
 // Internal: the occluder in clusters for the coverage kernel (kernels/coverage.cl):
-// meshoptimizer meshlets, each with a bounding sphere that contains its vertices as the
-// device rounds them and a cone around every triangle's normal.
+// meshoptimizer meshlets, each with a bounding box and sphere that contain its vertices as
+// the device rounds them, a cone around every triangle's normal, and its triangles as corner
+// soups in blocks of AOF_SOUP_BLOCK.
 #pragma once
 
 #include <cstdint>
@@ -14,8 +15,7 @@ namespace aof {
 
 struct OccluderClusters {
   std::vector<AofCluster> clusters;
-  std::vector<AofClusterVertex> vertices;  // per cluster, AofCluster::vertexOffset on
-  std::vector<std::uint32_t> triangles;    // local corners a | b << 8 | c << 16
+  std::vector<float> soup;  // per cluster, AofCluster::soupOffset on
 };
 
 OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder);

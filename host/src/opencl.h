@@ -21,6 +21,8 @@ struct OpenClRuntime {
   // The coverage kernel's work layout (kernels/coverage.cl): one work-item per sample point
   // (CPUs) or one work-group per sample point (GPUs and accelerators).
   bool pointPerWorkItem = false;
+  // A profiling build (AOF_COVERAGE_STATS=1): the coverage kernel counts what it did.
+  bool coverageStatistics = false;
 };
 
 // Finds the device by spec and returns its runtime, building the program on first use.

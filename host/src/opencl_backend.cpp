@@ -9,6 +9,7 @@
 #include <aof/opencl_device.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -35,9 +36,10 @@ std::size_t faultInjectionLaunchLimit() {
 std::size_t roundUp(std::size_t value, std::size_t multiple) { return (value + multiple - 1) / multiple * multiple; }
 
 template <typename T>
-cl::Buffer upload(cl::Context& context, const std::vector<T>& data) {
-  return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, std::max<std::size_t>(data.size(), 1) * sizeof(T),
-                    const_cast<T*>(data.data()));
+cl::Buffer upload(cl::Context& context, const std::vector<T>& data, cl_mem_flags access = CL_MEM_READ_ONLY) {
+  std::vector<T> one(1);  // OpenCL has no empty buffers
+  const std::vector<T>& source = data.empty() ? one : data;
+  return cl::Buffer(context, access | CL_MEM_COPY_HOST_PTR, source.size() * sizeof(T), const_cast<T*>(source.data()));
 }
 
 // Per depth-cube row (face, row), the running sums over its texels, accumulated in double.
@@ -81,24 +83,20 @@ class OpenClBackend final : public BakeBackend {
     std::vector<AofLevel> levelTable;
     for (const OccluderGeometry& level : levels) {
       OccluderClusters clusters = buildOccluderClusters(level);
-      const auto vertexBase = static_cast<aof_u32>(all.vertices.size());
-      const auto triangleBase = static_cast<aof_u32>(all.triangles.size());
+      const auto soupBase = static_cast<aof_u32>(all.soup.size());
       levelTable.push_back({static_cast<aof_u32>(all.clusters.size()), static_cast<aof_u32>(clusters.clusters.size()),
                             level.closedSurface ? 1u : 0u, 0u});
       for (AofCluster cluster : clusters.clusters) {
-        cluster.vertexOffset += vertexBase;
-        cluster.triangleOffset += triangleBase;
+        cluster.soupOffset += soupBase;
         all.clusters.push_back(cluster);
       }
-      all.vertices.insert(all.vertices.end(), clusters.vertices.begin(), clusters.vertices.end());
-      all.triangles.insert(all.triangles.end(), clusters.triangles.begin(), clusters.triangles.end());
+      all.soup.insert(all.soup.end(), clusters.soup.begin(), clusters.soup.end());
     }
     levelCount_ = levels.size();
     coverageFaceSize_ = table.faceSize;
     try {
       clusters_ = upload(runtime_.context, all.clusters);
-      clusterVertices_ = upload(runtime_.context, all.vertices);
-      clusterTriangles_ = upload(runtime_.context, all.triangles);
+      soup_ = upload(runtime_.context, all.soup);
       levels_ = upload(runtime_.context, levelTable);
       rowPrefix_ = upload(runtime_.context, makeRowPrefix(table));
     } catch (const cl::Error& error) {
@@ -175,16 +173,18 @@ class OpenClBackend final : public BakeBackend {
     cl::Buffer levelBuffer = upload(runtime_.context, pointLevels);
     cl::Buffer coverageBuffer(runtime_.context, CL_MEM_READ_WRITE, std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
     coverageKernel_.setArg(0, clusters_);
-    coverageKernel_.setArg(1, clusterVertices_);
-    coverageKernel_.setArg(2, clusterTriangles_);
-    coverageKernel_.setArg(3, levels_);
-    coverageKernel_.setArg(4, levelBuffer);
-    coverageKernel_.setArg(5, static_cast<cl_uint>(outsideHull ? 1 : 0));
-    coverageKernel_.setArg(6, pointBuffer);
-    coverageKernel_.setArg(7, static_cast<cl_uint>(count));
-    coverageKernel_.setArg(8, rowPrefix_);
-    coverageKernel_.setArg(9, coverageFaceSize_);
-    coverageKernel_.setArg(10, coverageBuffer);
+    coverageKernel_.setArg(1, soup_);
+    coverageKernel_.setArg(2, levels_);
+    coverageKernel_.setArg(3, levelBuffer);
+    coverageKernel_.setArg(4, static_cast<cl_uint>(outsideHull ? 1 : 0));
+    coverageKernel_.setArg(5, pointBuffer);
+    coverageKernel_.setArg(6, static_cast<cl_uint>(count));
+    coverageKernel_.setArg(7, rowPrefix_);
+    coverageKernel_.setArg(8, coverageFaceSize_);
+    coverageKernel_.setArg(9, coverageBuffer);
+    std::vector<cl_uint> statistics(AOF_STAT_COUNT * AOF_STAT_LEVELS, 0);
+    cl::Buffer statisticsBuffer = upload(runtime_.context, statistics, CL_MEM_READ_WRITE);
+    coverageKernel_.setArg(10, statisticsBuffer);
     for (std::size_t offset = 0; offset < count;) {
       const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
       try {
@@ -213,7 +213,26 @@ class OpenClBackend final : public BakeBackend {
       offset += launch;
       if (pointsDone) pointsDone(launch);
     }
+    if (runtime_.coverageStatistics) logStatistics(statisticsBuffer, statistics);
     return coverageBuffer;
+  }
+
+  // A statistics build's counters, per level, one line each, per sample point.
+  void logStatistics(const cl::Buffer& buffer, std::vector<cl_uint>& statistics) {
+    runtime_.queue.enqueueReadBuffer(buffer, CL_TRUE, 0, statistics.size() * sizeof(cl_uint), statistics.data());
+    for (std::size_t level = 0; level < levelCount_; ++level) {
+      const cl_uint* c = &statistics[AOF_STAT_COUNT * level];
+      if (c[AOF_STAT_POINTS] == 0) continue;
+      const double n = c[AOF_STAT_POINTS];
+      char line[400];
+      std::snprintf(line, sizeof line,
+                    "coverage statistics, level %zu, %u points, per point: clusters %.1f, kept %.1f, triangles %.1f, "
+                    "spanning %.1f, covered %.1f, rasterised %.1f, rows %.1f, boxes <= 2x2 %.1f, rasterised 1x1 %.1f",
+                    level, c[AOF_STAT_POINTS], c[AOF_STAT_CLUSTERS] / n, c[AOF_STAT_CLUSTERS_KEPT] / n,
+                    c[AOF_STAT_TRIANGLES] / n, c[AOF_STAT_SPANNING] / n, c[AOF_STAT_COVERED] / n,
+                    c[AOF_STAT_RASTERISED] / n, c[AOF_STAT_ROWS] / n, c[AOF_STAT_COUNT - 2] / n, c[AOF_STAT_COUNT - 1] / n);
+      logInfo(line);
+    }
   }
 
   void runFit(const FitProblem& problem, const cl::Buffer& pointBuffer, const cl::Buffer& coverageBuffer,
@@ -257,7 +276,7 @@ class OpenClBackend final : public BakeBackend {
 
   OpenClRuntime& runtime_;
   cl::Kernel coverageKernel_, fitKernel_;
-  cl::Buffer clusters_, clusterVertices_, clusterTriangles_, levels_, rowPrefix_;
+  cl::Buffer clusters_, soup_, levels_, rowPrefix_;
   std::size_t levelCount_ = 0;
   cl_uint coverageFaceSize_ = 0;
   std::size_t pointsPerLaunch_ = kPointsPerLaunch;

@@ -121,15 +121,16 @@ bool pointPerWorkItem(const DeviceDescription& device) {
 // 3.1 (LLVM 15) miscompiles its barrier regions when optimising (writes to local memory lost
 // when one function is inlined into two barrier regions; reduced to a 30-line kernel, see
 // docs/BENCHMARKS.md), so there it is built without optimisation.
-std::string buildOptions(const DeviceDescription& device, bool pointPerWorkItem) {
+std::string buildOptions(const DeviceDescription& device, const OpenClRuntime& runtime) {
   std::string options = kBuildOptions;
-  if (pointPerWorkItem) options += " -DAOF_POINT_PER_WORK_ITEM";
+  if (runtime.pointPerWorkItem) options += " -DAOF_POINT_PER_WORK_ITEM";
   else if (device.type == "cpu") options += " -cl-opt-disable";
+  if (runtime.coverageStatistics) options += " -DAOF_COVERAGE_STATS";
   return options;
 }
 
 void checkLayouts(OpenClRuntime& runtime) {
-  constexpr int kStructs = 8;
+  constexpr int kStructs = 7;
   cl::Buffer sizes(runtime.context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * kStructs);
   cl::Kernel probe(runtime.program, "aofLayoutProbe");
   probe.setArg(0, sizes);
@@ -138,7 +139,7 @@ void checkLayouts(OpenClRuntime& runtime) {
   runtime.queue.enqueueReadBuffer(sizes, CL_TRUE, 0, sizeof device, device);
   const cl_uint host[kStructs] = {sizeof(AofRowPrefix), sizeof(AofSamplePoint), sizeof(AofCoverage),
                                   sizeof(AofFitTask),   sizeof(AofTexelFit),    sizeof(AofCluster),
-                                  sizeof(AofClusterVertex), sizeof(AofLevel)};
+                                  sizeof(AofLevel)};
   for (int i = 0; i < kStructs; ++i)
     if (device[i] != host[i])
       fail(ErrorKind::Device, runtime.deviceName, ": struct layout ", i, " is ", device[i], " bytes on the device but ",
@@ -205,6 +206,8 @@ OpenClRuntime& openClRuntime(const std::string& spec) {
   runtime->device = found.device;
   runtime->deviceName = found.description.platform + ": " + found.description.name;
   runtime->pointPerWorkItem = pointPerWorkItem(found.description);
+  if (const char* statistics = std::getenv("AOF_COVERAGE_STATS"); statistics && std::string(statistics) == "1")
+    runtime->coverageStatistics = true;
   try {
     runtime->context = cl::Context(runtime->device);
     runtime->queue = cl::CommandQueue(runtime->context, runtime->device);
@@ -214,7 +217,7 @@ OpenClRuntime& openClRuntime(const std::string& spec) {
       source += "\n#error injected kernel build failure\n";
     runtime->program = cl::Program(runtime->context, source);
     try {
-      runtime->program.build({runtime->device}, buildOptions(found.description, runtime->pointPerWorkItem).c_str());
+      runtime->program.build({runtime->device}, buildOptions(found.description, *runtime).c_str());
     } catch (const cl::Error& error) {
       const std::string log = runtime->program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(runtime->device);
       std::istringstream lines(log);
