@@ -73,6 +73,7 @@ add_library(aof STATIC
   host/src/mesh_hash.cpp
   host/src/mesh_io.cpp
   host/src/mesh_topology.cpp
+  host/src/obj_reader.cpp
   host/src/opencl_backend.cpp
   host/src/opencl_device.cpp
   host/src/occluder_clusters.cpp

@@ -243,7 +243,8 @@ TEST(GltfScene, BakesTheFieldsTheEquivalentSceneFileBakes) {
 
   const Mesh torus = asFloats(makeBuiltinMesh("builtin:torus"));
   std::FILE* obj = std::fopen(dir.path("torus.obj").c_str(), "w");
-  for (const auto& p : torus.positions) std::fprintf(obj, "v %.9g %.9g %.9g\n", p.x, p.y, p.z);
+  // 17 digits: the OBJ reader reads doubles, so the text must hold the glTF's floats exactly.
+  for (const auto& p : torus.positions) std::fprintf(obj, "v %.17g %.17g %.17g\n", p.x, p.y, p.z);
   for (const auto& t : torus.triangles) std::fprintf(obj, "f %u %u %u\n", t[0] + 1, t[1] + 1, t[2] + 1);
   std::fclose(obj);
   const Scene json = parseScene(R"({"ground": false, "objects": [

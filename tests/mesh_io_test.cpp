@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <string>
 #include <cmath>
 #include <cstring>
 
@@ -50,6 +52,46 @@ TEST(MeshIo, ReadsOffPlyAndStl) {
   EXPECT_EQ(loadMesh(dir.path("tetra.off")).triangles.size(), 4u);
   EXPECT_EQ(loadMesh(dir.path("square.ply")).triangles.size(), 2u);  // quad fan-triangulated
   EXPECT_EQ(loadMesh(dir.path("square.stl")).triangles.size(), 2u);
+}
+
+// The OBJ reader reads geometry only, in one pass, at full precision: it never opens what an
+// OBJ names (a FIFO or /dev/zero would block or grow without end), triangulates a polygon of
+// 100000 corners as a fan (OpenMesh took 5.6 s: quadratic), allows indices that refer ahead,
+// keeps every digit of a coordinate, and drops faces with a repeated corner.
+TEST(MeshIo, ObjReaderReadsGeometryOnly) {
+  test::TempDir dir;
+  test::writeText(dir.path("mtl.obj"), "mtllib /dev/zero\nusemtl x\nvt 0 0\nvn 0 0 1\ng part\ns 1\n"
+                                       "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1 2/1/1 3/1/1\nl 1 2\n");
+  EXPECT_EQ(loadMesh(dir.path("mtl.obj")).triangles.size(), 1u);
+
+  std::string polygon;
+  const int corners = 100000;
+  for (int k = 0; k < corners; ++k)
+    polygon += "v " + std::to_string(std::cos(k * 6.283185307179586 / corners)) + " " +
+               std::to_string(std::sin(k * 6.283185307179586 / corners)) + " 0\n";
+  polygon += "f";
+  for (int k = 1; k <= corners; ++k) polygon += " " + std::to_string(k);
+  polygon += "\n";
+  test::writeText(dir.path("polygon.obj"), polygon);
+  const Mesh fan = loadMesh(dir.path("polygon.obj"));
+  ASSERT_EQ(fan.triangles.size(), static_cast<std::size_t>(corners - 2));
+  EXPECT_EQ(fan.triangles[0], (std::array<std::uint32_t, 3>{0, 1, 2}));
+  EXPECT_EQ(fan.triangles.back(), (std::array<std::uint32_t, 3>{0, corners - 2, corners - 1}));
+
+  test::writeText(dir.path("ahead.obj"), "f 1 2 3\nf -1 -2 -3\nv 1000000.0000000001 0 0\nv 0 1 0\nv 0 0 1\n");
+  try {
+    loadMesh(dir.path("ahead.obj"));
+    ADD_FAILURE() << "a negative index before any vertex was accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("ahead.obj:2: vertex index -1 out of range (0 vertices so far)"),
+              std::string::npos)
+        << error.what();
+  }
+  test::writeText(dir.path("ahead.obj"), "f 1 2 3\nv 1000000.0000000001 0 0\nv 0 1 0\nv 0 0 1\nf 3 2 2\n");
+  const Mesh ahead = loadMesh(dir.path("ahead.obj"));
+  ASSERT_EQ(ahead.triangles.size(), 1u) << "the face with a repeated corner is dropped";
+  EXPECT_EQ(ahead.positions[0].x, 1000000.0000000001);  // not rounded to float (1000000)
+  EXPECT_NE(ahead.positions[0].x, 1000000.0);
 }
 
 TEST(MeshIo, BuiltinPrimitives) {

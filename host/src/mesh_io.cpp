@@ -1,10 +1,12 @@
-// Mesh input through OpenMesh, guarded: OpenMesh drops bad faces silently, throws bad_alloc on
-// huge declared counts and can take quadratic time on truncated files (PITFALLS.md), so every
+// Mesh input: OBJ through the project's own one-pass reader (obj_reader.cpp); PLY, STL and OFF
+// through OpenMesh, guarded: OpenMesh drops bad faces silently, throws bad_alloc on huge
+// declared counts and can take quadratic time on truncated files (PITFALLS.md), so every such
 // file is checked against its own size before OpenMesh sees it, and the result after.
 #include <aof/error.h>
 #include <aof/log.h>
 #include <aof/mesh.h>
 
+#include "obj_reader.h"
 #include "openmesh_mesh.h"
 
 #include <charconv>
@@ -41,76 +43,6 @@ void checkDeclared(const std::string& path, const char* what, std::uint64_t coun
                    std::uint64_t available) {
   if (count > kMaxElements || count * minBytesEach > available)
     fail(ErrorKind::Input, path, ": declares ", count, " ", what, " but the file holds only ", available, " bytes");
-}
-
-// OBJ has no declared counts: scan it once for what OpenMesh would silently drop. The whole
-// file at once and std::from_chars: an istringstream per line made this scan a third of
-// the time of loading the bunny.
-std::uint64_t prescanObj(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::uint64_t lineNumber = 0, vertices = 0, triangles = 0;
-  std::int64_t maxIndex = 0;
-  std::uint64_t maxIndexLine = 0;
-  const char* cursor = text.data();
-  const char* const end = text.data() + text.size();
-  auto isSpace = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; };
-  while (cursor < end) {
-    const char* lineEnd = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<std::size_t>(end - cursor)));
-    if (!lineEnd) lineEnd = end;
-    ++lineNumber;
-    std::string_view line(cursor, static_cast<std::size_t>(lineEnd - cursor));
-    cursor = lineEnd + 1;
-    // OpenMesh trims leading white space: so must the scan, or " f 1 2 9999" passes
-    // unchecked into an assertion in OpenMesh's reader (found by fuzz_mesh_loader).
-    while (!line.empty() && isSpace(line.front())) line.remove_prefix(1);
-    if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
-    if (line[0] != 'v' && line[0] != 'f') continue;
-    // Whitespace-separated tokens after the keyword.
-    std::size_t at = 2;
-    auto nextToken = [&]() -> std::string_view {
-      while (at < line.size() && isSpace(line[at])) ++at;
-      const std::size_t from = at;
-      while (at < line.size() && !isSpace(line[at])) ++at;
-      return line.substr(from, at - from);
-    };
-    if (line[0] == 'v') {
-      for (int k = 0; k < 3; ++k) {
-        const std::string_view token = nextToken();
-        double c = 0.0;
-        const auto [ptr, error] = std::from_chars(token.data(), token.data() + token.size(), c);
-        if (token.empty() || error != std::errc() || ptr != token.data() + token.size() || !std::isfinite(c) ||
-            std::fabs(c) > 1e30)
-          fail(ErrorKind::Input, path, ":", lineNumber, ": vertex has a missing or non-finite coordinate");
-      }
-      ++vertices;
-    } else {
-      std::uint64_t corners = 0;
-      for (std::string_view token = nextToken(); !token.empty(); token = nextToken()) {
-        const std::string_view first = token.substr(0, token.find('/'));
-        long long index = 0;
-        const auto [ptr, error] = std::from_chars(first.data(), first.data() + first.size(), index);
-        if (first.empty() || error != std::errc() || ptr != first.data() + first.size() || index == 0)
-          fail(ErrorKind::Input, path, ":", lineNumber, ": bad vertex index '", std::string(token), "'");
-        const long long absolute = index > 0 ? index : static_cast<long long>(vertices) + 1 + index;
-        if (absolute < 1)
-          fail(ErrorKind::Input, path, ":", lineNumber, ": vertex index ", index, " out of range (", vertices,
-               " vertices so far)");
-        if (absolute > maxIndex) {
-          maxIndex = absolute;
-          maxIndexLine = lineNumber;
-        }
-        ++corners;
-      }
-      if (corners < 3) fail(ErrorKind::Input, path, ":", lineNumber, ": face with ", corners, " vertices");
-      triangles += corners - 2;
-    }
-  }
-  if (maxIndex > static_cast<std::int64_t>(vertices))
-    fail(ErrorKind::Input, path, ":", maxIndexLine, ": vertex index ", maxIndex, " out of range (", vertices,
-         " vertices)");
-  if (triangles == 0) fail(ErrorKind::Input, path, ": no faces");
-  return triangles;
 }
 
 void prescanOff(const std::string& path, std::uint64_t fileSize) {
@@ -469,10 +401,9 @@ Mesh loadMesh(const std::string& source) {
   const std::uint64_t fileSize = std::filesystem::file_size(source, error);
   if (error || fileSize == 0) fail(ErrorKind::Input, source, ": empty file");
   const std::string ext = lowerExtension(source);
+  if (ext == ".obj") return readObj(source, fileSize);  // one pass, no OpenMesh (obj_reader.cpp)
   std::uint64_t expectedTriangles = 0;
-  if (ext == ".obj") {
-    expectedTriangles = prescanObj(source);
-  } else if (ext == ".off") {
+  if (ext == ".off") {
     prescanOff(source, fileSize);
   } else if (ext == ".ply") {
     prescanPly(source, fileSize);
