@@ -2,6 +2,7 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
 #include <aof/kernel_math.h>
+#include <aof/parallel.h>
 #include <aof/radial_samples.h>
 #include <aof/simplify.h>
 
@@ -161,7 +162,6 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   settings.validate();
   const auto start = Clock::now();
   BakeStats stats;
-  stats.device = backend.deviceName();
 
   // 1. Field frame: centre, bounding radius, convex hull (field units).
   const FieldFrame frame = computeFieldFrame(mesh);
@@ -191,7 +191,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   const std::uint32_t size = settings.faceSize;
   const std::uint32_t storedCount = cubeTexelCount(size);
   std::vector<double> r0(storedCount);
-  for (std::uint32_t t = 0; t < storedCount; ++t) r0[t] = frame.r0(texelDirection(t, size));
+  parallelFor(storedCount, [&](std::size_t t) { r0[t] = frame.r0(texelDirection(static_cast<std::uint32_t>(t), size)); });
 
   // 4. Fine texels (the finer angular resolution of step 5) and their radial samples.
   const std::uint32_t fineSize = size * settings.sampling.supersampling;
@@ -200,8 +200,13 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   const std::uint32_t radialCount = settings.sampling.radialSamples;
   std::vector<double> fineRadii(static_cast<std::size_t>(fineCount) * radialCount);
   std::vector<std::uint8_t> fineLevels(fineRadii.size(), 0);  // the level each sample sees
+  std::vector<double> fineR0 = r0;  // the same directions without supersampling
+  if (fineSize != size) {
+    fineR0.resize(fineCount);
+    parallelFor(fineCount, [&](std::size_t f) { fineR0[f] = frame.r0(fine.centreDirection[f]); });
+  }
   for (std::uint32_t f = 0; f < fineCount; ++f) {
-    const double hullDistance = frame.r0(fine.centreDirection[f]);
+    const double hullDistance = fineR0[f];
     radialSampleRadii(hullDistance, settings, &fineRadii[static_cast<std::size_t>(f) * radialCount]);
     for (std::uint32_t k = 0; k < radialCount; ++k) {
       const std::size_t i = static_cast<std::size_t>(f) * radialCount + k;
@@ -313,6 +318,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
     stats.fallbackTexels += (m.flags & AOF_FIT_OMEGA_FALLBACK) != 0;
     stats.clampedTexels += (m.flags & AOF_FIT_C0_CLAMPED) != 0;
   }
+  stats.device = backend.deviceName();  // last: an OpenCL backend may still be setting up until step 2
   stats.storedTexels = storedCount;
   stats.fineTexels = fineCount;
   stats.seconds = secondsSince(start);

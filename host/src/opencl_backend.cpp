@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <future>
 #include <string>
 
 namespace aof {
@@ -65,16 +66,13 @@ std::vector<AofRowPrefix> makeRowPrefix(const CubeTexelTable& table) {
 
 class OpenClBackend final : public BakeBackend {
  public:
-  explicit OpenClBackend(const std::string& spec) : runtime_(openClRuntime(spec)) {
-    try {
-      coverageKernel_ = cl::Kernel(runtime_.program, "aofRenderCoverage");
-      fitKernel_ = cl::Kernel(runtime_.program, "aofFitTexels");
-    } catch (const cl::Error& error) {
-      rethrowOpenCl(error, runtime_.deviceName);
-    }
-  }
+  // The device is found and its program built or loaded on a thread of its own, while the
+  // caller reads and simplifies the mesh; the first call that needs it waits (and rethrows
+  // what the set-up threw).
+  explicit OpenClBackend(const std::string& spec)
+      : pending_(std::async(std::launch::async, [spec] { return &openClRuntime(spec); }).share()) {}
 
-  std::string deviceName() const override { return runtime_.deviceName; }
+  std::string deviceName() const override { return runtime().deviceName; }
 
   void setOccluderLevels(const std::vector<OccluderGeometry>& levels, const CubeTexelTable& table) override {
     AOF_CHECK(!levels.empty() && levels.size() <= 255);
@@ -95,12 +93,12 @@ class OpenClBackend final : public BakeBackend {
     levelCount_ = levels.size();
     coverageFaceSize_ = table.faceSize;
     try {
-      clusters_ = upload(runtime_.context, all.clusters);
-      soup_ = upload(runtime_.context, all.soup);
-      levels_ = upload(runtime_.context, levelTable);
-      rowPrefix_ = upload(runtime_.context, makeRowPrefix(table));
+      clusters_ = upload(runtime().context, all.clusters);
+      soup_ = upload(runtime().context, all.soup);
+      levels_ = upload(runtime().context, levelTable);
+      rowPrefix_ = upload(runtime().context, makeRowPrefix(table));
     } catch (const cl::Error& error) {
-      rethrowOpenCl(error, runtime_.deviceName);
+      rethrowOpenCl(error, runtime().deviceName);
     }
   }
 
@@ -111,9 +109,9 @@ class OpenClBackend final : public BakeBackend {
     try {
       cl::Buffer pointBuffer = uploadPoints(points);
       cl::Buffer coverageBuffer = runCoverage(pointBuffer, levels, count, outsideHull, pointsDone);
-      runtime_.queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, count * sizeof(AofCoverage), result.data());
+      runtime().queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, count * sizeof(AofCoverage), result.data());
     } catch (const cl::Error& error) {
-      rethrowOpenCl(error, runtime_.deviceName);
+      rethrowOpenCl(error, runtime().deviceName);
     }
     coverage.resize(4 * count);
     for (std::size_t i = 0; i < count; ++i) {
@@ -127,9 +125,9 @@ class OpenClBackend final : public BakeBackend {
   void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
     try {
       const std::vector<float> coverage(problem.coverage->begin(), problem.coverage->end());
-      runFit(problem, uploadPoints(*problem.points), upload(runtime_.context, coverage), models);
+      runFit(problem, uploadPoints(*problem.points), upload(runtime().context, coverage), models);
     } catch (const cl::Error& error) {
-      rethrowOpenCl(error, runtime_.deviceName);
+      rethrowOpenCl(error, runtime().deviceName);
     }
   }
 
@@ -149,7 +147,7 @@ class OpenClBackend final : public BakeBackend {
       runFit(problem, pointBuffer, coverageBuffer, models);
       fitSeconds += std::chrono::duration<double>(Clock::now() - fitStart).count();
     } catch (const cl::Error& error) {
-      rethrowOpenCl(error, runtime_.deviceName);
+      rethrowOpenCl(error, runtime().deviceName);
     }
   }
 
@@ -160,7 +158,7 @@ class OpenClBackend final : public BakeBackend {
     for (std::size_t i = 0; i < count; ++i)
       pointsF[i] = {static_cast<float>(points[4 * i]), static_cast<float>(points[4 * i + 1]),
                     static_cast<float>(points[4 * i + 2]), static_cast<float>(points[4 * i + 3])};
-    return upload(runtime_.context, pointsF);
+    return upload(runtime().context, pointsF);
   }
 
   // Runs the coverage kernel over `count` points in launches of at most pointsPerLaunch_;
@@ -170,8 +168,8 @@ class OpenClBackend final : public BakeBackend {
     for (const std::uint8_t level : levels) AOF_CHECK(level < levelCount_);
     std::vector<std::uint8_t> pointLevels(levels);
     pointLevels.resize(count, 0);
-    cl::Buffer levelBuffer = upload(runtime_.context, pointLevels);
-    cl::Buffer coverageBuffer(runtime_.context, CL_MEM_READ_WRITE, std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
+    cl::Buffer levelBuffer = upload(runtime().context, pointLevels);
+    cl::Buffer coverageBuffer(runtime().context, CL_MEM_READ_WRITE, std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
     coverageKernel_.setArg(0, clusters_);
     coverageKernel_.setArg(1, soup_);
     coverageKernel_.setArg(2, levels_);
@@ -183,21 +181,21 @@ class OpenClBackend final : public BakeBackend {
     coverageKernel_.setArg(8, coverageFaceSize_);
     coverageKernel_.setArg(9, coverageBuffer);
     std::vector<cl_uint> statistics(AOF_STAT_COUNT * AOF_STAT_LEVELS, 0);
-    cl::Buffer statisticsBuffer = upload(runtime_.context, statistics, CL_MEM_READ_WRITE);
+    cl::Buffer statisticsBuffer = upload(runtime().context, statistics, CL_MEM_READ_WRITE);
     coverageKernel_.setArg(10, statisticsBuffer);
     for (std::size_t offset = 0; offset < count;) {
       const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
       try {
         if (launch > faultInjectionLaunchLimit()) throw cl::Error(CL_OUT_OF_RESOURCES, "injected (tests)");
         // Work-item layout: one work-item per point; work-group layout: one group per point.
-        if (runtime_.pointPerWorkItem)
-          runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
+        if (runtime().pointPerWorkItem)
+          runtime().queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
                                               cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
                                               cl::NDRange(AOF_LOCAL_SIZE));
         else
-          runtime_.queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset * AOF_LOCAL_SIZE),
+          runtime().queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset * AOF_LOCAL_SIZE),
                                               cl::NDRange(launch * AOF_LOCAL_SIZE), cl::NDRange(AOF_LOCAL_SIZE));
-        runtime_.queue.finish();
+        runtime().queue.finish();
       } catch (const cl::Error& error) {
         // A launch too large for the device (resources, or a GPU watchdog reported as out of
         // resources): retry this part in smaller launches, down to one work-group.
@@ -205,7 +203,7 @@ class OpenClBackend final : public BakeBackend {
                                error.err() == CL_MEM_OBJECT_ALLOCATION_FAILURE;
         if (!resources || pointsPerLaunch_ <= AOF_LOCAL_SIZE) throw;
         pointsPerLaunch_ = std::max<std::size_t>(pointsPerLaunch_ / 4, AOF_LOCAL_SIZE);
-        logWarning(runtime_.deviceName + ": " + openClErrorName(error.err()) + " on a launch of " +
+        logWarning(runtime().deviceName + ": " + openClErrorName(error.err()) + " on a launch of " +
                    std::to_string(launch) + " sample points; retrying in launches of " +
                    std::to_string(pointsPerLaunch_));
         continue;
@@ -213,13 +211,13 @@ class OpenClBackend final : public BakeBackend {
       offset += launch;
       if (pointsDone) pointsDone(launch);
     }
-    if (runtime_.coverageStatistics) logStatistics(statisticsBuffer, statistics);
+    if (runtime().coverageStatistics) logStatistics(statisticsBuffer, statistics);
     return coverageBuffer;
   }
 
   // A statistics build's counters, per level, one line each, per sample point.
   void logStatistics(const cl::Buffer& buffer, std::vector<cl_uint>& statistics) {
-    runtime_.queue.enqueueReadBuffer(buffer, CL_TRUE, 0, statistics.size() * sizeof(cl_uint), statistics.data());
+    runtime().queue.enqueueReadBuffer(buffer, CL_TRUE, 0, statistics.size() * sizeof(cl_uint), statistics.data());
     for (std::size_t level = 0; level < levelCount_; ++level) {
       const cl_uint* c = &statistics[AOF_STAT_COUNT * level];
       if (c[AOF_STAT_POINTS] == 0) continue;
@@ -245,10 +243,10 @@ class OpenClBackend final : public BakeBackend {
     }
     const std::vector<float> weights(problem.fineWeight.begin(), problem.fineWeight.end());
     std::vector<AofTexelFit> fits(taskCount);
-    cl::Buffer taskBuffer = upload(runtime_.context, tasks);
-    cl::Buffer indexBuffer = upload(runtime_.context, problem.fineIndex);
-    cl::Buffer weightBuffer = upload(runtime_.context, weights);
-    cl::Buffer fitBuffer(runtime_.context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
+    cl::Buffer taskBuffer = upload(runtime().context, tasks);
+    cl::Buffer indexBuffer = upload(runtime().context, problem.fineIndex);
+    cl::Buffer weightBuffer = upload(runtime().context, weights);
+    cl::Buffer fitBuffer(runtime().context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
     fitKernel_.setArg(0, taskBuffer);
     fitKernel_.setArg(1, static_cast<cl_uint>(taskCount));
     fitKernel_.setArg(2, indexBuffer);
@@ -257,9 +255,9 @@ class OpenClBackend final : public BakeBackend {
     fitKernel_.setArg(5, pointBuffer);
     fitKernel_.setArg(6, coverageBuffer);
     fitKernel_.setArg(7, fitBuffer);
-    runtime_.queue.enqueueNDRangeKernel(fitKernel_, cl::NullRange, cl::NDRange(roundUp(taskCount, AOF_LOCAL_SIZE)),
+    runtime().queue.enqueueNDRangeKernel(fitKernel_, cl::NullRange, cl::NDRange(roundUp(taskCount, AOF_LOCAL_SIZE)),
                                         cl::NDRange(AOF_LOCAL_SIZE));
-    runtime_.queue.enqueueReadBuffer(fitBuffer, CL_TRUE, 0, taskCount * sizeof(AofTexelFit), fits.data());
+    runtime().queue.enqueueReadBuffer(fitBuffer, CL_TRUE, 0, taskCount * sizeof(AofTexelFit), fits.data());
     models.resize(taskCount);
     for (std::size_t i = 0; i < taskCount; ++i) {
       const auto& f = fits[i];
@@ -274,8 +272,23 @@ class OpenClBackend final : public BakeBackend {
     }
   }
 
-  OpenClRuntime& runtime_;
-  cl::Kernel coverageKernel_, fitKernel_;
+  OpenClRuntime& runtime() const {
+    if (!runtime_) {
+      OpenClRuntime* runtime = pending_.get();
+      try {
+        coverageKernel_ = cl::Kernel(runtime->program, "aofRenderCoverage");
+        fitKernel_ = cl::Kernel(runtime->program, "aofFitTexels");
+      } catch (const cl::Error& error) {
+        rethrowOpenCl(error, runtime->deviceName);
+      }
+      runtime_ = runtime;
+    }
+    return *runtime_;
+  }
+
+  std::shared_future<OpenClRuntime*> pending_;
+  mutable OpenClRuntime* runtime_ = nullptr;
+  mutable cl::Kernel coverageKernel_, fitKernel_;
   cl::Buffer clusters_, soup_, levels_, rowPrefix_;
   std::size_t levelCount_ = 0;
   cl_uint coverageFaceSize_ = 0;

@@ -1,16 +1,24 @@
 #include "opencl.h"
 
 #include <aof/error.h>
+#include <aof/field_cache.h>
+#include <aof/field_io.h>
 #include <aof/kernel_math.h>
 #include <aof/log.h>
 #include <aof/opencl_device.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <cstdlib>
 #include <map>
 #include <mutex>
 #include <sstream>
+
+#include <xxhash.h>
 
 namespace aof {
 namespace detail {
@@ -129,6 +137,103 @@ std::string buildOptions(const DeviceDescription& device, const OpenClRuntime& r
   return options;
 }
 
+// The built program's binary, kept by the project (PITFALLS.md: PoCL's own cache still
+// preprocesses the source on every build, ~30-40 ms a process): keyed by the source, the
+// options and the device and driver, checksummed, written atomically. AOF_KERNEL_CACHE_DIR
+// names the folder (default: the field cache's folder, kernels/), `off` disables it.
+std::string kernelCacheFile(const cl::Device& device, const std::string& source, const std::string& options) {
+  std::string directory;
+  if (const char* dir = std::getenv("AOF_KERNEL_CACHE_DIR"); dir && *dir) {
+    if (std::string(dir) == "off") return "";
+    directory = dir;
+  } else {
+    directory = FieldCache::defaultDirectory() + "/kernels";
+  }
+  XXH3_state_t* state = XXH3_createState();
+  XXH3_128bits_reset(state);
+  const std::string identity = cl::Platform(device.getInfo<CL_DEVICE_PLATFORM>()).getInfo<CL_PLATFORM_VERSION>() + "\n" +
+                               device.getInfo<CL_DEVICE_NAME>() + "\n" + device.getInfo<CL_DEVICE_VERSION>() + "\n" +
+                               device.getInfo<CL_DRIVER_VERSION>() + "\n" + options + "\n";
+  XXH3_128bits_update(state, identity.data(), identity.size());
+  XXH3_128bits_update(state, source.data(), source.size());
+  const XXH128_hash_t hash = XXH3_128bits_digest(state);
+  XXH3_freeState(state);
+  char name[40];
+  std::snprintf(name, sizeof name, "%016llx%016llx", static_cast<unsigned long long>(hash.high64),
+                static_cast<unsigned long long>(hash.low64));
+  return directory + "/" + name + ".clbin";
+}
+
+constexpr char kBinaryMagic[8] = {'A', 'O', 'F', 'C', 'L', 'B', 'I', 'N'};
+
+// The binary in `file` when it is whole (magic, size, checksum); empty otherwise.
+std::vector<unsigned char> readKernelBinary(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return {};
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < sizeof kBinaryMagic + 16 || std::memcmp(bytes.data(), kBinaryMagic, sizeof kBinaryMagic) != 0)
+    return {};
+  std::uint64_t size = 0, checksum = 0;
+  std::memcpy(&size, bytes.data() + 8, 8);
+  if (size != bytes.size() - 24) return {};
+  std::memcpy(&checksum, bytes.data() + bytes.size() - 8, 8);
+  if (XXH3_64bits(bytes.data() + 16, size) != checksum) return {};
+  return std::vector<unsigned char>(bytes.begin() + 16, bytes.end() - 8);
+}
+
+void writeKernelBinary(const std::string& file, const std::vector<unsigned char>& binary) {
+  std::error_code error;
+  std::filesystem::create_directories(std::filesystem::path(file).parent_path(), error);
+  std::string bytes(kBinaryMagic, sizeof kBinaryMagic);
+  const std::uint64_t size = binary.size(), checksum = XXH3_64bits(binary.data(), binary.size());
+  bytes.append(reinterpret_cast<const char*>(&size), 8);
+  bytes.append(reinterpret_cast<const char*>(binary.data()), binary.size());
+  bytes.append(reinterpret_cast<const char*>(&checksum), 8);
+  try {
+    writeFileAtomically(file, bytes);
+  } catch (const Error& e) {
+    logWarning(std::string("kernel cache not written: ") + e.what());  // a cache: the bake goes on
+  }
+}
+
+// The program from the project's binary cache, or built from source (and then cached).
+cl::Program buildProgram(OpenClRuntime& runtime, const std::string& source, const std::string& options) {
+  const std::string file = kernelCacheFile(runtime.device, source, options);
+  if (!file.empty()) {
+    const std::vector<unsigned char> binary = readKernelBinary(file);
+    if (!binary.empty()) {
+      try {
+        cl::Program program(runtime.context, {runtime.device}, cl::Program::Binaries{binary});
+        program.build({runtime.device}, options.c_str());
+        return program;
+      } catch (const cl::Error&) {
+        // a binary this driver no longer takes: built again from source below
+      }
+    }
+  }
+  cl::Program program(runtime.context, source);
+  try {
+    program.build({runtime.device}, options.c_str());
+  } catch (const cl::Error& error) {
+    const std::string log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(runtime.device);
+    std::istringstream lines(log);
+    std::string first, line;
+    while (std::getline(lines, line))
+      if (line.find("error") != std::string::npos) {
+        first = line;
+        break;
+      }
+    if (!log.empty()) logWarning("kernel build log for " + runtime.deviceName + ":\n" + log);
+    fail(ErrorKind::Device, runtime.deviceName, ": kernel build failed: ", openClErrorName(error.err()),
+         first.empty() ? "" : ": ", first);
+  }
+  if (!file.empty()) {
+    const auto binaries = program.getInfo<CL_PROGRAM_BINARIES>();
+    if (binaries.size() == 1 && !binaries[0].empty()) writeKernelBinary(file, binaries[0]);
+  }
+  return program;
+}
+
 void checkLayouts(OpenClRuntime& runtime) {
   constexpr int kStructs = 7;
   cl::Buffer sizes(runtime.context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * kStructs);
@@ -215,22 +320,7 @@ OpenClRuntime& openClRuntime(const std::string& spec) {
     // AOF_FAULT_INJECT_KERNEL_ERROR=1: the tests' way to reach the build-failure path.
     if (const char* inject = std::getenv("AOF_FAULT_INJECT_KERNEL_ERROR"); inject && std::string(inject) == "1")
       source += "\n#error injected kernel build failure\n";
-    runtime->program = cl::Program(runtime->context, source);
-    try {
-      runtime->program.build({runtime->device}, buildOptions(found.description, *runtime).c_str());
-    } catch (const cl::Error& error) {
-      const std::string log = runtime->program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(runtime->device);
-      std::istringstream lines(log);
-      std::string first, line;
-      while (std::getline(lines, line))
-        if (line.find("error") != std::string::npos) {
-          first = line;
-          break;
-        }
-      if (!log.empty()) logWarning("kernel build log for " + runtime->deviceName + ":\n" + log);
-      fail(ErrorKind::Device, runtime->deviceName, ": kernel build failed: ", openClErrorName(error.err()),
-           first.empty() ? "" : ": ", first);
-    }
+    runtime->program = buildProgram(*runtime, source, buildOptions(found.description, *runtime));
     checkLayouts(*runtime);
   } catch (const cl::Error& error) {
     rethrowOpenCl(error, runtime->deviceName);

@@ -64,7 +64,10 @@ struct UnitFrame {
 };
 
 // The largest distance from the original's vertices (those its triangles use: files may hold
-// stray ones) to the simplified surface.
+// stray ones) to the simplified surface. A vertex is measured exactly only when it might
+// raise the largest so far: a search stops at the first triangle nearer than that, which
+// leaves the result what an exhaustive search gives, in any order (each thread's own
+// largest bounds its searches, so the threads need not share it).
 double vertexDeviation(const Mesh& original, const Mesh& simplified) {
   std::vector<double> triangles;
   triangles.reserve(9 * simplified.triangles.size());
@@ -77,11 +80,14 @@ double vertexDeviation(const Mesh& original, const Mesh& simplified) {
   std::vector<bool> used(original.positions.size(), false);
   for (const auto& tri : original.triangles)
     for (const std::uint32_t v : tri) used[v] = true;
-  std::vector<double> distances(original.positions.size(), 0.0);
-  parallelFor(original.positions.size(), [&](std::size_t v) {
-    if (used[v]) distances[v] = bvh.distance(original.positions[v]);
+  constexpr unsigned kThreads = 16;
+  std::vector<double> largest(kThreads, 0.0);
+  const std::size_t count = original.positions.size();
+  parallelFor(kThreads, [&](std::size_t thread) {
+    for (std::size_t v = thread; v < count; v += kThreads)
+      if (used[v]) largest[thread] = std::max(largest[thread], bvh.distanceBeyond(original.positions[v], largest[thread]));
   });
-  return distances.empty() ? 0.0 : *std::max_element(distances.begin(), distances.end());
+  return count == 0 ? 0.0 : *std::max_element(largest.begin(), largest.end());
 }
 
 // meshoptimizer's input, built once for all passes: float positions in the unit frame and the

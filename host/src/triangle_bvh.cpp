@@ -129,7 +129,7 @@ double boxDistance(const glm::dvec3& p, const glm::dvec3& low, const glm::dvec3&
 
 }  // namespace
 
-double TriangleBvh::distance(const glm::dvec3& point) const {
+double TriangleBvh::distanceBeyond(const glm::dvec3& point, double bound) const {
   double nearest = INFINITY;
   if (order_.empty()) return nearest;
   std::uint32_t stack[128];
@@ -149,6 +149,7 @@ double TriangleBvh::distance(const glm::dvec3& point) const {
     }
     for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
       nearest = std::min(nearest, triangleDistance(point, vertices_[3 * i], vertices_[3 * i + 1], vertices_[3 * i + 2]));
+    if (nearest <= bound) return nearest;
   }
   return nearest;
 }

@@ -15,7 +15,10 @@ class TriangleBvh {
   // True when the ray origin + t direction, t > 0, hits a triangle (edges inclusive).
   bool occluded(const glm::dvec3& origin, const glm::dvec3& direction) const;
   // The distance from the point to the nearest triangle (infinite when there are none).
-  double distance(const glm::dvec3& point) const;
+  double distance(const glm::dvec3& point) const { return distanceBeyond(point, 0.0); }
+  // The same where it exceeds `bound`; otherwise some distance at most `bound`, found as soon
+  // as any triangle is that near (what a largest-distance search needs, much sooner).
+  double distanceBeyond(const glm::dvec3& point, double bound) const;
 
  private:
   struct Node {
