@@ -213,9 +213,9 @@ AOF_FN int aofQuadraticValid(const aof_real* theta, aof_real tMin) {
 
 /* sum_i w_i (Omega_i - 1/q(t_i))^2 */
 AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, AOF_SAMPLE_ARGS) {
-  aof_real sum = AOF_R(0.0);
+  aof_real sum = AOF_R(0.0), inverseScale = AOF_R(1.0) / rScale;
   AOF_FOR_EACH_SAMPLE(s, w) {
-    aof_real residual = coverage[s] - AOF_R(1.0) / aofQuadratic(theta, points[s + 3u] / rScale);
+    aof_real residual = coverage[s] - AOF_R(1.0) / aofQuadratic(theta, points[s + 3u] * inverseScale);
     sum += w * residual * residual;
   }
   return sum;
@@ -226,6 +226,7 @@ AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, AOF_SA
  * sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1]. Returns AOF_FIT_* flags. */
 AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_real* rms,
                            AOF_SAMPLE_ARGS) {
+  aof_real inverseScale = AOF_R(1.0) / rScale;
   aof_real m[9] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0),
                    AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
   aof_real rhs[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
@@ -234,7 +235,7 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
     aof_real Omega = coverage[s];
     weightSum += w;
     if (Omega > AOF_R(0.0)) {
-      aof_real t = points[s + 3u] / rScale;
+      aof_real t = points[s + 3u] * inverseScale;
       aof_real phi[3] = {t * t, t, AOF_R(1.0)};
       aof_real o2 = Omega * Omega;
       aof_real wl = w * o2 * o2;
@@ -280,10 +281,11 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
                        AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
     aof_real jtr[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
     AOF_FOR_EACH_SAMPLE(s, w) {
-      aof_real t = points[s + 3u] / rScale;
+      aof_real t = points[s + 3u] * inverseScale;
       aof_real q = aofQuadratic(theta, t);
-      aof_real residual = coverage[s] - AOF_R(1.0) / q;
-      aof_real inv2 = AOF_R(1.0) / (q * q); /* d(1/q)/dtheta = -phi / q^2 */
+      aof_real inverse = AOF_R(1.0) / q;
+      aof_real residual = coverage[s] - inverse;
+      aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
       aof_real jac[3] = {-t * t * inv2, -t * inv2, -inv2};
       aofAccumulateNormal(jtj, jtr, jac, w, residual);
     }

@@ -36,10 +36,10 @@ add_dependencies(aof_tests aof_cli)
 # PoCL keeps compiled kernels in this cache: the first test builds, later ones reuse.
 gtest_discover_tests(aof_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_DEVICE=cpu;GALLIUM_DRIVER=llvmpipe")
+  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu;GALLIUM_DRIVER=llvmpipe")
 
 # The coverage kernel's work-group layout (GPUs) on the CPU device: the same agreement with
 # the double-precision reference path as the work-item layout CPUs run.
 add_test(NAME KernelVsReference.WorkGroupLayout COMMAND aof_tests --gtest_filter=*KernelVsReference.*)
 set_tests_properties(KernelVsReference.WorkGroupLayout PROPERTIES
-  ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_DEVICE=cpu;AOF_COVERAGE_LAYOUT=group")
+  ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu;AOF_COVERAGE_LAYOUT=group")

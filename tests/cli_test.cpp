@@ -128,6 +128,32 @@ TEST(Cli, MissingOpenClAndKernelBuildFailure) {
   EXPECT_FALSE(std::filesystem::exists(dir.path("x.aof")));
 }
 
+// The kernel binary cache: a bake writes the built program there; a later bake loads it and
+// bakes the same bytes; a corrupted entry is detected (checksum), built again from source
+// and replaced, and the bake still succeeds with the same field.
+TEST(Cli, KernelBinaryCacheSurvivesCorruption) {
+  test::TempDir dir;
+  const std::string environment = "AOF_KERNEL_CACHE_DIR=" + dir.path("kernels");
+  auto bake = [&](const std::string& out) {
+    return runAof("bake builtin:box --preset draft -q -o " + dir.path(out), environment);
+  };
+  ASSERT_EQ(bake("first.aof").exitCode, 0);
+  std::vector<std::filesystem::path> entries;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path("kernels"))) entries.push_back(entry.path());
+  ASSERT_EQ(entries.size(), 1u);
+  const std::string binary = test::readText(entries[0].string());
+  ASSERT_GT(binary.size(), 1000u);
+  ASSERT_EQ(bake("second.aof").exitCode, 0);
+  EXPECT_EQ(test::readText(dir.path("second.aof")), test::readText(dir.path("first.aof")));
+  std::string corrupted = binary;
+  corrupted[corrupted.size() / 2] ^= 0x5a;
+  test::writeText(entries[0].string(), corrupted);
+  const auto third = bake("third.aof");
+  ASSERT_EQ(third.exitCode, 0) << third.err;
+  EXPECT_EQ(test::readText(dir.path("third.aof")), test::readText(dir.path("first.aof")));
+  EXPECT_EQ(test::readText(entries[0].string()), binary) << "the corrupted entry is replaced";
+}
+
 TEST(Cli, ErrorsAreOneLineWithAnExitCodePerCategory) {
   test::TempDir dir;
   test::writeText(dir.path("bad.obj"), "v 0 0 0\nf 1 2 3\n");
