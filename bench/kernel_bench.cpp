@@ -5,6 +5,10 @@
 //  - CoverageNearLargeFace: a point almost touching a box face: a few huge clipped triangles
 //    and about half the cube's rows to reduce, the reduction-bound end.
 //  - Fit: the per-texel fit (fit.cl) inside a bake, timed by the bake's own fit clock.
+// Coverage reports cycles per (sample point, triangle) pair: the wall time per pair times the
+// device's compute units and the CPU's nominal clock (/proc/cpuinfo), and the fraction of the
+// machine's single-precision peak that the filter's arithmetic would be at that rate
+// (kFilterFlopsPerPair, counted from coverage.cl: a pair that the vector filter rejects).
 //   build/bench/kernel_bench [--benchmark_filter=...]
 #include <aof/bake.h>
 #include <aof/cube_map.h>
@@ -14,13 +18,40 @@
 #include <benchmark/benchmark.h>
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <thread>
 #include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
 
 namespace {
+
+// The vector filter's floating-point operations for one triangle (coverage.cl, the
+// work-item layout): three corners less p (9), their faces and projections (3 x 12: abs,
+// compares, selects, a division, two multiply-adds), det (14), the texel box (4 x 6: min/max,
+// slack, clamp, truncation).
+constexpr double kFilterFlopsPerPair = 83;
+
+// Nominal clock of the first CPU (GHz), 0 when unknown.
+double nominalGhz() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line))
+    if (line.rfind("cpu MHz", 0) == 0) return std::atof(line.substr(line.find(':') + 1).c_str()) / 1000.0;
+  return 0.0;
+}
+
+// Single-precision flops per cycle per core: two FMA pipes at the widest vector width.
+double peakFlopsPerCycle() {
+  if (__builtin_cpu_supports("avx512f")) return 2 * 2 * 16;
+  if (__builtin_cpu_supports("avx2")) return 2 * 2 * 8;
+  return 2 * 4;
+}
+
+unsigned computeUnits() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 aof::BakeBackend& backend() {
   static std::unique_ptr<aof::BakeBackend> instance = aof::makeOpenClBackend("");
@@ -50,11 +81,19 @@ void coverageBenchmark(benchmark::State& state, const std::string& meshSource) {
   const std::vector<double> points = samplePoints(frame);
   backend().setOccluder(aof::fieldOccluder(mesh, frame), aof::makeCubeTexelTable(cubeSize));
   std::vector<double> coverage;
+  backend().computeCoverage(points, coverage, true, {});  // warm-up: the work-group function
   for (auto _ : state) {
     backend().computeCoverage(points, coverage, true, {});
     benchmark::DoNotOptimize(coverage.data());
   }
   const double pairs = static_cast<double>(points.size() / 4) * mesh.triangles.size();
+  // Per pair: seconds x units x Hz = cycles; flops over cycles x peak = fraction.
+  const double cyclesPerPairFactor = computeUnits() * nominalGhz() * 1e9;
+  state.counters["cycles_per_pair"] = benchmark::Counter(pairs / cyclesPerPairFactor,
+                                                          benchmark::Counter::kIsIterationInvariantRate |
+                                                              benchmark::Counter::kInvert);
+  state.counters["filter_peak_fraction"] = benchmark::Counter(
+      pairs * kFilterFlopsPerPair / (cyclesPerPairFactor * peakFlopsPerCycle()), benchmark::Counter::kIsIterationInvariantRate);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * points.size() / 4));
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
   state.counters["s_per_point"] = benchmark::Counter(static_cast<double>(points.size() / 4),
@@ -118,6 +157,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("opencl_device", backend().deviceName());
+  benchmark::AddCustomContext("nominal_ghz", std::to_string(nominalGhz()));
+  benchmark::AddCustomContext("compute_units", std::to_string(computeUnits()));
+  benchmark::AddCustomContext("peak_sp_flops_per_cycle_per_core", std::to_string(peakFlopsPerCycle()));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

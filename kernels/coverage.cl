@@ -489,6 +489,62 @@ static inline uint aofLaneBits16(int16 m) {
   return (uint)(c.x | c.y);
 }
 
+/* aofFaceComponents for sixteen lanes, each on its own face. */
+static inline void aofFaceComponents16(int16 face, float16 x, float16 y, float16 z, float16* cu, float16* cv,
+                                       float16* cm) {
+  int16 isX = face < 2, isY = (face >> 1) == 1, negative = (face & 1) == 1;
+  *cm = select(select(z, y, isY), x, isX);
+  *cm = select(*cm, -*cm, negative);
+  *cu = select(select(select(x, -x, negative), x, isY), select(-z, z, negative), isX);
+  *cv = select(-y, select(z, -z, negative), isY);
+}
+
+/* The row spans of sixteen one-face triangles (corners a, b, c relative to p, det(a, b, c) as
+ * the filter computed it) in the first two rows of their boxes, exactly as aofEdgeNormals,
+ * aofEdgesOnFace and aofRasteriseBox compute them one triangle at a time: the same
+ * operations in the same order, lane by lane. Rows past a box come out empty. */
+static void aofRasteriseLowBoxes16(float16 ax, float16 ay, float16 az, float16 bx, float16 by, float16 bz,
+                                   float16 cx, float16 cy, float16 cz, float16 det, int16 face, int16 i0, int16 i1,
+                                   int16 j0, int16 j1, uint size, ulong16* span0, ulong16* span1) {
+  int16 flip = det < 0.0f;
+  /* s (a x b), s (b x c), s (c x a) */
+  float16 nx[3], ny[3], nz[3];
+  nx[0] = ay * bz - az * by;
+  ny[0] = az * bx - ax * bz;
+  nz[0] = ax * by - ay * bx;
+  nx[1] = by * cz - bz * cy;
+  ny[1] = bz * cx - bx * cz;
+  nz[1] = bx * cy - by * cx;
+  nx[2] = cy * az - cz * ay;
+  ny[2] = cz * ax - cx * az;
+  nz[2] = cx * ay - cy * ax;
+  float16 low = convert_float16(i0) - 1.0f, high = convert_float16(i1) + 1.0f;
+  float16 from[2] = {low, low}, to[2] = {high, high};
+  float halfSize = 0.5f * (float)size, halfSizeLess = 0.5f * (float)(size - 1u);
+  for (int k = 0; k < 3; ++k) {
+    float16 nu, nv, nm;
+    aofFaceComponents16(face, select(nx[k], -nx[k], flip), select(ny[k], -ny[k], flip), select(nz[k], -nz[k], flip),
+                        &nu, &nv, &nm);
+    float16 A = nu, B = nv, C = halfSize * nm - halfSizeLess * (nu + nv);
+    float16 negInverse = select((float16)(0.0f), -1.0f / A, A != 0.0f);
+    int16 below = A > 0.0f, above = A < 0.0f, parallel = A == 0.0f;
+    for (int r = 0; r < 2; ++r) {
+      float16 rowValue = B * convert_float16(j0 + r) + C;
+      float16 t = rowValue * negInverse;
+      from[r] = select(from[r], t, (t > from[r]) & below);
+      to[r] = select(to[r], t, (t < to[r]) & above);
+      to[r] = select(to[r], low, (rowValue < 0.0f) & parallel);
+    }
+  }
+  int16 first0 = max(i0, aofCeil16(select(from[0], high, from[0] > high)));
+  int16 last0 = min(i1, aofFloor16(select(to[0], low, to[0] < low)));
+  int16 first1 = max(i0, aofCeil16(select(from[1], high, from[1] > high)));
+  int16 last1 = min(i1, aofFloor16(select(to[1], low, to[1] < low)));
+  last1 = select(last1, i0 - 1, j1 < j0 + 1); /* a one-row box */
+  *span0 = aofSpanBits16(first0, last0) & as_ulong16(convert_long16(first0 <= last0));
+  *span1 = aofSpanBits16(first1, last1) & as_ulong16(convert_long16(first1 <= last1));
+}
+
 /* Point i sees the occluder's level pointLevels[i]; outsideHull: every point lies outside the
  * convex hull, so a closed oriented level needs only the triangles with det < 0. */
 __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global const float* soup,
@@ -561,17 +617,37 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
       int16 onFace = oneFace & (i0 <= i1) & (j0 <= j1) & kept;
       uint lanes = triangleCount - block * AOF_SOUP_BLOCK;
       uint candidates = aofLaneBits16(onFace | (~oneFace & kept)) & (lanes >= 16u ? 0xffffu : (1u << lanes) - 1u);
-      /* Boxes of one or two rows whose texel centres are all covered already drop out here,
-       * sixteen at a time (rows read lane by lane); the rest are tested again below. */
+      /* Boxes of one or two rows, the most common by far, are done here sixteen at a time:
+       * those already covered drop out, the others are rasterised with the same arithmetic as
+       * aofRasteriseBox (so shared edges stay watertight against triangles done one at a time). */
       int16 lowBox = onFace & (j1 - j0 <= 1);
-      if ((aofLaneBits16(lowBox) & candidates) != 0u) {
+      uint lowBoxes = aofLaneBits16(lowBox) & candidates;
+      if (lowBoxes != 0u) {
         /* every lane reads inside the mask, whatever its box (empty or from a degenerate corner) */
         int16 row = clamp(face0, 0, 5) * (int)cubeSize + clamp(j0, 0, (int)cubeSize - 1);
         int16 next = row + clamp(j1 - j0, 0, 1);
         ulong16 first = aofGatherRows16(mask, row), second = aofGatherRows16(mask, next);
         ulong16 bits = aofSpanBits16(i0, i1);
         long16 covered = ((first & bits) == bits) & ((second & bits) == bits);
-        candidates &= ~aofLaneBits16(lowBox & convert_int16(covered));
+        lowBoxes &= ~aofLaneBits16(convert_int16(covered));
+        candidates &= ~aofLaneBits16(lowBox);
+        if (lowBoxes != 0u) {
+          ulong16 span0, span1;
+          aofRasteriseLowBoxes16(ax, ay, az, bx, by, bz, cx, cy, cz, det, face0, i0, i1, j0, j1, cubeSize, &span0,
+                                 &span1);
+          ulong rowBits[32];
+          int rowIndex[32];
+          vstore16(span0, 0, rowBits);
+          vstore16(span1, 1, rowBits);
+          vstore16(row, 0, rowIndex);
+          vstore16(row + 1, 1, rowIndex);
+          while (lowBoxes != 0u) {
+            uint lane = 31u - clz(lowBoxes & (0u - lowBoxes));
+            lowBoxes &= lowBoxes - 1u;
+            mask[rowIndex[lane]] |= rowBits[lane];
+            mask[rowIndex[16 + lane]] |= rowBits[16 + lane];
+          }
+        }
       }
       vstore16(select((int16)(6), face0, oneFace), block, boxFace);
       vstore16(i0, block, boxI0);
