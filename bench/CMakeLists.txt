@@ -7,3 +7,8 @@ target_link_libraries(kernel_bench PRIVATE aof benchmark::benchmark)
 
 add_executable(coverage_bench coverage_bench.cpp)
 target_link_libraries(coverage_bench PRIVATE aof)
+
+# PoCL 3.1's miscompile of the work-group layout's barrier regions, reduced (docs/BAKE.md).
+find_package(OpenCLHeadersCpp REQUIRED)
+add_executable(pocl_barrier_repro pocl_barrier_repro.cpp)
+target_link_libraries(pocl_barrier_repro PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL)

@@ -19,6 +19,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <thread>
@@ -82,19 +83,19 @@ void coverageBenchmark(benchmark::State& state, const std::string& meshSource) {
   backend().setOccluder(aof::fieldOccluder(mesh, frame), aof::makeCubeTexelTable(cubeSize));
   std::vector<double> coverage;
   backend().computeCoverage(points, coverage, true, {});  // warm-up: the work-group function
+  double seconds = 0;
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     backend().computeCoverage(points, coverage, true, {});
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     benchmark::DoNotOptimize(coverage.data());
   }
   const double pairs = static_cast<double>(points.size() / 4) * mesh.triangles.size();
-  // Per pair: seconds x units x Hz = cycles; flops over cycles x peak = fraction.
-  const double cyclesPerPairFactor = computeUnits() * nominalGhz() * 1e9;
-  state.counters["cycles_per_pair"] = benchmark::Counter(pairs / cyclesPerPairFactor,
-                                                          benchmark::Counter::kIsIterationInvariantRate |
-                                                              benchmark::Counter::kInvert);
-  state.counters["filter_peak_fraction"] = benchmark::Counter(
-      pairs * kFilterFlopsPerPair / (cyclesPerPairFactor * peakFlopsPerCycle()), benchmark::Counter::kIsIterationInvariantRate);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * points.size() / 4));
+  // Per pair: seconds x units x Hz = cycles; the filter's flops over cycles x peak = fraction.
+  const double cyclesPerPair = seconds / state.iterations() / pairs * computeUnits() * nominalGhz() * 1e9;
+  state.counters["cycles_per_pair"] = cyclesPerPair;
+  state.counters["filter_peak_fraction"] = kFilterFlopsPerPair / (cyclesPerPair * peakFlopsPerCycle());
   state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
   state.counters["s_per_point"] = benchmark::Counter(static_cast<double>(points.size() / 4),
                                                       benchmark::Counter::kIsIterationInvariantRate |

@@ -54,6 +54,7 @@ SETTINGS = [
     ("simplify 250 openmesh", "opencl", ["--simplify", "250", "--simplifier", "openmesh"]),
     ("simplify auto", "opencl", ["--simplify", "auto"]),
     ("simplify auto openmesh", "opencl", ["--simplify", "auto", "--simplifier", "openmesh"]),
+    ("lod off", "opencl", ["--lod", "off"]),
     # Peers: the same sample points and fit, Omega and Upsilon from other samplers.
     ("embree default", "embree", []),
     ("embree full mesh", "embree", ["--simplify", "0"]),
@@ -63,7 +64,7 @@ SETTINGS = [
      ["--simplify", "0", "--radial-samples", "4", "--depth-cube", "16"]),
     ("reference default", "reference", []),
 ]
-QUICK = {"preset draft", "preset default", "preset high", "embree full mesh", "reference default"}
+QUICK = {"preset draft", "preset default", "preset high", "lod off", "embree full mesh", "reference default"}
 MESHES = ["spot.obj", "stanford-bunny.obj", "fandisk.obj"]
 EVAL_POINTS, EVAL_RAYS = 1000, 256
 
@@ -92,7 +93,9 @@ def machine_description(aof):
 
 
 def bake(aof, mesh, sampler, options, field, cache_dir):
-    env = dict(os.environ, POCL_CACHE_DIR=cache_dir)
+    # Both kernel caches, PoCL's and the project's binary cache, in cache_dir: an empty one
+    # is a cold start.
+    env = dict(os.environ, POCL_CACHE_DIR=cache_dir, AOF_KERNEL_CACHE_DIR=os.path.join(cache_dir, "kernels"))
     out, wall = run([aof, "bake", mesh, "-o", field, "--sampler", sampler, "--json", "-q"] + options, env)
     return json.loads(out), wall
 
@@ -260,6 +263,7 @@ def main():
                     "bake_s": round(statistics.median(r["seconds"] for r in reports), 3),
                     "simplify_s": round(statistics.median(r["simplifySeconds"] for r in reports), 3),
                     "coverage_s": round(statistics.median(r["coverageSeconds"] for r in reports), 3),
+                    "fit_s": round(statistics.median(r["fitSeconds"] for r in reports), 3),
                     "peak_mib": round(max(r["peakMemoryBytes"] for r in reports) / 2**20, 1),
                     "field_kb": round(report["fileBytes"] / 1000, 1),
                     "shell_mae": round(errors["shell"]["mae"], 5),
@@ -270,6 +274,9 @@ def main():
                     "ground_mean_ao": round(errors["ground"]["meanReferenceAo"], 4),
                 }
                 row["error"] = round((row["shell_mae"] + row["ground_mae"]) / 2, 5)
+                # Depth-cube texels (rays, for the ray casters) per second of coverage.
+                texels = row["sample_points"] * 6 * row["depth_cube"] ** 2
+                row["coverage_mtexels_per_s"] = round(texels / max(row["coverage_s"], 1e-6) / 1e6, 1)
                 if setting not in roughness:
                     roughness[setting] = roughness_probe(aof, sampler, options, work, warm_cache)
                 row["sphere_roughness"] = round(roughness[setting], 4)

@@ -261,8 +261,10 @@ void runBake(const BakeCommand& command) {
         {"simplifySeconds", stats.simplifySeconds},
         {"coverageSeconds", stats.coverageSeconds},
         {"fitSeconds", stats.fitSeconds},
-        // Every phase of the command: reading the mesh, the device (OpenCL platform, context,
-        // program from PoCL's cache or built), the bake's own phases, writing the field.
+        // Every phase of the command: reading the mesh, creating the backend (an OpenCL one
+        // then sets up on its own thread, deviceSetup, beside the next phases), the bake's own
+        // phases (the first that needs the device waits for it), writing the field.
+        {"deviceSetup", {{"seconds", backend->setup().seconds}, {"program", backend->setup().program}}},
         {"phases",
          {{"loadMesh", loadSeconds},
           {"device", deviceSeconds},

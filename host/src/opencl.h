@@ -23,6 +23,10 @@ struct OpenClRuntime {
   bool pointPerWorkItem = false;
   // A profiling build (AOF_COVERAGE_STATS=1): the coverage kernel counts what it did.
   bool coverageStatistics = false;
+  // Finding the device, the context and the program: seconds, and where the program came
+  // from ("binary cache", or "source": PoCL may still have found it in its own cache).
+  double setupSeconds = 0.0;
+  std::string programOrigin;
 };
 
 // Finds the device by spec and returns its runtime, building the program on first use.

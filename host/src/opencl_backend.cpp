@@ -73,6 +73,7 @@ class OpenClBackend final : public BakeBackend {
       : pending_(std::async(std::launch::async, [spec] { return &openClRuntime(spec); }).share()) {}
 
   std::string deviceName() const override { return runtime().deviceName; }
+  BackendSetup setup() const override { return {runtime().setupSeconds, runtime().programOrigin}; }
 
   void setOccluderLevels(const std::vector<OccluderGeometry>& levels, const CubeTexelTable& table) override {
     AOF_CHECK(!levels.empty() && levels.size() <= 255);

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -198,6 +199,7 @@ void writeKernelBinary(const std::string& file, const std::vector<unsigned char>
 
 // The program from the project's binary cache, or built from source (and then cached).
 cl::Program buildProgram(OpenClRuntime& runtime, const std::string& source, const std::string& options) {
+  runtime.programOrigin = "source";
   const std::string file = kernelCacheFile(runtime.device, source, options);
   if (!file.empty()) {
     const std::vector<unsigned char> binary = readKernelBinary(file);
@@ -205,6 +207,7 @@ cl::Program buildProgram(OpenClRuntime& runtime, const std::string& source, cons
       try {
         cl::Program program(runtime.context, {runtime.device}, cl::Program::Binaries{binary});
         program.build({runtime.device}, options.c_str());
+        runtime.programOrigin = "binary cache";
         return program;
       } catch (const cl::Error&) {
         // a binary this driver no longer takes: built again from source below
@@ -301,6 +304,7 @@ std::vector<DeviceDescription> listOpenClDevices() {
 DeviceDescription selectOpenClDevice(const std::string& spec) { return findDevice(spec).description; }
 
 OpenClRuntime& openClRuntime(const std::string& spec) {
+  const auto start = std::chrono::steady_clock::now();
   static std::mutex mutex;
   static std::map<cl_device_id, std::unique_ptr<OpenClRuntime>> runtimes;
   const FoundDevice found = findDevice(spec);
@@ -325,6 +329,7 @@ OpenClRuntime& openClRuntime(const std::string& spec) {
   } catch (const cl::Error& error) {
     rethrowOpenCl(error, runtime->deviceName);
   }
+  runtime->setupSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   slot = std::move(runtime);
   return *slot;
 }

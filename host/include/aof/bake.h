@@ -105,10 +105,18 @@ std::uint8_t levelForDistance(const std::vector<OccluderGeometry>& levels, doubl
 // Called with the number of sample points just finished.
 using PointsDone = std::function<void(std::uint64_t)>;
 
+// How a backend got ready: seconds (for OpenCL: finding the device, the context and the
+// program, on a thread of its own) and where its program came from ("" when it has none).
+struct BackendSetup {
+  double seconds = 0.0;
+  std::string program;
+};
+
 class BakeBackend {
  public:
   virtual ~BakeBackend() = default;
   virtual std::string deviceName() const = 0;
+  virtual BackendSetup setup() const { return {}; }
   // The occluder and the depth-cube texel table every later coverage uses: levels of detail,
   // level 0 the occluder itself, later ones coarser versions for far sample points.
   virtual void setOccluderLevels(const std::vector<OccluderGeometry>& levels, const CubeTexelTable& table) = 0;
