@@ -1,6 +1,7 @@
 #include <aof/batch.h>
 #include <aof/error.h>
 #include <aof/field_cache.h>
+#include <aof/field_frame.h>
 #include <aof/field_io.h>
 #include <aof/log.h>
 #include <aof/opencl_device.h>
@@ -226,14 +227,32 @@ void runBake(const BakeCommand& command) {
                   simplificationError.count);
     logInfo(line);
   }
+  // Each level of detail's own effect on A where its samples are (--simplification-error).
+  std::vector<ErrorStats> levelErrors(stats.levels.size());
+  if (command.measureSimplification) {
+    const FieldFrame frame = computeFieldFrame(mesh);
+    for (std::size_t l = 1; l < stats.levels.size(); ++l) {
+      const auto& level = stats.levels[l];
+      const double until = l + 1 < stats.levels.size() ? stats.levels[l + 1].minDistance : 2.0 * level.minDistance;
+      levelErrors[l] = estimateLevelError(mesh, frame, *level.mesh, level.minDistance, until);
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "level of detail %zu (%llu triangles, deviation %.3g, from %.3g to %.3g bounding radii out): A "
+                    "changed by MAE %.4f, p95 %.4f (mean A %.3f, %zu receivers)",
+                    l, static_cast<unsigned long long>(level.triangles), level.deviation, level.minDistance, until,
+                    levelErrors[l].mae, levelErrors[l].p95, levelErrors[l].meanReference, levelErrors[l].count);
+      logInfo(line);
+    }
+  }
   if (command.json) {
     const auto& s = command.settings;
     nlohmann::json levels = nlohmann::json::array();
-    for (const auto& level : stats.levels)
-      levels.push_back({{"triangles", level.triangles},
-                        {"deviation", level.deviation},
-                        {"minDistance", level.minDistance},
-                        {"samplePoints", level.samplePoints}});
+    for (std::size_t l = 0; l < stats.levels.size(); ++l)
+      levels.push_back({{"triangles", stats.levels[l].triangles},
+                        {"deviation", stats.levels[l].deviation},
+                        {"minDistance", stats.levels[l].minDistance},
+                        {"samplePoints", stats.levels[l].samplePoints},
+                        {"aChange", statsJson(levelErrors[l])}});
     const nlohmann::json report = {
         {"mesh", command.mesh},
         {"output", command.output},

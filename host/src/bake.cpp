@@ -75,15 +75,17 @@ Neighbourhood footprint(std::uint32_t texel, const BakeSettings& settings, const
 }  // namespace
 
 std::vector<OccluderGeometry> bakeOccluderLevels(const Mesh& mesh, const FieldFrame& frame, const BakeSettings& settings,
-                                                 Simplification* base) {
+                                                 Simplification* base,
+                                                 std::vector<std::shared_ptr<const Mesh>>* levelMeshes) {
   Simplification simplified = simplifyForBake(mesh, settings.sampling, frame.boundingRadius);
   std::vector<DistanceLevel> levels = distanceLevels(simplified.mesh, simplified.deviation / frame.boundingRadius,
                                                      settings.sampling, settings.rFar, frame.boundingRadius);
   std::vector<OccluderGeometry> geometry;
-  for (const DistanceLevel& level : levels) {
+  for (DistanceLevel& level : levels) {
     geometry.push_back(fieldOccluder(level.mesh, frame));
     geometry.back().deviation = level.deviation;
     geometry.back().minDistance = level.minDistance;
+    if (levelMeshes) levelMeshes->push_back(std::make_shared<const Mesh>(std::move(level.mesh)));
   }
   if (base) *base = std::move(simplified);
   return geometry;
@@ -171,15 +173,17 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   //    distance for the far samples (simplify.h).
   const auto simplifyStart = Clock::now();
   Simplification simplified;
-  std::vector<OccluderGeometry> levelGeometry = bakeOccluderLevels(mesh, frame, settings, &simplified);
+  std::vector<std::shared_ptr<const Mesh>> levelMeshes;
+  std::vector<OccluderGeometry> levelGeometry = bakeOccluderLevels(mesh, frame, settings, &simplified, &levelMeshes);
   const auto occluderHeld = std::make_shared<const Mesh>(std::move(simplified.mesh));
   const Mesh& occluder = *occluderHeld;
   if (occluder.triangles.size() < mesh.triangles.size()) stats.bakedOccluder = occluderHeld;
   stats.inputTriangles = simplified.inputTriangles;
   stats.simplifyDeviation = simplified.deviation / frame.boundingRadius;
   stats.simplifySeconds = secondsSince(simplifyStart);
-  for (const OccluderGeometry& level : levelGeometry)
-    stats.levels.push_back({level.triangles.size(), level.deviation, level.minDistance, 0});
+  for (std::size_t l = 0; l < levelGeometry.size(); ++l)
+    stats.levels.push_back({levelGeometry[l].triangles.size(), levelGeometry[l].deviation, levelGeometry[l].minDistance,
+                            0, levelMeshes[l]});
   //    The depth cube's texels, exact solid angles.
   const auto occluderStart = Clock::now();
   backend.setOccluderLevels(levelGeometry, makeCubeTexelTable(settings.sampling.coverageFaceSize));

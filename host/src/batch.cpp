@@ -9,6 +9,8 @@
 #include <aof/log.h>
 #include <aof/opencl_device.h>
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -17,6 +19,7 @@
 #include <limits>
 #include <exception>
 #include <map>
+#include <random>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -128,6 +131,24 @@ double estimateFieldError(const Mesh& mesh, const Field& field) {
 
 ErrorStats estimateSimplificationError(const Mesh& full, const Mesh& simplified) {
   return measureSimplificationEffect(full, simplified, makePointSet(full, PointSet::Shell, 200, 7), 256, 7).near;
+}
+
+ErrorStats estimateLevelError(const Mesh& full, const FieldFrame& frame, const Mesh& level, double minDistance,
+                              double maxDistance) {
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<ReceiverPoint> receivers;
+  for (int i = 0; i < 200; ++i) {
+    const glm::dvec3 w = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const double hullDistance = minDistance + unit(random) * (maxDistance - minDistance);
+    const glm::dvec3 x = frame.centre + frame.boundingRadius * (frame.r0(w) + hullDistance) * w;
+    ReceiverPoint receiver;
+    receiver.position = x;
+    receiver.normal = -w;
+    receivers.push_back(receiver);
+  }
+  return measureSimplificationEffect(full, level, receivers, 256, 7).near;
 }
 
 void resolveShard(std::optional<std::uint32_t> index, std::optional<std::uint32_t> count, SceneBakeOptions& options) {

@@ -43,6 +43,7 @@ struct BakeStats {
     std::uint64_t triangles = 0;
     double deviation = 0.0, minDistance = 0.0;  // bounding radii
     std::uint64_t samplePoints = 0;
+    std::shared_ptr<const Mesh> mesh;  // in the input's own coordinates
   };
   std::vector<Level> levels;
   // Wall time of the bake and of its phases: the field frame (hull, centre), simplification,
@@ -94,9 +95,11 @@ OccluderGeometry fieldOccluder(const Mesh& mesh, const FieldFrame& frame);
 // What a bake samples, level by level, in the field frame: level 0 what simplifyForBake
 // makes of the mesh (returned in `base` too, when given), then its levels of detail by
 // distance (distanceLevels in simplify.h).
+// `levelMeshes`, when given, receives every level as a mesh in the input's own coordinates.
 struct Simplification;
 std::vector<OccluderGeometry> bakeOccluderLevels(const Mesh& mesh, const FieldFrame& frame, const BakeSettings& settings,
-                                                 Simplification* base = nullptr);
+                                                 Simplification* base = nullptr,
+                                                 std::vector<std::shared_ptr<const Mesh>>* levelMeshes = nullptr);
 
 // The level a sample point `hullDistance` bounding radii outside the hull sees: the
 // coarsest whose minDistance is at most that.

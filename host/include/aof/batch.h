@@ -11,6 +11,7 @@
 
 #include <aof/bake.h>
 #include <aof/eval.h>
+#include <aof/field_frame.h>
 #include <aof/scene.h>
 
 namespace aof {
@@ -77,6 +78,12 @@ double estimateFieldError(const Mesh& mesh, const Field& field);
 // What a bake's simplification did to occlusion: measureSimplificationEffect at the receivers
 // estimateFieldError uses, 256 rays each. About 0.1 s for a bunny.
 ErrorStats estimateSimplificationError(const Mesh& full, const Mesh& simplified);
+
+// What a level of detail by distance did to occlusion where samples see it: the same measure
+// at 200 receivers between minDistance and maxDistance bounding radii outside the hull of
+// `full` (whose frame is given), each facing the centre, 256 rays each.
+ErrorStats estimateLevelError(const Mesh& full, const FieldFrame& frame, const Mesh& level, double minDistance,
+                              double maxDistance);
 
 // --shard-index / --shard-count when given, else SLURM_ARRAY_TASK_ID (minus
 // SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT, else Kubernetes' JOB_COMPLETION_INDEX (with
