@@ -21,7 +21,7 @@ for name in $meshes; do
       "$build/aof" bake "$mesh" -o "$out/f.aof" --lod $lod --json > "$out/bake.json" 2>/dev/null
       times+=("$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["coverageSeconds"])' "$out/bake.json")")
     done
-    median=$(printf '%s\n' "${times[@]}" | sort -g | sed -n 2p)
+    median=$(printf '%s\n' "${times[@]}" | sort -g | sed -n 2p | xargs printf "%.3f")
     levels=$(python3 -c '
 import json, sys
 d = json.load(open(sys.argv[1]))

@@ -206,7 +206,7 @@ def main():
     parser.add_argument("--runs", type=int, default=3, help="warm runs per setting (median)")
     parser.add_argument("--meshes", default=",".join(MESHES))
     parser.add_argument("--quick", action="store_true", help="presets and peers only")
-    parser.add_argument("--only", default="", help="comma-separated setting names to run (default: all)")
+    parser.add_argument("--only", default="", help="semicolon-separated setting names to run (default: all)")
     parser.add_argument("--replot", action="store_true", help="only redraw OUT/pareto.png and the front from OUT/sweep.csv")
     parser.add_argument("--update", action="store_true",
                         help="keep the rows of OUT/sweep.csv that this run does not measure again")
@@ -229,7 +229,7 @@ def main():
             for setting, sampler, options in SETTINGS:
                 if args.quick and setting not in QUICK:
                     continue
-                if args.only and setting not in args.only.split(","):
+                if args.only and setting not in args.only.split(";"):
                     continue
                 field = os.path.join(work, "field.aof")
                 cold_cache = tempfile.mkdtemp(dir=work)  # empty: the kernels compile in this run

@@ -308,6 +308,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   field.A0 = static_cast<float>(A0);
   field.p = settings.p;
   field.bake = settings.sampling;
+  field.bake.distanceLevels = levelGeometry.size() > 1;  // what the bake did: none made, none used
   field.meshHash = meshHash(mesh);
   field.meshTriangles = static_cast<std::uint32_t>(mesh.triangles.size());
   field.abcr0.resize(4ull * storedCount);

@@ -272,7 +272,8 @@ std::vector<DistanceLevel> distanceLevels(Mesh base, double baseDeviation, const
   std::vector<DistanceLevel> levels(1);
   levels[0].mesh = std::move(base);
   levels[0].deviation = baseDeviation;
-  if (!sampling.distanceLevels) return levels;
+  // Levels are simplification: with --simplify 0 the mesh is baked as it is, at every distance.
+  if (!sampling.distanceLevels || sampling.simplifyTriangles == 0) return levels;
   const std::uint32_t cube = sampling.coverageFaceSize, radial = sampling.radialSamples;
   // The hull distances of the radial samples (radialSampleRadii), at their smallest: with r0
   // at most one bounding radius, sample k is at least this far out.

@@ -49,7 +49,8 @@ double distanceResolving(double deviation, std::uint32_t coverageFaceSize);
 // simplified further, as far as its deviation from the input mesh (the base's plus its own
 // from the base's vertices) stays below what the depth cube resolves there; `minDistance`
 // is where that starts. A level that would save less than a quarter of the previous one's
-// triangles is not made, nor any after one of kMinLevelTriangles or fewer.
+// triangles is not made, nor any after one of kMinLevelTriangles or fewer; none with
+// simplification off (simplifyTriangles 0: the mesh as it is at every distance).
 struct DistanceLevel {
   Mesh mesh;
   double deviation = 0.0;    // bounding radii, from the input mesh
