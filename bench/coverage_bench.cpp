@@ -89,18 +89,27 @@ int main(int argc, char** argv) {
       }
       return static_cast<unsigned>(std::strtoul(argv[++i], nullptr, 10));
     };
-    if (arg == "--reps") reps = std::max(1u, value());
-    else if (arg == "--depth-cube") settings.sampling.coverageFaceSize = value();
-    else if (arg == "--face-size") settings.faceSize = value();
-    else if (arg == "--radial-samples") settings.sampling.radialSamples = value();
-    else if (arg == "--simplify") settings.sampling.simplifyTriangles = value();
-    else if (arg == "--reference") reference = true;
-    else if (arg == "--kernel-only") kernelOnly = true;
-    else meshes.push_back(arg);
+    if (arg == "--reps")
+      reps = std::max(1u, value());
+    else if (arg == "--depth-cube")
+      settings.sampling.coverageFaceSize = value();
+    else if (arg == "--face-size")
+      settings.faceSize = value();
+    else if (arg == "--radial-samples")
+      settings.sampling.radialSamples = value();
+    else if (arg == "--simplify")
+      settings.sampling.simplifyTriangles = value();
+    else if (arg == "--reference")
+      reference = true;
+    else if (arg == "--kernel-only")
+      kernelOnly = true;
+    else
+      meshes.push_back(arg);
   }
   if (meshes.empty()) {
-    std::fprintf(stderr, "usage: coverage_bench [--reps N] [--depth-cube N] [--face-size N] [--radial-samples N] "
-                         "[--simplify N] [--reference] [--kernel-only] MESH...\n");
+    std::fprintf(stderr,
+                 "usage: coverage_bench [--reps N] [--depth-cube N] [--face-size N] [--radial-samples N] "
+                 "[--simplify N] [--reference] [--kernel-only] MESH...\n");
     return 1;
   }
   try {
@@ -128,20 +137,23 @@ int main(int argc, char** argv) {
       const std::vector<aof::OccluderGeometry> full = {aof::fieldOccluder(mesh, frame)};
       std::vector<double> kernelCoverage, peerCoverage, fullCoverage, scratch;
       std::vector<Row> rows;
-      rows.push_back(measure("opencl, the bake's levels", *opencl, levels, pointLevels, table, points, reps, kernelCoverage));
+      rows.push_back(
+          measure("opencl, the bake's levels", *opencl, levels, pointLevels, table, points, reps, kernelCoverage));
       const std::string name = path.substr(path.find_last_of('/') + 1);
       if (kernelOnly) {  // for profiling the kernel alone
-        std::printf("%-22s opencl %.4f s median, %.4f min\n", name.c_str(), rows[0].coverage.median, rows[0].coverage.low);
+        std::printf("%-22s opencl %.4f s median, %.4f min\n", name.c_str(), rows[0].coverage.median,
+                    rows[0].coverage.low);
         continue;
       }
-      rows.push_back(measure("embree 16-ray packets, full mesh", *embree16, full, {}, table, points, reps, fullCoverage));
+      rows.push_back(
+          measure("embree 16-ray packets, full mesh", *embree16, full, {}, table, points, reps, fullCoverage));
       rows.push_back(measure("embree 8-ray packets, full mesh", *embree8, full, {}, table, points, reps, scratch));
       rows.push_back(measure("embree 16-ray, the bake's levels", *embree16, levels, pointLevels, table, points, reps,
                              peerCoverage));
       if (reference) {
         auto referenceBackend = aof::makeReferenceBackend();
-        rows.push_back(
-            measure("reference (double), the levels", *referenceBackend, levels, pointLevels, table, points, 1, scratch));
+        rows.push_back(measure("reference (double), the levels", *referenceBackend, levels, pointLevels, table, points,
+                               1, scratch));
       }
       const double texels = static_cast<double>(points.size() / 4) * aof::cubeTexelCount(table.faceSize);
       for (const Row& row : rows)
@@ -149,12 +161,13 @@ int main(int argc, char** argv) {
                     row.triangles, row.coverage.median, row.coverage.low, row.coverage.high, row.setupSeconds,
                     texels / row.coverage.median / 1e6);
       const double strongest = std::min(rows[1].coverage.median, rows[2].coverage.median);
-      std::printf("%-22s %zu sample points, %zu levels; strongest peer on the full mesh / OpenCL: %.2fx (16-ray "
-                  "%.2fx, 8-ray %.2fx); peer on the same levels / OpenCL: %.2fx; points where OpenCL and the peer "
-                  "on the same levels differ by > 1e-4 sr: %zu\n",
-                  name.c_str(), points.size() / 4, levels.size(), strongest / rows[0].coverage.median,
-                  rows[1].coverage.median / rows[0].coverage.median, rows[2].coverage.median / rows[0].coverage.median,
-                  rows[3].coverage.median / rows[0].coverage.median, disagreements(kernelCoverage, peerCoverage));
+      std::printf(
+          "%-22s %zu sample points, %zu levels; strongest peer on the full mesh / OpenCL: %.2fx (16-ray "
+          "%.2fx, 8-ray %.2fx); peer on the same levels / OpenCL: %.2fx; points where OpenCL and the peer "
+          "on the same levels differ by > 1e-4 sr: %zu\n",
+          name.c_str(), points.size() / 4, levels.size(), strongest / rows[0].coverage.median,
+          rows[1].coverage.median / rows[0].coverage.median, rows[2].coverage.median / rows[0].coverage.median,
+          rows[3].coverage.median / rows[0].coverage.median, disagreements(kernelCoverage, peerCoverage));
     }
   } catch (const aof::Error& error) {
     std::fprintf(stderr, "coverage_bench: %s\n", error.what());

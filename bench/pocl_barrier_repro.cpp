@@ -45,7 +45,8 @@ int main() {
     const cl::Device device = cl::Device::getDefault();
     const cl::Context context(device);
     cl::CommandQueue queue(context, device);
-    std::printf("device: %s (%s)\n", device.getInfo<CL_DEVICE_NAME>().c_str(), device.getInfo<CL_DRIVER_VERSION>().c_str());
+    std::printf("device: %s (%s)\n", device.getInfo<CL_DEVICE_NAME>().c_str(),
+                device.getInfo<CL_DRIVER_VERSION>().c_str());
     for (const char* options : {"-cl-std=CL1.2", "-cl-std=CL1.2 -cl-opt-disable"}) {
       cl::Program program(context, kSource);
       program.build({device}, options);

@@ -74,8 +74,8 @@ Neighbourhood footprint(std::uint32_t texel, const BakeSettings& settings, const
 
 }  // namespace
 
-std::vector<OccluderGeometry> bakeOccluderLevels(const Mesh& mesh, const FieldFrame& frame, const BakeSettings& settings,
-                                                 Simplification* base,
+std::vector<OccluderGeometry> bakeOccluderLevels(const Mesh& mesh, const FieldFrame& frame,
+                                                 const BakeSettings& settings, Simplification* base,
                                                  std::vector<std::shared_ptr<const Mesh>>* levelMeshes) {
   Simplification simplified = simplifyForBake(mesh, settings.sampling, frame.boundingRadius);
   std::vector<DistanceLevel> levels = distanceLevels(simplified.mesh, simplified.deviation / frame.boundingRadius,
@@ -195,7 +195,8 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   const std::uint32_t size = settings.faceSize;
   const std::uint32_t storedCount = cubeTexelCount(size);
   std::vector<double> r0(storedCount);
-  parallelFor(storedCount, [&](std::size_t t) { r0[t] = frame.r0(texelDirection(static_cast<std::uint32_t>(t), size)); });
+  parallelFor(storedCount,
+              [&](std::size_t t) { r0[t] = frame.r0(texelDirection(static_cast<std::uint32_t>(t), size)); });
 
   // 4. Fine texels (the finer angular resolution of step 5) and their radial samples.
   const std::uint32_t fineSize = size * settings.sampling.supersampling;
@@ -204,7 +205,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   const std::uint32_t radialCount = settings.sampling.radialSamples;
   std::vector<double> fineRadii(static_cast<std::size_t>(fineCount) * radialCount);
   std::vector<std::uint8_t> fineLevels(fineRadii.size(), 0);  // the level each sample sees
-  std::vector<double> fineR0 = r0;  // the same directions without supersampling
+  std::vector<double> fineR0 = r0;                            // the same directions without supersampling
   if (fineSize != size) {
     fineR0.resize(fineCount);
     parallelFor(fineCount, [&](std::size_t f) { fineR0[f] = frame.r0(fine.centreDirection[f]); });

@@ -101,8 +101,10 @@ class EmbreePacketBackend final : public BakeBackend {
       for (std::size_t begin; (begin = next.fetch_add(kChunk)) < count;) {
         for (std::size_t i = begin; i < std::min(begin + kChunk, count); ++i) {
           RTCScene scene = scenes_[levels.empty() ? 0 : levels[i]];
-          if (packet_ == 16) tracePoint<RTCRay16, 16>(scene, &points[4 * i], context, &coverage[4 * i]);
-          else tracePoint<RTCRay8, 8>(scene, &points[4 * i], context, &coverage[4 * i]);
+          if (packet_ == 16)
+            tracePoint<RTCRay16, 16>(scene, &points[4 * i], context, &coverage[4 * i]);
+          else
+            tracePoint<RTCRay8, 8>(scene, &points[4 * i], context, &coverage[4 * i]);
         }
       }
     };
@@ -163,12 +165,12 @@ class EmbreePacketBackend final : public BakeBackend {
     RTCScene scene = rtcNewScene(device_);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), occluder.positions.size()));
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                 3 * sizeof(float), occluder.positions.size()));
     for (std::size_t v = 0; v < occluder.positions.size(); ++v)
       for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(occluder.positions[v][k]);
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), occluder.triangles.size()));
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                   3 * sizeof(unsigned), occluder.triangles.size()));
     for (std::size_t t = 0; t < occluder.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) indices[3 * t + k] = occluder.triangles[t][k];
     rtcCommitGeometry(geometry);
@@ -187,6 +189,8 @@ class EmbreePacketBackend final : public BakeBackend {
 
 }  // namespace
 
-std::unique_ptr<BakeBackend> makeEmbreeBackend(int packetRays) { return std::make_unique<EmbreePacketBackend>(packetRays); }
+std::unique_ptr<BakeBackend> makeEmbreeBackend(int packetRays) {
+  return std::make_unique<EmbreePacketBackend>(packetRays);
+}
 
 }  // namespace aof

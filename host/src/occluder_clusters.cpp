@@ -104,7 +104,8 @@ OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
       for (int k = 0; k < 3; ++k)
         for (int axis = 0; axis < 3; ++axis)
           block[(3 * k + axis) * AOF_SOUP_BLOCK] = static_cast<float>(points[corner[k]][axis]);
-      const glm::dvec3 normal = glm::cross(points[corner[1]] - points[corner[0]], points[corner[2]] - points[corner[0]]);
+      const glm::dvec3 normal =
+          glm::cross(points[corner[1]] - points[corner[0]], points[corner[2]] - points[corner[0]]);
       if (glm::length(normal) > 0.0) normals.push_back(glm::normalize(normal));
     }
     boundingSphere(points, cluster);

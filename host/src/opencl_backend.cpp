@@ -9,10 +9,10 @@
 #include <aof/opencl_device.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <future>
 #include <string>
@@ -170,7 +170,8 @@ class OpenClBackend final : public BakeBackend {
     std::vector<std::uint8_t> pointLevels(levels);
     pointLevels.resize(count, 0);
     cl::Buffer levelBuffer = upload(runtime().context, pointLevels);
-    cl::Buffer coverageBuffer(runtime().context, CL_MEM_READ_WRITE, std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
+    cl::Buffer coverageBuffer(runtime().context, CL_MEM_READ_WRITE,
+                              std::max<std::size_t>(count, 1) * sizeof(AofCoverage));
     coverageKernel_.setArg(0, clusters_);
     coverageKernel_.setArg(1, soup_);
     coverageKernel_.setArg(2, levels_);
@@ -191,11 +192,11 @@ class OpenClBackend final : public BakeBackend {
         // Work-item layout: one work-item per point; work-group layout: one group per point.
         if (runtime().pointPerWorkItem)
           runtime().queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset),
-                                              cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
-                                              cl::NDRange(AOF_LOCAL_SIZE));
+                                               cl::NDRange(roundUp(launch, AOF_LOCAL_SIZE)),
+                                               cl::NDRange(AOF_LOCAL_SIZE));
         else
           runtime().queue.enqueueNDRangeKernel(coverageKernel_, cl::NDRange(offset * AOF_LOCAL_SIZE),
-                                              cl::NDRange(launch * AOF_LOCAL_SIZE), cl::NDRange(AOF_LOCAL_SIZE));
+                                               cl::NDRange(launch * AOF_LOCAL_SIZE), cl::NDRange(AOF_LOCAL_SIZE));
         runtime().queue.finish();
       } catch (const cl::Error& error) {
         // A launch too large for the device (resources, or a GPU watchdog reported as out of
@@ -229,7 +230,8 @@ class OpenClBackend final : public BakeBackend {
                     "spanning %.1f, covered %.1f, rasterised %.1f, rows %.1f, boxes <= 2x2 %.1f, rasterised 1x1 %.1f",
                     level, c[AOF_STAT_POINTS], c[AOF_STAT_CLUSTERS] / n, c[AOF_STAT_CLUSTERS_KEPT] / n,
                     c[AOF_STAT_TRIANGLES] / n, c[AOF_STAT_SPANNING] / n, c[AOF_STAT_COVERED] / n,
-                    c[AOF_STAT_RASTERISED] / n, c[AOF_STAT_ROWS] / n, c[AOF_STAT_COUNT - 2] / n, c[AOF_STAT_COUNT - 1] / n);
+                    c[AOF_STAT_RASTERISED] / n, c[AOF_STAT_ROWS] / n, c[AOF_STAT_COUNT - 2] / n,
+                    c[AOF_STAT_COUNT - 1] / n);
       logInfo(line);
     }
   }
@@ -247,7 +249,8 @@ class OpenClBackend final : public BakeBackend {
     cl::Buffer taskBuffer = upload(runtime().context, tasks);
     cl::Buffer indexBuffer = upload(runtime().context, problem.fineIndex);
     cl::Buffer weightBuffer = upload(runtime().context, weights);
-    cl::Buffer fitBuffer(runtime().context, CL_MEM_WRITE_ONLY, std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
+    cl::Buffer fitBuffer(runtime().context, CL_MEM_WRITE_ONLY,
+                         std::max<std::size_t>(taskCount, 1) * sizeof(AofTexelFit));
     fitKernel_.setArg(0, taskBuffer);
     fitKernel_.setArg(1, static_cast<cl_uint>(taskCount));
     fitKernel_.setArg(2, indexBuffer);
@@ -257,7 +260,7 @@ class OpenClBackend final : public BakeBackend {
     fitKernel_.setArg(6, coverageBuffer);
     fitKernel_.setArg(7, fitBuffer);
     runtime().queue.enqueueNDRangeKernel(fitKernel_, cl::NullRange, cl::NDRange(roundUp(taskCount, AOF_LOCAL_SIZE)),
-                                        cl::NDRange(AOF_LOCAL_SIZE));
+                                         cl::NDRange(AOF_LOCAL_SIZE));
     runtime().queue.enqueueReadBuffer(fitBuffer, CL_TRUE, 0, taskCount * sizeof(AofTexelFit), fits.data());
     models.resize(taskCount);
     for (std::size_t i = 0; i < taskCount; ++i) {
