@@ -64,6 +64,8 @@ typedef struct {
 #define AOF_STAT_COVERED 5          /* one-face candidates whose box was covered already */
 #define AOF_STAT_RASTERISED 6       /* one-face candidates rasterised */
 #define AOF_STAT_ROWS 7             /* ... their box rows */
+#define AOF_STAT_LOW_BLOCKS 8       /* blocks of 16 with boxes of one or two rows to test */
+#define AOF_STAT_LOW_RASTERISED 9   /* such boxes rasterised sixteen at a time */
 #define AOF_STAT_COUNT 10
 #define AOF_STAT_LEVELS 16
 

@@ -301,44 +301,40 @@ static void aofRasteriseSpanning(AOF_MASK_SPACE AofMaskWord* mask, float3 a, flo
                                  uint size) {
   AofEdgeNormals n;
   if (!aofEdgeNormals(a, b, c, keepFacing, &n)) return;
-  float3 corner[3] = {a, b, c};
+  /* The three corners component by component (x holds a.x, b.x, c.x), and the next corner
+   * of each (b, c, a): everything per face below is three lanes at once. */
+  float3 x = (float3)(a.x, b.x, c.x), y = (float3)(a.y, b.y, c.y), z = (float3)(a.z, b.z, c.z);
   float halfSize = 0.5f * (float)size;
   for (uint face = 0u; face < 6u; ++face) {
-    float cu[3], cv[3], cm[3];
-    for (int k = 0; k < 3; ++k) aofFaceComponents(face, corner[k].x, corner[k].y, corner[k].z, &cu[k], &cv[k], &cm[k]);
-    if (!(cm[0] > 0.0f || cm[1] > 0.0f || cm[2] > 0.0f)) continue;
-    bool outside = true; /* all corners beyond one bounding plane cm = +-cu or cm = +-cv */
-#define AOF_BEYOND(expression) (expression(0) < 0.0f && expression(1) < 0.0f && expression(2) < 0.0f)
-#define AOF_MINUS_U(k) (cm[k] - cu[k])
-#define AOF_PLUS_U(k) (cm[k] + cu[k])
-#define AOF_MINUS_V(k) (cm[k] - cv[k])
-#define AOF_PLUS_V(k) (cm[k] + cv[k])
-    outside = AOF_BEYOND(AOF_MINUS_U) || AOF_BEYOND(AOF_PLUS_U) || AOF_BEYOND(AOF_MINUS_V) || AOF_BEYOND(AOF_PLUS_V);
-#undef AOF_BEYOND
-#undef AOF_MINUS_U
-#undef AOF_PLUS_U
-#undef AOF_MINUS_V
-#undef AOF_PLUS_V
-    if (outside) continue;
-    float xMin = INFINITY, xMax = -INFINITY, yMin = INFINITY, yMax = -INFINITY;
-    for (int k = 0; k < 3; ++k) {
-      int l = k == 2 ? 0 : k + 1;
-      if (cm[k] > 0.0f) {
-        float x = aofTexelCoord(cu[k] / cm[k], halfSize), y = aofTexelCoord(cv[k] / cm[k], halfSize);
-        xMin = fmin(xMin, x);
-        xMax = fmax(xMax, x);
-        yMin = fmin(yMin, y);
-        yMax = fmax(yMax, y);
-      }
-      if ((cm[k] > 0.0f) != (cm[l] > 0.0f)) {
-        /* where the edge crosses the plane through p: its direction there */
-        float t = cm[k] / (cm[k] - cm[l]);
-        float du = cu[k] + t * (cu[l] - cu[k]), dv = cv[k] + t * (cv[l] - cv[k]);
-        if (!(du < 0.0f)) xMax = INFINITY;
-        if (!(du > 0.0f)) xMin = -INFINITY;
-        if (!(dv < 0.0f)) yMax = INFINITY;
-        if (!(dv > 0.0f)) yMin = -INFINITY;
-      }
+    float3 cu, cv, cm;
+    switch (face) { /* aofFaceComponents */
+      case 0u: cu = -z; cv = -y; cm = x; break;
+      case 1u: cu = z; cv = -y; cm = -x; break;
+      case 2u: cu = x; cv = z; cm = y; break;
+      case 3u: cu = x; cv = -z; cm = -y; break;
+      case 4u: cu = x; cv = -y; cm = z; break;
+      default: cu = -x; cv = -y; cm = -z; break;
+    }
+    int3 front = cm > 0.0f;
+    if (!any(front)) continue;
+    /* all corners beyond one bounding plane of the face's pyramid, cm = +-cu or cm = +-cv */
+    if (all(cm - cu < 0.0f) || all(cm + cu < 0.0f) || all(cm - cv < 0.0f) || all(cm + cv < 0.0f)) continue;
+    float3 px = (cu / cm + 1.0f) * halfSize - 0.5f, py = (cv / cm + 1.0f) * halfSize - 0.5f;
+    px = select((float3)(NAN), px, front); /* fmin and fmax skip NaN: corners behind drop out */
+    py = select((float3)(NAN), py, front);
+    float xMin = fmin(px.x, fmin(px.y, px.z)), xMax = fmax(px.x, fmax(px.y, px.z));
+    float yMin = fmin(py.x, fmin(py.y, py.z)), yMax = fmax(py.x, fmax(py.y, py.z));
+    /* an edge from a corner in front to one behind the plane through p: the projection runs
+     * off to infinity in the direction of the edge's point on that plane */
+    float3 cuNext = cu.yzx, cvNext = cv.yzx, cmNext = cm.yzx;
+    int3 crossing = front != (cmNext > 0.0f);
+    if (any(crossing)) {
+      float3 t = cm / (cm - cmNext);
+      float3 du = cu + t * (cuNext - cu), dv = cv + t * (cvNext - cv);
+      if (any(crossing & !(du < 0.0f))) xMax = INFINITY;
+      if (any(crossing & !(du > 0.0f))) xMin = -INFINITY;
+      if (any(crossing & !(dv < 0.0f))) yMax = INFINITY;
+      if (any(crossing & !(dv > 0.0f))) yMin = -INFINITY;
     }
     int i0, i1, j0, j1;
     if (aofClampBox(xMin, xMax, yMin, yMax, size, &i0, &i1, &j0, &j1)) continue;
@@ -631,6 +627,8 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
         long16 covered = ((first & bits) == bits) & ((second & bits) == bits);
         lowBoxes &= ~aofLaneBits16(convert_int16(covered));
         candidates &= ~aofLaneBits16(lowBox);
+        AOF_COUNT(AOF_STAT_LOW_BLOCKS);
+        AOF_COUNT_MORE(AOF_STAT_LOW_RASTERISED, popcount(lowBoxes));
         if (lowBoxes != 0u) {
           ulong16 span0, span1;
           aofRasteriseLowBoxes16(ax, ay, az, bx, by, bz, cx, cy, cz, det, face0, i0, i1, j0, j1, cubeSize, &span0,
@@ -662,13 +660,11 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
         float3 a = aofCorner(clusterSoup, t, 0u, p), b = aofCorner(clusterSoup, t, 1u, p),
                c = aofCorner(clusterSoup, t, 2u, p);
         uint face = (uint)boxFace[t];
-        if (face != 6u && boxI1[t] - boxI0[t] <= 1 && boxJ1[t] - boxJ0[t] <= 1) AOF_COUNT(AOF_STAT_COUNT - 2);
         if (face == 6u) {
           AOF_COUNT(AOF_STAT_SPANNING);
           aofRasteriseSpanning(mask, a, b, c, keepFacing, cubeSize);
         } else if (!aofBoxCovered(mask, face, boxI0[t], boxI1[t], boxJ0[t], boxJ1[t], cubeSize)) {
           AOF_COUNT(AOF_STAT_RASTERISED);
-          if (boxI1[t] == boxI0[t] && boxJ1[t] == boxJ0[t]) AOF_COUNT(AOF_STAT_COUNT - 1);
           AOF_COUNT_MORE(AOF_STAT_ROWS, boxJ1[t] - boxJ0[t] + 1);
           aofRasteriseOnFace(mask, a, b, c, keepFacing, face, boxI0[t], boxI1[t], boxJ0[t], boxJ1[t], cubeSize);
         } else {
