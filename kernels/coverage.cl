@@ -431,80 +431,106 @@ static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix,
 
 #ifdef AOF_POINT_PER_WORK_ITEM
 
-/* ---- CPUs: sixteen triangles at a time ---- */
+/* ---- CPUs: AOF_FILTER_LANES triangles at a time ----
+ * The filter's vector width is the device's native float width (8 on AVX2, 16 on AVX-512):
+ * wider vectors than the registers spill and repack their masks (measured on AVX2: 744
+ * instructions per 16 triangles at 16 lanes). */
+#ifndef AOF_FILTER_LANES
+#define AOF_FILTER_LANES 16
+#endif
+#if AOF_FILTER_LANES == 8
+#define AOF_N(name) name##8
+#define AOF_LANE_WEIGHTS ((int8)(1, 2, 4, 8, 16, 32, 64, 128))
+#elif AOF_FILTER_LANES == 16
+#define AOF_N(name) name##16
+#define AOF_LANE_WEIGHTS ((aofIntN)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768))
+#else
+#error AOF_FILTER_LANES must be 8 or 16
+#endif
+#define AOF_ALL_LANES ((1u << AOF_FILTER_LANES) - 1u)
+typedef AOF_N(float) aofFloatN;
+typedef AOF_N(int) aofIntN;
+typedef AOF_N(long) aofLongN;
+typedef AOF_N(ulong) aofUlongN;
 
-/* Face, and texel coordinates on it, of sixteen directions, as aofFaceCoords gives them; the
+/* Face, and texel coordinates on it, of AOF_FILTER_LANES directions, as aofFaceCoords gives them; the
  * lanes of a direction 0 get face 0 and no finite coordinates (their triangles are edge-on). */
-static inline void aofProject16(float16 x, float16 y, float16 z, float halfSize, int16* face, float16* tx,
-                                float16* ty) {
-  float16 ax = fabs(x), ay = fabs(y), az = fabs(z);
-  int16 isX = (ax >= ay) & (ax >= az);
-  int16 isY = ~isX & (ay >= az);
-  int16 negative = select(select(z < 0.0f, y < 0.0f, isY), x < 0.0f, isX);
-  float16 major = select(select(az, ay, isY), ax, isX);
+static inline void aofProjectN(aofFloatN x, aofFloatN y, aofFloatN z, float halfSize, aofIntN* face, aofFloatN* tx,
+                                aofFloatN* ty) {
+  aofFloatN ax = fabs(x), ay = fabs(y), az = fabs(z);
+  aofIntN isX = (ax >= ay) & (ax >= az);
+  aofIntN isY = ~isX & (ay >= az);
+  aofIntN negative = select(select(z < 0.0f, y < 0.0f, isY), x < 0.0f, isX);
+  aofFloatN major = select(select(az, ay, isY), ax, isX);
   /* sc and tc of GL's Table 8.19: +x (-z, -y), -x (z, -y), +y (x, z), -y (x, -z), +z (x, -y),
    * -z (-x, -y) */
-  float16 sc = select(select(select(x, -x, negative), x, isY), select(-z, z, negative), isX);
-  float16 tc = select(-y, select(z, -z, negative), isY);
-  *face = select(select((int16)(4), (int16)(2), isY), (int16)(0), isX) + (negative & 1);
+  aofFloatN sc = select(select(select(x, -x, negative), x, isY), select(-z, z, negative), isX);
+  aofFloatN tc = select(-y, select(z, -z, negative), isY);
+  *face = select(select((aofIntN)(4), (aofIntN)(2), isY), (aofIntN)(0), isX) + (negative & 1);
   *tx = (sc / major + 1.0f) * halfSize - 0.5f;
   *ty = (tc / major + 1.0f) * halfSize - 0.5f;
 }
 
-static inline float16 aofMin16(float16 a, float16 b) { return select(a, b, b < a); }
-static inline float16 aofMax16(float16 a, float16 b) { return select(a, b, b > a); }
-static inline int16 aofFloor16(float16 x) {
-  int16 t = convert_int16(x);
-  return t + (x < convert_float16(t));
+static inline aofFloatN aofMinN(aofFloatN a, aofFloatN b) { return select(a, b, b < a); }
+static inline aofFloatN aofMaxN(aofFloatN a, aofFloatN b) { return select(a, b, b > a); }
+static inline aofIntN aofFloorN(aofFloatN x) {
+  aofIntN t = AOF_N(convert_int)(x);
+  return t + (x < AOF_N(convert_float)(t));
 }
-static inline int16 aofCeil16(float16 x) {
-  int16 t = convert_int16(x);
-  return t - (x > convert_float16(t));
+static inline aofIntN aofCeilN(aofFloatN x) {
+  aofIntN t = AOF_N(convert_int)(x);
+  return t - (x > AOF_N(convert_float)(t));
 }
 
 /* Rows row.s0 .. row.sf of the mask (indices within it). */
-static inline ulong16 aofGatherRows16(const ulong* mask, int16 row) {
-  return (ulong16)(mask[row.s0], mask[row.s1], mask[row.s2], mask[row.s3], mask[row.s4], mask[row.s5], mask[row.s6],
-                   mask[row.s7], mask[row.s8], mask[row.s9], mask[row.sa], mask[row.sb], mask[row.sc], mask[row.sd],
-                   mask[row.se], mask[row.sf]);
+static inline aofUlongN aofGatherRowsN(const ulong* mask, aofIntN row) {
+  int index[AOF_FILTER_LANES];
+  ulong rows[AOF_FILTER_LANES];
+  AOF_N(vstore)(row, 0, index);
+  for (int k = 0; k < AOF_FILTER_LANES; ++k) rows[k] = mask[index[k]];
+  return AOF_N(vload)(0, rows);
 }
 
 /* aofSpanBits, lane by lane (lanes with first > last: any value; shift counts are taken
  * modulo 64 in OpenCL C). */
-static inline ulong16 aofSpanBits16(int16 first, int16 last) {
-  return ((ulong16)(0xffffffffffffffffUL) >> convert_ulong16(63 - last)) &
-         ((ulong16)(0xffffffffffffffffUL) << convert_ulong16(first));
+static inline aofUlongN aofSpanBitsN(aofIntN first, aofIntN last) {
+  return ((aofUlongN)(0xffffffffffffffffUL) >> AOF_N(convert_ulong)(63 - last)) &
+         ((aofUlongN)(0xffffffffffffffffUL) << AOF_N(convert_ulong)(first));
 }
 
 /* Bit k set where lane k of m (0 or -1) is set. */
-static inline uint aofLaneBits16(int16 m) {
-  int16 weighted = m & (int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768);
-  int8 a = weighted.lo | weighted.hi;
-  int4 b = a.lo | a.hi;
+static inline uint aofLaneBitsN(aofIntN m) {
+  aofIntN weighted = m & AOF_LANE_WEIGHTS;
+#if AOF_FILTER_LANES == 16
+  int8 halves = weighted.lo | weighted.hi;
+#else
+  int8 halves = weighted;
+#endif
+  int4 b = halves.lo | halves.hi;
   int2 c = b.lo | b.hi;
   return (uint)(c.x | c.y);
 }
 
-/* aofFaceComponents for sixteen lanes, each on its own face. */
-static inline void aofFaceComponents16(int16 face, float16 x, float16 y, float16 z, float16* cu, float16* cv,
-                                       float16* cm) {
-  int16 isX = face < 2, isY = (face >> 1) == 1, negative = (face & 1) == 1;
+/* aofFaceComponents for AOF_FILTER_LANES lanes, each on its own face. */
+static inline void aofFaceComponentsN(aofIntN face, aofFloatN x, aofFloatN y, aofFloatN z, aofFloatN* cu, aofFloatN* cv,
+                                       aofFloatN* cm) {
+  aofIntN isX = face < 2, isY = (face >> 1) == 1, negative = (face & 1) == 1;
   *cm = select(select(z, y, isY), x, isX);
   *cm = select(*cm, -*cm, negative);
   *cu = select(select(select(x, -x, negative), x, isY), select(-z, z, negative), isX);
   *cv = select(-y, select(z, -z, negative), isY);
 }
 
-/* The row spans of sixteen one-face triangles (corners a, b, c relative to p, det(a, b, c) as
+/* The row spans of AOF_FILTER_LANES one-face triangles (corners a, b, c relative to p, det(a, b, c) as
  * the filter computed it) in the first two rows of their boxes, exactly as aofEdgeNormals,
  * aofEdgesOnFace and aofRasteriseBox compute them one triangle at a time: the same
  * operations in the same order, lane by lane. Rows past a box come out empty. */
-static void aofRasteriseLowBoxes16(float16 ax, float16 ay, float16 az, float16 bx, float16 by, float16 bz,
-                                   float16 cx, float16 cy, float16 cz, float16 det, int16 face, int16 i0, int16 i1,
-                                   int16 j0, int16 j1, uint size, ulong16* span0, ulong16* span1) {
-  int16 flip = det < 0.0f;
+static void aofRasteriseLowBoxesN(aofFloatN ax, aofFloatN ay, aofFloatN az, aofFloatN bx, aofFloatN by, aofFloatN bz,
+                                   aofFloatN cx, aofFloatN cy, aofFloatN cz, aofFloatN det, aofIntN face, aofIntN i0, aofIntN i1,
+                                   aofIntN j0, aofIntN j1, uint size, aofUlongN* span0, aofUlongN* span1) {
+  aofIntN flip = det < 0.0f;
   /* s (a x b), s (b x c), s (c x a) */
-  float16 nx[3], ny[3], nz[3];
+  aofFloatN nx[3], ny[3], nz[3];
   nx[0] = ay * bz - az * by;
   ny[0] = az * bx - ax * bz;
   nz[0] = ax * by - ay * bx;
@@ -514,31 +540,31 @@ static void aofRasteriseLowBoxes16(float16 ax, float16 ay, float16 az, float16 b
   nx[2] = cy * az - cz * ay;
   ny[2] = cz * ax - cx * az;
   nz[2] = cx * ay - cy * ax;
-  float16 low = convert_float16(i0) - 1.0f, high = convert_float16(i1) + 1.0f;
-  float16 from[2] = {low, low}, to[2] = {high, high};
+  aofFloatN low = AOF_N(convert_float)(i0) - 1.0f, high = AOF_N(convert_float)(i1) + 1.0f;
+  aofFloatN from[2] = {low, low}, to[2] = {high, high};
   float halfSize = 0.5f * (float)size, halfSizeLess = 0.5f * (float)(size - 1u);
   for (int k = 0; k < 3; ++k) {
-    float16 nu, nv, nm;
-    aofFaceComponents16(face, select(nx[k], -nx[k], flip), select(ny[k], -ny[k], flip), select(nz[k], -nz[k], flip),
+    aofFloatN nu, nv, nm;
+    aofFaceComponentsN(face, select(nx[k], -nx[k], flip), select(ny[k], -ny[k], flip), select(nz[k], -nz[k], flip),
                         &nu, &nv, &nm);
-    float16 A = nu, B = nv, C = halfSize * nm - halfSizeLess * (nu + nv);
-    float16 negInverse = select((float16)(0.0f), -1.0f / A, A != 0.0f);
-    int16 below = A > 0.0f, above = A < 0.0f, parallel = A == 0.0f;
+    aofFloatN A = nu, B = nv, C = halfSize * nm - halfSizeLess * (nu + nv);
+    aofFloatN negInverse = select((aofFloatN)(0.0f), -1.0f / A, A != 0.0f);
+    aofIntN below = A > 0.0f, above = A < 0.0f, parallel = A == 0.0f;
     for (int r = 0; r < 2; ++r) {
-      float16 rowValue = B * convert_float16(j0 + r) + C;
-      float16 t = rowValue * negInverse;
+      aofFloatN rowValue = B * AOF_N(convert_float)(j0 + r) + C;
+      aofFloatN t = rowValue * negInverse;
       from[r] = select(from[r], t, (t > from[r]) & below);
       to[r] = select(to[r], t, (t < to[r]) & above);
       to[r] = select(to[r], low, (rowValue < 0.0f) & parallel);
     }
   }
-  int16 first0 = max(i0, aofCeil16(select(from[0], high, from[0] > high)));
-  int16 last0 = min(i1, aofFloor16(select(to[0], low, to[0] < low)));
-  int16 first1 = max(i0, aofCeil16(select(from[1], high, from[1] > high)));
-  int16 last1 = min(i1, aofFloor16(select(to[1], low, to[1] < low)));
+  aofIntN first0 = max(i0, aofCeilN(select(from[0], high, from[0] > high)));
+  aofIntN last0 = min(i1, aofFloorN(select(to[0], low, to[0] < low)));
+  aofIntN first1 = max(i0, aofCeilN(select(from[1], high, from[1] > high)));
+  aofIntN last1 = min(i1, aofFloorN(select(to[1], low, to[1] < low)));
   last1 = select(last1, i0 - 1, j1 < j0 + 1); /* a one-row box */
-  *span0 = aofSpanBits16(first0, last0) & as_ulong16(convert_long16(first0 <= last0));
-  *span1 = aofSpanBits16(first1, last1) & as_ulong16(convert_long16(first1 <= last1));
+  *span0 = aofSpanBitsN(first0, last0) & AOF_N(as_ulong)(AOF_N(convert_long)(first0 <= last0));
+  *span1 = aofSpanBitsN(first1, last1) & AOF_N(as_ulong)(AOF_N(convert_long)(first1 <= last1));
 }
 
 /* Point i sees the occluder's level pointLevels[i]; outsideHull: every point lies outside the
@@ -591,72 +617,80 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
     uint triangleCount = cluster->triangleCount;
     AOF_COUNT(AOF_STAT_CLUSTERS_KEPT);
     AOF_COUNT_MORE(AOF_STAT_TRIANGLES, triangleCount);
-    for (uint block = 0u; block * AOF_SOUP_BLOCK < triangleCount; ++block) {
-      __global const float* corners = clusterSoup + block * AOF_SOUP_FLOATS;
-      float16 ax = vload16(0, corners) - px, ay = vload16(1, corners) - py, az = vload16(2, corners) - pz;
-      float16 bx = vload16(3, corners) - px, by = vload16(4, corners) - py, bz = vload16(5, corners) - pz;
-      float16 cx = vload16(6, corners) - px, cy = vload16(7, corners) - py, cz = vload16(8, corners) - pz;
+    for (uint first = 0u; first < triangleCount; first += AOF_FILTER_LANES) {
+      /* AOF_FILTER_LANES triangles from a soup block of AOF_SOUP_BLOCK */
+      __global const float* corners =
+          clusterSoup + (first / AOF_SOUP_BLOCK) * AOF_SOUP_FLOATS + first % AOF_SOUP_BLOCK;
+      aofFloatN ax = AOF_N(vload)(0, corners) - px, ay = AOF_N(vload)(0, corners + AOF_SOUP_BLOCK) - py,
+                az = AOF_N(vload)(0, corners + 2 * AOF_SOUP_BLOCK) - pz;
+      aofFloatN bx = AOF_N(vload)(0, corners + 3 * AOF_SOUP_BLOCK) - px,
+                by = AOF_N(vload)(0, corners + 4 * AOF_SOUP_BLOCK) - py,
+                bz = AOF_N(vload)(0, corners + 5 * AOF_SOUP_BLOCK) - pz;
+      aofFloatN cx = AOF_N(vload)(0, corners + 6 * AOF_SOUP_BLOCK) - px,
+                cy = AOF_N(vload)(0, corners + 7 * AOF_SOUP_BLOCK) - py,
+                cz = AOF_N(vload)(0, corners + 8 * AOF_SOUP_BLOCK) - pz;
       /* det(a, b, c) exactly as aofEdgeNormals computes it, so that both agree on every
        * triangle: edge-on ones (0) drop out, and a closed level's det > 0 ones. */
-      float16 det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-      int16 kept = keepFacing < 0 ? det < 0.0f : det != 0.0f;
-      int16 face0, face1, face2;
-      float16 x0, y0, x1, y1, x2, y2;
-      aofProject16(ax, ay, az, halfSize, &face0, &x0, &y0);
-      aofProject16(bx, by, bz, halfSize, &face1, &x1, &y1);
-      aofProject16(cx, cy, cz, halfSize, &face2, &x2, &y2);
-      int16 oneFace = (face0 == face1) & (face0 == face2);
-      int16 i0 = max(aofCeil16(aofMax16(aofMin16(x0, aofMin16(x1, x2)) + slackLow, (float16)(-1.0f))), 0);
-      int16 i1 = min(aofFloor16(aofMin16(aofMax16(x0, aofMax16(x1, x2)) - slackLow, (float16)(limit))), (int)cubeSize - 1);
-      int16 j0 = max(aofCeil16(aofMax16(aofMin16(y0, aofMin16(y1, y2)) + slackLow, (float16)(-1.0f))), 0);
-      int16 j1 = min(aofFloor16(aofMin16(aofMax16(y0, aofMax16(y1, y2)) - slackLow, (float16)(limit))), (int)cubeSize - 1);
-      int16 onFace = oneFace & (i0 <= i1) & (j0 <= j1) & kept;
-      uint lanes = triangleCount - block * AOF_SOUP_BLOCK;
-      uint candidates = aofLaneBits16(onFace | (~oneFace & kept)) & (lanes >= 16u ? 0xffffu : (1u << lanes) - 1u);
+      aofFloatN det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
+      aofIntN kept = keepFacing < 0 ? det < 0.0f : det != 0.0f;
+      aofIntN face0, face1, face2;
+      aofFloatN x0, y0, x1, y1, x2, y2;
+      aofProjectN(ax, ay, az, halfSize, &face0, &x0, &y0);
+      aofProjectN(bx, by, bz, halfSize, &face1, &x1, &y1);
+      aofProjectN(cx, cy, cz, halfSize, &face2, &x2, &y2);
+      aofIntN oneFace = (face0 == face1) & (face0 == face2);
+      aofIntN i0 = max(aofCeilN(aofMaxN(aofMinN(x0, aofMinN(x1, x2)) + slackLow, (aofFloatN)(-1.0f))), 0);
+      aofIntN i1 = min(aofFloorN(aofMinN(aofMaxN(x0, aofMaxN(x1, x2)) - slackLow, (aofFloatN)(limit))), (int)cubeSize - 1);
+      aofIntN j0 = max(aofCeilN(aofMaxN(aofMinN(y0, aofMinN(y1, y2)) + slackLow, (aofFloatN)(-1.0f))), 0);
+      aofIntN j1 = min(aofFloorN(aofMinN(aofMaxN(y0, aofMaxN(y1, y2)) - slackLow, (aofFloatN)(limit))), (int)cubeSize - 1);
+      aofIntN onFace = oneFace & (i0 <= i1) & (j0 <= j1) & kept;
+      uint lanes = triangleCount - first;
+      uint candidates =
+          aofLaneBitsN(onFace | (~oneFace & kept)) & (lanes >= AOF_FILTER_LANES ? AOF_ALL_LANES : (1u << lanes) - 1u);
       /* Boxes of one or two rows, the most common by far, are done here sixteen at a time:
        * those already covered drop out, the others are rasterised with the same arithmetic as
        * aofRasteriseBox (so shared edges stay watertight against triangles done one at a time). */
-      int16 lowBox = onFace & (j1 - j0 <= 1);
-      uint lowBoxes = aofLaneBits16(lowBox) & candidates;
+      aofIntN lowBox = onFace & (j1 - j0 <= 1);
+      uint lowBoxes = aofLaneBitsN(lowBox) & candidates;
       if (lowBoxes != 0u) {
         /* every lane reads inside the mask, whatever its box (empty or from a degenerate corner) */
-        int16 row = clamp(face0, 0, 5) * (int)cubeSize + clamp(j0, 0, (int)cubeSize - 1);
-        int16 next = row + clamp(j1 - j0, 0, 1);
-        ulong16 first = aofGatherRows16(mask, row), second = aofGatherRows16(mask, next);
-        ulong16 bits = aofSpanBits16(i0, i1);
-        long16 covered = ((first & bits) == bits) & ((second & bits) == bits);
-        lowBoxes &= ~aofLaneBits16(convert_int16(covered));
-        candidates &= ~aofLaneBits16(lowBox);
+        aofIntN row = clamp(face0, 0, 5) * (int)cubeSize + clamp(j0, 0, (int)cubeSize - 1);
+        aofIntN next = row + clamp(j1 - j0, 0, 1);
+        aofUlongN first = aofGatherRowsN(mask, row), second = aofGatherRowsN(mask, next);
+        aofUlongN bits = aofSpanBitsN(i0, i1);
+        aofLongN covered = ((first & bits) == bits) & ((second & bits) == bits);
+        lowBoxes &= ~aofLaneBitsN(AOF_N(convert_int)(covered));
+        candidates &= ~aofLaneBitsN(lowBox);
         AOF_COUNT(AOF_STAT_LOW_BLOCKS);
         AOF_COUNT_MORE(AOF_STAT_LOW_RASTERISED, popcount(lowBoxes));
         if (lowBoxes != 0u) {
-          ulong16 span0, span1;
-          aofRasteriseLowBoxes16(ax, ay, az, bx, by, bz, cx, cy, cz, det, face0, i0, i1, j0, j1, cubeSize, &span0,
+          aofUlongN span0, span1;
+          aofRasteriseLowBoxesN(ax, ay, az, bx, by, bz, cx, cy, cz, det, face0, i0, i1, j0, j1, cubeSize, &span0,
                                  &span1);
-          ulong rowBits[32];
-          int rowIndex[32];
-          vstore16(span0, 0, rowBits);
-          vstore16(span1, 1, rowBits);
-          vstore16(row, 0, rowIndex);
-          vstore16(row + 1, 1, rowIndex);
+          ulong rowBits[2 * AOF_FILTER_LANES];
+          int rowIndex[2 * AOF_FILTER_LANES];
+          AOF_N(vstore)(span0, 0, rowBits);
+          AOF_N(vstore)(span1, 1, rowBits);
+          AOF_N(vstore)(row, 0, rowIndex);
+          AOF_N(vstore)(row + 1, 1, rowIndex);
           while (lowBoxes != 0u) {
             uint lane = 31u - clz(lowBoxes & (0u - lowBoxes));
             lowBoxes &= lowBoxes - 1u;
             mask[rowIndex[lane]] |= rowBits[lane];
-            mask[rowIndex[16 + lane]] |= rowBits[16 + lane];
+            mask[rowIndex[AOF_FILTER_LANES + lane]] |= rowBits[AOF_FILTER_LANES + lane];
           }
         }
       }
-      vstore16(select((int16)(6), face0, oneFace), block, boxFace);
-      vstore16(i0, block, boxI0);
-      vstore16(i1, block, boxI1);
-      vstore16(j0, block, boxJ0);
-      vstore16(j1, block, boxJ1);
+      AOF_N(vstore)(select((aofIntN)(6), face0, oneFace), 0, boxFace + first);
+      AOF_N(vstore)(i0, 0, boxI0 + first);
+      AOF_N(vstore)(i1, 0, boxI1 + first);
+      AOF_N(vstore)(j0, 0, boxJ0 + first);
+      AOF_N(vstore)(j1, 0, boxJ1 + first);
       /* The candidates, one at a time. */
       while (candidates != 0u) {
         uint lane = 31u - clz(candidates & (0u - candidates));
         candidates &= candidates - 1u;
-        uint t = block * AOF_SOUP_BLOCK + lane;
+        uint t = first + lane;
         float3 a = aofCorner(clusterSoup, t, 0u, p), b = aofCorner(clusterSoup, t, 1u, p),
                c = aofCorner(clusterSoup, t, 2u, p);
         uint face = (uint)boxFace[t];

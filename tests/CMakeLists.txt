@@ -43,3 +43,8 @@ gtest_discover_tests(aof_tests
 add_test(NAME KernelVsReference.WorkGroupLayout COMMAND aof_tests --gtest_filter=*KernelVsReference.*)
 set_tests_properties(KernelVsReference.WorkGroupLayout PROPERTIES
   ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu;AOF_COVERAGE_LAYOUT=group")
+
+# The work-item layout's filter at 8 lanes (AVX2 and narrower CPUs; this machine may pick 16).
+add_test(NAME KernelVsReference.EightLaneFilter COMMAND aof_tests --gtest_filter=*KernelVsReference.*)
+set_tests_properties(KernelVsReference.EightLaneFilter PROPERTIES
+  ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu;AOF_FILTER_LANES=8")

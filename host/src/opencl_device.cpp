@@ -132,7 +132,17 @@ bool pointPerWorkItem(const DeviceDescription& device) {
 // docs/BENCHMARKS.md), so there it is built without optimisation.
 std::string buildOptions(const DeviceDescription& device, const OpenClRuntime& runtime) {
   std::string options = kBuildOptions;
-  if (runtime.pointPerWorkItem) options += " -DAOF_POINT_PER_WORK_ITEM";
+  if (runtime.pointPerWorkItem) {
+    // The coverage filter's vector width: the device's native float width (AVX-512 16,
+    // AVX2 and narrower 8); AOF_FILTER_LANES=8|16 overrides it (the tests run both).
+    unsigned lanes = runtime.device.getInfo<CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT>() >= 16 ? 16 : 8;
+    if (const char* forced = std::getenv("AOF_FILTER_LANES"); forced && *forced) {
+      if (std::string(forced) != "8" && std::string(forced) != "16")
+        fail(ErrorKind::Usage, "AOF_FILTER_LANES=", forced, ": expected 8 or 16");
+      lanes = std::string(forced) == "8" ? 8 : 16;
+    }
+    options += " -DAOF_POINT_PER_WORK_ITEM -DAOF_FILTER_LANES=" + std::to_string(lanes);
+  }
   else if (device.type == "cpu") options += " -cl-opt-disable";
   if (runtime.coverageStatistics) options += " -DAOF_COVERAGE_STATS";
   return options;
