@@ -94,6 +94,28 @@ TEST(MeshIo, ObjReaderReadsGeometryOnly) {
   EXPECT_NE(ahead.positions[0].x, 1000000.0);
 }
 
+TEST(MeshIo, OffReaderReadsVariantsLineByLine) {
+  test::TempDir dir;
+  // counts on the magic line, comments, blank lines, colours after x y z and after a face,
+  // a quad (fanned), a '+' sign, a coordinate with more digits than a float holds
+  test::writeText(dir.path("coloured.off"), "# a comment\n\nCOFF 5 2 0 # counts here\n"
+                                            "1000000.0000000001 0 0 255 0 0 255\n+1 0 0 0 255 0 255\n"
+                                            "0 1 0 0 0 255 255\n1 1 0 9 9 9 9\n\n0 0 1 1 1 1 1\n"
+                                            "4 0 1 3 2 255 255 255\n3 0 1 4\n");
+  const Mesh coloured = loadMesh(dir.path("coloured.off"));
+  ASSERT_EQ(coloured.positions.size(), 5u);
+  ASSERT_EQ(coloured.triangles.size(), 3u);
+  EXPECT_EQ(coloured.triangles[0], (std::array<std::uint32_t, 3>{0, 1, 3}));
+  EXPECT_EQ(coloured.triangles[1], (std::array<std::uint32_t, 3>{0, 3, 2}));
+  EXPECT_EQ(coloured.positions[0].x, 1000000.0000000001);  // not rounded to float (1000000)
+  EXPECT_NE(coloured.positions[0].x, 1000000.0);
+  EXPECT_EQ(coloured.positions[1].x, 1.0);
+  for (const char* magic : {"OFF", "NOFF", "CNOFF", "STOFF", "STCNOFF"}) {
+    test::writeText(dir.path("variant.off"), std::string(magic) + "\n3 1\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n");
+    EXPECT_EQ(loadMesh(dir.path("variant.off")).triangles.size(), 1u) << magic;
+  }
+}
+
 TEST(MeshIo, BuiltinPrimitives) {
   EXPECT_EQ(loadMesh("builtin:sphere").triangles.size(), 5120u);
   EXPECT_EQ(loadMesh("builtin:sphere:subdivisions=2").triangles.size(), 320u);
@@ -155,6 +177,14 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
       {"corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2222222222222 0 1 2\n", "declares 2222222222222 corners"},  // fuzzing
       {"index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "out-of-range vertex index"},
       {"short.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "truncated: 1 of 2 faces"},
+      // fuzzing: OpenMesh read the body token by token and grew a face without bound (12 GB)
+      {"split.off", "OFF\n4 4 00\n 0 0\n1 0 0\n001 0\n0 0 1.\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n-01 x\n",
+       "split.off:3: vertex 0 needs three finite coordinates on its line"},
+      {"vertices.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n# long enough for the size check\n", "truncated: 2 of 3 vertices"},
+      {"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", "face 0 declares -3 corners"},
+      {"homogeneous.off", "4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n", "OFF variant '4OFF' is not supported"},
+      {"binary.off", "OFF BINARY\n3 1 0\n", "binary OFF is not supported"},
+      {"notoff.off", "ply\n3 1 0\n", "not an OFF file"},
       {"garbage.ply", std::string("\x7f\x45\x4c\x46\x02\x01\x01\x00garbage", 15), "not a PLY file"},
       {"huge.ply",
        "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
@@ -173,6 +203,14 @@ TEST(MeshIo, RejectsMalformedAndHostileFiles) {
       {"body.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\x10" "1 0 0\n0 1 0\n3 0 1 2\n",
        "vertex"},  // took OpenMesh 74 s: found by fuzz_mesh_loader
+      {"twice.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4345545049894345\nformat ascii 1.0\n"
+                    "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+                    "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "a second format line"},  // OpenMesh read the first, this scan the second: 15 GB, found by fuzz_mesh_loader
+      {"vertextwice.ply", "ply\nformat ascii 1.0\nelement vertex 4345545049894345\nelement vertex 3\nproperty float x\n"
+                          "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                          "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "a second 'vertex' element"},
       {"nocoords.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nelement face 1\n"
                        "property list uchar int vertex_indices\nend_header\n0\n1\n2\n3 0 1 2\n",
        "lacks x, y, z"},

@@ -1,12 +1,14 @@
-// Mesh input: OBJ through the project's own one-pass reader (obj_reader.cpp); PLY, STL and OFF
-// through OpenMesh, guarded: OpenMesh drops bad faces silently, throws bad_alloc on huge
-// declared counts and can take quadratic time on truncated files (PITFALLS.md), so every such
-// file is checked against its own size before OpenMesh sees it, and the result after.
+// Mesh input: OBJ and ASCII OFF through the project's own one-pass readers (obj_reader.cpp,
+// off_reader.cpp); PLY and STL through OpenMesh, guarded: OpenMesh drops bad faces silently,
+// throws bad_alloc on huge declared counts and can take quadratic time on truncated files
+// (PITFALLS.md), so every such file is checked against its own size before OpenMesh sees it,
+// and the result after.
 #include <aof/error.h>
 #include <aof/log.h>
 #include <aof/mesh.h>
 
 #include "obj_reader.h"
+#include "off_reader.h"
 #include "openmesh_mesh.h"
 
 #include <charconv>
@@ -43,59 +45,6 @@ void checkDeclared(const std::string& path, const char* what, std::uint64_t coun
                    std::uint64_t available) {
   if (count > kMaxElements || count * minBytesEach > available)
     fail(ErrorKind::Input, path, ": declares ", count, " ", what, " but the file holds only ", available, " bytes");
-}
-
-void prescanOff(const std::string& path, std::uint64_t fileSize) {
-  std::ifstream in(path, std::ios::binary);
-  std::string header;
-  std::getline(in, header);
-  std::istringstream headerFields(header);
-  std::string magic;
-  headerFields >> magic;
-  if (magic.find("OFF") == std::string::npos)
-    fail(ErrorKind::Input, path, ": not an OFF file (first line '", header.substr(0, 40), "')");
-  const bool binary = header.find("BINARY") != std::string::npos;
-  std::vector<std::string> tokens;
-  std::string token;
-  while (headerFields >> token) tokens.push_back(token);
-  std::string line;
-  for (int guard = 0; tokens.size() < 2 && guard < 1000 && std::getline(in, line); ++guard) {
-    const std::string content = line.substr(0, line.find('#'));
-    std::istringstream fields(content);
-    while (fields >> token) tokens.push_back(token);
-  }
-  std::uint64_t vertices = 0, faces = 0;
-  if (tokens.size() < 2 || !parseUnsigned(tokens[0], vertices) || !parseUnsigned(tokens[1], faces))
-    fail(ErrorKind::Input, path, ": OFF header has no vertex and face counts");
-  // Smallest records: "0 0 0\n" and "3 0 0 0\n" in ASCII; 3 floats and 4 ints in binary.
-  checkDeclared(path, "vertices", vertices, binary ? 12 : 6, fileSize);
-  checkDeclared(path, "faces", faces, binary ? 16 : 8, fileSize - std::min(fileSize, vertices * (binary ? 12 : 6)));
-  if (faces == 0) fail(ErrorKind::Input, path, ": no faces");
-  if (binary) fail(ErrorKind::Input, path, ": binary OFF is not supported (convert it to ASCII OFF, PLY or OBJ)");
-  // Every face's corner count and indices: OpenMesh allocates whatever a face line
-  // declares (a 2 GB allocation from one corrupt line, found by fuzz_mesh_loader).
-  std::uint64_t seenVertices = 0, seenFaces = 0;
-  while (seenFaces < faces && std::getline(in, line)) {
-    const std::string content = line.substr(0, line.find('#'));
-    std::istringstream fields(content);
-    std::string first;
-    if (!(fields >> first)) continue;
-    if (seenVertices < vertices) {
-      ++seenVertices;
-      continue;
-    }
-    std::uint64_t corners = 0;
-    if (!parseUnsigned(first, corners) || corners < 3 || corners > std::max<std::uint64_t>(vertices, 3))
-      fail(ErrorKind::Input, path, ": face ", seenFaces, " declares ", first.substr(0, 20), " corners (", vertices, " vertices)");
-    for (std::uint64_t k = 0; k < corners; ++k) {
-      std::string token;
-      std::uint64_t index = 0;
-      if (!(fields >> token) || !parseUnsigned(token, index) || index >= vertices)
-        fail(ErrorKind::Input, path, ": face ", seenFaces, " has a missing or out-of-range vertex index");
-    }
-    ++seenFaces;
-  }
-  if (seenFaces < faces) fail(ErrorKind::Input, path, ": truncated: ", seenFaces, " of ", faces, " faces present");
 }
 
 std::uint64_t plyTypeSize(const std::string& type) {
@@ -199,6 +148,9 @@ void prescanPly(const std::string& path, std::uint64_t fileSize) {
     fields >> keyword;
     if (keyword == "comment" || keyword == "obj_info") continue;
     if (keyword == "format") {
+      // A second format or vertex/face element: OpenMesh and this scan would each read a
+      // different one (4e15 vertices for OpenMesh, 4 here: 15 GB, found by fuzz_mesh_loader).
+      if (sawFormat) bad("a second format line");
       std::string format, version;
       fields >> format >> version;
       if ((format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") || version != "1.0" ||
@@ -212,6 +164,8 @@ void prescanPly(const std::string& path, std::uint64_t fileSize) {
       fields >> element >> countText;
       std::uint64_t count = 0;
       if (element.empty() || !parseUnsigned(countText, count) || (fields >> extra)) bad("bad element line");
+      if ((element == "vertex" || element == "face") && ("," + elementOrder + ",").find("," + element + ",") != std::string::npos)
+        bad("a second '" + element + "' element");
       if (element == "vertex") vertices = count;
       if (element == "face") faces = count;
       elementOrder += (elementOrder.empty() ? "" : ",") + element;
@@ -401,11 +355,11 @@ Mesh loadMesh(const std::string& source) {
   const std::uint64_t fileSize = std::filesystem::file_size(source, error);
   if (error || fileSize == 0) fail(ErrorKind::Input, source, ": empty file");
   const std::string ext = lowerExtension(source);
-  if (ext == ".obj") return readObj(source, fileSize);  // one pass, no OpenMesh (obj_reader.cpp)
+  // OBJ and OFF: one pass, no OpenMesh (obj_reader.cpp, off_reader.cpp)
+  if (ext == ".obj") return readObj(source, fileSize);
+  if (ext == ".off") return readOff(source, fileSize);
   std::uint64_t expectedTriangles = 0;
-  if (ext == ".off") {
-    prescanOff(source, fileSize);
-  } else if (ext == ".ply") {
+  if (ext == ".ply") {
     prescanPly(source, fileSize);
   } else if (ext == ".stl") {
     prescanStl(source, fileSize);

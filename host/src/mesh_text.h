@@ -1,0 +1,66 @@
+// Internal: what the project's text mesh readers (obj_reader.cpp, off_reader.cpp) share: the
+// file read whole, lines split into tokens without copies, coordinates parsed in double
+// precision, and polygons fanned into triangles with repeated corners dropped.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <aof/mesh.h>
+
+namespace aof::mesh_text {
+
+// More vertices or triangles than this in one file is refused (a hostile count, not a mesh).
+constexpr std::uint64_t kMaxElements = 100'000'000;
+
+inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+// The whole of a regular file of fileSize bytes; throws aof::Error (Input) naming it.
+std::string readWholeFile(const std::string& path, std::uint64_t fileSize);
+
+// Lines of a text, one at a time, numbered from 1.
+class Lines {
+ public:
+  explicit Lines(std::string_view text) : text_(text) {}
+  // The next line (without its '\n'), false at the end.
+  bool next(std::string_view& line);
+  std::uint64_t number() const { return number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t at_ = 0;
+  std::uint64_t number_ = 0;
+};
+
+// Whitespace-separated tokens of one line, from offset `from`.
+class Tokens {
+ public:
+  explicit Tokens(std::string_view line, std::size_t from = 0) : line_(line), at_(from) {}
+  std::string_view next();  // empty at the end of the line
+
+ private:
+  std::string_view line_;
+  std::size_t at_;
+};
+
+// A whole token as a finite coordinate of magnitude at most 1e30.
+bool parseCoordinate(std::string_view token, double& value);
+
+// Polygons as fans of triangles (as OpenMesh's TriMesh triangulates them); a triangle with a
+// repeated corner is counted and dropped.
+class TriangleFans {
+ public:
+  // Appends the fan of `corners` (at least 3) to mesh.triangles; false when the file would
+  // exceed kMaxElements triangles.
+  bool add(const std::vector<std::uint32_t>& corners, Mesh& mesh);
+  // Throws when the file had no faces or only degenerate ones; warns of those dropped.
+  void finish(const std::string& path, const Mesh& mesh) const;
+
+ private:
+  std::uint64_t triangles_ = 0, degenerate_ = 0;
+};
+
+}  // namespace aof::mesh_text
