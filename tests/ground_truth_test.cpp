@@ -1,6 +1,7 @@
 // Ray-traced ground truth: converges on the sphere's analytic AO, gives the exact Omega and
 // Upsilon, and evaluation is deterministic.
 #include <aof/bake.h>
+#include <aof/error.h>
 #include <aof/eval.h>
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
@@ -13,6 +14,7 @@
 #include <random>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 #include "test_support.h"
 
@@ -93,6 +95,72 @@ TEST(GroundTruth, PointSetsLieWhereTheySay) {
     EXPECT_NEAR(glm::length(p.normal), 1.0, 1e-12);
   }
   EXPECT_EQ(makePointSet(mesh, PointSet::Shell, 50, 9)[17].text, makePointSet(mesh, PointSet::Shell, 50, 9)[17].text);
+  const double R = frame.boundingRadius;
+  double farthest = 0.0;
+  for (const auto& p : makePointSet(mesh, PointSet::Contact, 500, 3)) {
+    EXPECT_NEAR(p.position.y, lowest - 0.01 * R, 1e-12 * R);
+    const double across = glm::length(glm::dvec2(p.position.x - frame.centre.x, p.position.z - frame.centre.z));
+    EXPECT_LE(across, 1.2 * R);
+    farthest = std::max(farthest, across);
+    EXPECT_EQ(p.normal, glm::dvec3(0, 1, 0));
+  }
+  EXPECT_GT(farthest, 1.1 * R);  // the whole disc, not a part of it
+  for (const auto& p : makePointSet(mesh, PointSet::Outer, 500, 3)) {
+    const double distance = glm::length(p.position - frame.centre);
+    EXPECT_GE(distance, 1.05 * R * (1 - 1e-12));
+    EXPECT_LE(distance, 1.6 * R * (1 + 1e-12));
+    EXPECT_NEAR(glm::length(p.normal), 1.0, 1e-12);
+  }
+  EXPECT_EQ(parsePointSet("contact"), PointSet::Contact);
+  EXPECT_EQ(parsePointSet("outer"), PointSet::Outer);
+  EXPECT_THROW(parsePointSet("inner"), Error);
+}
+
+TEST(GroundTruth, ErrorStatsOfSignedDifferences) {
+  const ErrorStats s = errorStats({-0.1, 0.3, 0.0, -0.2}, {0.5, 0.5, 0.2, 0.2});
+  EXPECT_EQ(s.count, 4u);
+  EXPECT_NEAR(s.mae, 0.15, 1e-15);
+  EXPECT_NEAR(s.bias, 0.0, 1e-15);
+  EXPECT_NEAR(s.rmse, std::sqrt(0.14 / 4), 1e-15);
+  EXPECT_NEAR(s.max, 0.3, 1e-15);
+  EXPECT_NEAR(s.p95, 0.3, 1e-15);
+  EXPECT_NEAR(s.meanReference, 0.35, 1e-15);
+  EXPECT_NEAR(errorStats({-0.1, -0.3}, {0.5, 0.5}).bias, -0.2, 1e-15);
+}
+
+// The ground truth's noise estimate (two independent ray sets per receiver) against its
+// actual error on the sphere, where the analytic AO is known.
+TEST(GroundTruth, NoiseEstimateMatchesTheActualErrorOnTheSphere) {
+  const Mesh mesh = loadMesh("builtin:sphere:subdivisions=5");
+  const RayTracedOccluder sphere(mesh);
+  const auto receivers = sphereReceivers(400);
+  std::vector<ReceiverPoint> points;
+  for (const auto& r : receivers) {
+    ReceiverPoint p;
+    p.position = r.position;
+    p.normal = r.normal;
+    points.push_back(p);
+  }
+  BakeSettings settings;
+  settings.faceSize = 4;
+  settings.sampling.radialSamples = 3;
+  auto backend = makeOpenClBackend("");
+  const FieldEvaluator field(bakeField(mesh, settings, *backend));  // not looked at here
+  for (int rays : {64, 256}) {
+    EvalReport report = evaluateAgainstGroundTruth(sphere, field, points, rays, 3);
+    double actual = 0.0;
+    std::size_t near = 0;
+    for (std::size_t i = 0; i < receivers.size(); ++i) {
+      if (report.points[i].reference < report.nearThreshold) continue;
+      actual += std::fabs(report.points[i].reference - receivers[i].ao);
+      ++near;
+    }
+    actual /= near;
+    std::printf("%d rays: estimated ground-truth noise %.5f, actual mean |A - analytic| %.5f (%zu near)\n", rays,
+                report.groundTruthNoiseNear, actual, near);
+    EXPECT_GT(report.groundTruthNoiseNear, 0.7 * actual) << rays;
+    EXPECT_LT(report.groundTruthNoiseNear, 1.3 * actual) << rays;
+  }
 }
 
 TEST(GroundTruth, EvalIsStableAcrossRunsAndTheSphereCapModelErrorIsNoise) {

@@ -193,7 +193,10 @@ int runCli(int argc, char** argv) {
   PointsCommand points;
   auto* pointsCommand = app.add_subcommand("points", "Generate a standard receiver point set for a mesh");
   pointsCommand->add_option("mesh", points.mesh, "Mesh")->required();
-  pointsCommand->add_option("--set", points.set, "ground or shell")->capture_default_str();
+  pointsCommand
+      ->add_option("--set", points.set,
+                   "ground, shell, contact (just under the object) or outer (outside the bounding sphere)")
+      ->capture_default_str();
   pointsCommand->add_option("--count", points.count, "Number of points")->capture_default_str();
   pointsCommand->add_option("--seed", points.seed, "Seed")->capture_default_str();
   pointsCommand->add_option("-o,--output", points.output, "Output CSV")->required();
@@ -205,7 +208,10 @@ int runCli(int argc, char** argv) {
   evalCommand->add_option("--scene", eval.scene, "Instead: a scene's receivers, as a render of it sees them");
   evalCommand->add_option("--size", eval.size, "Render size for --scene")->capture_default_str();
   evalCommand->add_option("--points", eval.points, "Receiver points CSV (default: a generated set)");
-  evalCommand->add_option("--set", eval.set, "Generated set: ground or shell")->capture_default_str();
+  evalCommand
+      ->add_option("--set", eval.set,
+                   "Generated set: ground, shell, contact (just under the object) or outer (outside the bounding sphere)")
+      ->capture_default_str();
   evalCommand->add_option("--count", eval.count, "Generated points")->capture_default_str();
   evalCommand->add_option("--rays", eval.rays, "Rays per receiver (4x over the sphere for Omega)")
       ->capture_default_str();

@@ -27,8 +27,8 @@ void checkRays(int rays) {
 }
 
 void printRow(const char* label, const ErrorStats& s) {
-  std::printf("  %-26s %7zu %9.4f %9.4f %9.4f %9.4f %9.4f\n", label, s.count, s.meanReference, s.mae, s.rmse, s.p95,
-              s.max);
+  std::printf("  %-26s %7zu %9.4f %9.4f %+9.4f %9.4f %9.4f %9.4f\n", label, s.count, s.meanReference, s.mae, s.bias,
+              s.rmse, s.p95, s.max);
 }
 
 }  // namespace
@@ -40,8 +40,8 @@ void runReference(const ReferenceCommand& command) {
   const auto points = readPointsCsv(command.points);
   std::vector<double> ao(points.size());
   parallelFor(points.size(), [&](std::size_t i) {
-    ao[i] = occluder.ambientOcclusion(points[i].position, points[i].normal, command.rays,
-                                      receiverSeed(command.seed, i));
+    ao[i] =
+        occluder.ambientOcclusion(points[i].position, points[i].normal, command.rays, receiverSeed(command.seed, i));
   });
   std::string output = std::string(kPointsCsvHeader) + ",ao\n";
   char value[32];
@@ -73,17 +73,25 @@ void printReport(const EvalReport& report, const std::string& title, bool json, 
     header["field"] = {{"all", statsJson(report.field)}, {"near", statsJson(report.fieldNear)}};
     header["bakeAdds"] = {{"maeNear", report.fieldNear.mae - report.capModelNear.mae},
                           {"mae", report.field.mae - report.capModel.mae}};
+    header["fieldToCapModelMaeNear"] =
+        report.capModelNear.mae > 0 ? report.fieldNear.mae / report.capModelNear.mae : 0.0;
+    header["groundTruthNoiseNear"] = report.groundTruthNoiseNear;
     std::printf("%s\n", header.dump(2).c_str());
     return;
   }
-  std::printf("%s, %d rays per receiver; |A - ray-traced A|:\n", title.c_str(), report.rays);
-  std::printf("  %-26s %7s %9s %9s %9s %9s %9s\n", "", "points", "mean AO", "MAE", "RMSE", "p95", "max");
+  std::printf("%s, %d rays per receiver; error: A - ray-traced A:\n", title.c_str(), report.rays);
+  std::printf("  %-26s %7s %9s %9s %9s %9s %9s %9s\n", "", "points", "mean AO", "MAE", "bias", "RMSE", "p95", "max");
   printRow("(1) cap model, exact input", report.capModel);
   printRow("(2) baked field", report.field);
   printRow("(1) near (AO >= 0.02)", report.capModelNear);
   printRow("(2) near (AO >= 0.02)", report.fieldNear);
-  std::printf("  (3) the bake adds %.4f MAE near the occluder (%.4f over all points)\n",
-              report.fieldNear.mae - report.capModelNear.mae, report.field.mae - report.capModel.mae);
+  std::printf(
+      "  (3) the bake adds %.4f MAE near the occluder (%.4f over all points); field / cap model MAE near %.2f\n",
+      report.fieldNear.mae - report.capModelNear.mae, report.field.mae - report.capModel.mae,
+      report.capModelNear.mae > 0 ? report.fieldNear.mae / report.capModelNear.mae : 0.0);
+  if (report.groundTruthNoiseNear >= 0)
+    std::printf("  the ground truth's own noise near: about %.4f MAE (%d rays; each MAE above includes it)\n",
+                report.groundTruthNoiseNear, report.rays);
 }
 
 // The receivers a render of the scene sees: field A from the GL runtime; ground truth from
@@ -109,8 +117,9 @@ void runSceneEval(const EvalCommand& command) {
     const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
     PointEvaluation& e = report.points[k];
     e.reference = truth.occlusion(p, n, receiver, command.rays, receiverSeed(command.seed, i));
-    e.capModel = truth.exactCapModel(p, n, receiver, 4 * command.rays,
-                                     receiverSeed(command.seed, i) ^ 0x5851F42D4C957F2Dull);
+    e.referenceCheck = truth.occlusion(p, n, receiver, command.rays, checkSeed(receiverSeed(command.seed, i)));
+    e.capModel =
+        truth.exactCapModel(p, n, receiver, 4 * command.rays, receiverSeed(command.seed, i) ^ 0x5851F42D4C957F2Dull);
     e.field = out.occlusion[i];
   });
   summarise(report);

@@ -9,18 +9,21 @@
 
 namespace aof {
 
-ErrorStats errorStats(const std::vector<double>& errors, const std::vector<double>& references) {
+ErrorStats errorStats(const std::vector<double>& differences, const std::vector<double>& references) {
   ErrorStats s;
-  s.count = errors.size();
-  if (errors.empty()) return s;
-  std::vector<double> sorted = errors;
-  std::sort(sorted.begin(), sorted.end());
-  for (std::size_t i = 0; i < errors.size(); ++i) {
-    s.mae += errors[i];
-    s.rmse += errors[i] * errors[i];
+  s.count = differences.size();
+  if (differences.empty()) return s;
+  std::vector<double> sorted(differences.size());
+  for (std::size_t i = 0; i < differences.size(); ++i) {
+    sorted[i] = std::fabs(differences[i]);
+    s.mae += sorted[i];
+    s.bias += differences[i];
+    s.rmse += differences[i] * differences[i];
     s.meanReference += references[i];
   }
+  std::sort(sorted.begin(), sorted.end());
   s.mae /= s.count;
+  s.bias /= s.count;
   s.rmse = std::sqrt(s.rmse / s.count);
   s.meanReference /= s.count;
   s.p95 = sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * sorted.size())) - 1)];
@@ -38,6 +41,7 @@ EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const F
     const std::uint64_t pointSeed = receiverSeed(seed, i);
     PointEvaluation& e = report.points[i];
     e.reference = occluder.ambientOcclusion(r.position, r.normal, rays, pointSeed);
+    e.referenceCheck = occluder.ambientOcclusion(r.position, r.normal, rays, checkSeed(pointSeed));
     const SolidAngle exact = occluder.solidAngle(r.position, 4 * rays, pointSeed ^ 0x5851F42D4C957F2Dull);
     e.capModel = exact.Omega > 0 ? mathd::aofAcap(exact.Omega, glm::dot(r.normal, exact.Upsilon)) : 0.0;
     e.field = field.occlusion(r.position, r.normal);
@@ -48,16 +52,23 @@ EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const F
 
 void summarise(EvalReport& report) {
   std::vector<double> model, baked, reference, modelNear, bakedNear, referenceNear;
+  double noise = 0.0;
+  std::size_t checked = 0;
   for (const auto& e : report.points) {
-    model.push_back(std::fabs(e.capModel - e.reference));
-    baked.push_back(std::fabs(e.field - e.reference));
+    model.push_back(e.capModel - e.reference);
+    baked.push_back(e.field - e.reference);
     reference.push_back(e.reference);
     if (e.reference >= report.nearThreshold) {
       modelNear.push_back(model.back());
       bakedNear.push_back(baked.back());
       referenceNear.push_back(e.reference);
+      if (e.referenceCheck >= 0.0) {
+        noise += std::fabs(e.reference - e.referenceCheck);
+        ++checked;
+      }
     }
   }
+  report.groundTruthNoiseNear = checked > 0 ? noise / checked / std::sqrt(2.0) : -1.0;
   report.capModel = errorStats(model, reference);
   report.field = errorStats(baked, reference);
   report.capModelNear = errorStats(modelNear, referenceNear);
@@ -78,7 +89,7 @@ SimplificationEffect measureSimplificationEffect(const Mesh& full, const Mesh& s
   std::vector<double> errors, references;
   for (std::size_t i = 0; i < receivers.size(); ++i) {
     if (reference[i] < nearThreshold) continue;
-    errors.push_back(std::fabs(approximation[i] - reference[i]));
+    errors.push_back(approximation[i] - reference[i]);
     references.push_back(reference[i]);
   }
   SimplificationEffect effect;

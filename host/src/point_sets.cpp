@@ -31,7 +31,9 @@ ReceiverPoint makePoint(const glm::dvec3& position, const glm::dvec3& normal) {
 PointSet parsePointSet(const std::string& name) {
   if (name == "ground") return PointSet::Ground;
   if (name == "shell") return PointSet::Shell;
-  fail(ErrorKind::Usage, "unknown point set '", name, "' (ground, shell)");
+  if (name == "contact") return PointSet::Contact;
+  if (name == "outer") return PointSet::Outer;
+  fail(ErrorKind::Usage, "unknown point set '", name, "' (ground, shell, contact, outer)");
 }
 
 std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::size_t count, std::uint64_t seed) {
@@ -48,14 +50,28 @@ std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::siz
   };
   std::vector<ReceiverPoint> points;
   points.reserve(count);
+  double lowest = INFINITY;
+  for (const auto& p : mesh.positions) lowest = std::min(lowest, p.y);
   if (set == PointSet::Ground) {
-    double lowest = INFINITY;
-    for (const auto& p : mesh.positions) lowest = std::min(lowest, p.y);
     const double height = lowest - 0.02 * R;
     for (std::size_t i = 0; i < count; ++i) {
       const double x = frame.centre.x + R * (3.0 * uniform(random) - 1.5),
                    z = frame.centre.z + R * (3.0 * uniform(random) - 1.5);
       points.push_back(makePoint({x, height, z}, {0.0, 1.0, 0.0}));
+    }
+  } else if (set == PointSet::Contact) {
+    const double height = lowest - 0.01 * R;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double radius = 1.2 * R * std::sqrt(uniform(random)), angle = 6.283185307179586 * uniform(random);
+      points.push_back(
+          makePoint({frame.centre.x + radius * std::cos(angle), height, frame.centre.z + radius * std::sin(angle)},
+                    {0.0, 1.0, 0.0}));
+    }
+  } else if (set == PointSet::Outer) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const glm::dvec3 w = unit();
+      const double distance = R * (1.05 + 0.55 * uniform(random));
+      points.push_back(makePoint(frame.centre + distance * w, unit()));
     }
   } else {
     for (std::size_t i = 0; i < count; ++i) {

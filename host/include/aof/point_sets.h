@@ -13,9 +13,15 @@ namespace aof {
 enum class PointSet {
   Ground,  // a plane just below the object (y = lowest y - 0.02 bounding radii), facing up
   Shell,   // outside the convex hull, 0.02 to 2 bounding radii from it, random normals
+  // Where the cap model is good and a user looks (issue 13):
+  Contact,  // the ground just under the object: y = lowest y - 0.01 bounding radii, within
+            // 1.2 bounding radii of the centre (uniform over that disc), facing up
+  Outer,    // outside the bounding sphere, 1.05 to 1.6 bounding radii from the centre
+            // (uniform in distance), random normals
 };
 
-PointSet parsePointSet(const std::string& name);  // "ground" or "shell"; Usage error otherwise
+// "ground", "shell", "contact" or "outer"; Usage error otherwise.
+PointSet parsePointSet(const std::string& name);
 std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::size_t count, std::uint64_t seed);
 
 // Writes points as CSV (x,y,z,nx,ny,nz), atomically.
