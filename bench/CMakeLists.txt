@@ -12,3 +12,7 @@ target_link_libraries(coverage_bench PRIVATE aof)
 find_package(OpenCLHeadersCpp REQUIRED)
 add_executable(pocl_barrier_repro pocl_barrier_repro.cpp)
 target_link_libraries(pocl_barrier_repro PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL)
+
+# Where a field's error comes from: the radial model's Omega and direction halves, by distance.
+add_executable(error_parts error_parts.cpp)
+target_link_libraries(error_parts PRIVATE aof)

@@ -1,0 +1,113 @@
+// Where a field's error comes from, by distance beyond the convex hull: at each receiver of a
+// generated set whose ray-traced A is at least 0.02, the field's error and what each half of
+// the radial model alone does to the cap model with exact inputs:
+//   Omega part: Acap(field Omega, n . exact Upsilon) - Acap(exact Omega, n . exact Upsilon)
+//   direction part: Acap(exact Omega, n . field Upsilon) - Acap(exact Omega, n . exact Upsilon)
+// Means per bin of r - r0 (bounding radii). Usage:
+//   error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096]
+#include <aof/error.h>
+#include <aof/eval.h>
+#include <aof/evaluate.h>
+#include <aof/field_io.h>
+#include <aof/ground_truth.h>
+#include <aof/kernel_math.h>
+#include <aof/mesh.h>
+#include <aof/parallel.h>
+#include <aof/point_sets.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+namespace {
+
+constexpr std::array<double, 7> kBinEdges = {-1e9, 0.005, 0.02, 0.05, 0.1, 0.3, 1e9};
+constexpr std::size_t kBins = kBinEdges.size() - 1;
+
+struct Parts {
+  double distance = 0, reference = 0, field = 0, omegaPart = 0, directionPart = 0, capModel = 0;
+  bool near = false;
+};
+
+int run(int argc, char** argv) {
+  using namespace aof;
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096]\n");
+    return 1;
+  }
+  const Mesh mesh = loadMesh(argv[1]);
+  const Field field = readField(argv[2]);
+  if (field.meshHash != meshHash(mesh)) fail(ErrorKind::Input, argv[2], ": baked from another mesh than ", argv[1]);
+  const PointSet set = parsePointSet(argc > 3 ? argv[3] : "contact");
+  const std::size_t count = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 1000;
+  const int rays = argc > 5 ? std::atoi(argv[5]) : 4096;
+  const FieldEvaluator evaluator(field);
+  const RayTracedOccluder occluder(mesh);
+  const auto receivers = makePointSet(mesh, set, count, 1);
+  std::vector<Parts> parts(receivers.size());
+  parallelFor(receivers.size(), [&](std::size_t i) {
+    const glm::dvec3 position = receivers[i].position, normal = receivers[i].normal;
+    const glm::dvec3 x = (position - field.centre) / field.boundingRadius;
+    const double r = glm::length(x);
+    float values[7];
+    evaluator.sample(glm::vec3(x / r), values);
+    const double r0 = values[3], rc = std::max(r, r0);
+    const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], rc);
+    const glm::dvec3 towardsC0 = glm::dvec3(values[4], values[5], values[6]) - rc * (x / r);
+    const double modelCosine = glm::dot(normal, glm::normalize(towardsC0));
+    const SolidAngle exact = occluder.solidAngle(position, 4 * rays, receiverSeed(1, i) ^ 0x5851F42D4C957F2Dull);
+    const double exactCosine = glm::dot(normal, exact.Upsilon);
+    Parts& p = parts[i];
+    p.distance = r - r0;
+    p.reference = occluder.ambientOcclusion(position, normal, rays, receiverSeed(1, i));
+    p.near = p.reference >= 0.02;
+    p.capModel = mathd::aofAcap(exact.Omega, exactCosine);
+    p.field = evaluator.occlusion(position, normal);
+    p.omegaPart = mathd::aofAcap(Omega, exactCosine) - p.capModel;
+    p.directionPart = mathd::aofAcap(exact.Omega, modelCosine) - p.capModel;
+  });
+  std::printf("%s with %s, %zu %s receivers, %d rays; receivers with ray-traced A >= 0.02, by r - r0:\n", argv[1],
+              argv[2], receivers.size(), argc > 3 ? argv[3] : "contact", rays);
+  std::printf("%-16s %6s %8s %9s %9s %9s %11s %11s\n", "r - r0", "points", "mean A", "cap MAE", "field MAE",
+              "field bias", "Omega part", "dir. part");
+  auto row = [&](const char* label, double low, double high) {
+    double n = 0, reference = 0, capError = 0, fieldError = 0, bias = 0, omegaPart = 0, directionPart = 0;
+    for (const Parts& p : parts) {
+      if (!p.near || p.distance <= low || p.distance > high) continue;
+      ++n;
+      reference += p.reference;
+      capError += std::fabs(p.capModel - p.reference);
+      fieldError += std::fabs(p.field - p.reference);
+      bias += p.field - p.reference;
+      omegaPart += p.omegaPart;
+      directionPart += p.directionPart;
+    }
+    if (n == 0) return;
+    std::printf("%-16s %6.0f %8.3f %9.4f %9.4f %+9.4f %+11.4f %+11.4f\n", label, n, reference / n, capError / n,
+                fieldError / n, bias / n, omegaPart / n, directionPart / n);
+  };
+  for (std::size_t b = 0; b < kBins; ++b) {
+    char label[32];
+    std::snprintf(label, sizeof label, "%s..%s", b == 0 ? "" : std::to_string(kBinEdges[b]).substr(0, 5).c_str(),
+                  b + 1 == kBins ? "" : std::to_string(kBinEdges[b + 1]).substr(0, 5).c_str());
+    row(label, kBinEdges[b], kBinEdges[b + 1]);
+  }
+  row("all", -1e9, 1e9);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const aof::Error& error) {
+    std::fprintf(stderr, "error_parts: %s\n", error.what());
+    return 2;
+  }
+}
