@@ -66,7 +66,9 @@ typedef struct {
 #define AOF_STAT_ROWS 7             /* ... their box rows */
 #define AOF_STAT_LOW_BLOCKS 8       /* blocks of 16 with boxes of one or two rows to test */
 #define AOF_STAT_LOW_RASTERISED 9   /* such boxes rasterised sixteen at a time */
-#define AOF_STAT_COUNT 10
+#define AOF_STAT_BLOCKS 10          /* blocks of 16 (8) triangles of the kept clusters */
+#define AOF_STAT_BLOCKS_AWAY 11     /* ... dropped whole: every triangle faces away */
+#define AOF_STAT_COUNT 12
 #define AOF_STAT_LEVELS 16
 
 /* A sample point in the field frame (bounding radii, relative to the centre o). */

@@ -192,10 +192,12 @@ static inline bool aofBoxCovered(AOF_MASK_SPACE const AofMaskWord* mask, uint fa
   ulong bits = aofSpanBits(i0, i1);
   uint row0 = face * size;
   for (int j = j0; j <= j1; j += 8) {
-    ulong8 rows = aofLoadRows8(mask, row0 + (uint)j);
-    /* rows past j1 count as covered */
-    long8 covered = ((rows & bits) == (ulong8)(bits)) | convert_long8(AOF_LANES8 > j1 - j);
-    if (!all(covered)) return false;
+    /* the box's uncovered texels; rows past j1 count as covered */
+    ulong8 open = ~aofLoadRows8(mask, row0 + (uint)j) & (ulong8)(bits) &
+                  as_ulong8(convert_long8(AOF_LANES8 <= j1 - j));
+    ulong4 open4 = open.lo | open.hi;
+    ulong2 open2 = open4.lo | open4.hi;
+    if ((open2.x | open2.y) != 0UL) return false;
   }
   return true;
 }
@@ -431,6 +433,183 @@ static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix,
 
 #ifdef AOF_POINT_PER_WORK_ITEM
 
+/* ---- CPUs: the six faces in the lanes of one float8 (lanes 6 and 7 unused) ----
+ * Per face lane, which axis e_u, e_v, e_m are along and whether negated (aofFaceComponents):
+ * +x (-z, -y, x), -x (z, -y, -x), +y (x, z, y), -y (x, -z, -y), +z (x, -y, z), -z (-x, -y, -z). */
+#define AOF_FACE_LANES ((int8)(0, 1, 2, 3, 4, 5, 6, 7))
+#define AOF_U_AXIS ((int8)(2, 2, 0, 0, 0, 0, 0, 0))
+#define AOF_U_NEGATED ((int8)(-1, 0, 0, 0, 0, -1, 0, 0))
+#define AOF_V_AXIS ((int8)(1, 1, 2, 2, 1, 1, 1, 1))
+#define AOF_V_NEGATED ((int8)(-1, -1, 0, -1, -1, -1, 0, 0))
+#define AOF_M_AXIS ((int8)(0, 0, 1, 1, 2, 2, 2, 2))
+#define AOF_M_NEGATED ((int8)(0, -1, 0, -1, 0, -1, 0, 0))
+
+/* Component of (x, y, z) along axis 0, 1 or 2, per lane. */
+static inline float8 aofAxis8(int8 axis, float x, float y, float z) {
+  return select(select((float8)(z), (float8)(y), axis == 1), (float8)(x), axis == 0);
+}
+static inline float8 aofMin8(float8 a, float8 b) { return select(a, b, b < a); }
+static inline float8 aofMax8(float8 a, float8 b) { return select(a, b, b > a); }
+
+/* aofClampBox on the six face lanes: the clamped boxes, and which are empty (-1). */
+static inline int8 aofClampBoxes8(float8 xMin, float8 xMax, float8 yMin, float8 yMax, uint size, int8* i0,
+                                  int8* i1, int8* j0, int8* j1) {
+  float8 limit = (float8)((float)size);
+  *i0 = max(aofCeil8(aofMax8(xMin - AOF_BOX_SLACK, (float8)(-1.0f))), 0);
+  *i1 = min(aofFloor8(aofMin8(xMax + AOF_BOX_SLACK, limit)), (int)size - 1);
+  *j0 = max(aofCeil8(aofMax8(yMin - AOF_BOX_SLACK, (float8)(-1.0f))), 0);
+  *j1 = min(aofFloor8(aofMin8(yMax + AOF_BOX_SLACK, limit)), (int)size - 1);
+  return (*i0 > *i1) | (*j0 > *j1);
+}
+
+/* Bit f set where lane f (f < 6) of m (0 or -1) is set. */
+static inline uint aofFaceBits8(int8 m) {
+  int8 weighted = m & (int8)(1, 2, 4, 8, 16, 32, 0, 0);
+  int4 b = weighted.lo | weighted.hi;
+  int2 c = b.lo | b.hi;
+  return (uint)(c.x | c.y);
+}
+
+/* aofClusterSkipped with the six faces' boxes (aofBoxOnFace) in the lanes of a float8: the
+ * same arithmetic lane by lane, without the per-face branches. */
+static bool aofClusterSkipped8(const ulong* mask, __global const AofCluster* cluster, float px, float py, float pz,
+                               int keepFacing, uint size) {
+  float lowX = cluster->lowX - px, lowY = cluster->lowY - py, lowZ = cluster->lowZ - pz;
+  float highX = cluster->highX - px, highY = cluster->highY - py, highZ = cluster->highZ - pz;
+  if (lowX <= 0.0f && highX >= 0.0f && lowY <= 0.0f && highY >= 0.0f && lowZ <= 0.0f && highZ >= 0.0f)
+    return false; /* p in the box */
+  if (keepFacing < 0 && cluster->sinSpread < 1.0f) {
+    float qx = cluster->centreX - px, qy = cluster->centreY - py, qz = cluster->centreZ - pz;
+    float rho = cluster->radius;
+    float distance = sqrt(qx * qx + qy * qy + qz * qz);
+    float along = qx * cluster->axisX + qy * cluster->axisY + qz * cluster->axisZ;
+    float sinSpread = cluster->sinSpread;
+    if (along > sinSpread * distance + rho * (1.0f + sinSpread) + 1.0e-5f * (distance + rho)) return true;
+  }
+  /* a negated component swaps the bounds */
+  float8 uLow = aofAxis8(AOF_U_AXIS, lowX, lowY, lowZ), uHigh = aofAxis8(AOF_U_AXIS, highX, highY, highZ);
+  float8 vLow = aofAxis8(AOF_V_AXIS, lowX, lowY, lowZ), vHigh = aofAxis8(AOF_V_AXIS, highX, highY, highZ);
+  float8 mLow = aofAxis8(AOF_M_AXIS, lowX, lowY, lowZ), mHigh = aofAxis8(AOF_M_AXIS, highX, highY, highZ);
+  float8 cuLow = select(uLow, -uHigh, AOF_U_NEGATED), cuHigh = select(uHigh, -uLow, AOF_U_NEGATED);
+  float8 cvLow = select(vLow, -vHigh, AOF_V_NEGATED), cvHigh = select(vHigh, -vLow, AOF_V_NEGATED);
+  float8 cmLow = select(mLow, -mHigh, AOF_M_NEGATED), cmHigh = select(mHigh, -mLow, AOF_M_NEGATED);
+  int8 inFront = cmLow > 0.0f;
+  /* in front of the plane through p: u = cu / cm at the box's corners; reaching across it:
+   * unbounded on the side where cu changes sign (aofBoxOnFace) */
+  float8 uMin = cuLow / select(cmLow, cmHigh, (cuLow >= 0.0f) | ~inFront);
+  uMin = select(uMin, (float8)(-INFINITY), ~inFront & (cuLow < 0.0f));
+  float8 uMax = cuHigh / select(cmHigh, cmLow, (cuHigh >= 0.0f) & inFront);
+  uMax = select(uMax, (float8)(INFINITY), ~inFront & (cuHigh > 0.0f));
+  float8 vMin = cvLow / select(cmLow, cmHigh, (cvLow >= 0.0f) | ~inFront);
+  vMin = select(vMin, (float8)(-INFINITY), ~inFront & (cvLow < 0.0f));
+  float8 vMax = cvHigh / select(cmHigh, cmLow, (cvHigh >= 0.0f) & inFront);
+  vMax = select(vMax, (float8)(INFINITY), ~inFront & (cvHigh > 0.0f));
+  float halfSize = 0.5f * (float)size;
+  float slack = 1.0e-5f * halfSize;
+  int8 i0, i1, j0, j1;
+  int8 empty = aofClampBoxes8((uMin + 1.0f) * halfSize - 0.5f - slack, (uMax + 1.0f) * halfSize - 0.5f + slack,
+                              (vMin + 1.0f) * halfSize - 0.5f - slack, (vMax + 1.0f) * halfSize - 0.5f + slack,
+                              size, &i0, &i1, &j0, &j1);
+  uint faces = aofFaceBits8(~empty & (cmHigh > 0.0f));
+  if (faces == 0u) return true;
+  int boxI0[8], boxI1[8], boxJ0[8], boxJ1[8];
+  vstore8(i0, 0, boxI0);
+  vstore8(i1, 0, boxI1);
+  vstore8(j0, 0, boxJ0);
+  vstore8(j1, 0, boxJ1);
+  while (faces != 0u) {
+    uint face = 31u - clz(faces & (0u - faces));
+    faces &= faces - 1u;
+    if (!aofBoxCovered(mask, face, boxI0[face], boxI1[face], boxJ0[face], boxJ1[face], size)) return false;
+  }
+  return true;
+}
+
+/* aofRasteriseSpanning with the six faces' boxes in the lanes of a float8: the same
+ * arithmetic lane by lane; then the faces with a box, in order. */
+static void aofRasteriseSpanning8(ulong* mask, float3 a, float3 b, float3 c, int keepFacing, uint size) {
+  AofEdgeNormals n;
+  if (!aofEdgeNormals(a, b, c, keepFacing, &n)) return;
+  float8 au = aofAxis8(AOF_U_AXIS, a.x, a.y, a.z), bu = aofAxis8(AOF_U_AXIS, b.x, b.y, b.z),
+         cu = aofAxis8(AOF_U_AXIS, c.x, c.y, c.z);
+  float8 av = aofAxis8(AOF_V_AXIS, a.x, a.y, a.z), bv = aofAxis8(AOF_V_AXIS, b.x, b.y, b.z),
+         cv = aofAxis8(AOF_V_AXIS, c.x, c.y, c.z);
+  float8 am = aofAxis8(AOF_M_AXIS, a.x, a.y, a.z), bm = aofAxis8(AOF_M_AXIS, b.x, b.y, b.z),
+         cm = aofAxis8(AOF_M_AXIS, c.x, c.y, c.z);
+  au = select(au, -au, AOF_U_NEGATED);
+  bu = select(bu, -bu, AOF_U_NEGATED);
+  cu = select(cu, -cu, AOF_U_NEGATED);
+  av = select(av, -av, AOF_V_NEGATED);
+  bv = select(bv, -bv, AOF_V_NEGATED);
+  cv = select(cv, -cv, AOF_V_NEGATED);
+  am = select(am, -am, AOF_M_NEGATED);
+  bm = select(bm, -bm, AOF_M_NEGATED);
+  cm = select(cm, -cm, AOF_M_NEGATED);
+  int8 frontA = am > 0.0f, frontB = bm > 0.0f, frontC = cm > 0.0f;
+  /* all corners beyond one bounding plane of the face's pyramid, cm = +-cu or cm = +-cv */
+  int8 outside = ((am - au < 0.0f) & (bm - bu < 0.0f) & (cm - cu < 0.0f)) |
+                 ((am + au < 0.0f) & (bm + bu < 0.0f) & (cm + cu < 0.0f)) |
+                 ((am - av < 0.0f) & (bm - bv < 0.0f) & (cm - cv < 0.0f)) |
+                 ((am + av < 0.0f) & (bm + bv < 0.0f) & (cm + cv < 0.0f));
+  int8 reached = (frontA | frontB | frontC) & ~outside & (AOF_FACE_LANES < 6);
+  if (aofFaceBits8(reached) == 0u) return;
+  float halfSize = 0.5f * (float)size;
+  /* the corners in front of the face's plane bound the box */
+  float8 scaleA = halfSize / am, scaleB = halfSize / bm, scaleC = halfSize / cm, centre = halfSize - 0.5f;
+  float8 xa = au * scaleA + centre, ya = av * scaleA + centre;
+  float8 xb = bu * scaleB + centre, yb = bv * scaleB + centre;
+  float8 xc = cu * scaleC + centre, yc = cv * scaleC + centre;
+  float8 xMin = (float8)(INFINITY), xMax = (float8)(-INFINITY), yMin = (float8)(INFINITY), yMax = (float8)(-INFINITY);
+#define AOF_FRONT_CORNER(x, y, front)                      \
+  xMin = select(xMin, aofMin8(xMin, x), front);           \
+  xMax = select(xMax, aofMax8(xMax, x), front);           \
+  yMin = select(yMin, aofMin8(yMin, y), front);           \
+  yMax = select(yMax, aofMax8(yMax, y), front);
+  AOF_FRONT_CORNER(xa, ya, frontA)
+  AOF_FRONT_CORNER(xb, yb, frontB)
+  AOF_FRONT_CORNER(xc, yc, frontC)
+#undef AOF_FRONT_CORNER
+  /* an edge from a corner in front to one behind the plane through p: the projection runs
+   * off to infinity in the direction of the edge's point on that plane */
+  int8 crossingAB = frontA ^ frontB, crossingBC = frontB ^ frontC, crossingCA = frontC ^ frontA;
+  if (aofFaceBits8(reached & (crossingAB | crossingBC | crossingCA)) != 0u) {
+    int8 uUpper = 0, uLower = 0, vUpper = 0, vLower = 0;
+#define AOF_CROSSING_EDGE(p, q, crossing)                       \
+    {                                                           \
+      float8 t = p##m / (p##m - q##m);                          \
+      float8 du = p##u + t * (q##u - p##u), dv = p##v + t * (q##v - p##v); \
+      uUpper |= crossing & ~(du < 0.0f);                        \
+      uLower |= crossing & ~(du > 0.0f);                        \
+      vUpper |= crossing & ~(dv < 0.0f);                        \
+      vLower |= crossing & ~(dv > 0.0f);                        \
+    }
+    AOF_CROSSING_EDGE(a, b, crossingAB)
+    AOF_CROSSING_EDGE(b, c, crossingBC)
+    AOF_CROSSING_EDGE(c, a, crossingCA)
+#undef AOF_CROSSING_EDGE
+    xMax = select(xMax, (float8)(INFINITY), uUpper);
+    xMin = select(xMin, (float8)(-INFINITY), uLower);
+    yMax = select(yMax, (float8)(INFINITY), vUpper);
+    yMin = select(yMin, (float8)(-INFINITY), vLower);
+  }
+  int8 i0, i1, j0, j1;
+  int8 empty = aofClampBoxes8(xMin, xMax, yMin, yMax, size, &i0, &i1, &j0, &j1);
+  uint faces = aofFaceBits8(reached & ~empty);
+  if (faces == 0u) return;
+  int boxI0[8], boxI1[8], boxJ0[8], boxJ1[8];
+  vstore8(i0, 0, boxI0);
+  vstore8(i1, 0, boxI1);
+  vstore8(j0, 0, boxJ0);
+  vstore8(j1, 0, boxJ1);
+  while (faces != 0u) {
+    uint face = 31u - clz(faces & (0u - faces));
+    faces &= faces - 1u;
+    if (aofBoxCovered(mask, face, boxI0[face], boxI1[face], boxJ0[face], boxJ1[face], size)) continue;
+    AofEdges edges = aofEdgesOnFace(&n, face, size);
+    aofRasteriseBox(mask, face, &edges, boxI0[face], boxI1[face], boxJ0[face], boxJ1[face], size);
+  }
+}
+
 /* ---- CPUs: AOF_FILTER_LANES triangles at a time ----
  * The filter's vector width is the device's native float width (8 on AVX2, 16 on AVX-512):
  * wider vectors than the registers spill and repack their masks (measured on AVX2: 744
@@ -448,6 +627,11 @@ static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix,
 #error AOF_FILTER_LANES must be 8 or 16
 #endif
 #define AOF_ALL_LANES ((1u << AOF_FILTER_LANES) - 1u)
+#if AOF_FILTER_LANES == 8
+#define AOF_LANE_INDICES ((int8)(0, 1, 2, 3, 4, 5, 6, 7))
+#else
+#define AOF_LANE_INDICES ((int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
+#endif
 typedef AOF_N(float) aofFloatN;
 typedef AOF_N(int) aofIntN;
 typedef AOF_N(long) aofLongN;
@@ -467,8 +651,10 @@ static inline void aofProjectN(aofFloatN x, aofFloatN y, aofFloatN z, float half
   aofFloatN sc = select(select(select(x, -x, negative), x, isY), select(-z, z, negative), isX);
   aofFloatN tc = select(-y, select(z, -z, negative), isY);
   *face = select(select((aofIntN)(4), (aofIntN)(2), isY), (aofIntN)(0), isX) + (negative & 1);
-  *tx = (sc / major + 1.0f) * halfSize - 0.5f;
-  *ty = (tc / major + 1.0f) * halfSize - 0.5f;
+  /* one division per corner: the texel box has slack for the extra rounding */
+  aofFloatN scale = halfSize / major;
+  *tx = sc * scale + (halfSize - 0.5f);
+  *ty = tc * scale + (halfSize - 0.5f);
 }
 
 static inline aofFloatN aofMinN(aofFloatN a, aofFloatN b) { return select(a, b, b < a); }
@@ -588,22 +774,29 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
   float3 p = (float3)(px, py, pz);
   float halfSize = 0.5f * (float)cubeSize;
   /* Nearest clusters first: they cover most, and what they cover saturates, so that the
-   * farther clusters are skipped whole (insertion sort of the distances to their spheres). */
+   * farther clusters are skipped whole. Each cluster's rank is the number of clusters nearer
+   * to p than it (or as near, earlier): AOF_FILTER_LANES ranks at a time, no data-dependent
+   * branches (an insertion sort's shifting cost more than the clusters' whole test). */
   ushort order[AOF_SORTED_CLUSTERS];
-  float distance[AOF_SORTED_CLUSTERS];
+  float distance[AOF_SORTED_CLUSTERS + AOF_FILTER_LANES];
   uint sorted = clusterCount <= AOF_SORTED_CLUSTERS ? clusterCount : 0u;
   for (uint m = 0u; m < sorted; ++m) {
     __global const AofCluster* cluster = clusters + m;
     float dx = cluster->centreX - px, dy = cluster->centreY - py, dz = cluster->centreZ - pz;
-    float d = sqrt(dx * dx + dy * dy + dz * dz) - cluster->radius;
-    uint at = m;
-    while (at > 0u && distance[at - 1u] > d) {
-      distance[at] = distance[at - 1u];
-      order[at] = order[at - 1u];
-      --at;
+    distance[m] = sqrt(dx * dx + dy * dy + dz * dz) - cluster->radius;
+  }
+  for (uint m = sorted; m < sorted + AOF_FILTER_LANES; ++m) distance[m] = INFINITY;
+  for (uint m0 = 0u; m0 < sorted; m0 += AOF_FILTER_LANES) {
+    aofFloatN own = AOF_N(vload)(0, distance + m0);
+    aofIntN index = (aofIntN)((int)m0) + AOF_LANE_INDICES, rank = (aofIntN)(0);
+    for (uint k = 0u; k < sorted; ++k) {
+      float other = distance[k];
+      rank -= (other < own) | ((other == own) & ((int)k < index)); /* a true comparison is -1 */
     }
-    distance[at] = d;
-    order[at] = (ushort)m;
+    int ranks[AOF_FILTER_LANES];
+    AOF_N(vstore)(rank, 0, ranks);
+    uint lanes = min(sorted - m0, (uint)AOF_FILTER_LANES);
+    for (uint k = 0u; k < lanes; ++k) order[ranks[k]] = (ushort)(m0 + k);
   }
   /* The filter's verdict on one cluster's triangles: face (6: spanning faces) and texel box. */
   int boxFace[AOF_CLUSTER_MAX_TRIANGLES], boxI0[AOF_CLUSTER_MAX_TRIANGLES], boxI1[AOF_CLUSTER_MAX_TRIANGLES],
@@ -612,7 +805,7 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
   for (uint m = 0u; m < clusterCount; ++m) {
     __global const AofCluster* cluster = clusters + (sorted ? (uint)order[m] : m);
     AOF_COUNT(AOF_STAT_CLUSTERS);
-    if (aofClusterSkipped(mask, cluster, px, py, pz, keepFacing, cubeSize)) continue;
+    if (aofClusterSkipped8(mask, cluster, px, py, pz, keepFacing, cubeSize)) continue;
     __global const float* clusterSoup = soup + cluster->soupOffset;
     uint triangleCount = cluster->triangleCount;
     AOF_COUNT(AOF_STAT_CLUSTERS_KEPT);
@@ -633,6 +826,11 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
        * triangle: edge-on ones (0) drop out, and a closed level's det > 0 ones. */
       aofFloatN det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
       aofIntN kept = keepFacing < 0 ? det < 0.0f : det != 0.0f;
+      AOF_COUNT(AOF_STAT_BLOCKS);
+      if (aofLaneBitsN(kept) == 0u) { /* every triangle faces away or is edge-on */
+        AOF_COUNT(AOF_STAT_BLOCKS_AWAY);
+        continue;
+      }
       aofIntN face0, face1, face2;
       aofFloatN x0, y0, x1, y1, x2, y2;
       aofProjectN(ax, ay, az, halfSize, &face0, &x0, &y0);
@@ -647,6 +845,7 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
       uint lanes = triangleCount - first;
       uint candidates =
           aofLaneBitsN(onFace | (~oneFace & kept)) & (lanes >= AOF_FILTER_LANES ? AOF_ALL_LANES : (1u << lanes) - 1u);
+      if (candidates == 0u) continue; /* no box holds a texel centre */
       /* Boxes of one or two rows, the most common by far, are done here sixteen at a time:
        * those already covered drop out, the others are rasterised with the same arithmetic as
        * aofRasteriseBox (so shared edges stay watertight against triangles done one at a time). */
@@ -696,7 +895,7 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
         uint face = (uint)boxFace[t];
         if (face == 6u) {
           AOF_COUNT(AOF_STAT_SPANNING);
-          aofRasteriseSpanning(mask, a, b, c, keepFacing, cubeSize);
+          aofRasteriseSpanning8(mask, a, b, c, keepFacing, cubeSize);
         } else if (!aofBoxCovered(mask, face, boxI0[t], boxI1[t], boxJ0[t], boxJ1[t], cubeSize)) {
           AOF_COUNT(AOF_STAT_RASTERISED);
           AOF_COUNT_MORE(AOF_STAT_ROWS, boxJ1[t] - boxJ0[t] + 1);

@@ -9,6 +9,8 @@
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 namespace aof {
 namespace {
@@ -60,6 +62,34 @@ void normalCone(const std::vector<glm::dvec3>& normals, AofCluster& cluster) {
   cluster.sinSpread = static_cast<float>(std::min(1.0, sinSpread * (1.0 + 1e-4) + 1e-4));
 }
 
+
+// The order in which a cluster's triangles fill its soup blocks of AOF_SOUP_BLOCK: sorted
+// along the direction in which their normals spread most (the principal axis of the normals'
+// second moments about their mean), so that each block's triangles face alike and a block
+// that faces wholly away from a sample point is dropped after one determinant (coverage.cl).
+// Ties keep the meshlet's order: deterministic.
+std::vector<unsigned> blockOrder(const std::vector<glm::dvec3>& normals) {
+  std::vector<unsigned> order(normals.size());
+  for (unsigned t = 0; t < order.size(); ++t) order[t] = t;
+  if (normals.size() <= AOF_SOUP_BLOCK) return order;
+  glm::dvec3 mean(0.0);
+  for (const glm::dvec3& n : normals) mean += n;
+  mean /= static_cast<double>(normals.size());
+  glm::dmat3 moments(0.0);
+  for (const glm::dvec3& n : normals) moments += glm::outerProduct(n - mean, n - mean);
+  // power iteration from the axis of the largest diagonal moment
+  glm::dvec3 axis(0.0);
+  axis[moments[0][0] >= moments[1][1] && moments[0][0] >= moments[2][2] ? 0 : moments[1][1] >= moments[2][2] ? 1 : 2] = 1.0;
+  for (int iteration = 0; iteration < 16; ++iteration) {
+    const glm::dvec3 next = moments * axis;
+    if (!(glm::length(next) > 0.0)) return order;
+    axis = glm::normalize(next);
+  }
+  std::vector<double> along(normals.size());
+  for (std::size_t t = 0; t < normals.size(); ++t) along[t] = glm::dot(normals[t], axis);
+  std::stable_sort(order.begin(), order.end(), [&](unsigned a, unsigned b) { return along[a] < along[b]; });
+  return order;
+}
 }  // namespace
 
 OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
@@ -98,15 +128,25 @@ OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
       const unsigned v = meshletVertices[meshlet.vertex_offset + k];
       points.emplace_back(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
     }
+    // every triangle's unit normal (zero for a degenerate one: sorted with the rest, left
+    // out of the cone)
+    std::vector<glm::dvec3> triangleNormals(meshlet.triangle_count, glm::dvec3(0.0));
     for (unsigned t = 0; t < meshlet.triangle_count; ++t) {
       const unsigned char* corner = &meshletTriangles[meshlet.triangle_offset + 3 * t];
-      float* block = soup + (t / AOF_SOUP_BLOCK) * 9 * AOF_SOUP_BLOCK + t % AOF_SOUP_BLOCK;
+      const glm::dvec3 normal =
+          glm::cross(points[corner[1]] - points[corner[0]], points[corner[2]] - points[corner[0]]);
+      if (glm::length(normal) > 0.0) {
+        triangleNormals[t] = glm::normalize(normal);
+        normals.push_back(triangleNormals[t]);
+      }
+    }
+    const std::vector<unsigned> order = blockOrder(triangleNormals);
+    for (unsigned slot = 0; slot < meshlet.triangle_count; ++slot) {
+      const unsigned char* corner = &meshletTriangles[meshlet.triangle_offset + 3 * order[slot]];
+      float* block = soup + (slot / AOF_SOUP_BLOCK) * 9 * AOF_SOUP_BLOCK + slot % AOF_SOUP_BLOCK;
       for (int k = 0; k < 3; ++k)
         for (int axis = 0; axis < 3; ++axis)
           block[(3 * k + axis) * AOF_SOUP_BLOCK] = static_cast<float>(points[corner[k]][axis]);
-      const glm::dvec3 normal =
-          glm::cross(points[corner[1]] - points[corner[0]], points[corner[2]] - points[corner[0]]);
-      if (glm::length(normal) > 0.0) normals.push_back(glm::normalize(normal));
     }
     boundingSphere(points, cluster);
     normalCone(normals, cluster);

@@ -228,11 +228,11 @@ class OpenClBackend final : public BakeBackend {
       std::snprintf(line, sizeof line,
                     "coverage statistics, level %zu, %u points, per point: clusters %.1f, kept %.1f, triangles %.1f, "
                     "spanning %.1f, covered %.1f, rasterised %.1f, rows %.1f, blocks with one- or two-row boxes %.1f, "
-                    "such boxes rasterised %.1f",
+                    "such boxes rasterised %.1f, blocks %.1f, facing away %.1f",
                     level, c[AOF_STAT_POINTS], c[AOF_STAT_CLUSTERS] / n, c[AOF_STAT_CLUSTERS_KEPT] / n,
                     c[AOF_STAT_TRIANGLES] / n, c[AOF_STAT_SPANNING] / n, c[AOF_STAT_COVERED] / n,
                     c[AOF_STAT_RASTERISED] / n, c[AOF_STAT_ROWS] / n, c[AOF_STAT_LOW_BLOCKS] / n,
-                    c[AOF_STAT_LOW_RASTERISED] / n);
+                    c[AOF_STAT_LOW_RASTERISED] / n, c[AOF_STAT_BLOCKS] / n, c[AOF_STAT_BLOCKS_AWAY] / n);
       logInfo(line);
     }
   }
