@@ -85,6 +85,7 @@ add_library(aof STATIC
   host/src/radial_samples.cpp
   host/src/reference_backend.cpp
   host/src/scene.cpp
+  host/src/scene_receivers.cpp
   host/src/gltf_scene.cpp
   host/src/simplify.cpp
   host/src/scene_ground_truth.cpp

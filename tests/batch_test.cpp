@@ -8,9 +8,11 @@
 #include <aof/ground_truth.h>
 #include <aof/field_frame.h>
 #include <aof/presets.h>
+#include <aof/scene_receivers.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -171,8 +173,9 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
 // on the command line and a bad shard are one-line usage errors; a mesh bake needs -o.
 // Where a preset's fixed triangle count is most of its error, the same preset simplified only
 // as far as its depth cube resolves meets a target the preset misses, at less cost than the
-// next preset: the teapot's draft estimate is 0.0181 (its 500 triangles change A by 0.0155),
-// draft auto's 0.0169, default's 0.0148.
+// next preset. On the teapot's ground (the scene's receivers within 3 bounding radii): draft
+// 0.0085 (its 500 triangles change A by 0.0148), draft auto 0.0073, high 0.0050, the cap
+// model's own error 0.0029.
 TEST(Batch, MaxErrorTakesTheAutoSimplifiedStepWhenItIsEnough) {
   test::TempDir dir;
   const Scene scene = parseScene(R"({"objects": [{"name": "teapot", "mesh": ")" + test::sharedMesh("teapot.obj") +
@@ -180,16 +183,79 @@ TEST(Batch, MaxErrorTakesTheAutoSimplifiedStepWhenItIsEnough) {
                                  dir.path("scene.json"));
   SceneBakeOptions options;
   options.cacheDirectory = dir.path("cache");
-  options.maxError = 0.0175;
+  options.maxError = 0.0079;
   const SceneBakeReport report = bakeScene(scene, options);
   ASSERT_EQ(report.items.size(), 1u);
   const SceneBakeItem& item = report.items[0];
-  std::printf("teapot: %s, estimated error %.4f, %llu triangles\n", item.preset.c_str(), item.estimatedError,
+  std::printf("teapot: %s, estimated error %.4f on %zu near receivers (cap model %.4f), %llu triangles\n",
+              item.preset.c_str(), item.estimatedError, item.estimate.field.count, item.estimate.capModel.mae,
               static_cast<unsigned long long>(item.bakedTriangles));
   EXPECT_EQ(item.preset, "draft auto");
-  EXPECT_LE(item.estimatedError, 0.0175);
+  EXPECT_TRUE(item.targetMet);
+  EXPECT_LE(item.estimatedError, 0.0079);
+  EXPECT_GT(item.estimate.field.count, 50u) << "receivers near enough to be occluded";
+  EXPECT_LT(item.estimate.capModel.mae, item.estimatedError) << "the floor under the field's error";
   EXPECT_GT(item.bakedTriangles, 500u) << "more than draft's fixed 500";
   EXPECT_EQ(cacheFiles(options.cacheDirectory).size(), 2u) << "draft, then draft auto";
+
+  // A target below the cap model's own error: straight to the last step, reported as missed.
+  options.maxError = 0.001;
+  const SceneBakeReport unreachable = bakeScene(scene, options);
+  EXPECT_EQ(unreachable.items[0].preset, "high");
+  EXPECT_FALSE(unreachable.items[0].targetMet);
+  EXPECT_GT(unreachable.items[0].estimate.capModel.mae, 0.001);
+  EXPECT_EQ(cacheFiles(options.cacheDirectory).size(), 3u) << "only high baked: no step can meet it";
+}
+
+// The estimate is measured where the scene receives occlusion: on the ground around the
+// object, not on a shell around it; a receiving object within reach counts, one beyond it
+// does not, and every point is in the occluder's mesh coordinates.
+TEST(Batch, EstimateReceiversAreTheScenesNearTheOccluder) {
+  test::TempDir dir;
+  Scene scene = parseScene(R"({"objects": [
+      {"name": "ball", "mesh": "builtin:sphere", "translation": [0, 1, 0], "scale": 0.5, "receives": false},
+      {"name": "near", "mesh": "builtin:box", "translation": [1.2, 0.5, 0], "scale": 0.5, "casts": false},
+      {"name": "far", "mesh": "builtin:box", "translation": [9, 0.5, 0], "scale": 0.5, "casts": false}]})",
+                           dir.path("scene.json"));
+  const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  const SceneReach reach = measureSceneReach(scene, meshes);
+  const std::vector<std::size_t> instances = fieldInstances(scene, meshes, reach, 0);
+  ASSERT_EQ(instances, std::vector<std::size_t>{0});
+  const std::vector<ReceiverPoint> receivers = sceneReceiversNear(scene, meshes, reach, instances, 300, 7);
+  std::size_t ground = 0, onNear = 0;
+  for (const ReceiverPoint& r : receivers) {
+    const glm::dvec3 world = scene.objects[0].toWorld(r.position);
+    EXPECT_LT(glm::length(world - glm::dvec3(0, 1, 0)), 3.0 * 0.5 * reach.frames[0].boundingRadius + 1e-9);
+    if (std::fabs(world.y) < 1e-9) {
+      ++ground;
+      EXPECT_NEAR(r.normal.y, 1.0, 1e-12) << "the sphere is not rotated";
+    } else {
+      ++onNear;
+      EXPECT_GT(world.x, 0.9) << "on the near box, not the far one";
+    }
+  }
+  EXPECT_EQ(ground, 300u) << "the whole disc lies on the 20 x 20 ground";
+  EXPECT_GT(onNear, 10u);
+  EXPECT_LT(onNear, 300u) << "only the part of the box within reach";
+}
+
+// A missed target is a one-line error with exit status 5 after the work is done: the field
+// stays in the cache, the line names the estimate, the step and the cap model's floor; a
+// target that is met exits 0.
+TEST(Batch, MissedTargetExitsFiveAndKeepsTheField) {
+  test::TempDir dir;
+  test::writeText(dir.path("scene.json"),
+                  R"({"objects": [{"name": "box", "mesh": "builtin:box", "scale": 0.5, "restOn": "ground"}]})");
+  const std::string bake = "bake " + dir.path("scene.json") + " -q --cache " + dir.path("cache") + " --max-error ";
+  const auto missed = test::runAof(bake + "0.0001");
+  EXPECT_EQ(missed.exitCode, 5) << missed.err;
+  EXPECT_EQ(missed.err.rfind("aof: error: --max-error 0.000100 not met for 1 of 1 fields", 0), 0u) << missed.err;
+  EXPECT_NE(missed.err.find("at high (the cap model's own error there"), std::string::npos) << missed.err;
+  EXPECT_NE(missed.err.find("the target is below what the method can do"), std::string::npos) << missed.err;
+  EXPECT_EQ(std::count(missed.err.begin(), missed.err.end(), '\n'), 1) << missed.err;
+  EXPECT_EQ(cacheFiles(dir.path("cache")).size(), 1u) << "the field is kept";
+  const auto met = test::runAof(bake + "0.5");
+  EXPECT_EQ(met.exitCode, 0) << met.err;
 }
 
 // No ground, a small box under a torus: every receiver lies within 2 bounding radii of the

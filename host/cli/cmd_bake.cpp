@@ -120,6 +120,46 @@ std::string simplificationNote(const SceneBakeItem& item) {
   return note;
 }
 
+// ", preset high, estimated error 0.0121 on 180 receivers near it (mean A 0.114; the cap
+// model's own 0.0079, ray noise 0.0011)"
+std::string estimateNote(const SceneBakeItem& item) {
+  if (item.preset.empty()) return "";
+  const FieldErrorEstimate& e = item.estimate;
+  char note[320];
+  if (e.field.count == 0)
+    std::snprintf(note, sizeof note, ", preset %s: no receiver of the scene within reach has A >= 0.02",
+                  item.preset.c_str());
+  else
+    std::snprintf(note, sizeof note,
+                  ", preset %s, estimated error %.4f on %zu receivers near it (mean A %.3f; the cap model's own "
+                  "%.4f, ray noise %.4f)",
+                  item.preset.c_str(), e.field.mae, e.field.count, e.field.meanReference, e.capModel.mae,
+                  e.groundTruthNoise);
+  return note;
+}
+
+// The fields whose estimate misses --max-error, as one line; empty when all meet it.
+std::string missedTargets(const SceneBakeReport& report, double maxError) {
+  std::string missed;
+  std::size_t count = 0, estimated = 0;
+  for (const auto& item : report.items) {
+    if (item.preset.empty()) continue;
+    ++estimated;
+    if (item.targetMet) continue;
+    ++count;
+    char part[320];
+    std::snprintf(part, sizeof part, "%s%s %.4f at %s (the cap model's own error there %.4f%s)",
+                  missed.empty() ? "" : "; ", std::filesystem::path(item.mesh).filename().string().c_str(),
+                  item.estimatedError, item.preset.c_str(), item.estimate.capModel.mae,
+                  maxError < item.estimate.capModel.mae ? ": the target is below what the method can do"
+                                                        : ", the rest the bake's");
+    missed += part;
+  }
+  if (count == 0) return "";
+  return "--max-error " + std::to_string(maxError).substr(0, 8) + " not met for " + std::to_string(count) + " of " +
+         std::to_string(estimated) + " fields (kept in the cache): " + missed;
+}
+
 void runSceneBake(const BakeCommand& command) {
   if (!command.output.empty())
     fail(ErrorKind::Usage, "-o: a scene bake writes its fields to the cache (--cache), not to one file");
@@ -139,10 +179,7 @@ void runSceneBake(const BakeCommand& command) {
             (item.status == SceneBakeItem::Status::Baked
                  ? ", " + std::to_string(item.seconds).substr(0, 5) + " s on " + item.device
                  : "") +
-            (item.preset.empty() ? ""
-                                 : ", preset " + item.preset + ", estimated error " +
-                                       std::to_string(item.estimatedError).substr(0, 6)) +
-            simplificationNote(item) + ")");
+            estimateNote(item) + simplificationNote(item) + ")");
   });
   std::size_t baked = 0, cached = 0, elsewhere = 0;
   for (const auto& item : report.items) {
@@ -172,6 +209,12 @@ void runSceneBake(const BakeCommand& command) {
                        {"triangles", item.triangles},
                        {"preset", item.preset},
                        {"estimatedError", item.estimatedError},
+                       {"targetMet", item.targetMet},
+                       {"estimate",
+                        {{"receivers", item.estimate.receivers},
+                         {"field", statsJson(item.estimate.field)},
+                         {"capModel", statsJson(item.estimate.capModel)},
+                         {"groundTruthNoise", item.estimate.groundTruthNoise}}},
                        {"faceSize", item.settings.faceSize},
                        {"bakedTriangles", item.bakedTriangles},
                        {"simplifyDeviation", item.simplifyDeviation},
@@ -190,6 +233,9 @@ void runSceneBake(const BakeCommand& command) {
                                 {"seconds", report.seconds}};
     std::cout << out.dump(2) << "\n";
   }
+  if (options.maxError > 0)
+    if (const std::string missed = missedTargets(report, options.maxError); !missed.empty())
+      fail(ErrorKind::TargetMissed, missed);
 }
 
 }  // namespace

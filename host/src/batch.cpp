@@ -56,14 +56,20 @@ BakeSettings withStep(const BakeSettings& object, const std::string& step) {
 }
 
 // Walks the item's settings (with an error target, the steps from the cheapest up until one's
-// estimate meets it; the last is kept either way), each field from the cache or, with a
+// estimate (`estimator`, on the scene's receivers) meets it; the last is kept either way, and taken at once when the
+// target is below the cap model's own error there), each field from the cache or, with a
 // backend, baked and stored. Without a backend it only looks: nullopt when a bake is needed.
 // Returns the field settled on; sets the item's key, settings, step and estimate; *baked when
 // it baked anything.
 std::optional<Field> settleItem(SceneBakeItem& item, const Mesh& mesh, const SceneBakeOptions& options,
                                 const FieldCache& cache, const std::string& deviceClassName, BakeBackend* backend,
-                                bool* baked) {
-  const std::vector<std::string> steps = options.maxError > 0 ? accuracySteps() : std::vector<std::string>{""};
+                                FieldErrorEstimator* estimator, bool* baked) {
+  std::vector<std::string> steps = options.maxError > 0 ? accuracySteps() : std::vector<std::string>{""};
+  if (options.maxError > 0) {
+    AOF_CHECK(estimator);
+    item.estimate = estimator->floor();
+    if (options.maxError < item.estimate.capModel.mae) steps = {steps.back()};  // no bake can meet it
+  }
   const BakeSettings objectSettings = item.settings;
   std::optional<Field> settled;
   for (std::size_t k = 0; k < steps.size(); ++k) {
@@ -88,9 +94,13 @@ std::optional<Field> settleItem(SceneBakeItem& item, const Mesh& mesh, const Sce
     item.settings = settings;
     item.cacheKey = key;
     item.preset = steps[k];
-    item.estimatedError = steps[k].empty() ? -1.0 : estimateFieldError(mesh, *field);
+    if (estimator) {
+      item.estimate = estimator->estimate(*field);
+      item.estimatedError = item.estimate.field.mae;
+      item.targetMet = item.estimatedError <= options.maxError;
+    }
     settled = std::move(field);
-    if (steps[k].empty() || item.estimatedError <= options.maxError) break;
+    if (!estimator || item.targetMet) break;
   }
   return settled;
 }
@@ -114,19 +124,13 @@ std::uint32_t environmentNumber(const char* name, bool* present) {
 }  // namespace
 
 std::optional<Field> findSettledField(const Mesh& mesh, const BakeSettings& settings, const SceneBakeOptions& options,
-                                      const FieldCache& cache, const std::string& deviceClassName) {
+                                      const FieldCache& cache, const std::string& deviceClassName,
+                                      const std::vector<ReceiverPoint>& receivers) {
   SceneBakeItem item;
   item.settings = settings;
   bool baked = false;
-  return settleItem(item, mesh, options, cache, deviceClassName, nullptr, &baked);
-}
-
-double estimateFieldError(const Mesh& mesh, const Field& field) {
-  const RayTracedOccluder occluder(mesh);
-  const FieldEvaluator evaluator(field);
-  EvalReport report = evaluateAgainstGroundTruth(occluder, evaluator, makePointSet(mesh, PointSet::Shell, 200, 7), 128, 7);
-  summarise(report);
-  return report.fieldNear.mae;
+  FieldErrorEstimator estimator(mesh, receivers);
+  return settleItem(item, mesh, options, cache, deviceClassName, nullptr, &estimator, &baked);
 }
 
 ErrorStats estimateSimplificationError(const Mesh& full, const Mesh& simplified) {
@@ -208,6 +212,16 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
   std::sort(report.items.begin(), report.items.end(),
             [](const SceneBakeItem& a, const SceneBakeItem& b) { return a.contentKey < b.contentKey; });
 
+  // With a target, each field's estimate is measured on the scene's receivers near its instances.
+  // (traced once per field, whatever the steps and device classes tried).
+  std::vector<std::unique_ptr<FieldErrorEstimator>> estimators(report.items.size());
+  if (options.maxError > 0)
+    for (std::size_t i = 0; i < report.items.size(); ++i)
+      if (i % options.shardCount == options.shardIndex)
+        estimators[i] = std::make_unique<FieldErrorEstimator>(
+            meshes[report.items[i].objects.front()],
+            sceneReceiversNear(scene, meshes, reach, report.items[i].objects, kEstimateReceivers, 7));
+
   // This shard's part; what the cache holds (for any device class present) is done.
   std::vector<std::size_t> work;
   for (std::size_t i = 0; i < report.items.size(); ++i) {
@@ -217,7 +231,7 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
     bool cached = false, baked = false;
     for (const auto& deviceClassName : classes) {
       SceneBakeItem tried = item;
-      if (settleItem(tried, mesh, options, cache, deviceClassName, nullptr, &baked).has_value()) {
+      if (settleItem(tried, mesh, options, cache, deviceClassName, nullptr, estimators[i].get(), &baked).has_value()) {
         item = tried;
         item.status = SceneBakeItem::Status::Cached;
         item.device = deviceClassName;
@@ -244,7 +258,8 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
         SceneBakeItem& item = report.items[work[w]];
         const auto bakeStart = Clock::now();
         bool baked = false;
-        settleItem(item, meshes[item.objects.front()], options, cache, classes[d], backend.get(), &baked);
+        settleItem(item, meshes[item.objects.front()], options, cache, classes[d], backend.get(),
+                   estimators[work[w]].get(), &baked);
         std::lock_guard<std::mutex> lock(reportMutex);
         item.status = baked ? SceneBakeItem::Status::Baked : SceneBakeItem::Status::Cached;
         item.device = backend->deviceName();

@@ -1,4 +1,5 @@
 #include <aof/eval.h>
+#include <aof/error.h>
 #include <aof/kernel_math.h>
 
 #include <aof/parallel.h>
@@ -31,8 +32,8 @@ ErrorStats errorStats(const std::vector<double>& differences, const std::vector<
   return s;
 }
 
-EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const FieldEvaluator& field,
-                                      const std::vector<ReceiverPoint>& receivers, int rays, std::uint64_t seed) {
+EvalReport traceGroundTruth(const RayTracedOccluder& occluder, const std::vector<ReceiverPoint>& receivers, int rays,
+                            std::uint64_t seed) {
   EvalReport report;
   report.rays = rays;
   report.points.resize(receivers.size());
@@ -44,9 +45,23 @@ EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const F
     e.referenceCheck = occluder.ambientOcclusion(r.position, r.normal, rays, checkSeed(pointSeed));
     const SolidAngle exact = occluder.solidAngle(r.position, 4 * rays, pointSeed ^ 0x5851F42D4C957F2Dull);
     e.capModel = exact.Omega > 0 ? mathd::aofAcap(exact.Omega, glm::dot(r.normal, exact.Upsilon)) : 0.0;
-    e.field = field.occlusion(r.position, r.normal);
   });
   summarise(report);
+  return report;
+}
+
+void evaluateField(EvalReport& report, const FieldEvaluator& field, const std::vector<ReceiverPoint>& receivers) {
+  AOF_CHECK(report.points.size() == receivers.size());
+  parallelFor(receivers.size(), [&](std::size_t i) {
+    report.points[i].field = field.occlusion(receivers[i].position, receivers[i].normal);
+  });
+  summarise(report);
+}
+
+EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const FieldEvaluator& field,
+                                      const std::vector<ReceiverPoint>& receivers, int rays, std::uint64_t seed) {
+  EvalReport report = traceGroundTruth(occluder, receivers, rays, seed);
+  evaluateField(report, field, receivers);
   return report;
 }
 

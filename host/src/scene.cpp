@@ -6,6 +6,7 @@
 #include <aof/field_cache.h>
 #include <aof/presets.h>
 #include <aof/scene.h>
+#include <aof/scene_receivers.h>
 #include <aof/batch.h>
 #include <aof/log.h>
 #include <aof/simplify.h>
@@ -465,7 +466,11 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
           if (maxError > 0) {
             SceneBakeOptions options;
             options.maxError = maxError;
-            if (auto settled = findSettledField(prepared.meshes[i], object.bake, options, *cache, deviceClassName))
+            const std::vector<ReceiverPoint> receivers =
+                sceneReceiversNear(prepared.scene, prepared.meshes, reach,
+                                   fieldInstances(prepared.scene, prepared.meshes, reach, i), kEstimateReceivers, 7);
+            if (auto settled =
+                    findSettledField(prepared.meshes[i], object.bake, options, *cache, deviceClassName, receivers))
               field.emplace(std::move(*settled));
             else
               logWarning(object.name + ": no field for --max-error in the cache (aof bake --max-error fills it); "

@@ -13,6 +13,7 @@
 #include <aof/eval.h>
 #include <aof/field_frame.h>
 #include <aof/scene.h>
+#include <aof/scene_receivers.h>
 
 namespace aof {
 
@@ -23,8 +24,10 @@ struct SceneBakeOptions {
   std::string sampler = "opencl";    // opencl, embree or reference
   std::uint32_t shardIndex = 0, shardCount = 1;
   // > 0: per occluder, the cheapest step (draft, draft auto, default, default auto, high: a
-  // preset, or it with simplify auto) whose error estimate is at most this (AO units); the
-  // estimate is measured after each bake (estimateFieldError).
+  // preset, or it with simplify auto) whose error estimate is at most this (AO units). The
+  // estimate is the field's MAE against ray-traced ground truth on the scene's own receivers
+  // near the occluder (sceneReceiversNear); a target below the cap model's own error there
+  // (the floor no bake beats) goes straight to the last step, and is reported as missed.
   double maxError = 0.0;
 };
 
@@ -42,6 +45,10 @@ struct SceneBakeItem {
   double seconds = 0.0;
   std::string preset;            // with maxError: the step chosen ("default", "draft auto", ...)
   double estimatedError = -1.0;  // with maxError: its estimate (-1: not estimated)
+  // With maxError: the estimate in full (receivers, the field's and the cap model's error
+  // near the occluder, the ground truth's noise), and whether the step chosen meets it.
+  FieldErrorEstimate estimate;
+  bool targetMet = true;
   // When baked here: triangles baked, and when simplified, the decimater's deviation
   // (bounding radii) and what it did to occlusion (estimateSimplificationError; count 0: not
   // measured).
@@ -67,16 +74,18 @@ SceneBakeReport bakeScene(const Scene& scene, const SceneBakeOptions& options, c
 // The field a scene bake with these options settled on for a mesh with these settings (the
 // preset --max-error chose, from the cache), when the cache holds it; nothing is baked.
 class FieldCache;
+// `receivers`: the scene's near the field's instances (sceneReceiversNear over
+// fieldInstances), as the bake estimated on.
 std::optional<Field> findSettledField(const Mesh& mesh, const BakeSettings& settings, const SceneBakeOptions& options,
-                                      const FieldCache& cache, const std::string& deviceClassName);
+                                      const FieldCache& cache, const std::string& deviceClassName,
+                                      const std::vector<ReceiverPoint>& receivers);
 
-// The field's error against ray-traced ground truth (Embree, 128 rays) at 200 shell receivers
-// 0.02 to 2 bounding radii off the hull: MAE over those whose true AO is at least 0.02. About
-// 0.05 s; what --max-error compares with its target.
-double estimateFieldError(const Mesh& mesh, const Field& field);
+// How many points sceneReceiversNear draws per instance and receiver for --max-error.
+constexpr std::size_t kEstimateReceivers = 400;
 
 // What a bake's simplification did to occlusion: measureSimplificationEffect at the receivers
-// estimateFieldError uses, 256 rays each. About 0.1 s for a bunny.
+// 200 shell receivers 0.02 to 2 bounding radii off the hull, 256 rays each. About 0.1 s for
+// a bunny.
 ErrorStats estimateSimplificationError(const Mesh& full, const Mesh& simplified);
 
 // What a level of detail by distance did to occlusion where samples see it: the same measure

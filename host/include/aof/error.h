@@ -13,6 +13,8 @@ enum class ErrorKind {
   Input = 2,   // malformed mesh, field, scene or point file
   Device = 3,  // no OpenCL device, build or enqueue failure
   Output = 4,  // cannot write a result
+  // an accuracy target (--max-error) not met: the work is done and kept, the target missed
+  TargetMissed = 5,
 };
 
 class Error : public std::runtime_error {

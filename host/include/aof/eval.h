@@ -43,6 +43,13 @@ inline std::uint64_t receiverSeed(std::uint64_t seed, std::size_t i) { return se
 // The seed of a receiver's second, independent ground-truth estimate (the noise estimate).
 inline std::uint64_t checkSeed(std::uint64_t pointSeed) { return pointSeed ^ 0xD1B54A32D192ED03ull; }
 
+// The field-independent half of evaluateAgainstGroundTruth: ground truth, its noise check
+// and the cap model at `receivers`, every field value 0.
+EvalReport traceGroundTruth(const RayTracedOccluder& occluder, const std::vector<ReceiverPoint>& receivers, int rays,
+                            std::uint64_t seed);
+// Fills the report's field values from `field` at the same receivers, and its statistics.
+void evaluateField(EvalReport& report, const FieldEvaluator& field, const std::vector<ReceiverPoint>& receivers);
+
 // Evaluates at `receivers` (mesh coordinates): `rays` for A, 4 x `rays` over the sphere
 // for Omega and Upsilon; deterministic for the same arguments (per-point seeds).
 EvalReport evaluateAgainstGroundTruth(const RayTracedOccluder& occluder, const FieldEvaluator& field,
