@@ -76,6 +76,7 @@ add_library(aof STATIC
   host/src/mesh_text.cpp
   host/src/obj_reader.cpp
   host/src/off_reader.cpp
+  host/src/ply_reader.cpp
   host/src/opencl_backend.cpp
   host/src/opencl_device.cpp
   host/src/occluder_clusters.cpp

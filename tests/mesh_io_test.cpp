@@ -9,6 +9,7 @@
 #include <array>
 #include <string>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "test_support.h"
@@ -268,9 +269,59 @@ TEST(MeshIo, BinaryPlyBodiesAreChecked) {
       {"order.ply", "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
                     "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n" +
                         std::string(40, '\0'),
-       "not supported"},
+       "face 0 has a bad vertex_indices count 0"},
   };
   for (const auto& c : cases) expectRejected(dir, c);
+}
+
+// Coordinates arrive exactly as written: a mesh far from the origin (offset 1e6) written with
+// 17 significant digits to OBJ, OFF, ASCII PLY and binary PLY (doubles; faces before the
+// vertices, an extra element and property skipped) reads back bit for bit, at scales 1e-4
+// and 1e4 (OpenMesh's PLY reader rounded to float: 0.07 off at this offset).
+TEST(MeshIo, CoordinatesArriveAtFullPrecision) {
+  test::TempDir dir;
+  const Mesh base = loadMesh(test::sharedMesh("suzanne.obj"));
+  for (const double scale : {1e-4, 1.0, 1e4}) {
+    Mesh mesh = base;
+    for (auto& p : mesh.positions) p = scale * p + glm::dvec3(1e6, -2e6, 5e5);
+    std::string obj, off = "OFF\n" + std::to_string(mesh.positions.size()) + " " + std::to_string(mesh.triangles.size()) + " 0\n";
+    std::string plyVertices, plyFaces, binaryVertices, binaryFaces;
+    char line[128];
+    for (const auto& p : mesh.positions) {
+      std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", p.x, p.y, p.z);
+      obj += std::string("v ") + line;
+      off += line;
+      plyVertices += std::string(line).insert(std::strlen(line) - 1, " 7");  // an extra property
+      for (const double c : {p.x, p.y, p.z}) binaryVertices.append(reinterpret_cast<const char*>(&c), 8);
+      const float extra = 7.0f;
+      binaryVertices.append(reinterpret_cast<const char*>(&extra), 4);
+    }
+    for (const auto& t : mesh.triangles) {
+      obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+      off += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+      plyFaces += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+      binaryFaces += static_cast<char>(3);
+      for (const std::uint32_t v : t) binaryFaces.append(reinterpret_cast<const char*>(&v), 4);
+    }
+    const std::string counts = std::to_string(mesh.positions.size()) + "\n";
+    const std::string vertexHeader = "element vertex " + counts +
+                                     "property double x\nproperty double y\nproperty double z\nproperty float w\n";
+    const std::string faceHeader =
+        "element face " + std::to_string(mesh.triangles.size()) + "\nproperty list uchar uint vertex_indices\n";
+    test::writeText(dir.path("m.obj"), obj);
+    test::writeText(dir.path("m.off"), off);
+    test::writeText(dir.path("m.ply"), "ply\nformat ascii 1.0\n" + vertexHeader + faceHeader +
+                                           "element note 1\nproperty int n\nend_header\n" + plyVertices + plyFaces + "5\n");
+    test::writeText(dir.path("b.ply"), "ply\nformat binary_little_endian 1.0\n" + faceHeader + vertexHeader +
+                                           "end_header\n" + binaryFaces + binaryVertices);
+    for (const char* name : {"m.obj", "m.off", "m.ply", "b.ply"}) {
+      const Mesh read = loadMesh(dir.path(name));
+      ASSERT_EQ(read.positions.size(), mesh.positions.size()) << name;
+      ASSERT_EQ(read.triangles, mesh.triangles) << name;
+      for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+        ASSERT_EQ(read.positions[v], mesh.positions[v]) << name << " vertex " << v << " scale " << scale;
+    }
+  }
 }
 
 TEST(MeshTopology, ClosedOrientedSurfaces) {
