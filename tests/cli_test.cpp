@@ -2,6 +2,9 @@
 #include <aof/error.h>
 #include <aof/presets.h>
 #include <gtest/gtest.h>
+#include <aof/field_io.h>
+#include <sys/wait.h>
+#include <csignal>
 
 #include <nlohmann/json.hpp>
 
@@ -318,6 +321,37 @@ TEST(Cli, InterruptedBakeLeavesNothingBehind) {
     EXPECT_EQ(entries, 0u) << "SIG" << signal << " left files in " << dir.root();
     for (const auto& entry : std::filesystem::directory_iterator(dir.root())) std::filesystem::remove(entry.path());
   }
+}
+
+// A signal inherited as ignored stays ignored once the atomic writer installs its handlers
+// (a background `aof bake SCENE &` died on its second SIGINT, issue 15); in a fresh process,
+// since the handlers are installed once per process.
+TEST(AtomicFileDeathTest, InheritedIgnoredSigintStaysIgnored) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  test::TempDir dir;
+  EXPECT_EXIT(
+      {
+        std::signal(SIGINT, SIG_IGN);
+        writeFileAtomically(dir.path("a.txt"), "x");
+        std::raise(SIGINT);
+        std::exit(std::signal(SIGINT, SIG_IGN) == SIG_IGN ? 0 : 3);
+      },
+      ::testing::ExitedWithCode(0), "");
+}
+
+// Standard output that cannot take what was written (a full disk) is an output error, exit
+// 4, not a silent 0 (issue 15).
+TEST(Cli, FullStandardOutputIsAnOutputError) {
+  test::TempDir dir;
+  ASSERT_EQ(runAof("bake builtin:box --preset draft -q -o " + dir.path("box.aof")).exitCode, 0);
+  const std::string command = test::aofCommandLine("info --json " + dir.path("box.aof")) + " > /dev/full 2> " +
+                              dir.path("err.txt");
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 4);
+  const std::string err = test::readText(dir.path("err.txt"));
+  EXPECT_EQ(err.rfind("aof: error: standard output: ", 0), 0u) << err;
+  EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
 }
 
 }  // namespace

@@ -189,6 +189,9 @@ TEST(FieldFormat, RejectsChecksumMismatchAndNonFinitePayload) {
   expectRejected(bytes, "invalid payload value a,b,c,r0[3]");
   bytes = good, poke<float>(bytes, 128 + 4 * 24, NAN);
   expectRejected(bytes, "invalid payload value C0[0]");
+  // finite but past what a fit writes: NaN at run time (found by an outside attack, issue 15)
+  bytes = good, poke<float>(bytes, 128 + 4 * 24, 3e38f);
+  expectRejected(bytes, "|C0| of texel 0 is");
 }
 
 TEST(FieldFormat, WritesAtomically) {

@@ -13,6 +13,9 @@
 #include <aof/simplify.h>
 
 #include "commands.h"
+#include <iostream>
+#include <cstring>
+#include <cerrno>
 
 namespace aof {
 
@@ -246,6 +249,12 @@ int runCli(int argc, char** argv) {
     if (*evalCommand) runEval(eval);
     if (*devicesCommand) runDevices();
     if (*demoCommand) runDemo(demoDirectory, demoDevice);
+    // What went to standard output must have arrived (a full disk, /dev/full, a closed
+    // descriptor): otherwise a redirected `query` or `info --json` would end cut short with 0.
+    errno = 0;
+    std::cout.flush();
+    if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout)
+      fail(ErrorKind::Output, "standard output: ", errno != 0 ? std::strerror(errno) : "write failed");
   } catch (const Error& error) {
     std::fprintf(stderr, "aof: error: %s\n", error.what());
     return static_cast<int>(error.kind());

@@ -26,9 +26,10 @@ void removePendingTemporary(int signalNumber) {
 }
 
 void trackTemporary(const std::string& path) {
+  // A signal the process inherited as ignored (a background job's SIGINT) stays ignored.
   static const bool installed = [] {
-    std::signal(SIGINT, removePendingTemporary);
-    std::signal(SIGTERM, removePendingTemporary);
+    for (const int signalNumber : {SIGINT, SIGTERM})
+      if (std::signal(signalNumber, removePendingTemporary) == SIG_IGN) std::signal(signalNumber, SIG_IGN);
     return true;
   }();
   (void)installed;

@@ -183,6 +183,16 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
     if (!std::isfinite(field.C0[i]))
       fail(ErrorKind::Input, name, ": invalid payload value C0[", i, "] = ", field.C0[i]);
   }
+  // Fits keep |C0| <= 4 (AOF_C0_MAX_RADIUS); past that the run-time formula's normalise
+  // overflows in float (C0 = 3e38 gave NaN): a writer of this format could not have produced
+  // it. The margin covers fp16's rounding of 4.
+  for (std::size_t t = 0; t < texels; ++t) {
+    const double length = std::sqrt(double(field.C0[3 * t]) * field.C0[3 * t] +
+                                    double(field.C0[3 * t + 1]) * field.C0[3 * t + 1] +
+                                    double(field.C0[3 * t + 2]) * field.C0[3 * t + 2]);
+    if (!(length <= 4.01))
+      fail(ErrorKind::Input, name, ": invalid payload: |C0| of texel ", t, " is ", length, " (at most 4)");
+  }
   if (formatOut) *formatOut = format;
   return field;
 }
