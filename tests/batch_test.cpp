@@ -98,6 +98,26 @@ TEST(Batch, CorruptCacheEntryIsRebaked) {
   EXPECT_NO_THROW(readField(victim));
 }
 
+// A valid field copied under another occluder's key (a merge of shards gone wrong) is not
+// used for it: its stored mesh hash differs, so the entry is removed and rebaked, and the
+// render that follows shades each occluder with its own field (issue 15: the teapot had
+// been shaded with spot's field).
+TEST(Batch, FieldUnderAnotherMeshsKeyIsRebaked) {
+  test::TempDir dir;
+  const Scene scene = parseScene(kBatchScene, dir.path("scene.json"));
+  SceneBakeOptions options;
+  options.cacheDirectory = dir.path("cache");
+  const SceneBakeReport first = bakeScene(scene, options);
+  ASSERT_EQ(first.items.size(), 2u);
+  const FieldCache cache(options.cacheDirectory);
+  const std::string right = test::readText(cache.path(first.items[1].cacheKey));
+  test::writeText(cache.path(first.items[1].cacheKey), test::readText(cache.path(first.items[0].cacheKey)));
+  const SceneBakeReport second = bakeScene(scene, options);
+  EXPECT_EQ(second.items[0].status, SceneBakeItem::Status::Cached);
+  EXPECT_EQ(second.items[1].status, SceneBakeItem::Status::Baked) << "the foreign entry was not used";
+  EXPECT_EQ(test::readText(cache.path(first.items[1].cacheKey)), right) << "rebaked to the same bytes";
+}
+
 // Shards split the list deterministically: N shard processes run in parallel into one shared
 // cache give byte-identical fields to a single run; so do two PoCL devices sharing the work.
 TEST(Batch, ParallelShardsAndTwoDevicesMatchASingleRun) {

@@ -79,7 +79,7 @@ std::optional<Field> settleItem(SceneBakeItem& item, const Mesh& mesh, const Sce
         mesh.triangles.size() <= withStep(objectSettings, steps[k - 1]).sampling.simplifyTriangles)
       continue;
     const std::string key = bakeKey(mesh, settings, options.sampler, deviceClassName);
-    std::optional<Field> field = options.force ? std::nullopt : cache.load(key);
+    std::optional<Field> field = options.force ? std::nullopt : cache.load(key, mesh, settings);
     if (!field) {
       if (!backend) return std::nullopt;
       BakeStats stats;

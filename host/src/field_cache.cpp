@@ -107,6 +107,28 @@ std::optional<Field> FieldCache::load(const std::string& key) const {
   }
 }
 
+std::optional<Field> FieldCache::load(const std::string& key, const Mesh& mesh, const BakeSettings& settings) const {
+  std::optional<Field> field = load(key);
+  if (!field) return field;
+  const BakeParameters& stored = field->bake;
+  const BakeParameters& wanted = settings.sampling;
+  const char* mismatch = field->meshHash != meshHash(mesh)              ? "another mesh"
+                         : field->faceSize != settings.faceSize         ? "another face size"
+                         : field->rFar != settings.rFar || field->rNear != settings.rNear || field->p != settings.p
+                             ? "other radii"
+                         : stored.supersampling != wanted.supersampling || stored.radialSamples != wanted.radialSamples ||
+                                 stored.coverageFaceSize != wanted.coverageFaceSize ||
+                                 stored.filterWidth != wanted.filterWidth ||
+                                 stored.nearestDistance != wanted.nearestDistance
+                             ? "other sampling settings"
+                             : nullptr;
+  if (!mismatch) return field;
+  logWarning("cache entry " + path(key) + " holds a field of " + mismatch + " than its key says: removed, rebaking");
+  std::error_code error;
+  std::filesystem::remove(path(key), error);
+  return std::nullopt;
+}
+
 void FieldCache::store(const std::string& key, const Field& field) const {
   writeField(path(key), field, PayloadFormat::Float32);
 }

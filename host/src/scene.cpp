@@ -477,7 +477,7 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
                                        "baking its own settings");
           }
           if (!field)
-            if (auto cached = cache->load(key)) field.emplace(std::move(*cached));
+            if (auto cached = cache->load(key, prepared.meshes[i], object.bake)) field.emplace(std::move(*cached));
         }
         if (!field) {
           if (!backend) backend = makeOpenClBackend(device);

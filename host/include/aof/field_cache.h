@@ -30,6 +30,10 @@ class FieldCache {
   std::string path(const std::string& key) const;
   // The entry, or nothing when absent; a corrupt entry is reported, removed and a miss.
   std::optional<Field> load(const std::string& key) const;
+  // The same, and an entry that is not a field of `mesh` baked with `settings` (its stored
+  // mesh hash, face size, radii or sampling differ: a file copied under another key, a
+  // merge of shards gone wrong) is reported, removed and a miss too.
+  std::optional<Field> load(const std::string& key, const Mesh& mesh, const BakeSettings& settings) const;
   void store(const std::string& key, const Field& field) const;
 
  private:
