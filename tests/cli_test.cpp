@@ -339,6 +339,32 @@ TEST(AtomicFileDeathTest, InheritedIgnoredSigintStaysIgnored) {
       ::testing::ExitedWithCode(0), "");
 }
 
+// An output never destroys anything (issue 15): naming an input or another output is a usage
+// error before any work, a device or FIFO in the way is refused (exit 4), and a symlink is
+// written through, so it stays a link.
+TEST(Cli, OutputsNeverReplaceInputsDevicesOrLinks) {
+  test::TempDir dir;
+  test::writeText(dir.path("m.obj"), test::readText(test::sharedMesh("suzanne.obj")));
+  const std::string mesh = test::readText(dir.path("m.obj"));
+  expectOneLineError(runAof("bake " + dir.path("m.obj") + " --preset draft -o " + dir.path("m.obj")), 1,
+                     "would overwrite the input");
+  EXPECT_EQ(test::readText(dir.path("m.obj")), mesh);
+  expectOneLineError(runAof("bake " + dir.path("m.obj") + " --preset draft -o /dev/null"), 4,
+                     "/dev/null: exists and is not a regular file");
+  ASSERT_EQ(runAof("bake builtin:box --preset draft -q -o " + dir.path("box.aof")).exitCode, 0);
+  ASSERT_EQ(runAof("points builtin:box --count 5 -o " + dir.path("p.csv")).exitCode, 0);
+  expectOneLineError(runAof("query " + dir.path("box.aof") + " --points " + dir.path("p.csv") + " -o " + dir.path("p.csv")),
+                     1, "would overwrite the input");
+  test::writeText(dir.path("s.json"), R"({"objects": [{"mesh": "builtin:box", "field": ")" + dir.path("box.aof") + R"("}]})");
+  expectOneLineError(runAof("render " + dir.path("s.json") + " -o " + dir.path("s.json")), 1, "would overwrite the input");
+  expectOneLineError(runAof("render " + dir.path("s.json") + " -o " + dir.path("x.png") + " --ao-out " + dir.path("x.png")),
+                     1, "names the same file as another output");
+  std::filesystem::create_symlink("real.aof", dir.path("link.aof"));
+  ASSERT_EQ(runAof("bake builtin:box --preset draft -q -o " + dir.path("link.aof")).exitCode, 0);
+  EXPECT_TRUE(std::filesystem::is_symlink(dir.path("link.aof")));
+  EXPECT_EQ(test::readText(dir.path("real.aof")), test::readText(dir.path("box.aof")));
+}
+
 // Standard output that cannot take what was written (a full disk) is an output error, exit
 // 4, not a silent 0 (issue 15).
 TEST(Cli, FullStandardOutputIsAnOutputError) {

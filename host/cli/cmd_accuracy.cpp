@@ -35,6 +35,7 @@ void printRow(const char* label, const ErrorStats& s) {
 
 void runReference(const ReferenceCommand& command) {
   checkRays(command.rays);
+  checkOutputPaths({command.output}, {command.mesh, command.points});
   const Mesh mesh = loadMesh(command.mesh);
   const RayTracedOccluder occluder(mesh);
   const auto points = readPointsCsv(command.points);
@@ -59,6 +60,7 @@ void runReference(const ReferenceCommand& command) {
 void runPoints(const PointsCommand& command) {
   if (command.count < 1 || command.count > 10'000'000)
     fail(ErrorKind::Usage, "--count ", command.count, " outside [1, 1e7]");
+  checkOutputPaths({command.output}, {command.mesh});
   const Mesh mesh = loadMesh(command.mesh);
   writePointsCsv(command.output, makePointSet(mesh, parsePointSet(command.set), command.count, command.seed));
 }

@@ -243,6 +243,7 @@ void runSceneBake(const BakeCommand& command) {
 void runBake(const BakeCommand& command) {
   if (isSceneFile(command.mesh)) return runSceneBake(command);
   if (command.output.empty()) fail(ErrorKind::Usage, "-o,--output is required when baking a mesh");
+  checkOutputPaths({command.output}, {command.mesh});
   command.settings.validate();
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); };

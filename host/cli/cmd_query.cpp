@@ -10,6 +10,7 @@
 namespace aof {
 
 void runQuery(const QueryCommand& command) {
+  checkOutputPaths({command.output}, {command.field, command.points});
   const FieldEvaluator evaluator(readField(command.field));
   PointsCsvReader reader(command.points);
   std::string output = std::string(kPointsCsvHeader) + ",ao\n";

@@ -1,3 +1,4 @@
+#include <aof/field_io.h>
 #include <aof/error.h>
 #include <aof/field_cache.h>
 #include <aof/log.h>
@@ -54,6 +55,7 @@ void applyImageSize(Scene& scene, const std::string& size) {
 }
 
 void runRender(const RenderCommand& command) {
+  checkOutputPaths({command.output, command.aoOutput}, {command.scene});
   std::vector<std::string> modes;
   for (std::size_t at = 0; at <= command.mode.size();) {
     const std::size_t comma = std::min(command.mode.find(',', at), command.mode.size());

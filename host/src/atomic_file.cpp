@@ -40,8 +40,42 @@ void trackTemporary(const std::string& path) {
 
 }  // namespace
 
+void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const std::string& output = outputs[i];
+    if (output.empty() || output == "-") continue;
+    std::error_code error;
+    const auto status = std::filesystem::status(output, error);  // through symlinks
+    if (!error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+      fail(ErrorKind::Output, output, ": exists and is not a regular file (a device, FIFO or folder): not replaced");
+    const bool exists = !error && std::filesystem::exists(status);
+    // the same file: one inode when it exists, else the same normalised path
+    auto same = [&](const std::string& other) {
+      if (other.empty() || other == "-") return false;
+      std::error_code sameError;
+      if (exists && std::filesystem::equivalent(output, other, sameError) && !sameError) return true;
+      return std::filesystem::absolute(output, sameError).lexically_normal() ==
+             std::filesystem::absolute(other, sameError).lexically_normal();
+    };
+    for (const std::string& input : inputs)
+      if (same(input)) fail(ErrorKind::Usage, output, ": would overwrite the input ", input);
+    for (std::size_t j = 0; j < i; ++j)
+      if (same(outputs[j])) fail(ErrorKind::Usage, output, ": names the same file as another output, ", outputs[j]);
+  }
+}
+
 void writeFileAtomically(const std::string& path, const std::string& bytes) {
-  const std::filesystem::path target(path);
+  checkOutputPaths({path}, {});
+  // A symlink is written through: the temporary and the rename go where it points, so the
+  // link stays a link (replacing it would silently redirect its other users).
+  std::filesystem::path target(path);
+  for (int hops = 0; hops < 40; ++hops) {  // a chain of links, as the kernel follows them
+    std::error_code linkError;
+    if (!std::filesystem::is_symlink(target, linkError) || linkError) break;
+    const std::filesystem::path next = std::filesystem::read_symlink(target, linkError);
+    if (linkError) break;
+    target = next.is_absolute() ? next : target.parent_path() / next;
+  }
   const std::filesystem::path directory = target.has_parent_path() ? target.parent_path() : ".";
   std::string temporary = (directory / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = mkstemp(temporary.data());
@@ -70,7 +104,7 @@ void writeFileAtomically(const std::string& path, const std::string& bytes) {
     std::remove(temporary.c_str());
     fail(ErrorKind::Output, path, ": cannot flush: ", std::strerror(errno));
   }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+  if (std::rename(temporary.c_str(), target.c_str()) != 0) {
     const int saved = errno;
     std::remove(temporary.c_str());
     fail(ErrorKind::Output, path, ": cannot rename into place: ", std::strerror(saved));
