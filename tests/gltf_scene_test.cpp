@@ -381,6 +381,16 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
   rejects("JSON chunk overruns", chunk, "chunk");
   rejects("not glTF", "{ not json", "");
   rejects("empty", "", "");
+  // extras nested 20000 deep: tinygltf's recursive walk overflowed the stack (issue 15); the
+  // same brackets inside a string are only text
+  const std::string deep = std::string(20000, '[') + std::string(20000, ']');
+  rejects("deep extras", R"({"asset": {"version": "2.0", "extras": )" + deep + "}}", "nested deeper than 256");
+  std::string textual = R"({"asset": {"version": "2.0", "extras": ")" + deep + R"("}, "scenes": [{"nodes": []}]})";
+  try {
+    parseGltfScene(textual, "string.gltf");
+  } catch (const Error& error) {
+    EXPECT_EQ(std::string(error.what()).find("nested deeper"), std::string::npos) << error.what();
+  }
 }
 
 TEST(GltfScene, CommandLineBakesAndRendersAGlb) {

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string_view>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -397,6 +398,29 @@ bool isGltfScene(const std::string& path) {
   return ext == ".gltf" || ext == ".glb";
 }
 
+// tinygltf converts JSON values (extras, extensions) recursively: 20000 nested arrays in a
+// 40 KB file overflowed the stack (issue 15). JSON nested deeper than any glTF needs is
+// refused before it sees it; brackets inside strings do not count.
+constexpr int kMaxJsonDepth = 256;
+void checkJsonDepth(std::string_view json, const std::string& path) {
+  int depth = 0;
+  bool inString = false, escaped = false;
+  for (const char c : json) {
+    if (inString) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') inString = false;
+      continue;
+    }
+    if (c == '"') inString = true;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) fail(ErrorKind::Input, path, ": JSON nested deeper than ", kMaxJsonDepth, " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 Scene parseGltfScene(const std::string& bytes, const std::string& path) {
   if (bytes.size() > kMaxFileBytes) fail(ErrorKind::Input, path, ": larger than 1 GiB");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
@@ -410,6 +434,9 @@ Scene parseGltfScene(const std::string& bytes, const std::string& path) {
       fail(ErrorKind::Input, path, ": GLB length ", header[2], " but the file has ", bytes.size(), " bytes");
     if (header[3] > bytes.size() - sizeof header || header[4] != 0x4E4F534A)
       fail(ErrorKind::Input, path, ": GLB JSON chunk malformed");
+    checkJsonDepth(std::string_view(bytes).substr(sizeof header, header[3]), path);
+  } else {
+    checkJsonDepth(bytes, path);
   }
   tinygltf::TinyGLTF loader;
   loader.SetStoreOriginalJSONForExtrasAndExtensions(true);
