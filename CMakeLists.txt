@@ -77,6 +77,7 @@ add_library(aof STATIC
   host/src/obj_reader.cpp
   host/src/off_reader.cpp
   host/src/ply_reader.cpp
+  host/src/stl_reader.cpp
   host/src/opencl_backend.cpp
   host/src/opencl_device.cpp
   host/src/occluder_clusters.cpp

@@ -324,6 +324,86 @@ TEST(MeshIo, CoordinatesArriveAtFullPrecision) {
   }
 }
 
+// STL through the project's own reader: corners welded into shared vertices (a closed
+// tetrahedron stays closed), ASCII coordinates in double precision, and what OpenMesh took
+// silently refused with a line (issue 15): NaN coordinates (binary and text), a facet with two
+// vertices, a word for a number, a file cut off mid-facet.
+std::string asciiStl(const std::vector<std::array<glm::dvec3, 3>>& facets) {
+  std::string text = "solid t\n";
+  char line[160];
+  for (const auto& f : facets) {
+    text += "facet normal 0 0 0\nouter loop\n";
+    for (const auto& p : f) {
+      std::snprintf(line, sizeof line, "vertex %.17g %.17g %.17g\n", p.x, p.y, p.z);
+      text += line;
+    }
+    text += "endloop\nendfacet\n";
+  }
+  return text + "endsolid t\n";
+}
+
+TEST(MeshIo, StlReaderWeldsCornersAndRefusesWhatOpenMeshTook) {
+  test::TempDir dir;
+  const glm::dvec3 offset(1e6, -2e6, 5e5);
+  const glm::dvec3 a = offset, b = offset + glm::dvec3(1e-4, 0, 0), c = offset + glm::dvec3(0, 1e-4, 0),
+                   d = offset + glm::dvec3(0, 0, 1e-4);
+  const std::vector<std::array<glm::dvec3, 3>> tetrahedron = {{a, c, b}, {a, b, d}, {a, d, c}, {b, c, d}};
+  test::writeText(dir.path("t.stl"), asciiStl(tetrahedron));
+  const Mesh mesh = loadMesh(dir.path("t.stl"));
+  ASSERT_EQ(mesh.positions.size(), 4u) << "12 corners welded into 4 vertices";
+  EXPECT_EQ(mesh.triangles.size(), 4u);
+  EXPECT_TRUE(isClosedOrientedSurface(mesh));
+  for (const glm::dvec3& p : mesh.positions)
+    EXPECT_TRUE(p == a || p == b || p == c || p == d) << "coordinates bit for bit";
+  std::string binary(80, ' ');
+  const std::uint32_t count = 4;
+  binary.append(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& f : tetrahedron) {
+    float record[12] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int axis = 0; axis < 3; ++axis) record[3 + 3 * k + axis] = static_cast<float>(f[k][axis] - offset[axis]);
+    binary.append(reinterpret_cast<const char*>(record), sizeof record);
+    binary.append(2, '\0');
+  }
+  test::writeText(dir.path("b.stl"), binary);
+  EXPECT_TRUE(isClosedOrientedSurface(loadMesh(dir.path("b.stl"))));
+  std::string nanBinary = binary;
+  const float nan = NAN;
+  std::memcpy(&nanBinary[84 + 50 + 12], &nan, 4);
+  const std::string text = asciiStl(tetrahedron);
+  std::string twoVertices = text;
+  twoVertices.erase(twoVertices.find("vertex", twoVertices.find("vertex") + 1),
+                    twoVertices.find('\n', twoVertices.find("vertex", twoVertices.find("vertex") + 1)) -
+                        twoVertices.find("vertex", twoVertices.find("vertex") + 1) + 1);
+  const HostileCase cases[] = {
+      {"nan.stl", nanBinary, "triangle 1 has a non-finite or huge coordinate"},
+      {"nantext.stl", "solid t\nfacet normal 0 0 0\nouter loop\nvertex nan 0 0\n", "three finite coordinates"},
+      {"words.stl", "solid t\nfacet normal 0 0 0\nouter loop\nvertex one zero zero\n", "three finite coordinates"},
+      {"two.stl", twoVertices, "a facet with 2 vertices"},
+      {"cut.stl", text.substr(0, text.find("endfacet", text.find("endfacet") + 1) - 10), "truncated"},
+  };
+  for (const auto& c : cases) expectRejected(dir, c);
+}
+
+// A UTF-8 byte order mark before the first line is not content (it turned an OBJ's first
+// vertex into an unknown keyword: "vertex index 4 out of range", issue 15), and a PLY header
+// may hold any number of comments.
+TEST(MeshIo, ByteOrderMarkAndLongHeadersAreRead) {
+  test::TempDir dir;
+  test::writeText(dir.path("bom.obj"), "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  EXPECT_EQ(loadMesh(dir.path("bom.obj")).positions.size(), 4u);
+  test::writeText(dir.path("bom.off"), "\xEF\xBB\xBFOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(loadMesh(dir.path("bom.off")).triangles.size(), 1u);
+  // a valid PLY with more header comments than the old reader's 10000-line guard
+  std::string comments;
+  for (int i = 0; i < 12000; ++i) comments += "comment line " + std::to_string(i) + "\n";
+  test::writeText(dir.path("comments.ply"), "ply\nformat ascii 1.0\n" + comments +
+                                                "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                                "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                                "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(loadMesh(dir.path("comments.ply")).triangles.size(), 1u);
+}
+
 TEST(MeshTopology, ClosedOrientedSurfaces) {
   EXPECT_TRUE(isClosedOrientedSurface(loadMesh("builtin:sphere")));
   EXPECT_TRUE(isClosedOrientedSurface(loadMesh("builtin:torus")));

@@ -74,6 +74,10 @@ TEST(Scene, BadScenesNameTheKey) {
   expectSceneError(R"({"camera": {"eye": [0, 5, 0], "target": [0, 0, 0]}, "objects": [)" + object + "]}",
                    "camera.up: parallel");
   expectSceneError(R"({"frobnicate": 1, "objects": [)" + object + "]}", "frobnicate: unknown key");
+  // counts with a fraction were truncated without a word (issue 15)
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"faceSize": 8.5}}]})",
+                   "objects[0].bake.faceSize: expected a whole number");
+  expectSceneError(R"({"image": {"width": 320.5}, "objects": [)" + object + "]}", "image.width: expected a whole number");
 }
 
 TEST(Scene, RestOnPlacesObjectsOnTheGroundAndOnEachOther) {

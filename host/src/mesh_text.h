@@ -21,6 +21,12 @@ inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == 
 // The whole of a regular file of fileSize bytes; throws aof::Error (Input) naming it.
 std::string readWholeFile(const std::string& path, std::uint64_t fileSize);
 
+// The text without a leading UTF-8 byte order mark (editors on Windows write one; it made
+// an OBJ's first vertex line unreadable, so that every index was off by one).
+inline std::string_view withoutByteOrderMark(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
 // Lines of a text, one at a time, numbered from 1.
 class Lines {
  public:

@@ -28,7 +28,7 @@ Mesh readObj(const std::string& path, std::uint64_t fileSize) {
   std::uint64_t maxIndexLine = 0;
   long long maxIndex = 0;
   std::vector<std::uint32_t> corners;
-  mesh_text::Lines lines(text);
+  mesh_text::Lines lines(mesh_text::withoutByteOrderMark(text));
   std::string_view line;
   while (lines.next(line)) {
     const std::uint64_t lineNumber = lines.number();

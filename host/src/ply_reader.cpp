@@ -77,7 +77,7 @@ Header readHeader(const std::string& path, std::string_view text) {
   };
   if (!nextLine() || line.rfind("ply", 0) != 0) fail(ErrorKind::Input, path, ": not a PLY file (no 'ply' magic)");
   bool sawFormat = false, sawEnd = false;
-  for (int guard = 0; guard < 10000 && nextLine(); ++guard) {
+  while (nextLine()) {  // bounded by the file: any number of comment lines
     mesh_text::Tokens tokens(line);
     const std::string_view keyword = tokens.next();
     if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;

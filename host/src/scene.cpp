@@ -53,6 +53,12 @@ class Reader {
       error(key, "value " + std::to_string(x) + " outside [" + format(low) + ", " + format(high) + "]");
     return x;
   }
+  // A count: a number with no fraction (faceSize 8.5 was taken as 8 without a word).
+  double integer(const std::string& key, double fallback, double low, double high) const {
+    const double x = number(key, fallback, low, high);
+    if (x != std::floor(x)) error(key, "expected a whole number, not " + std::to_string(x));
+    return x;
+  }
   bool boolean(const std::string& key, bool fallback) const {
     if (!has(key)) return fallback;
     if (!node_.at(key).is_boolean()) error(key, "expected true or false");
@@ -112,16 +118,16 @@ BakeSettings readBakeSettings(const Reader& r) {
       r.error("preset", "unknown preset '" + name + "' (draft, default or high)");
     s = bakePreset(name);
   }
-  s.faceSize = static_cast<std::uint32_t>(r.number("faceSize", s.faceSize, 1, 256));
-  s.sampling.supersampling = static_cast<std::uint32_t>(r.number("supersampling", s.sampling.supersampling, 1, 8));
-  s.sampling.radialSamples = static_cast<std::uint32_t>(r.number("radialSamples", s.sampling.radialSamples, 3, 64));
-  s.sampling.coverageFaceSize = static_cast<std::uint32_t>(r.number("depthCube", s.sampling.coverageFaceSize, 4, 64));
+  s.faceSize = static_cast<std::uint32_t>(r.integer("faceSize", s.faceSize, 1, 256));
+  s.sampling.supersampling = static_cast<std::uint32_t>(r.integer("supersampling", s.sampling.supersampling, 1, 8));
+  s.sampling.radialSamples = static_cast<std::uint32_t>(r.integer("radialSamples", s.sampling.radialSamples, 3, 64));
+  s.sampling.coverageFaceSize = static_cast<std::uint32_t>(r.integer("depthCube", s.sampling.coverageFaceSize, 4, 64));
   if (r.has("simplify") && r.node()["simplify"].is_string()) {
     if (r.node()["simplify"].get<std::string>() != "auto") r.error("simplify", "expected a triangle count or \"auto\"");
     s.sampling.simplifyTriangles = kSimplifyToResolution;
   } else {
     s.sampling.simplifyTriangles =
-        static_cast<std::uint32_t>(r.number("simplify", s.sampling.simplifyTriangles, 0, 1e9));
+        static_cast<std::uint32_t>(r.integer("simplify", s.sampling.simplifyTriangles, 0, 1e9));
   }
   if (r.has("lod")) {
     if (!r.node()["lod"].is_boolean()) r.error("lod", "expected true or false");
@@ -173,8 +179,8 @@ void readSceneOptions(const Reader& r, Scene& scene) {
   if (r.has("image")) {
     const Reader image = r.child("image");
     image.onlyKeys({"width", "height"});
-    scene.width = static_cast<int>(image.number("width", scene.width, 1, 8192));
-    scene.height = static_cast<int>(image.number("height", scene.height, 1, 8192));
+    scene.width = static_cast<int>(image.integer("width", scene.width, 1, 8192));
+    scene.height = static_cast<int>(image.integer("height", scene.height, 1, 8192));
   }
   if (r.has("camera")) {
     const Reader camera = r.child("camera");
