@@ -3,6 +3,7 @@
 #include <aof/field_io.h>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -208,6 +209,30 @@ TEST(FieldFormat, WritesAtomically) {
     EXPECT_EQ(error.kind(), ErrorKind::Output);
   }
   EXPECT_THROW(readField(dir.path("absent.aof")), Error);
+}
+
+// What a write killed between writing and renaming left (SIGKILL: no handler runs) is removed
+// by the next write of the same file on this host, once its process is gone; a live
+// process's temporary and another host's (a cache shared over a network) stay. A 250-character
+// name still fits its temporary within NAME_MAX (issue 15).
+TEST(FieldFormat, NextWriteRemovesDebrisOfKilledWrites) {
+  test::TempDir dir;
+  char host[64] = {};
+  ASSERT_EQ(::gethostname(host, sizeof host - 1), 0);
+  for (char* c = host; *c; ++c)
+    if (*c == '/' || *c == '-') *c = '_';
+  const std::string prefix = ".field.aof.tmp-" + std::string(host) + "-";
+  const std::string dead = dir.path(prefix + "999999999-abcdef");  // beyond any pid_max
+  const std::string alive = dir.path(prefix + std::to_string(::getpid()) + "-abcdef");
+  const std::string elsewhere = dir.path(".field.aof.tmp-some_other_host-999999999-abcdef");
+  for (const auto& path : {dead, alive, elsewhere}) test::writeText(path, "partial");
+  writeField(dir.path("field.aof"), goldenField(), PayloadFormat::Float32);
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(alive));
+  EXPECT_TRUE(std::filesystem::exists(elsewhere));
+  const std::string longName = dir.path(std::string(250, 'n') + ".aof");
+  writeField(longName, goldenField(), PayloadFormat::Float32);
+  EXPECT_EQ(readField(longName).C0, goldenField().C0);
 }
 
 }  // namespace

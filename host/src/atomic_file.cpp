@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -14,7 +15,8 @@
 namespace aof {
 namespace {
 
-// The temporary file being written, so that SIGINT or SIGTERM can remove it: an interrupted
+// The temporary file being written, so that SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE or
+// SIGXFSZ (a file size limit) can remove it: an interrupted
 // write leaves neither a partial output nor debris.
 char pendingTemporary[4096] = {};
 volatile sig_atomic_t hasPendingTemporary = 0;
@@ -28,7 +30,7 @@ void removePendingTemporary(int signalNumber) {
 void trackTemporary(const std::string& path) {
   // A signal the process inherited as ignored (a background job's SIGINT) stays ignored.
   static const bool installed = [] {
-    for (const int signalNumber : {SIGINT, SIGTERM})
+    for (const int signalNumber : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ})
       if (std::signal(signalNumber, removePendingTemporary) == SIG_IGN) std::signal(signalNumber, SIG_IGN);
     return true;
   }();
@@ -36,6 +38,40 @@ void trackTemporary(const std::string& path) {
   hasPendingTemporary = 0;
   std::snprintf(pendingTemporary, sizeof pendingTemporary, "%s", path.c_str());
   hasPendingTemporary = path.size() < sizeof pendingTemporary;
+}
+
+// The temporaries of `target` are named ".NAME.tmp-HOST-PID-XXXXXX": NAME cut so that the
+// whole stays within NAME_MAX (a 250-character output name failed after the whole bake), and
+// the host and process that wrote it, so that a later write can tell debris from work in
+// progress.
+std::string temporaryPrefix(const std::filesystem::path& target) {
+  char host[64] = {};
+  if (::gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') std::snprintf(host, sizeof host, "host");
+  for (char* c = host; *c; ++c)
+    if (*c == '/' || *c == '-') *c = '_';
+  std::string name = target.filename().string();
+  const std::string tail = ".tmp-" + std::string(host) + "-";
+  const std::size_t room = 255 - 1 - tail.size() - 12 - 7;  // '.', PID, "-XXXXXX"
+  if (name.size() > room) name.resize(room);
+  return "." + name + tail;
+}
+
+// Removes what a write of `target` killed on this host left behind (SIGKILL, a power cut
+// between writing and renaming): temporaries whose process no longer exists. Temporaries of
+// live processes and of other hosts (a cache shared over a network) are left alone.
+void removeDebris(const std::filesystem::path& directory, const std::string& prefix) {
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(directory, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    char* after = nullptr;
+    const long pid = std::strtol(name.c_str() + prefix.size(), &after, 10);
+    if (pid <= 0 || after == nullptr || *after != '-') continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code removeError;
+      std::filesystem::remove(it->path(), removeError);
+    }
+  }
 }
 
 }  // namespace
@@ -77,7 +113,9 @@ void writeFileAtomically(const std::string& path, const std::string& bytes) {
     target = next.is_absolute() ? next : target.parent_path() / next;
   }
   const std::filesystem::path directory = target.has_parent_path() ? target.parent_path() : ".";
-  std::string temporary = (directory / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  const std::string prefix = temporaryPrefix(target);
+  removeDebris(directory, prefix);
+  std::string temporary = (directory / (prefix + std::to_string(::getpid()) + "-XXXXXX")).string();
   const int fd = mkstemp(temporary.data());
   if (fd < 0) fail(ErrorKind::Output, path, ": cannot create a temporary file: ", std::strerror(errno));
   trackTemporary(temporary);
