@@ -3,6 +3,7 @@
 #include <aof/presets.h>
 #include <gtest/gtest.h>
 #include <aof/field_io.h>
+#include <aof/point_sets.h>
 #include <sys/wait.h>
 #include <csignal>
 
@@ -337,6 +338,30 @@ TEST(AtomicFileDeathTest, InheritedIgnoredSigintStaysIgnored) {
         std::exit(std::signal(SIGINT, SIG_IGN) == SIG_IGN ? 0 : 3);
       },
       ::testing::ExitedWithCode(0), "");
+}
+
+// A points file's header is shown with its control bytes escaped (raw ones reached the
+// terminal), and a huge but valid normal is a direction, not "zero-length" (issue 15).
+TEST(PointsCsv, ControlBytesEscapedAndHugeNormalsRead) {
+  test::TempDir dir;
+  test::writeText(dir.path("bad.csv"), "x,y,\x1b[31mz\n");
+  try {
+    readPointsCsv(dir.path("bad.csv"));
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.find('\x1b'), std::string::npos) << message;
+    EXPECT_NE(message.find("\\x1b[31mz"), std::string::npos) << message;
+  }
+  test::writeText(dir.path("huge.csv"), "x,y,z,nx,ny,nz\n0,0,0,1e300,0,0\n1,0,0,0,0,0\n");
+  try {
+    readPointsCsv(dir.path("huge.csv"));
+    ADD_FAILURE() << "a zero normal accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find(":3: zero-length normal"), std::string::npos) << error.what();
+  }
+  test::writeText(dir.path("huge.csv"), "x,y,z,nx,ny,nz\n0,0,0,1e300,0,0\n");
+  EXPECT_EQ(readPointsCsv(dir.path("huge.csv")).at(0).normal, glm::dvec3(1, 0, 0));
 }
 
 // An output never destroys anything (issue 15): naming an input or another output is a usage

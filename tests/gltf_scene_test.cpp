@@ -315,6 +315,25 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
       "sparse");
   expectRejected(
       "node cycle", [](GltfDocument& d) { d.json["nodes"][2]["children"] = {1}; }, "not a tree");
+  // read as 2.0 or composed silently before (issue 15)
+  expectRejected(
+      "projective matrix",
+      [](GltfDocument& d) {
+        d.json["nodes"][0].erase("translation");
+        d.json["nodes"][0].erase("rotation");
+        d.json["nodes"][0].erase("scale");
+        d.json["nodes"][0]["matrix"] = {1, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+      },
+      "projective");
+  expectRejected(
+      "matrix with TRS",
+      [](GltfDocument& d) {
+        d.json["nodes"][0]["matrix"] = {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1};  // not the identity
+        d.json["nodes"][0]["translation"] = {1, 2, 3};
+      },
+      "given with translation, rotation or scale");
+  expectRejected(
+      "negative mesh", [](GltfDocument& d) { d.json["nodes"][0]["mesh"] = -1; }, "nodes[0].mesh -1 is not an index");
   expectRejected(
       "missing node", [](GltfDocument& d) { d.json["scenes"][0]["nodes"].push_back(42); }, "");
   expectRejected(
@@ -384,6 +403,7 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
   // extras nested 20000 deep: tinygltf's recursive walk overflowed the stack (issue 15); the
   // same brackets inside a string are only text
   const std::string deep = std::string(20000, '[') + std::string(20000, ']');
+  rejects("version 3", R"({"asset": {"version": "3.0"}, "scenes": [{"nodes": []}]})", "asset.version '3.0'");
   rejects("deep extras", R"({"asset": {"version": "2.0", "extras": )" + deep + "}}", "nested deeper than 256");
   std::string textual = R"({"asset": {"version": "2.0", "extras": ")" + deep + R"("}, "scenes": [{"nodes": []}]})";
   try {

@@ -78,6 +78,7 @@ TEST(Scene, BadScenesNameTheKey) {
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"faceSize": 8.5}}]})",
                    "objects[0].bake.faceSize: expected a whole number");
   expectSceneError(R"({"image": {"width": 320.5}, "objects": [)" + object + "]}", "image.width: expected a whole number");
+  expectSceneError(R"({"objects": [{"mesh": "builtin:box", "scale": 1, "scale": 5}]})", "key 'scale' given twice");
 }
 
 TEST(Scene, RestOnPlacesObjectsOnTheGroundAndOnEachOther) {

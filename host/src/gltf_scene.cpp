@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <string_view>
 #include <filesystem>
 #include <fstream>
@@ -189,7 +190,14 @@ class GltfReader {
         if (!std::isfinite(v) || std::fabs(v) > 1e7) error(where, ".", key, ": a non-finite or huge number");
       return true;
     };
-    if (finite(node.matrix, 16, "matrix")) return glm::make_mat4(node.matrix.data());  // column-major, as glTF
+    if (finite(node.matrix, 16, "matrix")) {
+      // glTF: a matrix is affine and stands alone (no TRS beside it)
+      if (!node.translation.empty() || !node.rotation.empty() || !node.scale.empty())
+        error(where, ".matrix: given with translation, rotation or scale (glTF allows one or the other)");
+      if (node.matrix[3] != 0.0 || node.matrix[7] != 0.0 || node.matrix[11] != 0.0 || node.matrix[15] != 1.0)
+        error(where, ".matrix: projective (its last row is not 0 0 0 1)");
+      return glm::make_mat4(node.matrix.data());  // column-major, as glTF
+    }
     glm::dmat4 transform(1.0);
     if (finite(node.translation, 3, "translation"))
       transform = glm::translate(transform, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
@@ -341,6 +349,11 @@ std::optional<SceneObject> nodeObject(const GltfReader& reader, const tinygltf::
 
 Scene buildScene(const tinygltf::Model& model, const std::string& path) {
   const GltfReader reader(model, path);
+  // glTF 2.x only: a later major version may mean anything (it was read as 2.0 silently)
+  if (model.asset.version.rfind("2.", 0) != 0)
+    reader.error("asset.version '", model.asset.version, "': only glTF 2.x is read");
+  if (!model.asset.minVersion.empty() && model.asset.minVersion.rfind("2.", 0) != 0)
+    reader.error("asset.minVersion '", model.asset.minVersion, "': only glTF 2.x is read");
   for (const auto& extension : model.extensionsRequired)
     reader.error("extensionsRequired: '", extension, "' is not supported");
   if (model.scenes.empty()) reader.error("no scene");
@@ -421,6 +434,23 @@ void checkJsonDepth(std::string_view json, const std::string& path) {
   }
 }
 
+// What tinygltf reads without a word although glTF forbids it: a node with a matrix and
+// translation, rotation or scale (it keeps the matrix), a negative mesh index (read as "no
+// mesh"). Checked on the JSON itself; a JSON tinygltf cannot parse is left to its message.
+void checkNodes(std::string_view json, const std::string& path) {
+  const nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+  if (!document.is_object() || !document.contains("nodes") || !document["nodes"].is_array()) return;
+  const nlohmann::json& nodes = document["nodes"];
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const nlohmann::json& node = nodes[i];
+    if (!node.is_object()) continue;
+    if (node.contains("matrix") && (node.contains("translation") || node.contains("rotation") || node.contains("scale")))
+      fail(ErrorKind::Input, path, ": nodes[", i, "].matrix: given with translation, rotation or scale (glTF allows one or the other)");
+    if (node.contains("mesh") && node["mesh"].is_number() && node["mesh"].get<double>() < 0)
+      fail(ErrorKind::Input, path, ": nodes[", i, "].mesh ", node["mesh"].dump(), " is not an index");
+  }
+}
+
 Scene parseGltfScene(const std::string& bytes, const std::string& path) {
   if (bytes.size() > kMaxFileBytes) fail(ErrorKind::Input, path, ": larger than 1 GiB");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
@@ -435,8 +465,10 @@ Scene parseGltfScene(const std::string& bytes, const std::string& path) {
     if (header[3] > bytes.size() - sizeof header || header[4] != 0x4E4F534A)
       fail(ErrorKind::Input, path, ": GLB JSON chunk malformed");
     checkJsonDepth(std::string_view(bytes).substr(sizeof header, header[3]), path);
+    checkNodes(std::string_view(bytes).substr(sizeof header, header[3]), path);
   } else {
     checkJsonDepth(bytes, path);
+    checkNodes(bytes, path);
   }
   tinygltf::TinyGLTF loader;
   loader.SetStoreOriginalJSONForExtrasAndExtensions(true);

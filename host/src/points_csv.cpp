@@ -1,6 +1,8 @@
 #include <aof/error.h>
 #include <aof/points_csv.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -8,6 +10,23 @@
 #include <glm/geometric.hpp>
 
 namespace aof {
+
+namespace {
+// Bytes a terminal would act on (escape sequences, NUL) shown as \xNN in messages.
+std::string printable(const std::string& text) {
+  std::string shown;
+  for (const unsigned char c : text) {
+    if (c >= 0x20 && c < 0x7f) {
+      shown += static_cast<char>(c);
+    } else {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
+      shown += escaped;
+    }
+  }
+  return shown;
+}
+}  // namespace
 
 const char* const kPointsCsvHeader = "x,y,z,nx,ny,nz";
 
@@ -32,7 +51,7 @@ PointsCsvReader::PointsCsvReader(const std::string& path) : path_(path), in_(pat
     if (c != ' ' && c != '\t' && c != '\r') compact += c;
   if (compact.rfind("\xEF\xBB\xBF", 0) == 0) compact = compact.substr(3);  // UTF-8 byte-order mark
   if (compact != kPointsCsvHeader)
-    fail(ErrorKind::Input, path, ":1: header is '", header.substr(0, 80), "', expected ", kPointsCsvHeader);
+    fail(ErrorKind::Input, path, ":1: header is '", printable(header.substr(0, 80)), "', expected ", kPointsCsvHeader);
 }
 
 bool PointsCsvReader::next(ReceiverPoint& point) {
@@ -61,9 +80,14 @@ bool PointsCsvReader::next(ReceiverPoint& point) {
     if (count != 6)
       fail(ErrorKind::Input, path_, ":", line_, ": ", count, " fields, expected 6 (", kPointsCsvHeader, ")");
     point.position = {values[0], values[1], values[2]};
-    const glm::dvec3 normal(values[3], values[4], values[5]);
+    // scaled by its largest component first: a huge normal (1e300, 0, 0) is a direction too,
+    // whose length alone overflows
+    glm::dvec3 normal(values[3], values[4], values[5]);
+    const double largest = std::max({std::fabs(normal.x), std::fabs(normal.y), std::fabs(normal.z)});
+    if (!(largest > 0.0) || !std::isfinite(largest)) fail(ErrorKind::Input, path_, ":", line_, ": zero-length normal");
+    normal /= largest;
     const double length = glm::length(normal);
-    if (!(length > 1e-12) || !std::isfinite(length)) fail(ErrorKind::Input, path_, ":", line_, ": zero-length normal");
+    if (!(length > 1e-12)) fail(ErrorKind::Input, path_, ":", line_, ": zero-length normal");
     point.normal = normal / length;
     return true;
   }

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <optional>
 #include <limits>
@@ -234,13 +235,25 @@ std::optional<Json> aofExtras(const std::string& extrasJson, const std::string& 
 
 Scene parseScene(const std::string& text, const std::string& path) {
   Json root;
+  // A key given twice in one object: nlohmann keeps the last without a word (issue 15).
+  std::vector<std::set<std::string>> keys;  // per open object
+  std::string duplicate;
+  const Json::parser_callback_t noDuplicates = [&](int, Json::parse_event_t event, Json& parsed) {
+    if (event == Json::parse_event_t::object_start) keys.emplace_back();
+    if (event == Json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == Json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second &&
+        duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
   try {
-    root = Json::parse(text);
+    root = Json::parse(text, noDuplicates);
   } catch (const Json::parse_error& e) {
     fail(ErrorKind::Input, path, ": not valid JSON (byte ", e.byte, ")");
   } catch (const Json::exception& e) {  // e.g. a number beyond double's range (found by fuzzing)
     fail(ErrorKind::Input, path, ": not valid JSON (", e.what(), ")");
   }
+  if (!duplicate.empty()) fail(ErrorKind::Input, path, ": key '", duplicate, "' given twice in one object");
   if (!root.is_object()) fail(ErrorKind::Input, path, ": expected a JSON object");
   const Reader r(root, "", path);
   r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground", "objects"});
