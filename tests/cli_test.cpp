@@ -124,6 +124,11 @@ TEST(Cli, MissingOpenClAndKernelBuildFailure) {
   const std::string bake = "bake builtin:box --preset draft -o " + dir.path("x.aof");
   expectOneLineError(runAof(bake, "OCL_ICD_VENDORS=" + dir.path("no-vendors") + " OCL_ICD_FILENAMES="), 3,
                      "no OpenCL platform found");
+  // what keeps an installed PoCL from starting or listing a device is named (issue 15); an
+  // empty POCL_CACHE_DIR, which made PoCL 3.1 abort on an assertion, counts as unset
+  expectOneLineError(runAof(bake, "POCL_DEVICES=bogus"), 3, "POCL_DEVICES='bogus' may name no device");
+  expectOneLineError(runAof(bake, "POCL_CACHE_DIR= XDG_CACHE_HOME= HOME=/proc/nonexistent"), 3,
+                     "PoCL needs a writable cache folder and /proc/nonexistent/.cache is not");
   const auto failed = runAof(bake, "AOF_FAULT_INJECT_KERNEL_ERROR=1 POCL_CACHE_DIR=" + dir.path("cache"));
   EXPECT_EQ(failed.exitCode, 3) << failed.err;
   EXPECT_EQ(lastLine(failed.err).rfind("aof: error: ", 0), 0u) << failed.err;
@@ -309,11 +314,13 @@ namespace {
 TEST(Cli, InterruptedBakeLeavesNothingBehind) {
   test::TempDir dir;
   // (SIGINT cannot be tested this way: shells start background jobs with it ignored.) The
-  // unsimplified bunny bakes for about 15 s: the kill at 1.5 s lands mid-bake on any machine
-  // this suite runs on (the default preset, 1.5 s, sometimes finished first).
+  // unsimplified bunny at face 32 and depth cube 64 without levels of detail bakes for about
+  // 10 s on 2 cores: the kill at 1.5 s lands mid-bake on any machine this suite runs on (the
+  // unsimplified default, once 15 s, takes under 1.5 s since the kernel of issue 12).
   for (const char* signal : {"TERM", "KILL"}) {
     const std::string command = "( " + std::string(AOF_CLI_PATH) + " -q bake " +
-                                test::sharedMesh("stanford-bunny.obj") + " --simplify 0 -o " + dir.path("bunny.aof") +
+                                test::sharedMesh("stanford-bunny.obj") + " --simplify 0 --lod off --face-size 32 --depth-cube 64 -o " +
+                                dir.path("bunny.aof") +
                                 " & pid=$!; sleep 1.5; kill -" + signal + " $pid; wait $pid ) 2>/dev/null";
     const int status = std::system(command.c_str());
     (void)status;

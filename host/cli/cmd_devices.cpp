@@ -9,7 +9,7 @@ namespace aof {
 void runDevices() {
   const auto devices = listOpenClDevices();
   if (devices.empty()) {
-    std::printf("no OpenCL platforms (install an OpenCL driver, e.g. pocl-opencl-icd)\n");
+    std::printf("%s\n", noOpenClDeviceMessage().c_str());
     return;
   }
   std::string platform;

@@ -6,6 +6,7 @@
 #include <aof/kernel_math.h>
 #include <aof/log.h>
 #include <aof/opencl_device.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -49,7 +50,32 @@ struct FoundDevice {
   cl::Device device;
 };
 
+// PoCL 3.1 aborts on an assertion (pocl_cache_init_topdir) when POCL_CACHE_DIR is set but
+// empty: it is treated as unset, once, before the first OpenCL call.
+void guardPoclEnvironment() {
+  static const bool guarded = [] {
+    if (const char* dir = std::getenv("POCL_CACHE_DIR"); dir && *dir == '\0') ::unsetenv("POCL_CACHE_DIR");
+    return true;
+  }();
+  (void)guarded;
+}
+
+// The folder PoCL keeps its kernel cache under when it cannot be created or written (empty
+// when it can): POCL_CACHE_DIR, else XDG_CACHE_HOME, else HOME/.cache.
+std::string unwritableCacheFolder() {
+  std::string folder;
+  if (const char* dir = std::getenv("POCL_CACHE_DIR"); dir && *dir) folder = dir;
+  else if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) folder = xdg;
+  else if (const char* home = std::getenv("HOME"); home && *home) folder = std::string(home) + "/.cache";
+  else return "(none: neither HOME nor XDG_CACHE_HOME is set)";
+  // what PoCL itself does first (only asked once no device was found)
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  return !error && ::access(folder.c_str(), W_OK) == 0 ? "" : folder;
+}
+
 std::vector<FoundDevice> allDevices() {
+  guardPoclEnvironment();
   std::vector<FoundDevice> found;
   std::vector<cl::Platform> platforms;
   try {
@@ -79,6 +105,19 @@ std::vector<FoundDevice> allDevices() {
   return found;
 }
 
+}  // namespace
+
+std::string noOpenClDeviceMessage() {
+  std::string message = "no OpenCL platform found (install an OpenCL driver, e.g. pocl-opencl-icd)";
+  if (const char* selected = std::getenv("POCL_DEVICES"); selected && *selected)
+    message += "; POCL_DEVICES='" + std::string(selected) + "' may name no device PoCL has (pthread, basic)";
+  if (const std::string folder = unwritableCacheFolder(); !folder.empty())
+    message += "; PoCL needs a writable cache folder and " + folder + " is not (set POCL_CACHE_DIR)";
+  return message;
+}
+
+namespace {
+
 FoundDevice findDevice(const std::string& requested) {
   std::string spec = requested;
   if (spec.empty()) {
@@ -86,8 +125,7 @@ FoundDevice findDevice(const std::string& requested) {
     spec = env ? env : "";
   }
   const auto devices = allDevices();
-  if (devices.empty())
-    fail(ErrorKind::Device, "no OpenCL platform found (install an OpenCL driver, e.g. pocl-opencl-icd)");
+  if (devices.empty()) fail(ErrorKind::Device, noOpenClDeviceMessage());
   if (spec.empty() || lower(spec) == "default") {
     for (const char* type : {"gpu", "accelerator", "cpu"})
       for (const auto& d : devices)

@@ -17,6 +17,10 @@ struct DeviceDescription {
 // Every device on every platform; empty (not an error) when no OpenCL ICD is installed.
 std::vector<DeviceDescription> listOpenClDevices();
 
+// Why no OpenCL device was found, in one line: no driver, or what keeps an installed PoCL
+// from starting or from listing a device (POCL_DEVICES naming none; no writable cache folder).
+std::string noOpenClDeviceMessage();
+
 // Selects by `spec`: "" means the AOF_DEVICE environment variable, else the default (first
 // GPU, then accelerator, then CPU). A spec is a type ("gpu", "cpu", "accelerator") or a
 // case-insensitive substring of "platform: device", or "#N", the Nth device of
