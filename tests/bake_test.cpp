@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "test_support.h"
 
@@ -115,6 +116,19 @@ TEST(Bake, InvariantToScaleAndOffset) {
     const glm::dvec3 offset(1e6, -2e6, 5e5);
     Mesh moved = mesh;
     for (auto& p : moved.positions) p = scale * p + offset;
+    // from a file written with 17 significant digits, as a user's mesh arrives (issue 14: the
+    // file path once lost precision that the in-memory one kept)
+    test::TempDir dir;
+    std::string obj;
+    char line[128];
+    for (const auto& p : moved.positions) {
+      std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x, p.y, p.z);
+      obj += line;
+    }
+    for (const auto& t : moved.triangles)
+      obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+    test::writeText(dir.path("moved.obj"), obj);
+    moved = loadMesh(dir.path("moved.obj"));
     const FieldEvaluator field(bakeField(moved, settings, *backend));
     double worst = 0, meanAo = 0;
     for (const auto& r : receivers) {
@@ -122,7 +136,7 @@ TEST(Bake, InvariantToScaleAndOffset) {
       worst = std::max(worst, std::fabs(field.occlusion(scale * r.position + offset, r.normal) - expected));
       meanAo += expected / receivers.size();
     }
-    std::printf("scale %g, offset 1e6: max |A - A at scale 1| %.5f (mean A %.4f)\n", scale, worst, meanAo);
+    std::printf("scale %g, offset 1e6, from OBJ: max |A - A at scale 1| %.5f (mean A %.4f)\n", scale, worst, meanAo);
     EXPECT_LT(worst, 3e-3) << "scale " << scale;
   }
 }
