@@ -443,6 +443,9 @@ static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix,
 #define AOF_V_NEGATED ((int8)(-1, -1, 0, -1, -1, -1, 0, 0))
 #define AOF_M_AXIS ((int8)(0, 0, 1, 1, 2, 2, 2, 2))
 #define AOF_M_NEGATED ((int8)(0, -1, 0, -1, 0, -1, 0, 0))
+#define AOF_U_SIGN ((float8)(-1.0f, 1.0f, 1.0f, 1.0f, 1.0f, -1.0f, 1.0f, 1.0f))
+#define AOF_V_SIGN ((float8)(-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, -1.0f, 1.0f, 1.0f))
+#define AOF_M_SIGN ((float8)(1.0f, -1.0f, 1.0f, -1.0f, 1.0f, -1.0f, 1.0f, 1.0f))
 
 /* Component of (x, y, z) along axis 0, 1 or 2, per lane. */
 static inline float8 aofAxis8(int8 axis, float x, float y, float z) {
@@ -530,28 +533,29 @@ static bool aofClusterSkipped8(const ulong* mask, __global const AofCluster* clu
 static void aofRasteriseSpanning8(ulong* mask, float3 a, float3 b, float3 c, int keepFacing, uint size) {
   AofEdgeNormals n;
   if (!aofEdgeNormals(a, b, c, keepFacing, &n)) return;
-  float8 au = aofAxis8(AOF_U_AXIS, a.x, a.y, a.z), bu = aofAxis8(AOF_U_AXIS, b.x, b.y, b.z),
-         cu = aofAxis8(AOF_U_AXIS, c.x, c.y, c.z);
-  float8 av = aofAxis8(AOF_V_AXIS, a.x, a.y, a.z), bv = aofAxis8(AOF_V_AXIS, b.x, b.y, b.z),
-         cv = aofAxis8(AOF_V_AXIS, c.x, c.y, c.z);
-  float8 am = aofAxis8(AOF_M_AXIS, a.x, a.y, a.z), bm = aofAxis8(AOF_M_AXIS, b.x, b.y, b.z),
-         cm = aofAxis8(AOF_M_AXIS, c.x, c.y, c.z);
-  au = select(au, -au, AOF_U_NEGATED);
-  bu = select(bu, -bu, AOF_U_NEGATED);
-  cu = select(cu, -cu, AOF_U_NEGATED);
-  av = select(av, -av, AOF_V_NEGATED);
-  bv = select(bv, -bv, AOF_V_NEGATED);
-  cv = select(cv, -cv, AOF_V_NEGATED);
-  am = select(am, -am, AOF_M_NEGATED);
-  bm = select(bm, -bm, AOF_M_NEGATED);
-  cm = select(cm, -cm, AOF_M_NEGATED);
+  /* each corner's e_u, e_v, e_m components on the six faces: the axis, times its sign
+   * (exact, and the same bits as a negation) */
+  float8 au = aofAxis8(AOF_U_AXIS, a.x, a.y, a.z) * AOF_U_SIGN, bu = aofAxis8(AOF_U_AXIS, b.x, b.y, b.z) * AOF_U_SIGN,
+         cu = aofAxis8(AOF_U_AXIS, c.x, c.y, c.z) * AOF_U_SIGN;
+  float8 av = aofAxis8(AOF_V_AXIS, a.x, a.y, a.z) * AOF_V_SIGN, bv = aofAxis8(AOF_V_AXIS, b.x, b.y, b.z) * AOF_V_SIGN,
+         cv = aofAxis8(AOF_V_AXIS, c.x, c.y, c.z) * AOF_V_SIGN;
+  float8 am = aofAxis8(AOF_M_AXIS, a.x, a.y, a.z) * AOF_M_SIGN, bm = aofAxis8(AOF_M_AXIS, b.x, b.y, b.z) * AOF_M_SIGN,
+         cm = aofAxis8(AOF_M_AXIS, c.x, c.y, c.z) * AOF_M_SIGN;
   int8 frontA = am > 0.0f, frontB = bm > 0.0f, frontC = cm > 0.0f;
-  /* all corners beyond one bounding plane of the face's pyramid, cm = +-cu or cm = +-cv */
-  int8 outside = ((am - au < 0.0f) & (bm - bu < 0.0f) & (cm - cu < 0.0f)) |
-                 ((am + au < 0.0f) & (bm + bu < 0.0f) & (cm + cu < 0.0f)) |
-                 ((am - av < 0.0f) & (bm - bv < 0.0f) & (cm - cv < 0.0f)) |
-                 ((am + av < 0.0f) & (bm + bv < 0.0f) & (cm + cv < 0.0f));
-  int8 reached = (frontA | frontB | frontC) & ~outside & (AOF_FACE_LANES < 6);
+  int8 crossingAB = frontA ^ frontB, crossingBC = frontB ^ frontC, crossingCA = frontC ^ frontA;
+  int8 crossing = crossingAB | crossingBC | crossingCA;
+  int8 reached = (frontA | frontB | frontC) & (AOF_FACE_LANES < 6);
+  /* A face none of whose edges crosses its plane has all corners in front or none: its box
+   * is the corners' projections, and the clamp empties it when they lie off the face. With a
+   * crossing the box opens towards infinity, so a face whose pyramid the corners all lie
+   * beyond one plane of (cm = +-cu or cm = +-cv) is dropped first. */
+  if (aofFaceBits8(reached & crossing) != 0u) {
+    int8 outside = ((am - au < 0.0f) & (bm - bu < 0.0f) & (cm - cu < 0.0f)) |
+                   ((am + au < 0.0f) & (bm + bu < 0.0f) & (cm + cu < 0.0f)) |
+                   ((am - av < 0.0f) & (bm - bv < 0.0f) & (cm - cv < 0.0f)) |
+                   ((am + av < 0.0f) & (bm + bv < 0.0f) & (cm + cv < 0.0f));
+    reached &= ~(outside & crossing);
+  }
   if (aofFaceBits8(reached) == 0u) return;
   float halfSize = 0.5f * (float)size;
   /* the corners in front of the face's plane bound the box */
@@ -571,8 +575,7 @@ static void aofRasteriseSpanning8(ulong* mask, float3 a, float3 b, float3 c, int
 #undef AOF_FRONT_CORNER
   /* an edge from a corner in front to one behind the plane through p: the projection runs
    * off to infinity in the direction of the edge's point on that plane */
-  int8 crossingAB = frontA ^ frontB, crossingBC = frontB ^ frontC, crossingCA = frontC ^ frontA;
-  if (aofFaceBits8(reached & (crossingAB | crossingBC | crossingCA)) != 0u) {
+  if (aofFaceBits8(reached & crossing) != 0u) {
     int8 uUpper = 0, uLower = 0, vUpper = 0, vLower = 0;
 #define AOF_CROSSING_EDGE(p, q, crossing)                       \
     {                                                           \
