@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "test_support.h"
 
@@ -143,6 +144,28 @@ INSTANTIATE_TEST_SUITE_P(Decimaters, Simplify, ::testing::Values(Simplifier::Mes
 // What simplification does to A, by ray tracing both meshes with the same rays: exactly 0
 // for the mesh itself (the rays cancel, no Monte Carlo noise), small at the resolvable
 // deviation, larger for a mesh cut to 40 triangles.
+// A mesh edge collapses cannot thin (one 30000-corner polygon, read as a fan of slivers:
+// meshoptimizer stopped at 2919 triangles against 500, issue 15) still reaches the target,
+// through meshoptimizer's topology-free simplifier.
+TEST(Simplify, FanOfAHugePolygonReachesTheTarget) {
+  test::TempDir dir;
+  std::string obj, face = "f";
+  char line[96];
+  for (int i = 0; i < 30000; ++i) {
+    std::snprintf(line, sizeof line, "v %.9f 0 %.9f\n", std::cos(6.283185307179586 * i / 30000),
+                  std::sin(6.283185307179586 * i / 30000));
+    obj += line;
+    face += " " + std::to_string(i + 1);
+  }
+  test::writeText(dir.path("fan.obj"), obj + face + "\n");
+  const Mesh mesh = loadMesh(dir.path("fan.obj"));
+  ASSERT_EQ(mesh.triangles.size(), 29998u);
+  const Simplification simplified = simplifyMesh(mesh, 500, 0.0, Simplifier::MeshOptimizer);
+  EXPECT_LE(simplified.mesh.triangles.size(), 1000u);
+  EXPECT_GT(simplified.mesh.triangles.size(), 100u);
+  EXPECT_LT(simplified.deviation, 0.01 * computeFieldFrame(mesh).boundingRadius);
+}
+
 TEST(SimplificationEffect, CommonRaysCancelAndTheEffectGrowsWithTheDeviation) {
   const Mesh spot = loadMesh(test::sharedMesh("spot.obj"));
   EXPECT_EQ(estimateSimplificationError(spot, spot).mae, 0.0);

@@ -119,6 +119,16 @@ class MeshOptimizerInput {
     return compactMesh(mesh_, simplified);
   }
 
+  // meshoptimizer's topology-free simplifier (vertices merged on a grid) to the target.
+  Mesh sloppy(std::size_t targetTriangles) const {
+    std::vector<unsigned> simplified(indices_.size());
+    const std::size_t count =
+        meshopt_simplifySloppy(simplified.data(), indices_.data(), indices_.size(), positions_.data(),
+                               mesh_.positions.size(), 3 * sizeof(float), 3 * targetTriangles, FLT_MAX, nullptr);
+    simplified.resize(count);
+    return compactMesh(mesh_, simplified);
+  }
+
  private:
   const Mesh& mesh_;
   const UnitFrame frame_;
@@ -136,6 +146,17 @@ Simplification simplifyWithMeshOptimizer(const Mesh& mesh, std::size_t targetTri
     result.mesh = input.pass(targetTriangles, targetError);
     result.deviation = vertexDeviation(mesh, result.mesh);
     if (++result.passes == 1) result.firstPassDeviation = result.deviation;
+    // Without a bound the target is what was asked for. Edge collapses cannot thin some
+    // meshes (a 30000-corner polygon's fan stopped at 2919 triangles against 500, issue 15):
+    // then the topology-free simplifier, when it gets closer.
+    if (!(maxDeviation > 0) && result.mesh.triangles.size() > 2 * targetTriangles) {
+      Mesh coarse = input.sloppy(targetTriangles);
+      if (!coarse.triangles.empty() && coarse.triangles.size() < result.mesh.triangles.size()) {
+        result.mesh = std::move(coarse);
+        result.deviation = vertexDeviation(mesh, result.mesh);
+        ++result.passes;
+      }
+    }
     if (!(maxDeviation > 0) || result.deviation <= maxDeviation) return result;
     targetError *= 0.9 * maxDeviation / result.deviation;
   }
