@@ -369,6 +369,14 @@ TEST(PointsCsv, ControlBytesEscapedAndHugeNormalsRead) {
   }
   test::writeText(dir.path("huge.csv"), "x,y,z,nx,ny,nz\n0,0,0,1e300,0,0\n");
   EXPECT_EQ(readPointsCsv(dir.path("huge.csv")).at(0).normal, glm::dvec3(1, 0, 0));
+  // an endless line is refused as it is read, not after (/dev/zero grew to 2 GB first)
+  try {
+    readPointsCsv("/dev/zero");
+    ADD_FAILURE() << "/dev/zero accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("/dev/zero:1: line longer than 4096 bytes"), std::string::npos)
+        << error.what();
+  }
 }
 
 // An output never destroys anything (issue 15): naming an input or another output is a usage

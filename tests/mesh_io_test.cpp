@@ -404,6 +404,17 @@ TEST(MeshIo, ByteOrderMarkAndLongHeadersAreRead) {
   EXPECT_EQ(loadMesh(dir.path("comments.ply")).triangles.size(), 1u);
 }
 
+// NUL bytes in a text mesh are refused from the file's start, before the whole file is
+// allocated (gigabytes of them reached 2 GB of memory, issue 15).
+TEST(MeshIo, NulBytesInTextMeshesAreRefusedEarly) {
+  test::TempDir dir;
+  const HostileCase cases[] = {
+      {"zeros.obj", std::string(200000, '\0'), "binary data in a text mesh file (a NUL byte at offset 0)"},
+      {"late.off", "OFF\n3 1 0\n" + std::string(100, '\0'), "a NUL byte at offset 10"},
+  };
+  for (const auto& c : cases) expectRejected(dir, c);
+}
+
 TEST(MeshTopology, ClosedOrientedSurfaces) {
   EXPECT_TRUE(isClosedOrientedSurface(loadMesh("builtin:sphere")));
   EXPECT_TRUE(isClosedOrientedSurface(loadMesh("builtin:torus")));

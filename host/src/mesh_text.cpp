@@ -8,18 +8,29 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <memory>
 
 namespace aof::mesh_text {
 
-std::string readWholeFile(const std::string& path, std::uint64_t fileSize) {
+std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool text) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) fail(ErrorKind::Input, path, ": cannot open (", std::strerror(errno), ")");
-  std::string text(fileSize, '\0');
-  const std::size_t read = std::fread(text.data(), 1, text.size(), file.get());
-  if (read != text.size()) fail(ErrorKind::Input, path, ": read ", read, " of ", fileSize, " bytes");
-  return text;
+  if (text) {
+    // Gigabytes of NUL bytes named .obj were read whole before anything looked at them
+    // (issue 15): a text format holds none, so the first 64 KiB are looked at first.
+    char head[65536];
+    const std::size_t got = std::fread(head, 1, std::min<std::uint64_t>(sizeof head, fileSize), file.get());
+    if (const void* nul = std::memchr(head, '\0', got))
+      fail(ErrorKind::Input, path, ": binary data in a text mesh file (a NUL byte at offset ",
+           static_cast<const char*>(nul) - head, ")");
+    std::rewind(file.get());
+  }
+  std::string contents(fileSize, '\0');
+  const std::size_t read = std::fread(contents.data(), 1, contents.size(), file.get());
+  if (read != contents.size()) fail(ErrorKind::Input, path, ": read ", read, " of ", fileSize, " bytes");
+  return contents;
 }
 
 bool Lines::next(std::string_view& line) {

@@ -18,8 +18,9 @@ constexpr std::uint64_t kMaxElements = 100'000'000;
 
 inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
-// The whole of a regular file of fileSize bytes; throws aof::Error (Input) naming it.
-std::string readWholeFile(const std::string& path, std::uint64_t fileSize);
+// The whole of a regular file of fileSize bytes; throws aof::Error (Input) naming it. With
+// `text`, a NUL byte in its first 64 KiB is refused before the whole is allocated.
+std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool text = false);
 
 // The text without a leading UTF-8 byte order mark (editors on Windows write one; it made
 // an OBJ's first vertex line unreadable, so that every index was off by one).

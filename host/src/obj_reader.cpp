@@ -18,7 +18,7 @@ namespace aof {
 using mesh_text::kMaxElements;
 
 Mesh readObj(const std::string& path, std::uint64_t fileSize) {
-  const std::string text = mesh_text::readWholeFile(path, fileSize);
+  const std::string text = mesh_text::readWholeFile(path, fileSize, true);
   Mesh mesh;
   mesh.source = path;
   // A vertex line is at least 8 bytes ("v 0 0 0\n"), a face line at least 8 ("f 1 2 3\n").

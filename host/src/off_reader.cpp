@@ -47,7 +47,7 @@ bool isSupportedMagic(std::string_view magic) {
 }  // namespace
 
 Mesh readOff(const std::string& path, std::uint64_t fileSize) {
-  const std::string text = mesh_text::readWholeFile(path, fileSize);
+  const std::string text = mesh_text::readWholeFile(path, fileSize, true);
   mesh_text::Lines lines(mesh_text::withoutByteOrderMark(text));
   std::string_view content;
   if (!nextContent(lines, content)) fail(ErrorKind::Input, path, ": not an OFF file (no content)");

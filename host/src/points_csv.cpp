@@ -33,6 +33,26 @@ const char* const kPointsCsvHeader = "x,y,z,nx,ny,nz";
 namespace {
 constexpr std::size_t kMaxLineBytes = 4096;
 
+// One line, failing as soon as it grows past kMaxLineBytes: std::getline on /dev/zero grew
+// to 2 GB before any check could run (issue 15). False at the end of the input.
+bool readBoundedLine(std::istream& in, std::string& line, const std::string& path, std::size_t lineNumber) {
+  line.clear();
+  std::istream::sentry ready(in, true);
+  if (!ready) return false;
+  std::streambuf* buffer = in.rdbuf();
+  for (;;) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return !line.empty();
+    }
+    if (c == '\n') return true;
+    line.push_back(static_cast<char>(c));
+    if (line.size() > kMaxLineBytes)
+      fail(ErrorKind::Input, path, ":", lineNumber, ": line longer than ", kMaxLineBytes, " bytes");
+  }
+}
+
 std::string trim(const std::string& text) {
   const auto begin = text.find_first_not_of(" \t\r");
   if (begin == std::string::npos) return "";
@@ -43,7 +63,7 @@ std::string trim(const std::string& text) {
 PointsCsvReader::PointsCsvReader(const std::string& path) : path_(path), in_(path) {
   if (!in_) fail(ErrorKind::Input, path, ": cannot open points file");
   std::string header;
-  if (!std::getline(in_, header))
+  if (!readBoundedLine(in_, header, path, 1))
     fail(ErrorKind::Input, path, ": empty points file (expected header ", kPointsCsvHeader, ")");
   ++line_;
   std::string compact;
@@ -56,10 +76,8 @@ PointsCsvReader::PointsCsvReader(const std::string& path) : path_(path), in_(pat
 
 bool PointsCsvReader::next(ReceiverPoint& point) {
   std::string row;
-  while (std::getline(in_, row)) {
+  while (readBoundedLine(in_, row, path_, line_ + 1)) {
     ++line_;
-    if (row.size() > kMaxLineBytes)
-      fail(ErrorKind::Input, path_, ":", line_, ": line longer than ", kMaxLineBytes, " bytes");
     if (trim(row).empty()) continue;
     std::stringstream fields(row);
     std::string field;
