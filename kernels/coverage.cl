@@ -883,6 +883,7 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
           }
         }
       }
+      if (candidates == 0u) continue; /* every box done sixteen at a time */
       AOF_N(vstore)(select((aofIntN)(6), face0, oneFace), 0, boxFace + first);
       AOF_N(vstore)(i0, 0, boxI0 + first);
       AOF_N(vstore)(i1, 0, boxI1 + first);
