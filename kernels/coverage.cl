@@ -381,17 +381,14 @@ static bool aofBoxOnFace(const float* low, const float* high, uint face, uint si
                       i1, j0, j1);
 }
 
-/* True when nothing of cluster `cluster` can change the coverage at p: on every face its
- * bounding box projects onto a texel box that holds no texel centre or only covered ones,
- * or (with keepFacing < 0) its normal cone shows that every triangle faces away from p.
- * Conservative. */
-static bool aofClusterSkipped(AOF_MASK_SPACE const AofMaskWord* mask, __global const AofCluster* cluster,
-                              float px, float py, float pz, int keepFacing, uint size) {
-  float low[3] = {cluster->lowX - px, cluster->lowY - py, cluster->lowZ - pz};
-  float high[3] = {cluster->highX - px, cluster->highY - py, cluster->highZ - pz};
+/* What a cluster's box relative to p and its normal cone decide before any projection:
+ * -1 keep it (p lies in its box), 1 skip it (with keepFacing < 0, every triangle faces away
+ * from p), 0 undecided. */
+static inline int aofClusterVerdict(__global const AofCluster* cluster, const float* low, const float* high, float px,
+                                    float py, float pz, int keepFacing) {
   if (low[0] <= 0.0f && high[0] >= 0.0f && low[1] <= 0.0f && high[1] >= 0.0f && low[2] <= 0.0f &&
       high[2] >= 0.0f)
-    return false; /* p in the box */
+    return -1;
   if (keepFacing < 0 && cluster->sinSpread < 1.0f) {
     float qx = cluster->centreX - px, qy = cluster->centreY - py, qz = cluster->centreZ - pz;
     float rho = cluster->radius;
@@ -401,8 +398,21 @@ static bool aofClusterSkipped(AOF_MASK_SPACE const AofMaskWord* mask, __global c
      * the margin holds: every triangle faces away. */
     float along = qx * cluster->axisX + qy * cluster->axisY + qz * cluster->axisZ;
     float sinSpread = cluster->sinSpread;
-    if (along > sinSpread * distance + rho * (1.0f + sinSpread) + 1.0e-5f * (distance + rho)) return true;
+    if (along > sinSpread * distance + rho * (1.0f + sinSpread) + 1.0e-5f * (distance + rho)) return 1;
   }
+  return 0;
+}
+
+/* True when nothing of cluster `cluster` can change the coverage at p: on every face its
+ * bounding box projects onto a texel box that holds no texel centre or only covered ones,
+ * or (with keepFacing < 0) its normal cone shows that every triangle faces away from p.
+ * Conservative. */
+static bool aofClusterSkipped(AOF_MASK_SPACE const AofMaskWord* mask, __global const AofCluster* cluster,
+                              float px, float py, float pz, int keepFacing, uint size) {
+  float low[3] = {cluster->lowX - px, cluster->lowY - py, cluster->lowZ - pz};
+  float high[3] = {cluster->highX - px, cluster->highY - py, cluster->highZ - pz};
+  int verdict = aofClusterVerdict(cluster, low, high, px, py, pz, keepFacing);
+  if (verdict != 0) return verdict > 0;
   for (uint face = 0u; face < 6u; ++face) {
     int i0, i1, j0, j1;
     if (aofBoxOnFace(low, high, face, size, &i0, &i1, &j0, &j1) && !aofBoxCovered(mask, face, i0, i1, j0, j1, size))
@@ -477,18 +487,11 @@ static inline uint aofFaceBits8(int8 m) {
  * same arithmetic lane by lane, without the per-face branches. */
 static bool aofClusterSkipped8(const ulong* mask, __global const AofCluster* cluster, float px, float py, float pz,
                                int keepFacing, uint size) {
-  float lowX = cluster->lowX - px, lowY = cluster->lowY - py, lowZ = cluster->lowZ - pz;
-  float highX = cluster->highX - px, highY = cluster->highY - py, highZ = cluster->highZ - pz;
-  if (lowX <= 0.0f && highX >= 0.0f && lowY <= 0.0f && highY >= 0.0f && lowZ <= 0.0f && highZ >= 0.0f)
-    return false; /* p in the box */
-  if (keepFacing < 0 && cluster->sinSpread < 1.0f) {
-    float qx = cluster->centreX - px, qy = cluster->centreY - py, qz = cluster->centreZ - pz;
-    float rho = cluster->radius;
-    float distance = sqrt(qx * qx + qy * qy + qz * qz);
-    float along = qx * cluster->axisX + qy * cluster->axisY + qz * cluster->axisZ;
-    float sinSpread = cluster->sinSpread;
-    if (along > sinSpread * distance + rho * (1.0f + sinSpread) + 1.0e-5f * (distance + rho)) return true;
-  }
+  float low[3] = {cluster->lowX - px, cluster->lowY - py, cluster->lowZ - pz};
+  float high[3] = {cluster->highX - px, cluster->highY - py, cluster->highZ - pz};
+  int verdict = aofClusterVerdict(cluster, low, high, px, py, pz, keepFacing);
+  if (verdict != 0) return verdict > 0;
+  float lowX = low[0], lowY = low[1], lowZ = low[2], highX = high[0], highY = high[1], highZ = high[2];
   /* a negated component swaps the bounds */
   float8 uLow = aofAxis8(AOF_U_AXIS, lowX, lowY, lowZ), uHigh = aofAxis8(AOF_U_AXIS, highX, highY, highZ);
   float8 vLow = aofAxis8(AOF_V_AXIS, lowX, lowY, lowZ), vHigh = aofAxis8(AOF_V_AXIS, highX, highY, highZ);
