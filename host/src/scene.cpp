@@ -466,6 +466,10 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
   fitFieldRanges(prepared.scene, prepared.meshes, reach, maxError);
   std::unique_ptr<BakeBackend> backend;
   std::string deviceClassName;
+  // With an accuracy target, the field settled on per distinct mesh and settings: instances
+  // share it, and its estimate (a ray trace of the scene's receivers near all of them) is
+  // made once, as the bake made it.
+  std::map<std::string, std::optional<Field>> settledByContent;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     SceneObject& object = prepared.scene.objects[i];
     std::optional<FieldEvaluator> field;
@@ -483,14 +487,19 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
           if (deviceClassName.empty()) deviceClassName = openClDeviceClass(device);
           key = bakeKey(prepared.meshes[i], object.bake, "opencl", deviceClassName);
           if (maxError > 0) {
-            SceneBakeOptions options;
-            options.maxError = maxError;
-            const std::vector<ReceiverPoint> receivers =
-                sceneReceiversNear(prepared.scene, prepared.meshes, reach,
-                                   fieldInstances(prepared.scene, prepared.meshes, reach, i), kEstimateReceivers, 7);
-            if (auto settled =
-                    findSettledField(prepared.meshes[i], object.bake, options, *cache, deviceClassName, receivers))
-              field.emplace(std::move(*settled));
+            const std::string content = bakeKey(prepared.meshes[i], object.bake, "", "");
+            auto [settled, fresh] = settledByContent.try_emplace(content);
+            if (fresh) {
+              SceneBakeOptions options;
+              options.maxError = maxError;
+              const std::vector<ReceiverPoint> receivers =
+                  sceneReceiversNear(prepared.scene, prepared.meshes, reach,
+                                     fieldInstances(prepared.scene, prepared.meshes, reach, i), kEstimateReceivers, 7);
+              settled->second =
+                  findSettledField(prepared.meshes[i], object.bake, options, *cache, deviceClassName, receivers);
+            }
+            if (settled->second)
+              field.emplace(*settled->second);
             else
               logWarning(object.name + ": no field for --max-error in the cache (aof bake --max-error fills it); "
                                        "baking its own settings");
