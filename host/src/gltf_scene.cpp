@@ -411,34 +411,24 @@ bool isGltfScene(const std::string& path) {
   return ext == ".gltf" || ext == ".glb";
 }
 
-// tinygltf converts JSON values (extras, extensions) recursively: 20000 nested arrays in a
-// 40 KB file overflowed the stack (issue 15). JSON nested deeper than any glTF needs is
-// refused before it sees it; brackets inside strings do not count.
+// The JSON read once before tinygltf sees it, for what tinygltf cannot be trusted with:
+// - nesting deeper than any glTF needs: tinygltf converts JSON values (extras, extensions)
+//   recursively, and 20000 nested arrays in a 40 KB file overflowed the stack (issue 15);
+//   nlohmann's parser is iterative, and stops at the first container too deep;
+// - what glTF forbids and tinygltf reads without a word: a node with a matrix and
+//   translation, rotation or scale (it keeps the matrix), a negative mesh index (read as "no
+//   mesh").
+// A JSON nlohmann cannot parse is left to tinygltf's message.
 constexpr int kMaxJsonDepth = 256;
-void checkJsonDepth(std::string_view json, const std::string& path) {
-  int depth = 0;
-  bool inString = false, escaped = false;
-  for (const char c : json) {
-    if (inString) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') inString = false;
-      continue;
-    }
-    if (c == '"') inString = true;
-    else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth) fail(ErrorKind::Input, path, ": JSON nested deeper than ", kMaxJsonDepth, " levels");
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-}
-
-// What tinygltf reads without a word although glTF forbids it: a node with a matrix and
-// translation, rotation or scale (it keeps the matrix), a negative mesh index (read as "no
-// mesh"). Checked on the JSON itself; a JSON tinygltf cannot parse is left to its message.
-void checkNodes(std::string_view json, const std::string& path) {
-  const nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+void checkJson(std::string_view json, const std::string& path) {
+  const nlohmann::json::parser_callback_t limitDepth = [&](int depth, nlohmann::json::parse_event_t event,
+                                                           nlohmann::json&) {
+    if ((event == nlohmann::json::parse_event_t::object_start || event == nlohmann::json::parse_event_t::array_start) &&
+        depth >= kMaxJsonDepth)
+      fail(ErrorKind::Input, path, ": JSON nested deeper than ", kMaxJsonDepth, " levels");
+    return true;
+  };
+  const nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), limitDepth, false);
   if (!document.is_object() || !document.contains("nodes") || !document["nodes"].is_array()) return;
   const nlohmann::json& nodes = document["nodes"];
   for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -464,11 +454,9 @@ Scene parseGltfScene(const std::string& bytes, const std::string& path) {
       fail(ErrorKind::Input, path, ": GLB length ", header[2], " but the file has ", bytes.size(), " bytes");
     if (header[3] > bytes.size() - sizeof header || header[4] != 0x4E4F534A)
       fail(ErrorKind::Input, path, ": GLB JSON chunk malformed");
-    checkJsonDepth(std::string_view(bytes).substr(sizeof header, header[3]), path);
-    checkNodes(std::string_view(bytes).substr(sizeof header, header[3]), path);
+    checkJson(std::string_view(bytes).substr(sizeof header, header[3]), path);
   } else {
-    checkJsonDepth(bytes, path);
-    checkNodes(bytes, path);
+    checkJson(bytes, path);
   }
   tinygltf::TinyGLTF loader;
   loader.SetStoreOriginalJSONForExtrasAndExtensions(true);
