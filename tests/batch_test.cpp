@@ -99,9 +99,8 @@ TEST(Batch, CorruptCacheEntryIsRebaked) {
 }
 
 // A valid field copied under another occluder's key (a merge of shards gone wrong) is not
-// used for it: its stored mesh hash differs, so the entry is removed and rebaked, and the
-// render that follows shades each occluder with its own field (issue 15: the teapot had
-// been shaded with spot's field).
+// used for it: its stored mesh hash differs, so the entry is removed and rebaked to the
+// bytes it had (issue 15: a render had shaded the teapot with spot's field).
 TEST(Batch, FieldUnderAnotherMeshsKeyIsRebaked) {
   test::TempDir dir;
   const Scene scene = parseScene(kBatchScene, dir.path("scene.json"));

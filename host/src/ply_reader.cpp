@@ -23,6 +23,13 @@ namespace {
 
 using mesh_text::kMaxElements;
 
+const bool kHostLittleEndian = [] {
+  const std::uint16_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}();
+
 std::uint64_t typeSize(std::string_view type) {
   static const std::pair<const char*, std::uint64_t> sizes[] = {
       {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
@@ -192,13 +199,7 @@ class BodyReader {
     unsigned char bytes[8] = {};
     std::memcpy(bytes, body_.data() + at_, size);
     at_ += size;
-    const bool hostLittle = [] {
-      const std::uint16_t one = 1;
-      unsigned char first;
-      std::memcpy(&first, &one, 1);
-      return first == 1;
-    }();
-    if (header_.bigEndian == hostLittle) std::reverse(bytes, bytes + size);
+    if (header_.bigEndian == kHostLittleEndian) std::reverse(bytes, bytes + size);
     auto as = [&](auto typed) {
       std::memcpy(&typed, bytes, sizeof typed);
       return static_cast<double>(typed);
