@@ -211,12 +211,23 @@ AOF_FN int aofQuadraticValid(const aof_real* theta, aof_real tMin) {
          aofQuadraticMin(theta, tMin) >= AOF_Q_FLOOR;
 }
 
-/* sum_i w_i (Omega_i - 1/q(t_i))^2 */
+/* The most a receiver's A can move per steradian of Omega, over all receiver normals
+ * (squared, without the common factor 1/pi^2): (1 - Omega / 2 pi) for a receiver facing the
+ * cap (A = 1 - (1 - Omega / 2 pi)^2), never below 1/pi (a cap near a hemisphere, half below a
+ * tilted receiver's horizon). The Omega fit weighs each sample by it, so that the samples
+ * near the surface, whose Omega is close to 2 pi but moves A little, do not bend the far
+ * field (on a disc's axis the plain Omega fit gave A 0.257 for 0.200 two radii out). */
+AOF_FN aof_real aofOmegaSensitivity(aof_real Omega) {
+  aof_real slope = fmax(AOF_R(1.0) - Omega / AOF_TWO_PI, AOF_R(1.0) / AOF_PI);
+  return slope * slope;
+}
+
+/* sum_i w_i s(Omega_i) (Omega_i - 1/q(t_i))^2 */
 AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, AOF_SAMPLE_ARGS) {
   aof_real sum = AOF_R(0.0), inverseScale = AOF_R(1.0) / rScale;
   AOF_FOR_EACH_SAMPLE(s, w) {
     aof_real residual = coverage[s] - AOF_R(1.0) / aofQuadratic(theta, points[s + 3u] * inverseScale);
-    sum += w * residual * residual;
+    sum += w * aofOmegaSensitivity(coverage[s]) * residual * residual;
   }
   return sum;
 }
@@ -238,7 +249,7 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
       aof_real t = points[s + 3u] * inverseScale;
       aof_real phi[3] = {t * t, t, AOF_R(1.0)};
       aof_real o2 = Omega * Omega;
-      aof_real wl = w * o2 * o2;
+      aof_real wl = w * aofOmegaSensitivity(Omega) * o2 * o2;
       for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) m[3 * i + j] += wl * phi[i] * phi[j];
         rhs[i] += wl * phi[i] / Omega;
@@ -287,7 +298,7 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
       aof_real residual = coverage[s] - inverse;
       aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
       aof_real jac[3] = {-t * t * inv2, -t * inv2, -inv2};
-      aofAccumulateNormal(jtj, jtr, jac, w, residual);
+      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual);
     }
     aof_real step[3];
     int accepted = 0;

@@ -69,10 +69,12 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
       fp32.points, fp32.meanAo, fp32.maxError, fp32.meanError, fp16.maxError, fp16.meanError);
   // Bounds: the quadratic 1/Omega model cannot follow the sphere's 1/Omega exactly close to
   // the surface (Omega -> 2 pi with infinite slope), which sets the maximum; depth-cube
-  // texel quantisation and the low-pass filter add the rest.
-  // Measured on PoCL: max 0.011, mean 0.0029 (mean AO 0.139).
-  EXPECT_LT(fp32.maxError, 0.02);
-  EXPECT_LT(fp32.meanError, 0.005);
+  // texel quantisation and the low-pass filter add the rest. The Omega fit weighs samples by
+  // how much they move A (aofOmegaSensitivity), so the nearest samples, Omega close to 2 pi,
+  // count less: that lowered the mean and raised the maximum (at 1.02 radii, tilted).
+  // Measured on PoCL: max 0.0219, mean 0.00324 (mean AO 0.139; unweighted fit: 0.0187, 0.00345).
+  EXPECT_LT(fp32.maxError, 0.025);
+  EXPECT_LT(fp32.meanError, 0.004);
   EXPECT_LT(std::fabs(fp16.meanError - fp32.meanError), 0.002);
   EXPECT_LT(fp16.maxError, fp32.maxError + 0.01);
 }

@@ -310,9 +310,9 @@ TEST(Extremes, VeryLongRadialRange) {
 
 // The fit on its own: all-parallel directions (every sample's Upsilon the same, as along a
 // ray towards a distant occluder) and 10% noise on Omega give finite models that fit the data
-// as well as the noise-free truth does (least squares: the residual against the samples is no
-// larger than the truth's, up to the model's own 0.008 sr error on a sphere), and C0 on the
-// samples' common line.
+// as well as the noise-free truth does (least squares: the residual against the samples, in
+// the fit's own weighting by aofOmegaSensitivity, is no larger than the truth's, up to the
+// model's own 0.008 sr error on a sphere), and C0 on the samples' common line.
 TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
   for (const double sigma : {0.0, 0.1}) {
   std::mt19937 random(3);
@@ -344,13 +344,14 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
     for (int k = 0; k < radial; ++k) {
       const double r = points[4 * k + 3], q = (m.a * r + m.b) * r + m.c;
       fitError += std::fabs(1.0 / q - truth[k]) / radial;
-      fitResidual += std::pow(1.0 / q - coverage[4 * k], 2) / radial;
-      truthResidual += std::pow(truth[k] - coverage[4 * k], 2) / radial;
+      const double weight = mathd::aofOmegaSensitivity(coverage[4 * k]);
+      fitResidual += weight * std::pow(1.0 / q - coverage[4 * k], 2) / radial;
+      truthResidual += weight * std::pow(truth[k] - coverage[4 * k], 2) / radial;
       const glm::dvec3 x(points[4 * k], points[4 * k + 1], points[4 * k + 2]);
       const glm::dvec3 towardsC0 = glm::normalize(glm::dvec3(m.C0[0], m.C0[1], m.C0[2]) - x);
       EXPECT_GT(glm::dot(towardsC0, -w), 0.999) << k;
     }
-    std::printf("noise %.2f: mean |Omega fit - truth| %.4f sr; RMS residual fit %.4f, truth %.4f sr\n", sigma,
+    std::printf("noise %.2f: mean |Omega fit - truth| %.4f sr; weighted RMS residual fit %.4f, truth %.4f sr\n", sigma,
                 fitError, std::sqrt(fitResidual), std::sqrt(truthResidual));
     EXPECT_LT(std::sqrt(fitResidual), std::sqrt(truthResidual) + 0.01);
     EXPECT_LT(fitError, sigma == 0.0 ? 0.02 : 0.1);
