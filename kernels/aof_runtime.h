@@ -47,6 +47,30 @@ AOF_FN aof_real aofFade(aof_real r, aof_real rNear, aof_real rFar) {
   return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);
 }
 
+/* Sheet fields (a flat or nearly flat occluder with unit plane normal N, docs/BAKE.md): the
+ * field of a sheet is not smooth across its plane (outside its outline Omega grows like
+ * |height| from 0 in the plane), so a cube map blurs it there by a texel. Its cube map is
+ * stored in remapped directions instead, which spread the directions near the plane: a
+ * direction whose elevation sine is s = w.N is looked up at elevation sine
+ * sign(s) |s|^(1 / AOF_SHEET_EXPONENT), its azimuth kept. The first texel row beside the
+ * plane then holds directions within (1 / faceSize)^AOF_SHEET_EXPONENT of it. */
+#define AOF_SHEET_EXPONENT AOF_R(3.0)
+
+/* The looked-up elevation sine of a direction with elevation sine s above the sheet. */
+AOF_FN aof_real aofSheetLookupSine(aof_real s) {
+  aof_real magnitude = pow(fabs(s) < AOF_R(1.0) ? fabs(s) : AOF_R(1.0), AOF_R(1.0) / AOF_SHEET_EXPONENT);
+  return s < AOF_R(0.0) ? -magnitude : magnitude;
+}
+
+/* The factor on a direction's in-plane part that keeps the looked-up direction unit:
+ * sqrt(1 - s'^2) / sqrt(1 - s^2) with s' = aofSheetLookupSine(s) (1 at the poles, where the
+ * in-plane part is 0 anyway). */
+AOF_FN aof_real aofSheetLookupScale(aof_real s) {
+  aof_real lookup = aofSheetLookupSine(s);
+  aof_real below = AOF_R(1.0) - s * s;
+  return below > AOF_R(1.0e-12) ? sqrt(fmax(AOF_R(1.0) - lookup * lookup, AOF_R(0.0)) / below) : AOF_R(1.0);
+}
+
 /* Omega of the radial model at rc, clamped to the valid range (0, 2 pi]. */
 AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real rc) {
   aof_real q = (a * rc + b) * rc + c;
@@ -54,12 +78,14 @@ AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real rc) {
 }
 
 /* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0) are the filtered
- * cube-map values at x's direction; x in the field frame (bounding radii, relative to o);
- * n a unit normal. Returns A in [0, 1]; 0 beyond rFar. */
+ * cube-map values at x's direction (a sheet's: at its looked-up direction); x in the field
+ * frame (bounding radii, relative to o); n a unit normal; N the sheet's unit plane normal,
+ * or 0 for a field that is not a sheet's. Returns A in [0, 1]; 0 beyond rFar. */
 AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r0, aof_real C0x,
                                   aof_real C0y, aof_real C0z, aof_real A0, aof_real p,
                                   aof_real rNear, aof_real rFar, aof_real x, aof_real y,
-                                  aof_real z, aof_real nx, aof_real ny, aof_real nz) {
+                                  aof_real z, aof_real nx, aof_real ny, aof_real nz,
+                                  aof_real Nx, aof_real Ny, aof_real Nz) {
   aof_real r = sqrt(x * x + y * y + z * z);
   if (!(r < rFar)) {
     return AOF_R(0.0);
@@ -82,8 +108,20 @@ AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r
   }
   aof_real A = AOF_ACAP(Omega, cb);
   if (r < r0) {
-    aof_real t = pow(r / r0, p);
-    A = t * A + (AOF_R(1.0) - t) * A0;
+    if (Nx * Nx + Ny * Ny + Nz * Nz > AOF_R(0.5)) {
+      /* Inside a sheet's lens (docs/BAKE.md) a receiver is just off the sheet, within its
+       * outline: the sheet seen from there is a half-plane, its edge (r0 - r) cos(elevation)
+       * away along x's direction and |height| below; the cap is centred across the plane. */
+      aof_real height = Nx * x + Ny * y + Nz * z;
+      aof_real s = height / r;
+      aof_real edge = (r0 - r) * sqrt(fmax(AOF_R(1.0) - s * s, AOF_R(0.0)));
+      aof_real OmegaIn = AOF_TWO_PI - AOF_R(2.0) * atan2(fabs(height), edge);
+      aof_real facing = nx * Nx + ny * Ny + nz * Nz;
+      A = AOF_ACAP(OmegaIn, height > AOF_R(0.0) ? -facing : (height < AOF_R(0.0) ? facing : AOF_R(0.0)));
+    } else {
+      aof_real t = pow(r / r0, p);
+      A = t * A + (AOF_R(1.0) - t) * A0;
+    }
   }
   return A * aofFade(r, rNear, rFar);
 }

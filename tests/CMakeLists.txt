@@ -20,6 +20,7 @@ add_executable(aof_tests
   scene_test.cpp
   simplify_test.cpp
   extremes_test.cpp
+  sheet_test.cpp
   batch_test.cpp
   gltf_scene_test.cpp
   test_support.cpp)

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 #include "test_support.h"
 
@@ -50,16 +51,50 @@ TEST(FieldFrame, InvariantToScaleAndOffset) {
   }
 }
 
-TEST(FieldFrame, FlatOccluderIsDegenerateWithZeroR0) {
+// woody.obj lies in z = 0: no hull volume, a sheet with normal +-z. r0 is 0 off its lens
+// and the outline's distance in its plane (kSheetLensHeight).
+TEST(FieldFrame, FlatOccluderIsASheet) {
   const Mesh woody = loadMesh(test::sharedMesh("woody.obj"));
   const FieldFrame frame = computeFieldFrame(woody);
   EXPECT_TRUE(frame.hull.degenerate);
+  ASSERT_TRUE(frame.isSheet());
+  EXPECT_NEAR(std::fabs(frame.sheetNormal.z), 1.0, 1e-12);
   EXPECT_EQ(frame.r0({0, 0, 1}), 0.0);
-  EXPECT_EQ(frame.r0(glm::normalize(glm::dvec3(1, 1, 0))), 0.0);
+  EXPECT_EQ(frame.r0(glm::normalize(glm::dvec3(1, 1, 3))), 0.0);  // steep: crosses the outline high
+  // In the plane: the distance to the outline, inside the bounding sphere.
+  double farthestPlanar = 0.0;
+  for (const auto& p : woody.positions) {
+    const glm::dvec3 x = frame.toField(p);
+    farthestPlanar = std::max(farthestPlanar, glm::length(glm::dvec2(x)));
+  }
+  for (double angle = 0.0; angle < 6.28; angle += 0.5) {
+    const glm::dvec3 w(std::cos(angle), std::sin(angle), 0.0);
+    EXPECT_GT(frame.r0(w), 0.01) << angle;
+    EXPECT_LE(frame.r0(w), farthestPlanar * (1.0 + 1e-3) + 1e-9) << angle;
+  }
+  // Stored and sampled directions invert each other, and the plane stays the plane.
+  for (const glm::dvec3 w : {glm::dvec3(0, 0, 1), glm::normalize(glm::dvec3(1, 2, 0.01)), glm::normalize(glm::dvec3(-1, 0.5, -0.4)),
+                             glm::dvec3(1, 0, 0)}) {
+    const glm::dvec3 lookup = frame.lookupDirection(w);
+    EXPECT_NEAR(glm::length(lookup), 1.0, 1e-12);
+    const glm::dvec3 back = frame.sampleDirection(lookup);
+    EXPECT_NEAR(glm::length(back - w), 0.0, 1e-9);
+  }
+  EXPECT_GT(std::fabs(frame.lookupDirection(glm::normalize(glm::dvec3(1, 0, 0.001))).z), 0.09);  // spread: 0.001^(1/3)
   EXPECT_NEAR(frame.centre.z, 0.0, 1e-9);  // in the occluder's plane
   double farthest = 0.0;
   for (const auto& p : woody.positions) farthest = std::max(farthest, glm::length(p - frame.centre));
   EXPECT_NEAR(frame.boundingRadius, farthest, 1e-9 * farthest);
+}
+
+// Neither a sphere nor a needle is a sheet; a thin box (1e-3 of its width) is one.
+TEST(FieldFrame, SheetsAreThinInOneDirectionOnly) {
+  EXPECT_FALSE(computeFieldFrame(loadMesh("builtin:sphere")).isSheet());
+  EXPECT_FALSE(computeFieldFrame(loadMesh("builtin:box:x=1,y=0.001,z=0.001")).isSheet());
+  const FieldFrame thin = computeFieldFrame(loadMesh("builtin:box:x=1,y=1,z=0.001"));
+  ASSERT_TRUE(thin.isSheet());
+  EXPECT_FALSE(thin.hull.degenerate);
+  EXPECT_NEAR(std::fabs(thin.sheetNormal.z), 1.0, 1e-9);
 }
 
 TEST(FieldFrame, ZeroExtentMeshIsAnInputError) {

@@ -87,8 +87,39 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
     EXPECT_FALSE(decoded.bake.distanceLevels);
   }
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 128u + 42u * 4u + 8u);
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 128u + 42u * 2u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 42u * 4u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 42u * 2u + 8u);
+}
+
+// Files of version 1 (before sheets, 128-byte header) still read, as fields that are not sheets.
+TEST(FieldFormat, Version1FilesStillRead) {
+  for (const char* name : {"golden_face1_fp32_v1.aof", "golden_face1_fp16_v1.aof"}) {
+    const auto bytes = readBytes(test::testData(name));
+    ASSERT_EQ(bytes[8], 1) << name;
+    const Field decoded = decodeField(bytes, name);
+    EXPECT_EQ(decoded.fileVersion, 1u);
+    EXPECT_EQ(decoded.sheetNormal, glm::vec3(0.0f));
+    EXPECT_EQ(decoded.centre, goldenField().centre);
+    EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
+    EXPECT_EQ(decoded.faceSize, 1u);
+    if (std::string(name).find("fp32") != std::string::npos) {
+      EXPECT_EQ(decoded.abcr0, goldenField().abcr0);
+      EXPECT_EQ(decoded.C0, goldenField().C0);
+    }
+  }
+}
+
+// A sheet's normal is the three f32 at offset 124 and survives the round trip; 0 for others.
+TEST(FieldFormat, SheetNormalAtOffset124) {
+  Field field = goldenField();
+  field.sheetNormal = glm::vec3(0.0f, 0.6f, 0.8f);
+  const auto bytes = encodeField(field, PayloadFormat::Float16);
+  float stored[3];
+  std::memcpy(stored, bytes.data() + 124, sizeof stored);
+  EXPECT_EQ(stored[1], 0.6f);
+  EXPECT_EQ(stored[2], 0.8f);
+  EXPECT_EQ(decodeField(bytes, "sheet.aof").sheetNormal, field.sheetNormal);
+  EXPECT_EQ(decodeField(encodeField(goldenField(), PayloadFormat::Float32), "plain.aof").sheetNormal, glm::vec3(0.0f));
 }
 
 // The level-of-detail setting is the u32 at offset 120: 1 for on, and nothing else moves.
@@ -153,8 +184,10 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   auto bytes = good;
   bytes[0] = 'X';
   expectRejected(bytes, "bad magic");
-  bytes = good, poke<std::uint32_t>(bytes, 8, 2);
-  expectRejected(bytes, "unsupported field format version 2");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 3);
+  expectRejected(bytes, "unsupported field format version 3");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 1);  // a version 1 header is 128 bytes
+  expectRejected(bytes, "header size 144 (expected 128 for version 1)");
   bytes = good, poke<std::uint32_t>(bytes, 12, 64);
   expectRejected(bytes, "header size");
   bytes = good, poke<std::uint32_t>(bytes, 16, 0);
@@ -177,6 +210,10 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   expectRejected(bytes, "payload size");
   bytes = good, poke<std::uint32_t>(bytes, 116, 2);
   expectRejected(bytes, "unknown simplifier 2");
+  bytes = good, poke<float>(bytes, 124, 0.5f);  // a sheet's normal is 0 or unit
+  expectRejected(bytes, "invalid sheet normal (0.5, 0, 0)");
+  bytes = good, poke<float>(bytes, 128, NAN);
+  expectRejected(bytes, "invalid sheet normal");
 }
 
 TEST(FieldFormat, RejectsChecksumMismatchAndNonFinitePayload) {
@@ -184,14 +221,14 @@ TEST(FieldFormat, RejectsChecksumMismatchAndNonFinitePayload) {
   auto bytes = good;
   bytes[140] ^= 0x01;
   expectRejected(bytes, "checksum mismatch");
-  bytes = good, poke<float>(bytes, 128 + 4 * 5, INFINITY);
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 5, INFINITY);
   expectRejected(bytes, "invalid payload value a,b,c,r0[5]");
-  bytes = good, poke<float>(bytes, 128 + 4 * 3, -0.5f);  // negative r0
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 3, -0.5f);  // negative r0
   expectRejected(bytes, "invalid payload value a,b,c,r0[3]");
-  bytes = good, poke<float>(bytes, 128 + 4 * 24, NAN);
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 24, NAN);
   expectRejected(bytes, "invalid payload value C0[0]");
   // finite but past what a fit writes: NaN at run time (found by an outside attack, issue 15)
-  bytes = good, poke<float>(bytes, 128 + 4 * 24, 3e38f);
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 24, 3e38f);
   expectRejected(bytes, "|C0| of texel 0 is");
 }
 

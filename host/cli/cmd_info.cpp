@@ -37,6 +37,9 @@ void runInfo(const std::string& fieldPath, bool json) {
       {"rFar", field.rFar},
       {"A0", field.A0},
       {"p", field.p},
+      {"sheetNormal", field.sheetNormal == glm::vec3(0.0f) ? nlohmann::json(nullptr)
+                                                            : nlohmann::json({field.sheetNormal.x, field.sheetNormal.y,
+                                                                              field.sheetNormal.z})},
       {"r0Range", {r0Min, r0Max}},
       {"emptyTexels", empty},
       {"bake",
@@ -53,8 +56,8 @@ void runInfo(const std::string& fieldPath, bool json) {
     std::printf("%s\n", info.dump(2).c_str());
     return;
   }
-  std::printf("%s: aofield v1, %s payload, %llu bytes\n", fieldPath.c_str(),
-              format == PayloadFormat::Float16 ? "fp16" : "fp32",
+  std::printf("%s: aofield v%u, %s payload, %llu bytes\n", fieldPath.c_str(),
+              field.fileVersion, format == PayloadFormat::Float16 ? "fp16" : "fp32",
               static_cast<unsigned long long>(std::filesystem::file_size(fieldPath)));
   std::printf("  cube map      %u x %u x 6 (%u texels, %u see nothing)\n", field.faceSize, field.faceSize,
               field.texelCount(), empty);
@@ -63,6 +66,9 @@ void runInfo(const std::string& fieldPath, bool json) {
   std::printf("  radii         r0 %.3f..%.3f, fade from r_near %.3g to r_far %.3g (bounding radii)\n", r0Min, r0Max,
               field.rNear, field.rFar);
   std::printf("  inside hull   A0 %.4f, p %.3g\n", field.A0, field.p);
+  if (field.sheetNormal != glm::vec3(0.0f))
+    std::printf("  sheet         plane normal (%.6f, %.6f, %.6f): directions remapped near the plane, lens inside\n",
+                field.sheetNormal.x, field.sheetNormal.y, field.sheetNormal.z);
   std::printf("  bake          supersampling %u, %u radial samples, depth cube %u, nearest %.3g, filter %.3g, "
               "levels of detail by distance %s\n",
               field.bake.supersampling, field.bake.radialSamples, field.bake.coverageFaceSize,

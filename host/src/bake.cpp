@@ -196,7 +196,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   const std::uint32_t storedCount = cubeTexelCount(size);
   std::vector<double> r0(storedCount);
   parallelFor(storedCount,
-              [&](std::size_t t) { r0[t] = frame.r0(texelDirection(static_cast<std::uint32_t>(t), size)); });
+              [&](std::size_t t) { r0[t] = frame.r0(frame.sampleDirection(texelDirection(static_cast<std::uint32_t>(t), size))); });
 
   // 4. Fine texels (the finer angular resolution of step 5) and their radial samples.
   const std::uint32_t fineSize = size * settings.sampling.supersampling;
@@ -205,10 +205,13 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   const std::uint32_t radialCount = settings.sampling.radialSamples;
   std::vector<double> fineRadii(static_cast<std::size_t>(fineCount) * radialCount);
   std::vector<std::uint8_t> fineLevels(fineRadii.size(), 0);  // the level each sample sees
+  // Where the samples go: a sheet's stored directions are remapped (FieldFrame::sampleDirection).
+  std::vector<glm::dvec3> fineDirection(fineCount);
+  parallelFor(fineCount, [&](std::size_t f) { fineDirection[f] = frame.sampleDirection(fine.centreDirection[f]); });
   std::vector<double> fineR0 = r0;                            // the same directions without supersampling
   if (fineSize != size) {
     fineR0.resize(fineCount);
-    parallelFor(fineCount, [&](std::size_t f) { fineR0[f] = frame.r0(fine.centreDirection[f]); });
+    parallelFor(fineCount, [&](std::size_t f) { fineR0[f] = frame.r0(fineDirection[f]); });
   }
   for (std::uint32_t f = 0; f < fineCount; ++f) {
     const double hullDistance = fineR0[f];
@@ -252,7 +255,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
     for (const std::uint32_t f : fineList) {
       for (std::uint32_t k = 0; k < radialCount; ++k) {
         const std::size_t i = static_cast<std::size_t>(f) * radialCount + k;
-        const glm::dvec3 x = fineRadii[i] * fine.centreDirection[f];
+        const glm::dvec3 x = fineRadii[i] * fineDirection[f];
         points.insert(points.end(), {x.x, x.y, x.z, fineRadii[i]});
         pointLevels.push_back(fineLevels[i]);
         ++stats.levels[fineLevels[i]].samplePoints;
@@ -307,6 +310,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   field.rNear = settings.rNear;
   field.rFar = settings.rFar;
   field.A0 = static_cast<float>(A0);
+  field.sheetNormal = glm::vec3(frame.sheetNormal);
   field.p = settings.p;
   field.bake = settings.sampling;
   field.bake.distanceLevels = levelGeometry.size() > 1;  // what the bake did: none made, none used

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 namespace aof {
 
 FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {}
@@ -59,10 +61,15 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointWorld, const glm::dvec3& 
   const float r = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
   if (!(r < field_.rFar)) return 0.0f;
   float values[7];
-  sample(r > 0.0f ? x : glm::vec3(0.0f, 0.0f, 1.0f), values);
+  const glm::vec3 w = r > 0.0f ? x / r : glm::vec3(0.0f, 0.0f, 1.0f);
+  const glm::vec3& N = field_.sheetNormal;
+  const float s = glm::dot(w, N);  // a sheet's lookup is remapped; otherwise N = 0 and s = 0
+  sample(N == glm::vec3(0.0f) ? w : mathf::aofSheetLookupScale(s) * (w - s * N) + mathf::aofSheetLookupSine(s) * N,
+         values);
   const glm::vec3 n(normal);
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
-                                  field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z);
+                                  field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
+                                  N.y, N.z);
 }
 
 }  // namespace aof

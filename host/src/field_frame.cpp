@@ -1,5 +1,6 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
+#include <aof/kernel_math.h>
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -9,7 +10,12 @@ extern "C" {
 #include <cstdio>
 #include <limits>
 
+#include <algorithm>
+#include <array>
+
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 namespace aof {
 namespace {
@@ -100,6 +106,92 @@ double hullExitDistance(const ConvexHull& hull, const glm::dvec3& origin, const 
   return std::isfinite(distance) ? distance : 0.0;
 }
 
+namespace {
+
+// The unit eigenvectors of a symmetric 3x3 matrix, by ascending eigenvalue (cyclic Jacobi).
+std::array<glm::dvec3, 3> eigenvectorsAscending(glm::dmat3 m) {
+  glm::dmat3 vectors(1.0);
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    const double offDiagonal = m[0][1] * m[0][1] + m[0][2] * m[0][2] + m[1][2] * m[1][2];
+    if (offDiagonal < 1e-30 * (m[0][0] * m[0][0] + m[1][1] * m[1][1] + m[2][2] * m[2][2]) || offDiagonal == 0.0) break;
+    for (int p = 0; p < 2; ++p) {
+      for (int q = p + 1; q < 3; ++q) {
+        if (m[p][q] == 0.0) continue;
+        const double theta = (m[q][q] - m[p][p]) / (2.0 * m[p][q]);
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        glm::dmat3 rotation(1.0);
+        rotation[p][p] = c;
+        rotation[q][q] = c;
+        rotation[q][p] = s;   // column q, row p
+        rotation[p][q] = -s;  // column p, row q
+        m = glm::transpose(rotation) * m * rotation;
+        vectors = vectors * rotation;
+      }
+    }
+  }
+  std::array<int, 3> order{0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int i, int j) { return m[i][i] < m[j][j]; });
+  return {glm::normalize(vectors[order[0]]), glm::normalize(vectors[order[1]]), glm::normalize(vectors[order[2]])};
+}
+
+// A sheet: the vertices within kSheetThickness bounding radii of the plane through the
+// centre across their direction of least spread, and spread within it (not a needle: its
+// second direction reaches 10 thicknesses). Returns its unit normal, or 0.
+glm::dvec3 sheetNormalOf(const std::vector<glm::dvec3>& points, const glm::dvec3& centre, double radius) {
+  glm::dmat3 covariance(0.0);
+  for (const auto& p : points) covariance += glm::outerProduct(p - centre, p - centre);
+  const std::array<glm::dvec3, 3> axes = eigenvectorsAscending(covariance);
+  double thickness = 0.0, width = 0.0;
+  for (const auto& p : points) {
+    thickness = std::max(thickness, std::fabs(glm::dot(p - centre, axes[0])));
+    width = std::max(width, std::fabs(glm::dot(p - centre, axes[1])));
+  }
+  return thickness <= kSheetThickness * radius && width >= 10.0 * kSheetThickness * radius ? axes[0] : glm::dvec3(0.0);
+}
+
+// A hull's planes in field units: n . x_n <= d  <=>  n . x_field <= (d - n . o_n) / radius.
+ConvexHull toFieldUnits(const ConvexHull& normalisedHull, const glm::dvec3& centre, double radius) {
+  ConvexHull hull;
+  for (const auto& plane : normalisedHull.planes) {
+    const glm::dvec3 normal(plane);
+    hull.planes.emplace_back(normal, (plane.w - glm::dot(normal, centre)) / radius);
+  }
+  return hull;
+}
+
+}  // namespace
+
+glm::dvec3 FieldFrame::lookupDirection(const glm::dvec3& w) const {
+  if (!isSheet()) return w;
+  const double s = glm::dot(w, sheetNormal);
+  return mathd::aofSheetLookupScale(s) * (w - s * sheetNormal) + mathd::aofSheetLookupSine(s) * sheetNormal;
+}
+
+glm::dvec3 FieldFrame::sampleDirection(const glm::dvec3& lookup) const {
+  if (!isSheet()) return lookup;
+  const double sLookup = std::clamp(glm::dot(lookup, sheetNormal), -1.0, 1.0);
+  const double s = std::copysign(std::pow(std::fabs(sLookup), 3.0), sLookup);  // AOF_SHEET_EXPONENT
+  const glm::dvec3 inPlane = lookup - sLookup * sheetNormal;
+  const double inPlaneLength = glm::length(inPlane);
+  if (!(inPlaneLength > 0.0)) return lookup;
+  return std::sqrt(std::max(0.0, 1.0 - s * s)) / inPlaneLength * inPlane + s * sheetNormal;
+}
+
+double FieldFrame::r0(const glm::dvec3& direction) const {
+  const double hullDistance = hullExitDistance(hull, glm::dvec3(0.0), direction);
+  if (!isSheet()) return hullDistance;
+  const double s = glm::dot(direction, sheetNormal);
+  const glm::dvec3 inPlane = direction - s * sheetNormal;
+  const double inPlaneLength = glm::length(inPlane);
+  if (!(inPlaneLength > 0.0)) return hullDistance;
+  const double outlineDistance = hullExitDistance(outline, glm::dvec3(0.0), inPlane / inPlaneLength);
+  // Along the lens directions the ray passes the outline so close to the sheet that Omega
+  // falls from 2 pi to 0 there faster than radial samples resolve: the samples start beyond it.
+  const bool lens = outlineDistance * std::fabs(s) < kSheetLensHeight * inPlaneLength;
+  return lens ? std::max(hullDistance, outlineDistance / inPlaneLength) : hullDistance;
+}
+
 FieldFrame computeFieldFrame(const Mesh& mesh) {
   AOF_CHECK(!mesh.positions.empty());
   const MeshBounds box = meshBounds(mesh);
@@ -126,14 +218,26 @@ FieldFrame computeFieldFrame(const Mesh& mesh) {
   double radius = 0.0;
   for (const auto& p : normalised) radius = std::max(radius, glm::length(p - centreNormalised));
   frame.boundingRadius = radius * boxScale;
-  if (!hasVolume) {
+  if (hasVolume) {
+    frame.hull = toFieldUnits(result.hull, centreNormalised, radius);
+  } else {
     frame.hull.degenerate = true;
-    return frame;
   }
-  // n . x_n <= d  <=>  n . x_field <= (d - n . o_n) / radius, with x_n = o_n + radius x_field.
-  for (const auto& plane : result.hull.planes) {
-    const glm::dvec3 normal(plane);
-    frame.hull.planes.emplace_back(normal, (plane.w - glm::dot(normal, centreNormalised)) / radius);
+  if (!(radius > 0.0)) return frame;
+  const glm::dvec3 sheetNormal = sheetNormalOf(normalised, centreNormalised, radius);
+  if (sheetNormal == glm::dvec3(0.0)) return frame;
+  std::vector<glm::dvec3> thickened;
+  thickened.reserve(2 * normalised.size());
+  const glm::dvec3 offset = 1e-3 * radius * sheetNormal;
+  for (const auto& p : normalised) {
+    thickened.push_back(p + offset);
+    thickened.push_back(p - offset);
+  }
+  HullWithVolume outline;
+  // A sheet that is a line or a point has no outline: it stays an ordinary degenerate field.
+  if (thickened.size() >= 4 && runQhull(thickened, outline)) {
+    frame.sheetNormal = sheetNormal;
+    frame.outline = toFieldUnits(outline.hull, centreNormalised, radius);
   }
   return frame;
 }

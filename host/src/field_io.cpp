@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include <xxhash.h>
+#include <glm/geometric.hpp>
 #include <glm/gtc/packing.hpp>
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the field format is little-endian");
@@ -80,6 +81,9 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   out.put<std::uint32_t>(field.bake.simplifyTriangles);
   out.put<std::uint32_t>(static_cast<std::uint32_t>(field.bake.simplifier));
   out.put<std::uint32_t>(field.bake.distanceLevels ? 1u : 0u);
+  out.put<float>(field.sheetNormal.x);
+  out.put<float>(field.sheetNormal.y);
+  out.put<float>(field.sheetNormal.z);
   out.data.resize(kFieldHeaderBytes, 0);  // reserved, zero
   auto putValue = [&](float value, const char* what, std::size_t index) {
     if (format == PayloadFormat::Float16) {
@@ -98,7 +102,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
 }
 
 Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& name, PayloadFormat* formatOut) {
-  const std::size_t minimum = kFieldHeaderBytes + kChecksumBytes;
+  const std::size_t minimum = 128 + kChecksumBytes;  // the smallest header (version 1)
   if (bytes.size() < minimum)
     fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; header and checksum need ", minimum,
          ")");
@@ -106,13 +110,19 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
     fail(ErrorKind::Input, name, ": not an aofield file (bad magic)");
   ByteReader in(bytes, sizeof kMagic);
   const auto version = in.get<std::uint32_t>();
-  if (version != kFieldFormatVersion)
-    fail(ErrorKind::Input, name, ": unsupported field format version ", version, " (this build reads ",
+  if (version != kFieldFormatVersion && version != 1)
+    fail(ErrorKind::Input, name, ": unsupported field format version ", version, " (this build reads 1 and ",
          kFieldFormatVersion, ")");
+  const std::uint32_t expectedHeader = version == 1 ? 128u : kFieldHeaderBytes;
   const auto headerBytes = in.get<std::uint32_t>();
-  if (headerBytes != kFieldHeaderBytes)
-    fail(ErrorKind::Input, name, ": header size ", headerBytes, " (expected ", kFieldHeaderBytes, ")");
+  if (headerBytes != expectedHeader)
+    fail(ErrorKind::Input, name, ": header size ", headerBytes, " (expected ", expectedHeader, " for version ",
+         version, ")");
+  if (bytes.size() < headerBytes + kChecksumBytes)
+    fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; header and checksum need ",
+         headerBytes + kChecksumBytes, ")");
   Field field;
+  field.fileVersion = version;
   field.faceSize = in.get<std::uint32_t>();
   if (field.faceSize < 1 || field.faceSize > kMaxFieldFaceSize)
     fail(ErrorKind::Input, name, ": face size ", field.faceSize, " outside [1, ", kMaxFieldFaceSize, "]");
@@ -143,11 +153,20 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   const auto distanceLevels = in.get<std::uint32_t>();  // files from before levels of detail hold 0 here
   if (distanceLevels > 1) fail(ErrorKind::Input, name, ": unknown level-of-detail setting ", distanceLevels, " (0 or 1)");
   field.bake.distanceLevels = distanceLevels == 1;
+  if (version >= 2) {
+    field.sheetNormal.x = in.get<float>();
+    field.sheetNormal.y = in.get<float>();
+    field.sheetNormal.z = in.get<float>();
+    const float length = glm::length(field.sheetNormal);
+    if (!(field.sheetNormal == glm::vec3(0.0f) || std::fabs(length - 1.0f) < 1e-4f))
+      fail(ErrorKind::Input, name, ": invalid sheet normal (", field.sheetNormal.x, ", ", field.sheetNormal.y, ", ",
+           field.sheetNormal.z, "): neither 0 nor unit");
+  }
   const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format);
   if (payloadBytes != expectedPayload)
     fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",
          expectedPayload, ")");
-  const std::uint64_t expectedSize = kFieldHeaderBytes + expectedPayload + kChecksumBytes;
+  const std::uint64_t expectedSize = headerBytes + expectedPayload + kChecksumBytes;
   if (bytes.size() != expectedSize)
     fail(ErrorKind::Input, name,
          bytes.size() < expectedSize ? ": truncated field file (" : ": trailing bytes in field file (", bytes.size(),
@@ -167,7 +186,7 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
     fail(ErrorKind::Input, name, ": invalid inside-hull parameters A0 ", field.A0, ", p ", field.p);
 
   const std::size_t texels = field.texelCount();
-  ByteReader payload(bytes, kFieldHeaderBytes);
+  ByteReader payload(bytes, headerBytes);
   field.abcr0.resize(4 * texels);
   field.C0.resize(3 * texels);
   auto getValue = [&]() -> float {

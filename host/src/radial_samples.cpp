@@ -22,7 +22,7 @@ std::vector<double> bakeSamplePoints(const FieldFrame& frame, const BakeSettings
   points.reserve(4ull * count * radialCount);
   std::vector<double> radii(radialCount);
   for (std::uint32_t f = 0; f < count; ++f) {
-    const glm::dvec3 w = texelDirection(f, fineSize);
+    const glm::dvec3 w = frame.sampleDirection(texelDirection(f, fineSize));
     radialSampleRadii(frame.r0(w), settings, radii.data());
     for (const double r : radii) points.insert(points.end(), {r * w.x, r * w.y, r * w.z, r});
   }

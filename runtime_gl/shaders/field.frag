@@ -12,6 +12,7 @@ uniform float A0;
 uniform float insideExponent;  // p
 uniform float rNear;
 uniform float rFar;
+uniform vec3 sheetNormal;      // a sheet's plane normal (its cube map is remapped), or 0
 
 layout(location = 0) out vec4 visibility;
 
@@ -38,9 +39,12 @@ void main() {
     return;
   }
   vec3 w = r > 0.0 ? x / r : vec3(0.0, 0.0, 1.0);
-  vec4 abcr0 = texture(abcr0Map, w);
-  vec3 C0 = texture(c0Map, w).xyz;
+  float s = dot(w, sheetNormal);  // 0 for a field that is not a sheet's
+  vec3 lookup = sheetNormal == vec3(0.0) ? w
+                                         : aofSheetLookupScale(s) * (w - s * sheetNormal) + aofSheetLookupSine(s) * sheetNormal;
+  vec4 abcr0 = texture(abcr0Map, lookup);
+  vec3 C0 = texture(c0Map, lookup).xyz;
   float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, A0, insideExponent, rNear,
-                              rFar, x.x, x.y, x.z, n.x, n.y, n.z);
+                              rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x, sheetNormal.y, sheetNormal.z);
   visibility = vec4(1.0 - A);
 }

@@ -33,7 +33,7 @@ namespace {
 // Binds aof_runtime.h to GLSL 4.50 (see its header comment).
 constexpr const char* kPrelude =
     "#version 450 core\n"
-    "#define aof_real float\n#define AOF_FN\n#define AOF_R(x) float(x)\n#define fabs abs\n#define atan2 atan\n";
+    "#define aof_real float\n#define AOF_FN\n#define AOF_R(x) float(x)\n#define fabs abs\n#define fmax max\n#define atan2 atan\n";
 constexpr const char* kLookupPrelude = "#define AOF_ACAP aofAcapLookup\nfloat aofAcapLookup(float Omega, float cb);\n";
 constexpr int kAcapTableSize = 256;  // per axis; exact at texel centres, edges included
 
@@ -369,6 +369,7 @@ struct SceneRenderer::Impl {
       glUniform1f(location(program, "insideExponent"), field.p);
       glUniform1f(location(program, "rNear"), field.rNear);
       glUniform1f(location(program, "rFar"), field.rFar);
+      glUniform3fv(location(program, "sheetNormal"), 1, glm::value_ptr(field.sheetNormal));
       glActiveTexture(GL_TEXTURE2);
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][0]);
       glActiveTexture(GL_TEXTURE3);

@@ -38,6 +38,10 @@ struct Field {
   float rFar = 8.0f;            // field ends: no occlusion at or beyond
   float A0 = 1.0f;              // occlusion deep inside the hull
   float p = 2.0f;               // inside-hull blend exponent
+  // A sheet's unit plane normal (field frame), or 0: its cube map holds remapped directions
+  // (aofSheetLookupSine in kernels/aof_runtime.h; docs/BAKE.md, "Sheets").
+  glm::vec3 sheetNormal{0.0f};
+  std::uint32_t fileVersion = 0;  // the format version it was read from (0: made in memory)
   BakeParameters bake;
   std::uint64_t meshHash = 0;
   std::uint32_t meshTriangles = 0;

@@ -24,14 +24,31 @@ ConvexHull computeConvexHull(const std::vector<glm::dvec3>& points);
 // Distance from `origin` (inside the hull) along unit `direction` to the hull's boundary.
 double hullExitDistance(const ConvexHull& hull, const glm::dvec3& origin, const glm::dvec3& direction);
 
+// A sheet: an occluder whose vertices lie within this many bounding radii of a plane through o.
+constexpr double kSheetThickness = 0.01;
+// A sheet's lens: directions whose ray from o crosses the sheet's outline less than this many
+// bounding radii off its plane start their radial samples beyond the outline (docs/BAKE.md).
+constexpr double kSheetLensHeight = 0.5;
+
 struct FieldFrame {
   glm::dvec3 centre{0.0};       // o, world units
   double boundingRadius = 1.0;  // world units; every vertex is within it of o
   ConvexHull hull;              // in field units
   bool isVolumeCentroid = false;
+  // A sheet's unit plane normal (field frame), or 0: its cube map is stored in remapped
+  // directions (aofSheetLookupSine, kernels/aof_runtime.h) and r0 follows its lens.
+  glm::dvec3 sheetNormal{0.0};
+  // A sheet's hull made a little thick along its normal: exit distances within its plane.
+  ConvexHull outline;
 
+  bool isSheet() const { return sheetNormal != glm::dvec3(0.0); }
   glm::dvec3 toField(const glm::dvec3& world) const { return (world - centre) / boundingRadius; }
-  double r0(const glm::dvec3& direction) const { return hullExitDistance(hull, glm::dvec3(0.0), direction); }
+  // The stored cube map's direction for a real direction w from o, and back.
+  glm::dvec3 lookupDirection(const glm::dvec3& w) const;
+  glm::dvec3 sampleDirection(const glm::dvec3& lookup) const;
+  // Distance from o along a real unit direction to the hull, or for a sheet's lens
+  // directions to its outline.
+  double r0(const glm::dvec3& direction) const;
 };
 
 // o is the hull's volume centroid (strictly inside a hull with volume), or the mean vertex of

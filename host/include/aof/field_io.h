@@ -9,8 +9,8 @@
 
 namespace aof {
 
-constexpr std::uint32_t kFieldFormatVersion = 1;
-constexpr std::uint32_t kFieldHeaderBytes = 128;
+constexpr std::uint32_t kFieldFormatVersion = 2;  // 2 added a sheet's normal; version 1 still reads
+constexpr std::uint32_t kFieldHeaderBytes = 144;
 constexpr std::uint32_t kMaxFieldFaceSize = 1024;
 
 // Serialises a field; fp16 rounds every payload value to the nearest half (throws

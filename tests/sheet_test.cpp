@@ -1,0 +1,128 @@
+// Sheets (flat occluders, issue 14): a disc's field against the closed form on its axis and
+// a quadrature elsewhere, receivers in its plane, both sides, any normal.
+#include <aof/bake.h>
+#include <aof/evaluate.h>
+#include <aof/field_frame.h>
+#include <aof/mesh.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+namespace aof {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+// Unit disc in z = 0: 16 rings x 96 segments (2976 triangles), as issue 14 measured it.
+Mesh unitDisc() {
+  Mesh disc;
+  disc.source = "disc";
+  const int rings = 16, segments = 96;
+  disc.positions.push_back({0, 0, 0});
+  for (int i = 1; i <= rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double radius = double(i) / rings, angle = 2 * kPi * j / segments;
+      disc.positions.push_back({radius * std::cos(angle), radius * std::sin(angle), 0});
+    }
+  auto at = [&](int ring, int j) { return std::uint32_t(1 + (ring - 1) * segments + (j % segments)); };
+  for (int j = 0; j < segments; ++j) disc.triangles.push_back({0, at(1, j), at(1, j + 1)});
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      disc.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      disc.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return disc;
+}
+
+// The exact A of a flat occluder has no self-shadowing: the view factor integral over the
+// polygonal disc itself (polar midpoint quadrature, converged to 1e-4 here).
+double discAo(const glm::dvec3& x, const glm::dvec3& n) {
+  const int rings = 16 * 8, segments = 96 * 3;
+  double sum = 0.0;
+  for (int i = 0; i < rings; ++i) {
+    const double inner = double(i) / rings, outer = double(i + 1) / rings, radius = 0.5 * (inner + outer);
+    const double area = 0.5 * (outer * outer - inner * inner) * 2 * kPi / segments;
+    for (int j = 0; j < segments; ++j) {
+      const double angle = 2 * kPi * (j + 0.5) / segments;
+      const glm::dvec3 d = glm::dvec3(radius * std::cos(angle), radius * std::sin(angle), 0) - x;
+      const double cosine = glm::dot(n, d), d2 = glm::dot(d, d);
+      if (cosine > 0.0) sum += cosine * std::fabs(d.z) / (d2 * d2) * area;
+    }
+  }
+  return sum / kPi;
+}
+
+BakeBackend& openCl() {
+  static auto backend = makeOpenClBackend("");
+  return *backend;
+}
+
+TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
+  const Mesh disc = unitDisc();
+  ASSERT_TRUE(computeFieldFrame(disc).isSheet());
+  const FieldEvaluator field(bakeField(disc, BakeSettings{}, openCl()));
+  ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
+  // Axis, both sides, facing the disc: A = a^2 / (a^2 + h^2).
+  double axisWorst = 0.0;
+  for (const double h : {0.5, 1.0, 2.0, 3.0})
+    for (const double side : {1.0, -1.0}) {
+      const double A = field.occlusion({0, 0, side * h}, {0, 0, -side});
+      axisWorst = std::max(axisWorst, std::fabs(A - 1.0 / (1.0 + h * h)));
+    }
+  // In the plane outside the disc: A = 0 for any normal (edge-on).
+  std::mt19937 random(5);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  auto unit = [&] { return glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random))); };
+  double planeWorst = 0.0;
+  for (const double rho : {1.05, 1.2, 1.5, 2.0, 3.0, 5.0})
+    for (int k = 0; k < 6; ++k) {
+      const double angle = 2 * kPi * uniform(random);
+      const glm::dvec3 x(rho * std::cos(angle), rho * std::sin(angle), 0.0);
+      for (const glm::dvec3 n : {unit(), -glm::normalize(x), glm::dvec3(0, 0, 1), glm::dvec3(0, 0, -1)})
+        planeWorst = std::max(planeWorst, double(field.occlusion(x, n)));
+    }
+  // Around it, both sides: heights 0.02 to 1.5, within 2 radii of the axis, random normals.
+  double aroundSum = 0.0, aroundTruth = 0.0;
+  const int around = 150;
+  for (int k = 0; k < around; ++k) {
+    const double rho = 2.0 * uniform(random), angle = 2 * kPi * uniform(random);
+    const double height = (uniform(random) < 0.5 ? -1 : 1) * std::exp(std::log(0.02) + uniform(random) * std::log(75.0));
+    const glm::dvec3 x(rho * std::cos(angle), rho * std::sin(angle), height), n = unit();
+    const double truth = discAo(x, n);
+    aroundSum += std::fabs(field.occlusion(x, n) - truth);
+    aroundTruth += truth;
+  }
+  std::printf("disc: axis max error %.4f; in-plane max A %.4f; around mean error %.4f (mean A %.3f)\n", axisWorst,
+              planeWorst, aroundSum / around, aroundTruth / around);
+  // Measured: axis 0.0072, in-plane 0.0127 (at 0.05 from the rim), around 0.0178 (mean A
+  // 0.176). Before sheets (issue 14): axis 0.057, in-plane 0.87 (at 1.2, facing the disc).
+  EXPECT_LT(axisWorst, 0.0095);
+  EXPECT_LT(planeWorst, 0.0165);
+  EXPECT_LT(aroundSum / around, 0.023);
+}
+
+// A thin box (1e-3 of its width) is a sheet too: in its mid-plane beyond its rim A is ~0.
+TEST(Sheets, ThinBoxIsSeenEdgeOn) {
+  const Mesh box = loadMesh("builtin:box:x=2,y=2,z=0.002");
+  const FieldEvaluator field(bakeField(box, BakeSettings{}, openCl()));
+  ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
+  double worst = 0.0;
+  for (const double rho : {1.2, 1.5, 2.0, 3.0})
+    for (const glm::dvec3 n : {glm::dvec3(-1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(-0.7, 0, 0.7)})
+      worst = std::max(worst, double(field.occlusion({rho, 0.0, 0.0}, glm::normalize(n))));
+  // Facing the box on its axis, 1 above: the square's view factor, 0.5 within 0.02.
+  const double above = field.occlusion({0, 0, 1.0}, {0, 0, -1});
+  std::printf("thin box: in-plane max A %.4f; on its axis 1 above %.4f\n", worst, above);
+  // Measured: in-plane 0.0084, above 0.5466.
+  EXPECT_LT(worst, 0.011);
+  EXPECT_NEAR(above, 0.5541, 0.02);
+}
+
+}  // namespace
+}  // namespace aof
