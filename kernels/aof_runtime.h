@@ -54,12 +54,19 @@ AOF_FN aof_real aofFade(aof_real r, aof_real rNear, aof_real rFar) {
  * direction whose elevation sine is s = w.N is looked up at elevation sine
  * sign(s) |s|^(1 / AOF_SHEET_EXPONENT), its azimuth kept. The first texel row beside the
  * plane then holds directions within (1 / faceSize)^AOF_SHEET_EXPONENT of it. */
-#define AOF_SHEET_EXPONENT AOF_R(3.0)
+#define AOF_SHEET_EXPONENT AOF_R(4.0)
 
 /* The looked-up elevation sine of a direction with elevation sine s above the sheet. */
 AOF_FN aof_real aofSheetLookupSine(aof_real s) {
   aof_real magnitude = pow(fabs(s) < AOF_R(1.0) ? fabs(s) : AOF_R(1.0), AOF_R(1.0) / AOF_SHEET_EXPONENT);
   return s < AOF_R(0.0) ? -magnitude : magnitude;
+}
+
+/* The inverse: the elevation sine whose look-up is at elevation sine sLookup (the bake
+ * places a stored texel's samples along it). */
+AOF_FN aof_real aofSheetSampleSine(aof_real sLookup) {
+  aof_real magnitude = pow(fabs(sLookup) < AOF_R(1.0) ? fabs(sLookup) : AOF_R(1.0), AOF_SHEET_EXPONENT);
+  return sLookup < AOF_R(0.0) ? -magnitude : magnitude;
 }
 
 /* The factor on a direction's in-plane part that keeps the looked-up direction unit:

@@ -362,7 +362,7 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
 // fp16 storage: A from an fp16 field stays within a bound of the fp32 one over shell points.
 // Measured max 4.1e-3 (beetle; spot 1.8e-3), mean 9e-5; bound 5e-3, a fifth of the bake's
 // own error against ground truth. woody is a sheet: inside its lens A follows the edge
-// distance r0 - r, and fp16's r0 (1e-3 relative) moves it by up to 7.9e-3 right at the
+// distance r0 - r, and fp16's r0 (1e-3 relative) moves it by up to 7.6e-3 right at the
 // outline (mean 9e-5); bound 1e-2 for it.
 TEST(Extremes, Fp16StorageErrorIsBounded) {
   for (const char* name : {"spot.obj", "woody.obj", "beetle.obj"}) {

@@ -80,7 +80,7 @@ TEST(FieldFrame, FlatOccluderIsASheet) {
     const glm::dvec3 back = frame.sampleDirection(lookup);
     EXPECT_NEAR(glm::length(back - w), 0.0, 1e-9);
   }
-  EXPECT_GT(std::fabs(frame.lookupDirection(glm::normalize(glm::dvec3(1, 0, 0.001))).z), 0.09);  // spread: 0.001^(1/3)
+  EXPECT_GT(std::fabs(frame.lookupDirection(glm::normalize(glm::dvec3(1, 0, 0.001))).z), 0.09);  // spread: 0.001^(1/4)
   EXPECT_NEAR(frame.centre.z, 0.0, 1e-9);  // in the occluder's plane
   double farthest = 0.0;
   for (const auto& p : woody.positions) farthest = std::max(farthest, glm::length(p - frame.centre));

@@ -112,10 +112,9 @@ TEST_P(KernelVsReference, FieldsAgree) {
   // Measured at the defaults: max 9.5e-4 (woody), mean 1e-5 or less; with the narrower
   // filter of 0.5 the max was 8.8e-3 (beetle, one point), with supersampling 2 1.4e-3; with
   // levels of detail by distance 5.6e-3 (beetle: its coverage identical at all 384 sample
-  // points, the fit of one texel stopping elsewhere); woody, a sheet, 2.4e-2 at one point (its
-  // texels beside the plane fit Omega of 1e-3 sr and less). The mean is the sharp check: a
-  // kernel bug moves it by orders of magnitude.
-  EXPECT_LT(maxDifference, std::string(GetParam()) == "woody.obj" ? 3e-2 : 1e-2);
+  // points, the fit of one texel stopping elsewhere); woody, a sheet, 5.1e-4. The mean is the
+  // sharp check: a kernel bug moves it by orders of magnitude.
+  EXPECT_LT(maxDifference, 1e-2);
   EXPECT_LT(meanDifference / count, 5e-5);
 }
 

@@ -4,12 +4,14 @@
 #include <aof/evaluate.h>
 #include <aof/field_frame.h>
 #include <aof/mesh.h>
+#include <aof/scene.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -100,10 +102,11 @@ TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
   }
   std::printf("disc: axis max error %.4f; in-plane max A %.4f; around mean error %.4f (mean A %.3f)\n", axisWorst,
               planeWorst, aroundSum / around, aroundTruth / around);
-  // Measured: axis 0.0072, in-plane 0.0127 (at 0.05 from the rim), around 0.0178 (mean A
-  // 0.176). Before sheets (issue 14): axis 0.057, in-plane 0.87 (at 1.2, facing the disc).
-  EXPECT_LT(axisWorst, 0.0095);
-  EXPECT_LT(planeWorst, 0.0165);
+  // Measured: axis 0.0084, in-plane 0.0002, around 0.0176 (mean A 0.176). Before sheets
+  // (issue 14): axis 0.057, in-plane 0.87 (at 1.2, facing the disc). Issue 14's targets: 0.02
+  // on the axis, 0.01 in the plane.
+  EXPECT_LT(axisWorst, 0.011);
+  EXPECT_LT(planeWorst, 0.002);
   EXPECT_LT(aroundSum / around, 0.023);
 }
 
@@ -119,9 +122,68 @@ TEST(Sheets, ThinBoxIsSeenEdgeOn) {
   // Facing the box on its axis, 1 above: the square's view factor, 0.5 within 0.02.
   const double above = field.occlusion({0, 0, 1.0}, {0, 0, -1});
   std::printf("thin box: in-plane max A %.4f; on its axis 1 above %.4f\n", worst, above);
-  // Measured: in-plane 0.0084, above 0.5466.
-  EXPECT_LT(worst, 0.011);
+  // Measured: in-plane 0.0002, above 0.5532.
+  EXPECT_LT(worst, 0.002);
   EXPECT_NEAR(above, 0.5541, 0.02);
+}
+
+// Coplanar neighbours (issue 14 item 3): a rug lying on the floor and a label on a panel's
+// face put no halo on the surface around them. Their true occlusion there is nearly 0 (only
+// their thin rims, seen from beside them), ray traced with 4096 rays. The receivers ring the
+// sheet from 0.02 to 1.5 of its size beyond its rim.
+TEST(Sheets, CoplanarNeighboursGetNoHalo) {
+  struct Case {
+    const char* json;
+    int receiver;  // object index, or -1 for the ground
+    glm::dvec3 centre, normal, halfU, halfV;  // the sheet's footprint on the receiving surface
+    double bound;                             // on max |A - ray traced|
+  };
+  // Measured: rug 0.0059 (its 0.002 rim: true A up to 0.0076), sticker 0.0005, label 0.0132
+  // (a rim of 1/300 of its width: true A up to 0.025, the field follows it less well); issue
+  // 14's target is 0.01 where the truth is 0. Before sheets, coplanar shapes got A 0.17-0.32.
+  const Case cases[] = {
+      {R"({"ground": {"height": 0, "size": 40}, "objects": [
+          {"name": "rug", "mesh": "builtin:box:x=2,y=0.002,z=1.4", "restOn": "ground"}]})",
+       -1, {0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 0, 0.7}, 0.0075},
+      {R"({"objects": [
+          {"name": "panel", "mesh": "builtin:box:x=4,y=3,z=0.2", "translation": [0, 1.5, 0], "casts": false},
+          {"name": "sticker", "mesh": "builtin:box:x=0.6,y=0.3,z=0.0001", "translation": [0, 1.5, 0.10005]}]})",
+       0, {0, 1.5, 0.1}, {0, 0, 1}, {0.3, 0, 0}, {0, 0.15, 0}, 0.002},
+      {R"({"objects": [
+          {"name": "panel", "mesh": "builtin:box:x=4,y=3,z=0.2", "translation": [0, 1.5, 0], "casts": false},
+          {"name": "label", "mesh": "builtin:box:x=0.6,y=0.3,z=0.001", "translation": [0, 1.5, 0.1005]}]})",
+       0, {0, 1.5, 0.1}, {0, 0, 1}, {0.3, 0, 0}, {0, 0.15, 0}, 0.017},
+  };
+  for (const Case& c : cases) {
+    const PreparedScene prepared = prepareScene(parseScene(c.json, "coplanar.json"), "");
+    const SceneGroundTruth truth(prepared);
+    const double sizeU = glm::length(c.halfU), sizeV = glm::length(c.halfV);
+    const glm::dvec3 u = c.halfU / sizeU, v = c.halfV / sizeV;
+    double worst = 0.0, worstTruth = 0.0;
+    int receivers = 0;
+    std::string perMargin;
+    for (const double margin : {0.02, 0.05, 0.1, 0.3, 0.7, 1.5}) {
+      double marginWorst = 0.0;
+      for (int k = 0; k < 64; ++k) {
+        // A point `margin` sheet sizes beyond the rim along direction k (rectangle + margin).
+        const double angle = 2 * kPi * (k + 0.5) / 64;
+        const double du = std::cos(angle), dv = std::sin(angle);
+        const double scale = 1.0 / std::max(std::fabs(du) / sizeU, std::fabs(dv) / sizeV);
+        const double reach = scale + margin * std::max(sizeU, sizeV);
+        const glm::dvec3 x = c.centre + reach * (du * u + dv * v);
+        const double exact = truth.occlusion(x, c.normal, c.receiver, 4096, 17 + receivers);
+        marginWorst = std::max(marginWorst, std::fabs(sceneOcclusion(prepared, x, c.normal, c.receiver) - exact));
+        worstTruth = std::max(worstTruth, exact);
+        ++receivers;
+      }
+      worst = std::max(worst, marginWorst);
+      perMargin += " " + std::to_string(margin).substr(0, 4) + ": " + std::to_string(marginWorst).substr(0, 7);
+    }
+    std::printf("%s: max |A - ray traced| around it %.5f over %d receivers, largest true A %.5f (by distance from "
+                "the rim, sheet sizes:%s)\n",
+                prepared.scene.objects.back().name.c_str(), worst, receivers, worstTruth, perMargin.c_str());
+    EXPECT_LT(worst, c.bound) << prepared.scene.objects.back().name;
+  }
 }
 
 }  // namespace

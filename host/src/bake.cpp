@@ -17,6 +17,11 @@ namespace aof {
 namespace {
 
 constexpr double kFourPi = 12.566370614359172;
+// A sheet's low-pass filter across its elevation rows: sigma divided by sqrt of this.
+#ifndef AOF_SHEET_ROW_NARROWING
+#define AOF_SHEET_ROW_NARROWING 4.0
+#endif
+constexpr double kSheetRowNarrowing = AOF_SHEET_ROW_NARROWING;
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
@@ -31,7 +36,7 @@ struct Neighbourhood {
 // Candidates come from a grid on the stored face's plane extended past its edges, so
 // footprints continue across cube edges and corners.
 Neighbourhood footprint(std::uint32_t texel, const BakeSettings& settings, const CubeTexelTable& fine,
-                        std::uint32_t fineSize) {
+                        std::uint32_t fineSize, const glm::dvec3& sheetNormal) {
   const std::uint32_t size = settings.faceSize;
   const std::uint32_t face = texel / (size * size), inFace = texel % (size * size);
   const double uc = mathd::aofTexelCentreCoord(inFace % size, size);
@@ -58,7 +63,15 @@ Neighbourhood footprint(std::uint32_t texel, const BakeSettings& settings, const
     double weight;
     if (sigma > 0.0) {
       const double angle = std::acos(std::clamp(glm::dot(centre, fine.centreDirection[f]), -1.0, 1.0));
-      weight = angle <= 3.0 * sigma ? std::exp(-0.5 * angle * angle / (sigma * sigma)) : 0.0;
+      // A sheet's stored elevation rows are spread (FieldFrame::lookupDirection): one row apart
+      // near the plane is a factor of 7 in height, so the filter narrows across the rows there
+      // (within 30 degrees of the plane, as stored).
+      double across = 0.0;
+      if (sheetNormal != glm::dvec3(0.0) && std::fabs(glm::dot(centre, sheetNormal)) < 0.5)
+        across = std::asin(std::clamp(glm::dot(fine.centreDirection[f], sheetNormal), -1.0, 1.0)) -
+                 std::asin(std::clamp(glm::dot(centre, sheetNormal), -1.0, 1.0));
+      const double narrowed = angle * angle + (kSheetRowNarrowing - 1.0) * across * across;
+      weight = angle <= 3.0 * sigma ? std::exp(-0.5 * narrowed / (sigma * sigma)) : 0.0;
     } else {  // box filter: the fine texels inside the stored one
       weight = directionToTexel(fine.centreDirection[f], size) == texel ? 1.0 : 0.0;
     }
@@ -224,7 +237,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
 
   // 5. Low-pass footprints of the stored texels.
   std::vector<Neighbourhood> footprints(storedCount);
-  for (std::uint32_t t = 0; t < storedCount; ++t) footprints[t] = footprint(t, settings, fine, fineSize);
+  for (std::uint32_t t = 0; t < storedCount; ++t) footprints[t] = footprint(t, settings, fine, fineSize, frame.sheetNormal);
 
   stats.tableSeconds = secondsSince(tableStart);
 

@@ -171,7 +171,7 @@ glm::dvec3 FieldFrame::lookupDirection(const glm::dvec3& w) const {
 glm::dvec3 FieldFrame::sampleDirection(const glm::dvec3& lookup) const {
   if (!isSheet()) return lookup;
   const double sLookup = std::clamp(glm::dot(lookup, sheetNormal), -1.0, 1.0);
-  const double s = std::copysign(std::pow(std::fabs(sLookup), 3.0), sLookup);  // AOF_SHEET_EXPONENT
+  const double s = mathd::aofSheetSampleSine(sLookup);
   const glm::dvec3 inPlane = lookup - sLookup * sheetNormal;
   const double inPlaneLength = glm::length(inPlane);
   if (!(inPlaneLength > 0.0)) return lookup;
