@@ -26,7 +26,7 @@ void expectSceneError(const std::string& json, const std::string& fragment) {
 }
 
 TEST(Scene, RepositoryScenesParse) {
-  for (const char* name : {"demo.json", "bunny.json", "paper.json"}) {
+  for (const char* name : {"demo.json", "bunny.json", "paper.json", "coplanar.json"}) {
     const Scene scene = loadScene(std::string(AOF_SOURCE_DIR) + "/scenes/" + name);
     EXPECT_FALSE(scene.objects.empty()) << name;
   }
