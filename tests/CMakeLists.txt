@@ -23,6 +23,7 @@ add_executable(aof_tests
   sheet_test.cpp
   batch_test.cpp
   gltf_scene_test.cpp
+  goldens.cpp
   test_support.cpp)
 find_package(PNG REQUIRED)
 target_link_libraries(aof_tests PRIVATE aof aof_gl aof_commands aof_fuzz_targets GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG)
@@ -33,6 +34,12 @@ target_compile_definitions(aof_tests PRIVATE
   AOF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   AOF_CLI_PATH="$<TARGET_FILE:aof_cli>")
 add_dependencies(aof_tests aof_cli)
+
+# Writes the golden files (scripts/accept_goldens.sh); the tests above only compare with them.
+add_executable(aof_accept_goldens accept_goldens.cpp goldens.cpp test_support.cpp)
+target_link_libraries(aof_accept_goldens PRIVATE aof aof_gl GTest::gtest)
+get_target_property(aofTestDefinitions aof_tests COMPILE_DEFINITIONS)
+target_compile_definitions(aof_accept_goldens PRIVATE ${aofTestDefinitions})
 
 # PoCL keeps compiled kernels in this cache: the first test builds, later ones reuse.
 gtest_discover_tests(aof_tests

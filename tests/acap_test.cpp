@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace aof {
@@ -33,8 +34,12 @@ TEST(Acap, MatchesNumericalIntegrationOverTheWholeRange) {
   for (double Omega : {1e-3, 0.05, 0.5, 1.0, 2.0, kPi, 4.0, 5.5, 2.0 * kPi}) {
     for (double cb : {-1.0, -0.8, -0.4, -0.1, 0.0, 0.15, 0.5, 0.85, 1.0}) {
       const double expected = integrateCap(Omega, cb);
-      EXPECT_NEAR(mathd::aofAcap(Omega, cb), expected, 1e-3) << "Omega " << Omega << " cb " << cb;
-      EXPECT_NEAR(mathf::aofAcap(static_cast<float>(Omega), static_cast<float>(cb)), expected, 1e-3)
+      // Absolute 1e-3 (METHOD.md's claim) and 1% relative, so that the small values (a tiny
+      // cap, one mostly below the horizon) are checked too, not passed by any value near 0.
+      const double tolerance = std::min(1e-3, std::max(1e-2 * expected, 1e-7));
+      EXPECT_NEAR(mathd::aofAcap(Omega, cb), expected, tolerance) << "Omega " << Omega << " cb " << cb;
+      EXPECT_NEAR(mathf::aofAcap(static_cast<float>(Omega), static_cast<float>(cb)), expected,
+                  std::max(tolerance, 1e-6))
           << "float, Omega " << Omega << " cb " << cb;
     }
   }

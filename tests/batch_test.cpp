@@ -156,10 +156,15 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
   SceneBakeOptions options;
   options.cacheDirectory = dir.path("cache");
   options.maxError = 0.5;
+  std::map<std::string, double> draftEstimate;
   for (const auto& item : bakeScene(scene, options).items) {
     EXPECT_EQ(item.preset, "draft");
-    EXPECT_GE(item.estimatedError, 0.0);
-    EXPECT_LE(item.estimatedError, 0.5);
+    std::printf("%s: draft, estimated error %.4f\n", item.mesh.c_str(), item.estimatedError);
+    // A real estimate, not the target echoed: draft's error near these primitives is a few
+    // hundredths (measured 0.050 box, 0.074 torus).
+    EXPECT_GT(item.estimatedError, 0.01);
+    EXPECT_LT(item.estimatedError, 0.1);
+    draftEstimate[item.mesh] = item.estimatedError;
     // Beyond 1 / sqrt(0.5) = 1.41 bounding radii A is at most 0.5: r_near 1.5, r_far 2.
     EXPECT_FLOAT_EQ(item.settings.rNear, 1.5f);
     EXPECT_FLOAT_EQ(item.settings.rFar, 2.0f);
@@ -169,6 +174,7 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
     EXPECT_EQ(item.preset, "high") << "the last step";
     EXPECT_FLOAT_EQ(item.settings.rFar, 8.0f) << "1 / sqrt(1e-4) is beyond the preset's r_near";
     EXPECT_GT(item.estimatedError, 1e-4);
+    EXPECT_LT(item.estimatedError, draftEstimate.at(item.mesh)) << item.mesh << ": high is more accurate than draft";
     std::printf("%s: %s, estimated error %.4f\n", item.mesh.c_str(), item.preset.c_str(), item.estimatedError);
   }
   for (const auto& item : bakeScene(scene, options).items) EXPECT_EQ(item.status, SceneBakeItem::Status::Cached);

@@ -295,11 +295,21 @@ namespace {
 TEST(Cli, EvalOnASceneReportsTheDecomposedError) {
   test::TempDir dir;
   test::writeText(dir.path("scene.json"), kQuickScene);
-  const auto eval = runAof("eval --scene " + dir.path("scene.json") + " --size 48x32 --rays 16 --json");
+  const auto eval = runAof("eval --scene " + dir.path("scene.json") + " --size 48x32 --rays 64 --json");
   ASSERT_EQ(eval.exitCode, 0) << eval.err;
   const auto json = nlohmann::json::parse(eval.out);
   EXPECT_GT(json["field"]["all"]["points"].get<int>(), 500);
-  EXPECT_GE(json["capModel"]["all"]["mae"].get<double>(), 0.0);
+  // The quick scene's crude field (face 4, 3 radial samples, depth cube 8) beside the box:
+  // measured near the box (350 receivers, mean AO 0.073) cap model 0.0167, field 0.0226.
+  const auto& near = json["field"]["near"];
+  const double capMae = json["capModel"]["near"]["mae"].get<double>(), fieldMae = near["mae"].get<double>();
+  EXPECT_GT(near["points"].get<int>(), 250);
+  EXPECT_GT(near["meanReferenceAo"].get<double>(), 0.05);
+  EXPECT_LT(capMae, 0.022);
+  EXPECT_LT(fieldMae, 0.03);
+  EXPECT_GT(fieldMae, capMae) << "a field this coarse adds error to the cap model's";
+  EXPECT_NEAR(json["bakeAdds"]["maeNear"].get<double>(), fieldMae - capMae, 1e-9);
+  EXPECT_GT(json["groundTruthNoiseNear"].get<double>(), 0.0);
   expectOneLineError(runAof("eval builtin:box"), 1, "needs MESH FIELD, or --scene");
 }
 
@@ -323,7 +333,11 @@ TEST(Cli, InterruptedBakeLeavesNothingBehind) {
                                 dir.path("bunny.aof") +
                                 " & pid=$!; sleep 1.5; kill -" + signal + " $pid; wait $pid ) 2>/dev/null";
     const int status = std::system(command.c_str());
-    (void)status;
+    // The bake was still running when the signal came: wait reports 128 + its number (a bake
+    // that had already finished, or never started, would report 0 or its error code).
+    const int signalNumber = std::string(signal) == "TERM" ? SIGTERM : SIGKILL;
+    ASSERT_TRUE(WIFEXITED(status)) << status;
+    EXPECT_EQ(WEXITSTATUS(status), 128 + signalNumber) << "SIG" << signal << ": the bake was not killed mid-run";
     std::size_t entries = 0;
     for (const auto& entry : std::filesystem::directory_iterator(dir.root())) entries += !entry.path().empty();
     EXPECT_EQ(entries, 0u) << "SIG" << signal << " left files in " << dir.root();

@@ -12,38 +12,13 @@
 
 #include <xxhash.h>
 
+#include "goldens.h"
 #include "test_support.h"
 
 namespace aof {
 namespace {
 
-// A small field whose values are exact in fp16, so both encodings are pinned exactly.
-Field goldenField() {
-  Field field;
-  field.faceSize = 1;
-  field.centre = {1.5, -2.25, 1e6};
-  field.boundingRadius = 0.75;
-  field.rNear = 6.0f;
-  field.rFar = 8.0f;
-  field.A0 = 0.5f;
-  field.p = 2.0f;
-  field.meshHash = 0x0123456789abcdefull;
-  field.meshTriangles = 12;
-  // Explicit, so that the golden files pin the format and not the bake's defaults.
-  field.bake.supersampling = 1;
-  field.bake.radialSamples = 8;
-  field.bake.coverageFaceSize = 32;
-  field.bake.nearestDistance = 0.02f;
-  field.bake.filterWidth = 0.5f;
-  field.bake.simplifyTriangles = 2000;
-  field.bake.simplifier = Simplifier::MeshOptimizer;
-  // The golden files predate levels of detail: their zero at offset 120 reads as off.
-  field.bake.distanceLevels = false;
-  for (int i = 0; i < 24; ++i) field.abcr0.push_back((i + 1) * 0.125f - 1.0f);
-  for (int i = 0; i < 18; ++i) field.C0.push_back(i * 0.0625f - 0.5f);
-  for (int t = 0; t < 6; ++t) field.abcr0[4 * t + 3] = 0.25f * t;  // r0 >= 0
-  return field;
-}
+using test::goldenField;
 
 std::vector<std::uint8_t> readBytes(const std::string& path) {
   const std::string text = test::readText(path);
@@ -77,9 +52,8 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
   for (const auto& [format, name] : {std::pair{PayloadFormat::Float32, "golden_face1_fp32.aof"},
                                      std::pair{PayloadFormat::Float16, "golden_face1_fp16.aof"}}) {
     const auto encoded = encodeField(goldenField(), format);
-    if (std::getenv("AOF_UPDATE_GOLDEN"))
-      writeFileAtomically(test::testData(name), std::string(encoded.begin(), encoded.end()));
-    EXPECT_EQ(encoded, readBytes(test::testData(name))) << name << " differs: the format changed (bump its version)";
+    EXPECT_EQ(encoded, readBytes(test::testData(name)))
+        << name << " differs: the format changed (bump its version; scripts/accept_goldens.sh rewrites it)";
     const Field decoded = decodeField(readBytes(test::testData(name)), name);
     EXPECT_EQ(decoded.abcr0, goldenField().abcr0);
     EXPECT_EQ(decoded.C0, goldenField().C0);

@@ -168,7 +168,9 @@ TEST_F(GlRender, LookUpTableEdgesAgreeWithTheClosedForm) {
     std::printf("Omega %g: %zu receiver pixels, |GL table - CPU closed form| max %.6f (mean AO %.4f)\n", Omega,
                 a.pixels, a.maxError, a.meanAo);
     EXPECT_GT(a.pixels, 5000u);
-    EXPECT_LT(a.maxError, 3e-4) << Omega;
+    // Measured 1e-6 at both edges (docs/ROBUSTNESS.md says so); at 1e-4 sr A itself is below
+    // 4e-5, so only a bound this tight checks anything there.
+    EXPECT_LT(a.maxError, 5e-6) << Omega;
   }
 }
 

@@ -288,7 +288,8 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
       "accessor offset past its view", [](GltfDocument& d) { d.json["accessors"][1]["byteOffset"] = 1u << 30; },
       "overrun");
   expectRejected(
-      "view past its buffer", [](GltfDocument& d) { d.json["bufferViews"][0]["byteLength"] = 1u << 30; }, "");
+      "view past its buffer", [](GltfDocument& d) { d.json["bufferViews"][0]["byteLength"] = 1u << 30; },
+      "buffer view 0 lies outside its buffer");
   expectRejected(
       "index out of range",
       [](GltfDocument& d) {
@@ -297,11 +298,12 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
       },
       "vertices");
   expectRejected(
-      "missing accessor", [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["indices"] = 99; }, "");
+      "missing accessor", [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["indices"] = 99; },
+      "indices accessor out of bounds");
   // Found by fuzzing: a negative accessor index was checked as if it were 0.
   expectRejected(
       "negative POSITION accessor",
-      [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = -1; }, "");
+      [](GltfDocument& d) { d.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = -1; }, "POSITION: accessor -1 does not exist");
   expectRejected(
       "float indices", [](GltfDocument& d) { d.json["accessors"][1]["componentType"] = 5126; }, "unsigned integers");
   expectRejected(
@@ -335,7 +337,7 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
   expectRejected(
       "negative mesh", [](GltfDocument& d) { d.json["nodes"][0]["mesh"] = -1; }, "nodes[0].mesh -1 is not an index");
   expectRejected(
-      "missing node", [](GltfDocument& d) { d.json["scenes"][0]["nodes"].push_back(42); }, "");
+      "missing node", [](GltfDocument& d) { d.json["scenes"][0]["nodes"].push_back(42); }, "nodes[42] does not exist");
   expectRejected(
       "required extension",
       [](GltfDocument& d) {
@@ -354,19 +356,20 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
       [](GltfDocument& d) {
         d.json["nodes"][0]["scale"] = {0, 0, 0};
       },
-      "");
+      "singular world transform");
   expectRejected(
       "huge translation",
       [](GltfDocument& d) {
         d.json["nodes"][0]["translation"] = {1e300, 0, 0};
       },
-      "");
+      "translation: a non-finite or huge number");
   expectRejected(
-      "external buffer is a folder", [](GltfDocument& d) { d.bufferUri = "."; }, "");
+      "external buffer is a folder", [](GltfDocument& d) { d.bufferUri = "."; }, "not a regular file");
   expectRejected(
-      "external buffer is a device", [](GltfDocument& d) { d.bufferUri = "/dev/zero"; }, "");
+      "external buffer is a device", [](GltfDocument& d) { d.bufferUri = "/dev/zero"; },
+      "not found : /dev/zero");  // URIs resolve against the file's folder
   expectRejected(
-      "external buffer missing", [](GltfDocument& d) { d.bufferUri = "nowhere.bin"; }, "");
+      "external buffer missing", [](GltfDocument& d) { d.bufferUri = "nowhere.bin"; }, "not found : nowhere.bin");
   expectRejected(
       "no scene",
       [](GltfDocument& d) {
@@ -398,8 +401,8 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
   std::string chunk = good;
   chunk[12] = char(0xff), chunk[13] = char(0xff), chunk[14] = char(0xff);
   rejects("JSON chunk overruns", chunk, "chunk");
-  rejects("not glTF", "{ not json", "");
-  rejects("empty", "", "");
+  rejects("not glTF", "{ not json", "parse error");
+  rejects("empty", "", "too short");
   // extras nested 20000 deep: tinygltf's recursive walk overflowed the stack (issue 15); the
   // same brackets inside a string are only text
   const std::string deep = std::string(20000, '[') + std::string(20000, ']');

@@ -13,7 +13,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "test_scenes.h"
+#include "goldens.h"
 #include "test_support.h"
 
 namespace aof {
@@ -32,15 +32,8 @@ bool readPng(const std::string& path, int& width, int& height, std::vector<std::
 }
 
 TEST(GoldenImage, TestSceneOnLlvmpipe) {
-  setenv("GALLIUM_DRIVER", "llvmpipe", 0);
-  const PreparedScene prepared = prepareScene(parseScene(test::kTestScene, "test.json"), "");
-  gl::SceneRenderer renderer(prepared);
-  const gl::RenderOutput out = renderer.render({});
+  const gl::RenderOutput out = test::renderGoldenScene();
   const std::string golden = test::testData("golden_render.png");
-  if (std::getenv("AOF_UPDATE_GOLDEN")) {
-    gl::writePng(golden, out.width, out.height, out.rgba);
-    test::writeText(test::testData("golden_render.txt"), out.renderer + "\n" + out.version + "\n");
-  }
   int width = 0, height = 0;
   std::vector<std::uint8_t> expected;
   ASSERT_TRUE(readPng(golden, width, height, expected)) << "cannot read " << golden;

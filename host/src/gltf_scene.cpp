@@ -36,9 +36,11 @@ constexpr std::uint64_t kMaxFileBytes = 1ull << 30;
 constexpr std::size_t kMaxObjects = 4096;  // as scene files
 constexpr std::size_t kMaxTriangles = 1u << 26;
 
+// Anything that exists "exists", so that a folder or a device named as a buffer reaches
+// readBoundedFile and is refused as not a regular file (not as "File not found").
 bool boundedFileExists(const std::string& path, void*) {
   std::error_code error;
-  return std::filesystem::is_regular_file(path, error);
+  return std::filesystem::exists(path, error);
 }
 
 std::string unexpandedPath(const std::string& path, void*) { return path; }
