@@ -21,6 +21,8 @@ add_executable(aof_tests
   simplify_test.cpp
   extremes_test.cpp
   sheet_test.cpp
+  inside_hull_test.cpp
+  several_occluders_test.cpp
   batch_test.cpp
   gltf_scene_test.cpp
   goldens.cpp
