@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Mutation check (issue 19): applies each plausible one-line bug below to a scratch clone of
+# HEAD, builds it, runs the whole suite, and prints which the suite catches. Slow (a build of
+# the clone, then an incremental build and a suite run per mutation: about 30-40 minutes on
+# 2 cores), so not part of .ci/run; run it before closing a change to the tests. Exit status
+# 1 when a mutation survives. Usage: scripts/mutation_check.sh [NAME_SUBSTRING]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source=$(pwd)
+only=${1:-}
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/aof-mutation.XXXXXX")
+trap 'rm -rf "$scratch"' EXIT
+git clone -q --no-hardlinks "$source" "$scratch/repo"
+ln -s "$(cd "$source/../shared" && pwd)" "$scratch/shared"  # the tests read ../shared/meshes
+cd "$scratch/repo"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build --parallel "$(nproc)" >/dev/null
+export GALLIUM_DRIVER=llvmpipe
+if ! ctest --test-dir build -j "$(nproc)" --timeout 600 >/dev/null 2>&1; then
+  echo "the unmutated suite fails in the clone: nothing to check" >&2
+  exit 2
+fi
+
+# name | file | exact text (occurs once) | replacement
+mutations=$(cat <<'LIST'
+A0 taken as a closed occluder's|host/src/bake.cpp|const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);|const double A0 = 1.0;
+C0 fit skipped (C0 = o)|kernels/aof_math.h|flags |= aofFitC0(model + 3, AOF_SAMPLE_PASS);|model[3] = model[4] = model[5] = AOF_R(0.0);
+low-pass filter twice as wide|host/src/bake.cpp|const double sigma = settings.sampling.filterWidth * texelAngle;|const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
+Omega fit unweighted by sensitivity|kernels/aof_math.h|aof_real slope = fmax(AOF_R(1.0) - Omega / AOF_TWO_PI, AOF_R(1.0) / AOF_PI);|aof_real slope = AOF_R(1.0);
+radial samples forget the hull|host/src/radial_samples.cpp|radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);|radii[k] = nearest * std::pow(farthest / nearest, fraction);
+coverage boxes half a texel short|kernels/coverage.cl|#define AOF_BOX_SLACK 1.0e-3f|#define AOF_BOX_SLACK -0.5f
+bounding radius in normalised units|host/src/field_frame.cpp|frame.boundingRadius = radius * boxScale;|frame.boundingRadius = radius;
+sheet lens dropped|host/src/field_frame.cpp|return lens ? std::max(hullDistance, outlineDistance / inPlaneLength) : hullDistance;|return hullDistance;
+Acap without the cosine|kernels/aof_runtime.h|return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);|return cb > AOF_R(0.0) ? s2 : AOF_R(0.0);
+fade linear instead of smooth|kernels/aof_runtime.h|return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);|return AOF_R(1.0) - t;
+inside blend ignores p|kernels/aof_runtime.h|aof_real t = pow(r / r0, p);|aof_real t = r / r0;
+bilinear look-up takes the wrong neighbour|host/src/evaluate.cpp|texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);|texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[1]);
+GL shader halves A|runtime_gl/shaders/field.frag|visibility = vec4(1.0 - A);|visibility = vec4(1.0 - 0.5 * A);
+writer stores rFar as rNear|host/src/field_io.cpp|out.put<float>(field.rNear);|out.put<float>(field.rFar);
+reader skips the checksum|host/src/field_io.cpp|if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)|if (false)
+LIST
+)
+caught=0
+survived=0
+while IFS='|' read -r name file from to; do
+  [ -n "$name" ] || continue
+  case "$name" in *"$only"*) ;; *) continue ;; esac
+  python3 - "$file" "$from" "$to" <<'PY'
+import sys
+path, old, new = sys.argv[1:4]
+text = open(path).read()
+if text.count(old) != 1:
+    sys.exit(f"{path}: the mutation's text occurs {text.count(old)} times, not once")
+open(path, "w").write(text.replace(old, new))
+PY
+  if ! cmake --build build --parallel "$(nproc)" >/dev/null 2>&1; then
+    verdict="does not build"
+  elif ctest --test-dir build -j "$(nproc)" --timeout 600 --stop-on-failure >/tmp/aof-mutation-ctest.$$ 2>&1; then
+    verdict="SURVIVED"
+    survived=$((survived + 1))
+  else
+    first=$(grep -m1 -E '\*\*\*(Failed|Timeout|Exception)' /tmp/aof-mutation-ctest.$$ | grep -oE '#[0-9]+: [^ ]+' || true)
+    verdict="caught (${first:-a test failed})"
+    caught=$((caught + 1))
+  fi
+  printf '%-45s %s\n' "$name" "$verdict"
+  git checkout -q -- "$file"
+done <<< "$mutations"
+rm -f /tmp/aof-mutation-ctest.$$
+echo "caught $caught, survived $survived"
+[ "$survived" -eq 0 ]
