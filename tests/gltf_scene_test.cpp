@@ -181,6 +181,9 @@ TEST(GltfScene, NodesBecomeObjectsPlacedByTheirWorldTransforms) {
   EXPECT_NEAR(scene.fovYDegrees, glm::degrees(0.7), 1e-9);
   EXPECT_NEAR(glm::length(scene.eye - glm::dvec3(0, 3, 8)), 0.0, 1e-12);
   EXPECT_NEAR(glm::length(glm::normalize(scene.target - scene.eye) - glm::dvec3(0, 0, -1)), 0.0, 1e-12);
+  EXPECT_EQ(scene.clipNear, 0.1) << "the camera's znear";
+  EXPECT_EQ(scene.clipFar, 0.0) << "no zfar: infinite, the renderer's default";
+  EXPECT_GT(glm::length(scene.target - scene.eye), 1.0) << "aimed at the objects' depth, not 1 unit ahead";
   EXPECT_FALSE(named(scene, "floor").casts);
   EXPECT_TRUE(named(scene, "floor").receives);
   EXPECT_EQ(named(scene, "torus a").bake.faceSize, 8u) << "extras.aof.bake: the draft preset";
@@ -207,6 +210,28 @@ TEST(GltfScene, NodesBecomeObjectsPlacedByTheirWorldTransforms) {
     EXPECT_NEAR(glm::length(stretched.toWorld(meshes[k].positions[i]) - want), 0.0, 1e-12);
   }
   EXPECT_EQ(meshHash(meshes[0]), meshHash(torus)) << "the glTF's triangles, as stored";
+}
+
+// A camera far from the objects (issue 16: 2CylinderEngine's is ~1580 units away) keeps its
+// znear and zfar, and the renderer's depth range follows the objects' depth, not a target 1
+// unit ahead (which clipped everything beyond 1000 units). A ground given as an object turns
+// the ground on.
+TEST(GltfScene, FarCamerasKeepTheirClipPlanesAndGroundObjectsTurnTheGroundOn) {
+  test::TempDir dir;
+  GltfDocument doc = makeTestScene();
+  doc.json["nodes"][6]["translation"] = {0, 3, 1580};
+  doc.json["cameras"][0]["perspective"]["zfar"] = 5000.0;
+  doc.json["scenes"][0]["extras"]["aof"]["ground"] = {{"height", -0.5}, {"size", 40}};
+  doc.writeBinary(dir.path("far.glb"));
+  const Scene scene = loadScene(dir.path("far.glb"));
+  EXPECT_EQ(scene.clipNear, 0.1);
+  EXPECT_EQ(scene.clipFar, 5000.0);
+  const double depth = glm::length(scene.target - scene.eye);
+  EXPECT_GT(depth, 1500.0) << "the target at the objects' depth";
+  EXPECT_LT(depth, 1700.0);
+  EXPECT_TRUE(scene.hasGround) << "extras.aof.ground as an object";
+  EXPECT_EQ(scene.groundHeight, -0.5);
+  EXPECT_EQ(scene.groundSize, 40.0);
 }
 
 TEST(GltfScene, BinaryTextAndExternalBufferReadTheSame) {

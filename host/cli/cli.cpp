@@ -27,7 +27,7 @@ class BakeOptions {
  public:
   BakeOptions(CLI::App& command, BakeCommand& bake) : bake_(bake) {
     auto& s = bake.settings;
-    command.add_option("mesh", bake.mesh, "Occluder mesh (OBJ, PLY, STL, OFF) or builtin:sphere|torus|box")->required();
+    command.add_option("mesh", bake.mesh, "Occluder mesh (OBJ, PLY, STL, OFF), builtin:sphere|torus|box, or a scene (JSON, glTF .gltf/.glb: bakes the fields it needs)")->required();
     command.add_option("-o,--output", bake.output, "Field file to write (.aof); not with a scene");
     presetOption_ = command.add_option("--preset", preset_, "Settings to start from: draft, default or high (docs/BENCHMARKS.md)")
         ->check(CLI::IsMember(bakePresetNames()))
@@ -156,7 +156,7 @@ int runCli(int argc, char** argv) {
   RenderCommand render;
   auto* renderCommand =
       app.add_subcommand("render", "Render a test scene with ambient occlusion fields (OpenGL, headless)");
-  renderCommand->add_option("scene", render.scene, "Scene file (JSON, docs/SCENES.md)")->required();
+  renderCommand->add_option("scene", render.scene, "Scene file: JSON or glTF 2.0 (.gltf, .glb), docs/SCENES.md")->required();
   renderCommand->add_option("-o,--output", render.output, "Image to write (.png)")->required();
   renderCommand->add_option("--ao-out", render.aoOutput,
                             "Also write the raw occlusion buffer (PFM, one float per pixel)");

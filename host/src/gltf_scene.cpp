@@ -267,10 +267,10 @@ bool asSimilarity(const glm::dmat4& m, SceneObject& object) {
   return true;
 }
 
-// A camera framing every object, for a glTF without one: the objects' world bounding box
-// seen from above and in front.
-void frameObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
-  glm::dvec3 low(std::numeric_limits<double>::infinity()), high(-std::numeric_limits<double>::infinity());
+// The objects' world bounding box.
+void objectBounds(const Scene& scene, const std::map<std::string, Mesh>& meshes, glm::dvec3& low, glm::dvec3& high) {
+  low = glm::dvec3(std::numeric_limits<double>::infinity());
+  high = glm::dvec3(-std::numeric_limits<double>::infinity());
   for (const SceneObject& object : scene.objects) {
     const MeshBounds box = meshBounds(meshes.at(object.mesh));
     for (int corner = 0; corner < 8; ++corner) {
@@ -280,6 +280,25 @@ void frameObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
       high = glm::max(high, object.toWorld(p));
     }
   }
+}
+
+// A file's camera keeps its eye and direction; its target (what the renderer's depth range
+// and render-space origin follow, 1 unit ahead as placeCamera leaves it) moves to the depth of
+// the objects' centre, so that a camera 1500 units away does not clip everything at 1000.
+void aimAtObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
+  glm::dvec3 low, high;
+  objectBounds(scene, meshes, low, high);
+  const glm::dvec3 forward = glm::normalize(scene.target - scene.eye);
+  const double depth = glm::dot(0.5 * (low + high) - scene.eye, forward);
+  const double radius = 0.5 * glm::length(high - low);
+  scene.target = scene.eye + std::max(depth, std::max(radius, 1e-6)) * forward;
+}
+
+// A camera framing every object, for a glTF without one: the objects' world bounding box
+// seen from above and in front.
+void frameObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
+  glm::dvec3 low, high;
+  objectBounds(scene, meshes, low, high);
   const glm::dvec3 centre = 0.5 * (low + high);
   const double radius = std::max(0.5 * glm::length(high - low), 1e-6);
   scene.target = centre;
@@ -300,9 +319,12 @@ bool placeCamera(const tinygltf::Model& model, const tinygltf::Node& node, const
   const double fov = glm::degrees(perspective.yfov);
   if (!(glm::length(glm::cross(forward, up)) > 1e-9 && fov >= 1 && fov <= 170)) return false;
   scene.eye = eye;
-  scene.target = eye + glm::normalize(forward);
+  scene.target = eye + glm::normalize(forward);  // aimAtObjects moves it to the objects' depth
   scene.up = glm::normalize(up);
   scene.fovYDegrees = fov;
+  // The file's clip planes (glTF: zfar absent means infinite; kept at the renderer's default).
+  if (perspective.znear > 0.0 && std::isfinite(perspective.znear)) scene.clipNear = perspective.znear;
+  if (perspective.zfar > perspective.znear && std::isfinite(perspective.zfar)) scene.clipFar = perspective.zfar;
   if (perspective.aspectRatio > 0.1 && perspective.aspectRatio < 10)
     scene.height = std::max(1, static_cast<int>(std::lround(scene.width / perspective.aspectRatio)));
   return true;
@@ -394,7 +416,11 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
     if (auto object = nodeObject(reader, node, where, world, *meshes)) scene.objects.push_back(std::move(*object));
   }
   if (scene.objects.empty()) reader.error("no node with a triangle mesh in scene ", sceneIndex);
-  if (!haveCamera) frameObjects(scene, *meshes);
+  if (haveCamera) {
+    aimAtObjects(scene, *meshes);
+  } else {
+    frameObjects(scene, *meshes);
+  }
   applySceneExtras(gltfScene.extras_json_string, path, "scenes[" + std::to_string(sceneIndex) + "].extras", scene);
   scene.embeddedMeshes = std::move(meshes);
   return scene;

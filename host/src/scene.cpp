@@ -210,6 +210,7 @@ void readSceneOptions(const Reader& r, Scene& scene) {
     } else {
       const Reader ground = r.child("ground");
       ground.onlyKeys({"height", "size", "colour"});
+      scene.hasGround = true;  // a ground given as an object is wanted (glTF scenes start without)
       scene.groundHeight = ground.number("height", 0, -1e7, 1e7);
       scene.groundSize = ground.number("size", scene.groundSize, 1e-6, 1e7);
       scene.groundColour = ground.colour("colour", scene.groundColour);

@@ -278,8 +278,9 @@ struct SceneRenderer::Impl {
     const Scene& s = scene.scene;
     const double distance = glm::length(s.eye - s.target);
     const glm::dmat4 view = glm::lookAt(s.eye - origin, s.target - origin, s.up);
-    const glm::dmat4 projection =
-        glm::perspective(glm::radians(s.fovYDegrees), double(s.width) / s.height, 1e-3 * distance, 1e3 * distance);
+    const double near = s.clipNear > 0.0 ? s.clipNear : 1e-3 * distance;
+    const double far = s.clipFar > near ? s.clipFar : std::max(1e3 * distance, 1e3 * near);
+    const glm::dmat4 projection = glm::perspective(glm::radians(s.fovYDegrees), double(s.width) / s.height, near, far);
     return projection * view;
   }
 

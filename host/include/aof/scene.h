@@ -40,6 +40,9 @@ struct Scene {
   int width = 640, height = 480;
   glm::dvec3 eye{3.0, 2.0, 4.0}, target{0.0}, up{0.0, 1.0, 0.0};
   double fovYDegrees = 45.0;
+  // Clip distances from the eye (a glTF camera's znear, zfar); 0: from the eye-target
+  // distance (1e-3 and 1e3 times it).
+  double clipNear = 0.0, clipFar = 0.0;
   glm::vec3 ambient{0.9f, 0.92f, 1.0f};
   std::optional<glm::vec3> lightDirection;  // towards the light, unit
   glm::vec3 lightColour{0.0f};
