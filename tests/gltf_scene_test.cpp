@@ -453,5 +453,35 @@ TEST(GltfScene, CommandLineBakesAndRendersAGlb) {
   EXPECT_TRUE(std::filesystem::exists(dir.path("scene.png")));
 }
 
+// A file with one model and nothing it could shadow (most assets): a ground is added at its
+// lowest point and said so; --no-ground leaves it without, and the skip names the fix.
+TEST(GltfScene, ALoneModelStandsOnAnAddedGround) {
+  test::TempDir dir;
+  GltfDocument doc = makeTestScene();
+  doc.json["scenes"][0]["nodes"] = {0};  // torus a alone, its lowest point at 0.3 - 0.25
+  doc.writeBinary(dir.path("lone.glb"));
+  const Scene scene = loadScene(dir.path("lone.glb"));
+  ASSERT_EQ(scene.objects.size(), 1u);
+  EXPECT_TRUE(scene.hasGround);
+  EXPECT_TRUE(scene.groundAdded);
+  const Mesh torus = makeBuiltinMesh("builtin:torus");
+  double lowest = 1e30;
+  for (const auto& p : torus.positions) lowest = std::min(lowest, scene.objects[0].toWorld(p).y);
+  EXPECT_NEAR(scene.groundHeight, lowest, 1e-6);  // the glTF stores floats
+  EXPECT_GT(scene.groundSize, 2.0 * 2.0) << "reaches past the model at x = -2";
+
+  const auto bake = test::runAof("bake " + dir.path("lone.glb") + " --cache " + dir.path("cache"));
+  ASSERT_EQ(bake.exitCode, 0) << bake.err;
+  EXPECT_NE(bake.err.find("added a ground under it"), std::string::npos) << bake.err;
+  EXPECT_EQ(bake.err.find("skipped objects[0]"), std::string::npos) << bake.err;
+  const auto bare = test::runAof("bake " + dir.path("lone.glb") + " --no-ground --cache " + dir.path("cache"));
+  ASSERT_EQ(bare.exitCode, 0) << bare.err;
+  EXPECT_NE(bare.err.find("no receiver in the scene (give it a ground"), std::string::npos) << bare.err;
+  // A file that says what it wants about the ground gets nothing added.
+  doc.json["scenes"][0]["extras"]["aof"]["ground"] = false;
+  doc.writeBinary(dir.path("without.glb"));
+  EXPECT_FALSE(loadScene(dir.path("without.glb")).hasGround);
+}
+
 }  // namespace
 }  // namespace aof

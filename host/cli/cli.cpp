@@ -77,6 +77,7 @@ class BakeOptions {
     command.add_option("--cache", bake.cache, "Scene bakes: the field cache folder (default: AOF_CACHE_DIR, "
                                               "XDG_CACHE_HOME/aofield or ~/.cache/aofield)");
     command.add_flag("--force", bake.force, "Scene bakes: rebake what the cache holds");
+    command.add_flag("--no-ground", bake.noGround, "Scene bakes: no ground plane, not even the one added under a glTF scene without receivers");
     command.add_option("--max-error", bake.maxError,
                        "Scene bakes: per occluder, the cheapest step (draft, draft auto, default, default auto, high) "
                        "whose error against ray-traced ground truth, "
@@ -177,6 +178,8 @@ int runCli(int argc, char** argv) {
                    "list: each mode after the first writes OUT-MODE.png")
       ->capture_default_str();
   renderCommand->add_option("--size", render.size, "Image size WxH, overriding the scene's");
+  renderCommand->add_flag("--no-ground", render.noGround,
+                          "No ground plane, not even the one added under a glTF scene without receivers");
   renderCommand->add_option("--rays", render.rays, "Rays per pixel for reference and error modes")
       ->check(CLI::Range(1, 65536))
       ->capture_default_str();
@@ -210,6 +213,7 @@ int runCli(int argc, char** argv) {
   evalCommand->add_option("field", eval.field, "Its field");
   evalCommand->add_option("--scene", eval.scene, "Instead: a scene's receivers, as a render of it sees them");
   evalCommand->add_option("--size", eval.size, "Render size for --scene")->capture_default_str();
+  evalCommand->add_flag("--no-ground", eval.noGround, "With --scene: no ground plane (as render --no-ground)");
   evalCommand->add_option("--points", eval.points, "Receiver points CSV (default: a generated set)");
   evalCommand
       ->add_option("--set", eval.set,

@@ -101,6 +101,7 @@ void printReport(const EvalReport& report, const std::string& title, bool json, 
 // cap per occluder, combined as the runtime combines them.
 void runSceneEval(const EvalCommand& command) {
   Scene scene = loadScene(command.scene);
+  applyGroundOption(scene, command.noGround);
   applyImageSize(scene, command.size);
   const PreparedScene prepared = prepareScene(scene, "");
   gl::SceneRenderer renderer(prepared);

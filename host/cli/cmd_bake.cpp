@@ -165,7 +165,8 @@ void runSceneBake(const BakeCommand& command) {
     fail(ErrorKind::Usage, "-o: a scene bake writes its fields to the cache (--cache), not to one file");
   if (command.settingsGiven || command.fp16)
     fail(ErrorKind::Usage, "bake settings come from the scene's objects[i].bake (docs/SCENES.md), not the command line");
-  const Scene scene = loadScene(command.mesh);
+  Scene scene = loadScene(command.mesh);
+  applyGroundOption(scene, command.noGround);
   SceneBakeOptions options;
   options.cacheDirectory = command.cache.empty() ? FieldCache::defaultDirectory() : command.cache;
   options.force = command.force;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <sstream>
 #include <cstdio>
 #include <thread>
 
@@ -44,6 +45,18 @@ double median(std::vector<double> values) {
 }
 }  // namespace
 
+void applyGroundOption(Scene& scene, bool noGround) {
+  if (noGround) {
+    scene.hasGround = false;
+    scene.groundAdded = false;
+  } else if (scene.groundAdded) {
+    std::ostringstream line;
+    line << scene.path << ": no object receives another's occlusion: added a ground under it (height "
+         << scene.groundHeight << ", size " << scene.groundSize << "; --no-ground: none)";
+    logInfo(line.str());
+  }
+}
+
 void applyImageSize(Scene& scene, const std::string& size) {
   int width = 0, height = 0;
   char extra = 0;
@@ -65,6 +78,7 @@ void runRender(const RenderCommand& command) {
     at = comma + 1;
   }
   Scene scene = loadScene(command.scene);
+  applyGroundOption(scene, command.noGround);
   if (!command.size.empty()) applyImageSize(scene, command.size);
   std::optional<FieldCache> cache;
   if (!command.cache.empty()) cache.emplace(command.cache);

@@ -21,6 +21,7 @@ struct BakeCommand {
   bool force = false;
   double maxError = 0.0;
   std::optional<std::uint32_t> shardIndex, shardCount;
+  bool noGround = false;  // scene bakes: no ground where the reader would add one
 };
 struct QueryCommand {
   std::string field, points, output;
@@ -38,6 +39,7 @@ struct PointsCommand {
 struct EvalCommand {
   std::string mesh, field, points, set = "shell";
   std::string scene, size = "320x240";  // --scene: the receivers a render of it sees
+  bool noGround = false;
   std::size_t count = 2000;
   int rays = 256;
   std::uint64_t seed = 1;
@@ -51,6 +53,7 @@ struct RenderCommand {
   bool lookupTable = false, halfFloatTextures = false, stats = false;
   int frames = 1, rays = 64;
   float errorScale = 0.1f;
+  bool noGround = false;
 };
 
 void runBake(const BakeCommand& command);
@@ -68,6 +71,8 @@ extern const char* const kDemoSceneJson;
 
 // Applies --size WxH to a scene (throws a Usage error for anything else).
 void applyImageSize(Scene& scene, const std::string& size);
+// --no-ground: the scene without any ground; otherwise says so when the reader added one.
+void applyGroundOption(Scene& scene, bool noGround);
 
 // One-line bake summary: what was baked, where, how big, how long.
 std::string bakeSummary(const std::string& source, const std::string& output, const BakeStats& stats,

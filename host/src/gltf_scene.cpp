@@ -294,6 +294,28 @@ void aimAtObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
   scene.target = scene.eye + std::max(depth, std::max(radius, 1e-6)) * forward;
 }
 
+// Whether some object receives another's occlusion (a caster and a receiver other than it).
+bool anyReceiverForACaster(const Scene& scene) {
+  for (std::size_t k = 0; k < scene.objects.size(); ++k)
+    for (std::size_t j = 0; j < scene.objects.size(); ++j)
+      if (j != k && scene.objects[k].casts && scene.objects[j].receives) return true;
+  return false;
+}
+
+// Most glTF assets are one model and nothing it could shadow: a ground (centred on the world
+// origin, as every ground is) at the objects' lowest point, reaching three of their extents
+// beyond them, so that a render shows the model standing on something (issue 16).
+void addGroundUnderObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
+  glm::dvec3 low, high;
+  objectBounds(scene, meshes, low, high);
+  const double extent = std::max(high.x - low.x, high.z - low.z);
+  const double reach = std::max({std::fabs(low.x), std::fabs(high.x), std::fabs(low.z), std::fabs(high.z)});
+  scene.hasGround = true;
+  scene.groundAdded = true;
+  scene.groundHeight = low.y;
+  scene.groundSize = std::max(2.0 * (reach + 3.0 * extent), 1e-6);
+}
+
 // A camera framing every object, for a glTF without one: the objects' world bounding box
 // seen from above and in front.
 void frameObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
@@ -422,6 +444,7 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
     frameObjects(scene, *meshes);
   }
   applySceneExtras(gltfScene.extras_json_string, path, "scenes[" + std::to_string(sceneIndex) + "].extras", scene);
+  if (!scene.groundGiven && !anyReceiverForACaster(scene)) addGroundUnderObjects(scene, *meshes);
   scene.embeddedMeshes = std::move(meshes);
   return scene;
 }

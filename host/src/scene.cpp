@@ -205,6 +205,7 @@ void readSceneOptions(const Reader& r, Scene& scene) {
     scene.lightColour = light.colour("colour", {1, 1, 1});
   }
   if (r.has("ground")) {
+    scene.groundGiven = true;
     if (r.node()["ground"].is_boolean()) {
       scene.hasGround = r.node()["ground"].get<bool>();
     } else {
@@ -393,7 +394,7 @@ std::optional<std::string> fieldNotNeeded(const Scene& scene, const SceneReach& 
   if (nearest != spans.end() && nearest->nearest < limit) return std::nullopt;
   std::ostringstream reason;
   if (nearest == spans.end()) {
-    reason << "no receiver in the scene";
+    reason << "no receiver in the scene (give it a ground or an object with \"receives\": true)";
   } else {
     reason << "no receiver within r_far (" << limit << "): the nearest, " << nearest->name << ", is "
            << nearest->nearest << " away";

@@ -48,6 +48,8 @@ struct Scene {
   glm::vec3 lightColour{0.0f};
   glm::vec3 background{0.55f, 0.62f, 0.72f};
   bool hasGround = true;
+  bool groundGiven = false;  // the file said whether it wants a ground (key "ground")
+  bool groundAdded = false;  // the reader put one under a scene that had no receiver (glTF)
   double groundHeight = 0.0, groundSize = 20.0;
   glm::vec3 groundColour{0.75f, 0.75f, 0.72f};
   std::vector<SceneObject> objects;
