@@ -389,6 +389,13 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
       },
       "translation: a non-finite or huge number");
   expectRejected(
+      "Draco-compressed primitive",
+      [](GltfDocument& d) {
+        d.json["meshes"][0]["primitives"][0]["extensions"] = {
+            {"KHR_draco_mesh_compression", {{"bufferView", 0}, {"attributes", {{"POSITION", 0}}}}}};
+      },
+      "Draco-compressed (KHR_draco_mesh_compression) meshes are not read");
+  expectRejected(
       "external buffer is a folder", [](GltfDocument& d) { d.bufferUri = "."; }, "not a regular file");
   expectRejected(
       "external buffer is a device", [](GltfDocument& d) { d.bufferUri = "/dev/zero"; },
@@ -432,6 +439,9 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
   // same brackets inside a string are only text
   const std::string deep = std::string(20000, '[') + std::string(20000, ']');
   rejects("version 3", R"({"asset": {"version": "3.0"}, "scenes": [{"nodes": []}]})", "asset.version '3.0'");
+  rejects("glTF 1.0, no asset", R"({"nodes": {"node_1": {"meshes": ["mesh_1"]}}, "scene": "defaultScene"})",
+          "glTF 1.0: only glTF 2.0 is read");
+  rejects("glTF 1.0 by version", R"({"asset": {"version": "1.0"}, "meshes": {}})", "glTF 1.0");
   rejects("deep extras", R"({"asset": {"version": "2.0", "extras": )" + deep + "}}", "nested deeper than 256");
   std::string textual = R"({"asset": {"version": "2.0", "extras": ")" + deep + R"("}, "scenes": [{"nodes": []}]})";
   try {

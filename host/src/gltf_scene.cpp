@@ -480,7 +480,30 @@ void checkJson(std::string_view json, const std::string& path) {
     return true;
   };
   const nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), limitDepth, false);
-  if (!document.is_object() || !document.contains("nodes") || !document["nodes"].is_array()) return;
+  if (!document.is_object()) return;
+  // glTF 1.0 keys its nodes, meshes and accessors by id (objects, not arrays), and may lack
+  // "asset": tinygltf then says only '"asset" object not found'.
+  const bool version1 =
+      (document.contains("asset") && document["asset"].is_object() && document["asset"].contains("version") &&
+       document["asset"]["version"].is_string() && document["asset"]["version"].get<std::string>().rfind("1.", 0) == 0) ||
+      (document.contains("nodes") && document["nodes"].is_object()) ||
+      (document.contains("meshes") && document["meshes"].is_object()) || document.contains("techniques");
+  if (version1)
+    fail(ErrorKind::Input, path, ": glTF 1.0: only glTF 2.0 is read (convert it, e.g. with gltf-pipeline)");
+  if (document.contains("meshes") && document["meshes"].is_array()) {
+    const nlohmann::json& meshes = document["meshes"];
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+      if (!meshes[m].is_object() || !meshes[m].contains("primitives") || !meshes[m]["primitives"].is_array()) continue;
+      const nlohmann::json& primitives = meshes[m]["primitives"];
+      for (std::size_t i = 0; i < primitives.size(); ++i)
+        if (primitives[i].is_object() && primitives[i].contains("extensions") && primitives[i]["extensions"].is_object() &&
+            primitives[i]["extensions"].contains("KHR_draco_mesh_compression"))
+          fail(ErrorKind::Input, path, ": meshes[", m, "].primitives[", i,
+               "]: Draco-compressed (KHR_draco_mesh_compression) meshes are not read; decompress the file first "
+               "(e.g. gltf-transform copy)");
+    }
+  }
+  if (!document.contains("nodes") || !document["nodes"].is_array()) return;
   const nlohmann::json& nodes = document["nodes"];
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const nlohmann::json& node = nodes[i];
