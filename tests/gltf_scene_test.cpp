@@ -332,7 +332,8 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
   expectRejected(
       "float indices", [](GltfDocument& d) { d.json["accessors"][1]["componentType"] = 5126; }, "unsigned integers");
   expectRejected(
-      "quantized positions", [](GltfDocument& d) { d.json["accessors"][0]["componentType"] = 5122; }, "POSITION");
+      "integer positions", [](GltfDocument& d) { d.json["accessors"][0]["componentType"] = 5125; },
+      "component type 5125, expected FLOAT or (KHR_mesh_quantization) byte or short");
   expectRejected(
       "sparse accessor",
       [](GltfDocument& d) {
@@ -461,6 +462,39 @@ TEST(GltfScene, CommandLineBakesAndRendersAGlb) {
                                    " --size 160x80 -o " + dir.path("scene.png"));
   ASSERT_EQ(render.exitCode, 0) << render.err;
   EXPECT_TRUE(std::filesystem::exists(dir.path("scene.png")));
+}
+
+// KHR_mesh_quantization (what gltfpack writes): positions as normalised shorts, scaled back
+// by the node; the same triangles as the float file within the quantisation step.
+TEST(GltfScene, QuantizedPositionsReadAsTheirFloats) {
+  test::TempDir dir;
+  const Mesh box = makeBuiltinMesh("builtin:box:x=2,y=1,z=0.5");  // corners within +-1
+  GltfDocument doc;
+  doc.addMesh(box, "box");
+  // Replace the float positions by normalised shorts in a view of their own.
+  const std::size_t at = doc.buffer.size();
+  for (const auto& p : box.positions)
+    for (int i = 0; i < 4; ++i) {  // 4 shorts per vertex: glTF aligns each element to 4 bytes
+      const std::int16_t value = i < 3 ? static_cast<std::int16_t>(std::lround(p[i] * 32767.0)) : 0;
+      doc.buffer.append(reinterpret_cast<const char*>(&value), 2);
+    }
+  doc.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", doc.buffer.size() - at},
+                                     {"byteStride", 8}});
+  doc.json["accessors"][0] = {{"bufferView", 2}, {"componentType", 5122}, {"normalized", true},
+                              {"count", box.positions.size()}, {"type", "VEC3"}, {"min", {-1, -0.5, -0.25}},
+                              {"max", {1, 0.5, 0.25}}};
+  doc.json["extensionsUsed"] = {"KHR_mesh_quantization"};
+  doc.json["extensionsRequired"] = {"KHR_mesh_quantization"};
+  doc.json["nodes"] = {{{"name", "box"}, {"mesh", 0}, {"scale", {3, 3, 3}}}};
+  doc.json["scenes"] = {{{"nodes", {0}}}};
+  doc.writeBinary(dir.path("quantized.glb"));
+  Scene scene = loadScene(dir.path("quantized.glb"));
+  const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  ASSERT_EQ(meshes[0].positions.size(), box.positions.size());
+  for (std::size_t i = 0; i < box.positions.size(); ++i)
+    EXPECT_NEAR(glm::length(scene.objects[0].toWorld(meshes[0].positions[i]) - 3.0 * box.positions[i]), 0.0,
+                3.0 * 1.0 / 32767.0)
+        << i;
 }
 
 // A file with one model and nothing it could shadow (most assets): a ground is added at its

@@ -124,6 +124,18 @@ class GltfReader {
         values[i * components + c] = component(at, a.componentType);
       }
     }
+    if (a.normalized) {
+      // Normalised integers (KHR_mesh_quantization): to [0, 1] or [-1, 1], glTF 2.0 3.11.
+      double scale = 1.0;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: scale = 127.0; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: scale = 255.0; break;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: scale = 32767.0; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: scale = 65535.0; break;
+        default: error(name, ": normalized is only for byte and short components");
+      }
+      for (double& value : values) value = std::max(value / scale, -1.0);
+    }
     return values;
   }
 
@@ -141,8 +153,10 @@ class GltfReader {
       const auto position = primitive.attributes.find("POSITION");
       if (position == primitive.attributes.end()) error(where, ": no POSITION attribute");
       const std::vector<double> xyz =
-          accessor(position->second, TINYGLTF_TYPE_VEC3, where + " POSITION", {TINYGLTF_COMPONENT_TYPE_FLOAT},
-                   "FLOAT (quantized positions are not supported)");
+          accessor(position->second, TINYGLTF_TYPE_VEC3, where + " POSITION",
+                   {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                    TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                   "FLOAT or (KHR_mesh_quantization) byte or short");
       const std::size_t vertices = xyz.size() / 3;
       std::vector<std::uint32_t> corners;
       if (primitive.indices >= 0) {
@@ -401,7 +415,8 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
   if (!model.asset.minVersion.empty() && model.asset.minVersion.rfind("2.", 0) != 0)
     reader.error("asset.minVersion '", model.asset.minVersion, "': only glTF 2.x is read");
   for (const auto& extension : model.extensionsRequired)
-    reader.error("extensionsRequired: '", extension, "' is not supported");
+    if (extension != "KHR_mesh_quantization")  // read: integer positions, normalised or not
+      reader.error("extensionsRequired: '", extension, "' is not supported");
   if (model.scenes.empty()) reader.error("no scene");
   const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
   if (static_cast<std::size_t>(sceneIndex) >= model.scenes.size())
