@@ -497,6 +497,42 @@ TEST(GltfScene, QuantizedPositionsReadAsTheirFloats) {
         << i;
 }
 
+// EXT_mesh_gpu_instancing: each instance is an object placed by node x instance transform;
+// rigid instances share one mesh, and so one field.
+TEST(GltfScene, GpuInstancesBecomeObjectsSharingTheirMesh) {
+  test::TempDir dir;
+  GltfDocument doc;
+  doc.addMesh(makeBuiltinMesh("builtin:box"), "box");
+  const std::size_t at = doc.buffer.size();
+  const float translations[3][3] = {{0, 0, 0}, {2, 0, 0}, {0, 0, 3}};
+  const float scales[3][3] = {{1, 1, 1}, {0.5, 0.5, 0.5}, {2, 2, 2}};
+  doc.buffer.append(reinterpret_cast<const char*>(translations), sizeof translations);
+  doc.buffer.append(reinterpret_cast<const char*>(scales), sizeof scales);
+  doc.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", sizeof translations}});
+  doc.json["bufferViews"].push_back(
+      {{"buffer", 0}, {"byteOffset", at + sizeof translations}, {"byteLength", sizeof scales}});
+  doc.json["accessors"].push_back({{"bufferView", 2}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
+  doc.json["accessors"].push_back({{"bufferView", 3}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
+  doc.json["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  doc.json["nodes"] = {{{"name", "crates"},
+                        {"mesh", 0},
+                        {"translation", {0, 1, 0}},
+                        {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", 2}, {"SCALE", 3}}}}}}}}};
+  doc.json["scenes"] = {{{"nodes", {0}}}};
+  doc.writeBinary(dir.path("instances.glb"));
+  const Scene scene = loadScene(dir.path("instances.glb"));
+  ASSERT_EQ(scene.objects.size(), 3u);
+  EXPECT_EQ(scene.objects[2].name, "crates [2]");
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(scene.objects[i].mesh, scene.objects[0].mesh) << "one mesh for every rigid instance";
+    EXPECT_NEAR(glm::length(scene.objects[i].translation -
+                            glm::dvec3(translations[i][0], 1.0 + translations[i][1], translations[i][2])),
+                0.0, 1e-9)
+        << i;
+    EXPECT_NEAR(scene.objects[i].scale, scales[i][0], 1e-9) << i;
+  }
+}
+
 // A file with one model and nothing it could shadow (most assets): a ground is added at its
 // lowest point and said so; --no-ground leaves it without, and the skip names the fix.
 TEST(GltfScene, ALoneModelStandsOnAnAddedGround) {

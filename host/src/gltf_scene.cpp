@@ -94,7 +94,9 @@ class GltfReader {
     const tinygltf::Accessor& a = model_.accessors[index];
     const std::string name = "accessors[" + std::to_string(index) + "] (" + use + ")";
     if (a.sparse.isSparse) error(name, ": sparse accessors are not supported");
-    if (a.type != type) error(name, ": type ", a.type, ", expected ", type == TINYGLTF_TYPE_VEC3 ? "VEC3" : "SCALAR");
+    if (a.type != type)
+      error(name, ": type ", a.type, ", expected ",
+            type == TINYGLTF_TYPE_VEC3 ? "VEC3" : (type == TINYGLTF_TYPE_VEC4 ? "VEC4" : "SCALAR"));
     if (std::find(componentTypes.begin(), componentTypes.end(), a.componentType) == componentTypes.end())
       error(name, ": component type ", a.componentType, ", expected ", componentNames);
     const int componentBytes = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
@@ -137,6 +139,45 @@ class GltfReader {
       for (double& value : values) value = std::max(value / scale, -1.0);
     }
     return values;
+  }
+
+  // EXT_mesh_gpu_instancing: the node's instance transforms (T R S each, in the node's
+  // frame), or none when the node has no such extension.
+  std::vector<glm::dmat4> gpuInstances(const tinygltf::Node& node, const std::string& where) const {
+    const auto found = node.extensions.find("EXT_mesh_gpu_instancing");
+    if (found == node.extensions.end()) return {};
+    const std::string use = where + ".extensions.EXT_mesh_gpu_instancing";
+    const tinygltf::Value& attributes = found->second.Get("attributes");
+    if (!attributes.IsObject()) error(use, ": no attributes");
+    auto read = [&](const char* name, int type, std::initializer_list<int> componentTypes) -> std::vector<double> {
+      if (!attributes.Has(name)) return {};
+      const tinygltf::Value& index = attributes.Get(name);
+      if (!index.IsNumber() && !index.IsInt()) error(use, ".attributes.", name, ": not an accessor index");
+      return accessor(index.GetNumberAsInt(), type, use + " " + name, componentTypes, "FLOAT or normalised integers");
+    };
+    const std::vector<double> t = read("TRANSLATION", TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+    const std::vector<double> r = read("ROTATION", TINYGLTF_TYPE_VEC4,
+                                       {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                        TINYGLTF_COMPONENT_TYPE_SHORT});
+    const std::vector<double> s = read("SCALE", TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+    const std::size_t count = std::max({t.size() / 3, r.size() / 4, s.size() / 3});
+    if ((!t.empty() && t.size() != 3 * count) || (!r.empty() && r.size() != 4 * count) ||
+        (!s.empty() && s.size() != 3 * count))
+      error(use, ": TRANSLATION, ROTATION and SCALE have different counts");
+    if (count > kMaxObjects) error(use, ": ", count, " instances (at most ", kMaxObjects, ")");
+    std::vector<glm::dmat4> instances;
+    for (std::size_t i = 0; i < count; ++i) {
+      glm::dmat4 m(1.0);
+      if (!t.empty()) m = glm::translate(m, glm::dvec3(t[3 * i], t[3 * i + 1], t[3 * i + 2]));
+      if (!r.empty()) {
+        const glm::dquat q(r[4 * i + 3], r[4 * i], r[4 * i + 1], r[4 * i + 2]);  // glTF stores x, y, z, w
+        if (!(glm::length(q) > 1e-6)) error(use, ": ROTATION ", i, " is not a rotation");
+        m = m * glm::mat4_cast(glm::normalize(q));
+      }
+      if (!s.empty()) m = glm::scale(m, glm::dvec3(s[3 * i], s[3 * i + 1], s[3 * i + 2]));
+      instances.push_back(m);
+    }
+    return instances;
   }
 
   // All triangles of a mesh's primitives, in the mesh's own coordinates.
@@ -415,7 +456,7 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
   if (!model.asset.minVersion.empty() && model.asset.minVersion.rfind("2.", 0) != 0)
     reader.error("asset.minVersion '", model.asset.minVersion, "': only glTF 2.x is read");
   for (const auto& extension : model.extensionsRequired)
-    if (extension != "KHR_mesh_quantization")  // read: integer positions, normalised or not
+    if (extension != "KHR_mesh_quantization" && extension != "EXT_mesh_gpu_instancing")  // both read
       reader.error("extensionsRequired: '", extension, "' is not supported");
   if (model.scenes.empty()) reader.error("no scene");
   const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
@@ -449,8 +490,19 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
 
     if (!haveCamera) haveCamera = placeCamera(model, node, world, scene);
     if (node.mesh < 0) continue;
-    if (scene.objects.size() >= kMaxObjects) reader.error("more than ", kMaxObjects, " nodes with meshes");
-    if (auto object = nodeObject(reader, node, where, world, *meshes)) scene.objects.push_back(std::move(*object));
+    const std::vector<glm::dmat4> instances = reader.gpuInstances(node, where);
+    if (instances.empty()) {
+      if (scene.objects.size() >= kMaxObjects) reader.error("more than ", kMaxObjects, " nodes with meshes");
+      if (auto object = nodeObject(reader, node, where, world, *meshes)) scene.objects.push_back(std::move(*object));
+    }
+    for (std::size_t i = 0; i < instances.size(); ++i) {  // each instance an object; rigid ones share a field
+      if (scene.objects.size() >= kMaxObjects) reader.error("more than ", kMaxObjects, " objects (instances included)");
+      const std::string instance = where + ".EXT_mesh_gpu_instancing[" + std::to_string(i) + "]";
+      if (auto object = nodeObject(reader, node, instance, world * instances[i], *meshes)) {
+        object->name = (node.name.empty() ? where : node.name) + " [" + std::to_string(i) + "]";
+        scene.objects.push_back(std::move(*object));
+      }
+    }
   }
   if (scene.objects.empty()) reader.error("no node with a triangle mesh in scene ", sceneIndex);
   if (haveCamera) {
