@@ -111,9 +111,10 @@ TEST(InsideHull, OpenOccludersAgreeWithRayTracedTruth) {
     EXPECT_GE(e.points, 40u) << c.mesh.source;
     EXPECT_LT(e.mae, 1.3 * c.mae) << c.mesh.source;
     EXPECT_NEAR(e.bias, c.bias, 0.05) << c.mesh.source;
-    if (baked.A0 < 0.8f)
+    if (baked.A0 < 0.8f) {
       EXPECT_TRUE(!(mutated.mae < 1.3 * c.mae) || std::fabs(mutated.bias - c.bias) > 0.05)
           << c.mesh.source << ": A0 = 1 would pass";
+    }
   }
 }
 

@@ -94,7 +94,9 @@ TEST(SeveralOccluders, ProductOfFieldsAgainstTheRayTracedUnion) {
     EXPECT_LT(a.fieldVsUnion, isTwo ? 0.023 : 0.035);
     EXPECT_LT(a.fieldVsProduct, isTwo ? 0.0047 : 0.0101);
     EXPECT_GT(a.productMinusUnion, 0.0) << "overlapping occluders: the product over-darkens";
-    if (isTwo) EXPECT_LT(a.worstOutsideBound, 1e-9);
+    if (isTwo) {
+      EXPECT_LT(a.worstOutsideBound, 1e-9);
+    }
   }
 }
 

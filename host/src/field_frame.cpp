@@ -160,7 +160,47 @@ ConvexHull toFieldUnits(const ConvexHull& normalisedHull, const glm::dvec3& cent
   return hull;
 }
 
+
+// The convex hull of 2-D points, counter-clockwise, collinear points dropped (Andrew's
+// monotone chain: O(n log n), where qhull took minutes on a 30000-gon made a little thick).
+std::vector<glm::dvec2> convexHull2d(std::vector<glm::dvec2> points) {
+  std::sort(points.begin(), points.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  auto turn = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  std::vector<glm::dvec2> hull(2 * points.size());
+  std::size_t k = 0;
+  for (const auto& p : points) {  // lower chain
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], p) <= 0) --k;
+    hull[k++] = p;
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && turn(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
 }  // namespace
+
+double FieldFrame::outlineDistance(const glm::dvec3& inPlaneDirection) const {
+  if (outline.size() < 3) return 0.0;
+  const glm::dvec2 d(glm::dot(inPlaneDirection, sheetU), glm::dot(inPlaneDirection, sheetV));
+  const double angle = std::atan2(d.y, d.x);
+  // The edge from vertex i to i + 1 spans the direction's angle (angles rise from [0]).
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(outlineAngles.begin(), outlineAngles.end(), angle) -
+                                           outlineAngles.begin());
+  i = i == 0 ? outline.size() - 1 : i - 1;
+  const glm::dvec2 a = outline[i], edge = outline[(i + 1) % outline.size()] - a;
+  const double across = d.x * edge.y - d.y * edge.x;
+  if (!(std::fabs(across) > 0.0)) return glm::length(a);
+  return std::max(0.0, (a.x * edge.y - a.y * edge.x) / across);
+}
 
 glm::dvec3 FieldFrame::lookupDirection(const glm::dvec3& w) const {
   if (!isSheet()) return w;
@@ -185,7 +225,7 @@ double FieldFrame::r0(const glm::dvec3& direction) const {
   const glm::dvec3 inPlane = direction - s * sheetNormal;
   const double inPlaneLength = glm::length(inPlane);
   if (!(inPlaneLength > 0.0)) return hullDistance;
-  const double outlineDistance = hullExitDistance(outline, glm::dvec3(0.0), inPlane / inPlaneLength);
+  const double outlineDistance = this->outlineDistance(inPlane / inPlaneLength);
   // Along the lens directions the ray passes the outline so close to the sheet that Omega
   // falls from 2 pi to 0 there faster than radial samples resolve: the samples start beyond it.
   const bool lens = outlineDistance * std::fabs(s) < kSheetLensHeight * inPlaneLength;
@@ -226,19 +266,34 @@ FieldFrame computeFieldFrame(const Mesh& mesh) {
   if (!(radius > 0.0)) return frame;
   const glm::dvec3 sheetNormal = sheetNormalOf(normalised, centreNormalised, radius);
   if (sheetNormal == glm::dvec3(0.0)) return frame;
-  std::vector<glm::dvec3> thickened;
-  thickened.reserve(2 * normalised.size());
-  const glm::dvec3 offset = 1e-3 * radius * sheetNormal;
+  // The outline in the plane's basis, field units around o; o must be strictly inside it.
+  const glm::dvec3 u = glm::normalize(std::fabs(sheetNormal.x) < 0.9 ? glm::cross(sheetNormal, glm::dvec3(1, 0, 0))
+                                                                    : glm::cross(sheetNormal, glm::dvec3(0, 1, 0)));
+  const glm::dvec3 v = glm::cross(sheetNormal, u);
+  std::vector<glm::dvec2> projected;
+  projected.reserve(normalised.size());
   for (const auto& p : normalised) {
-    thickened.push_back(p + offset);
-    thickened.push_back(p - offset);
+    const glm::dvec3 x = (p - centreNormalised) / radius;
+    projected.emplace_back(glm::dot(x, u), glm::dot(x, v));
   }
-  HullWithVolume outline;
-  // A sheet that is a line or a point has no outline: it stays an ordinary degenerate field.
-  if (thickened.size() >= 4 && runQhull(thickened, outline)) {
-    frame.sheetNormal = sheetNormal;
-    frame.outline = toFieldUnits(outline.hull, centreNormalised, radius);
+  std::vector<glm::dvec2> outline = convexHull2d(std::move(projected));
+  if (outline.size() < 3) return frame;  // a line or a point: an ordinary degenerate field
+  std::vector<double> angles;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const glm::dvec2 a = outline[i], b = outline[(i + 1) % outline.size()];
+    if (!(a.x * b.y - a.y * b.x > 0.0)) return frame;  // o not strictly inside: no lens
   }
+  const std::size_t first = static_cast<std::size_t>(
+      std::min_element(outline.begin(), outline.end(),
+                       [](const glm::dvec2& a, const glm::dvec2& b) { return std::atan2(a.y, a.x) < std::atan2(b.y, b.x); }) -
+      outline.begin());
+  std::rotate(outline.begin(), outline.begin() + first, outline.end());
+  for (const auto& p : outline) angles.push_back(std::atan2(p.y, p.x));
+  frame.sheetNormal = sheetNormal;
+  frame.sheetU = u;
+  frame.sheetV = v;
+  frame.outline = std::move(outline);
+  frame.outlineAngles = std::move(angles);
   return frame;
 }
 

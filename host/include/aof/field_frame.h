@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -38,8 +39,14 @@ struct FieldFrame {
   // A sheet's unit plane normal (field frame), or 0: its cube map is stored in remapped
   // directions (aofSheetLookupSine, kernels/aof_runtime.h) and r0 follows its lens.
   glm::dvec3 sheetNormal{0.0};
-  // A sheet's hull made a little thick along its normal: exit distances within its plane.
-  ConvexHull outline;
+  // A sheet's outline: the convex hull of its vertices projected on its plane, in the plane
+  // basis (sheetU, sheetV), counter-clockwise around o (inside it), with each vertex's angle.
+  glm::dvec3 sheetU{0.0}, sheetV{0.0};
+  std::vector<glm::dvec2> outline;
+  std::vector<double> outlineAngles;
+
+  // Distance from o within the sheet's plane along a unit in-plane direction to its outline.
+  double outlineDistance(const glm::dvec3& inPlaneDirection) const;
 
   bool isSheet() const { return sheetNormal != glm::dvec3(0.0); }
   glm::dvec3 toField(const glm::dvec3& world) const { return (world - centre) / boundingRadius; }
