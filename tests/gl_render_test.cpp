@@ -88,6 +88,25 @@ TEST_F(GlRender, AgreesWithTheCpuEvaluator) {
   }
 }
 
+// A sheet's field (remapped look-up, lens, half-plane inside: aof_runtime.h and field.frag)
+// renders in GL as the CPU evaluates it: scenes/coplanar.json's rug, tile and label, with
+// receivers beside, above and under the lens.
+TEST_F(GlRender, SheetsAgreeWithTheCpuEvaluator) {
+  PreparedScene sheets = prepareScene(loadScene(std::string(AOF_SOURCE_DIR) + "/scenes/coplanar.json"), "");
+  sheets.scene.width = 240;
+  sheets.scene.height = 180;
+  std::size_t sheetFields = 0;
+  for (const auto& field : sheets.fields) sheetFields += field && field->field().sheetNormal != glm::vec3(0.0f);
+  ASSERT_EQ(sheetFields, 3u) << "rug, tile and label are sheets";
+  gl::SceneRenderer renderer(sheets);
+  const Agreement a = compare(sheets, renderer.render({}));
+  std::printf("sheets: %zu receiver pixels, |GL - CPU| max %.5f, mean %.6f (mean AO %.4f)\n", a.pixels, a.maxError,
+              a.meanError, a.meanAo);
+  EXPECT_GT(a.pixels, 10000u);
+  EXPECT_LT(a.maxError, 3e-4);
+  EXPECT_LT(a.meanError, 2e-5);
+}
+
 // Fields of random triangle soups (flat ones, tiny ones, the camera inside their r_far)
 // rendered over the ground: every pixel's occlusion is finite, in [0, 1], and agrees with the
 // CPU evaluator; no NaN or Inf reaches an image.
