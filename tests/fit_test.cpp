@@ -1,0 +1,152 @@
+// The Omega fit against a fit computed differently (issue 19 item 3): Levenberg-Marquardt in
+// the kernels' shared math (float on OpenCL, double on the reference path) against a plain
+// Nelder-Mead search in double on the same objective, on dense radial samples of curves the
+// model meets in practice. Least squares has one answer: both must reach the same objective
+// and the same Omega curve.
+#include <aof/bake.h>
+#include <aof/kernel_math.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+
+namespace aof {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+BakeBackend& openCl() {
+  static auto backend = makeOpenClBackend("");
+  return *backend;
+}
+
+using Theta = std::array<double, 3>;
+
+// Nelder-Mead on f from `start`, restarted until it stops improving.
+Theta nelderMead(const std::function<double(const Theta&)>& f, Theta start, double step) {
+  for (int restart = 0; restart < 30; ++restart) {
+    std::array<Theta, 4> simplex;
+    simplex[0] = start;
+    for (int i = 0; i < 3; ++i) {
+      simplex[i + 1] = start;
+      simplex[i + 1][i] += step * std::max(std::fabs(start[i]), 1e-3);
+    }
+    std::array<double, 4> value;
+    for (int i = 0; i < 4; ++i) value[i] = f(simplex[i]);
+    for (int iteration = 0; iteration < 4000; ++iteration) {
+      std::array<int, 4> order{0, 1, 2, 3};
+      std::sort(order.begin(), order.end(), [&](int a, int b) { return value[a] < value[b]; });
+      const int best = order[0], worst = order[3], second = order[2];
+      Theta centroid{0, 0, 0};
+      for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i) centroid[i] += simplex[order[k]][i] / 3.0;
+      auto along = [&](double t) {
+        Theta p;
+        for (int i = 0; i < 3; ++i) p[i] = centroid[i] + t * (simplex[worst][i] - centroid[i]);
+        return p;
+      };
+      const Theta reflected = along(-1.0);
+      const double fr = f(reflected);
+      if (fr < value[best]) {
+        const Theta expanded = along(-2.0);
+        const double fe = f(expanded);
+        if (fe < fr) simplex[worst] = expanded, value[worst] = fe;
+        else simplex[worst] = reflected, value[worst] = fr;
+      } else if (fr < value[second]) {
+        simplex[worst] = reflected, value[worst] = fr;
+      } else {
+        const Theta contracted = along(0.5);
+        const double fc = f(contracted);
+        if (fc < value[worst]) {
+          simplex[worst] = contracted, value[worst] = fc;
+        } else {
+          for (int k = 1; k < 4; ++k) {
+            for (int i = 0; i < 3; ++i) simplex[order[k]][i] = 0.5 * (simplex[order[k]][i] + simplex[best][i]);
+            value[order[k]] = f(simplex[order[k]]);
+          }
+        }
+      }
+    }
+    const int best = static_cast<int>(std::min_element(value.begin(), value.end()) - value.begin());
+    if (restart > 0 && !(value[best] < f(start) * (1.0 - 1e-12))) return start;
+    start = simplex[best];
+    step *= 0.5;
+  }
+  return start;
+}
+
+TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
+  struct Curve {
+    const char* name;
+    std::function<double(double)> Omega;
+    double rMin, rMax;
+  };
+  std::mt19937 random(4);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  const Curve curves[] = {
+      {"sphere outside", [](double r) { return 2 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (r * r))); }, 1.02, 8.0},
+      {"disc axis", [](double h) { return 2 * kPi * (1.0 - h / std::sqrt(1.0 + h * h)); }, 0.02, 8.0},
+      {"box-like knee", [](double r) { return 4.0 / (1.0 + 3.0 * r * r * r); }, 0.05, 8.0},
+  };
+  for (const Curve& curve : curves) {
+    for (const bool noisy : {false, true}) {
+      const int radial = 24;  // dense, against the bake's 6
+      std::vector<double> points, coverage;
+      for (int k = 0; k < radial; ++k) {
+        const double r = curve.rMin * std::pow(curve.rMax / curve.rMin, k / double(radial - 1));
+        const double Omega = std::clamp(curve.Omega(r) * (noisy ? 1.0 + noise(random) : 1.0), 1e-6, 2 * kPi);
+        points.insert(points.end(), {r, 0.0, 0.0, r});
+        coverage.insert(coverage.end(), {Omega, -Omega, 0.0, 0.0});
+      }
+      FitProblem problem;
+      problem.radialCount = radial;
+      problem.points = &points;
+      problem.coverage = &coverage;
+      problem.tasks.push_back({0, 1, curve.rMin, curve.rMax});
+      problem.fineIndex = {0};
+      problem.fineWeight = {1.0};
+      std::vector<TexelModel> reference, device;
+      fitTexelsReference(problem, reference);
+      device = reference;
+      openCl().fitTexels(problem, device);
+      // The objective the fit minimises, in r units, with its validity constraint as a wall.
+      auto objective = [&](const Theta& t) {
+        double sum = 0.0;
+        for (int k = 0; k < radial; ++k) {
+          const double r = points[4 * k + 3], q = (t[0] * r + t[1]) * r + t[2];
+          if (!(q >= 1.0 / (2 * kPi))) return 1e30;
+          const double residual = coverage[4 * k] - 1.0 / q;
+          sum += mathd::aofOmegaSensitivity(coverage[4 * k]) * residual * residual;
+        }
+        return sum;
+      };
+      const Theta direct = nelderMead(objective, {reference[0].a, reference[0].b, reference[0].c}, 0.3);
+      const Theta fromScratch = nelderMead(objective, {1.0, 0.0, 0.5}, 0.5);
+      const double best = std::min(objective(direct), objective(fromScratch));
+      for (const auto& [name, m] : {std::pair{"double", reference[0]}, std::pair{"OpenCL", device[0]}}) {
+        const double fitted = objective({m.a, m.b, m.c});
+        const Theta& winner = objective(direct) <= objective(fromScratch) ? direct : fromScratch;
+        double curveGap = 0.0;
+        for (int k = 0; k < radial; ++k) {
+          const double r = points[4 * k + 3];
+          curveGap = std::max(curveGap, std::fabs(1.0 / ((m.a * r + m.b) * r + m.c) -
+                                                  1.0 / ((winner[0] * r + winner[1]) * r + winner[2])));
+        }
+        std::printf("%-14s %s %-6s: objective %.6g (direct search %.6g), largest Omega gap %.2g sr\n", curve.name,
+                    noisy ? "noisy" : "exact", name, fitted, best, curveGap);
+        // Measured: the same objective to 6 digits and curves within 3.4e-5 sr (float) and 4e-6
+        // (double) on all six; float stops where it can no longer resolve a decrease.
+        EXPECT_LE(fitted, best * (std::string(name) == "double" ? 1.0001 : 1.001) + 1e-12) << curve.name << " " << name;
+        EXPECT_LT(curveGap, 5e-4) << curve.name << " " << name;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace aof
