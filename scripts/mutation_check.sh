@@ -21,31 +21,31 @@ if ! ctest --test-dir build -j "$(nproc)" --timeout 600 >/dev/null 2>&1; then
   exit 2
 fi
 
-# name | file | exact text (occurs once) | replacement
+# name, file, exact text (occurs once), replacement: tab-separated (the texts hold '|')
 mutations=$(cat <<'LIST'
-A0 taken as a closed occluder's|host/src/bake.cpp|const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);|const double A0 = 1.0;
-C0 fit skipped (C0 = o)|kernels/aof_math.h|flags |= aofFitC0(model + 3, AOF_SAMPLE_PASS);|model[3] = model[4] = model[5] = AOF_R(0.0);
-low-pass filter twice as wide|host/src/bake.cpp|const double sigma = settings.sampling.filterWidth * texelAngle;|const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
-Omega fit unweighted by sensitivity|kernels/aof_math.h|aof_real slope = fmax(AOF_R(1.0) - Omega / AOF_TWO_PI, AOF_R(1.0) / AOF_PI);|aof_real slope = AOF_R(1.0);
-radial samples forget the hull|host/src/radial_samples.cpp|radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);|radii[k] = nearest * std::pow(farthest / nearest, fraction);
-coverage boxes half a texel short|kernels/coverage.cl|#define AOF_BOX_SLACK 1.0e-3f|#define AOF_BOX_SLACK -0.5f
-bounding radius in normalised units|host/src/field_frame.cpp|frame.boundingRadius = radius * boxScale;|frame.boundingRadius = radius;
-sheet lens dropped|host/src/field_frame.cpp|return lens ? std::max(hullDistance, outlineDistance / inPlaneLength) : hullDistance;|return hullDistance;
-Acap without the cosine|kernels/aof_runtime.h|return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);|return cb > AOF_R(0.0) ? s2 : AOF_R(0.0);
-fade linear instead of smooth|kernels/aof_runtime.h|return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);|return AOF_R(1.0) - t;
-inside blend ignores p|kernels/aof_runtime.h|aof_real t = pow(r / r0, p);|aof_real t = r / r0;
-bilinear look-up takes the wrong neighbour|host/src/evaluate.cpp|texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);|texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[1]);
-GL shader halves A|runtime_gl/shaders/field.frag|visibility = vec4(1.0 - A);|visibility = vec4(1.0 - 0.5 * A);
-writer stores rFar as rNear|host/src/field_io.cpp|out.put<float>(field.rNear);|out.put<float>(field.rFar);
-reader skips the checksum|host/src/field_io.cpp|if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)|if (false)
+A0 taken as a closed occluder's	host/src/bake.cpp	const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);	const double A0 = 1.0;
+C0 fit skipped (C0 = o)	kernels/aof_math.h	flags |= aofFitC0(model + 3, AOF_SAMPLE_PASS);	model[3] = model[4] = model[5] = AOF_R(0.0);
+low-pass filter twice as wide	host/src/bake.cpp	const double sigma = settings.sampling.filterWidth * texelAngle;	const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
+Omega fit unweighted by sensitivity	kernels/aof_math.h	aof_real slope = fmax(AOF_R(1.0) - Omega / AOF_TWO_PI, AOF_R(1.0) / AOF_PI);	aof_real slope = AOF_R(1.0);
+radial samples forget the hull	host/src/radial_samples.cpp	radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);	radii[k] = nearest * std::pow(farthest / nearest, fraction);
+coverage boxes half a texel short	kernels/coverage.cl	#define AOF_BOX_SLACK 1.0e-3f	#define AOF_BOX_SLACK -0.5f
+bounding radius in normalised units	host/src/field_frame.cpp	frame.boundingRadius = radius * boxScale;	frame.boundingRadius = radius;
+sheet lens dropped	host/src/field_frame.cpp	return lens ? std::max(hullDistance, outlineDistance / inPlaneLength) : hullDistance;	return hullDistance;
+Acap without the cosine	kernels/aof_runtime.h	return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);	return cb > AOF_R(0.0) ? s2 : AOF_R(0.0);
+fade linear instead of smooth	kernels/aof_runtime.h	return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);	return AOF_R(1.0) - t;
+inside blend ignores p	kernels/aof_runtime.h	aof_real t = pow(r / r0, p);	aof_real t = r / r0;
+bilinear look-up takes the wrong neighbour	host/src/evaluate.cpp	texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);	texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[1]);
+GL shader halves A	runtime_gl/shaders/field.frag	visibility = vec4(1.0 - A);	visibility = vec4(1.0 - 0.5 * A);
+writer stores rFar as rNear	host/src/field_io.cpp	out.put<float>(field.rNear);	out.put<float>(field.rFar);
+reader skips the checksum	host/src/field_io.cpp	if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)	if (false)
 LIST
 )
 caught=0
 survived=0
-while IFS='|' read -r name file from to; do
+while IFS=$'\t' read -r name file from to; do
   [ -n "$name" ] || continue
   case "$name" in *"$only"*) ;; *) continue ;; esac
-  python3 - "$file" "$from" "$to" <<'PY'
+  if ! python3 - "$file" "$from" "$to" <<'PY'
 import sys
 path, old, new = sys.argv[1:4]
 text = open(path).read()
@@ -53,6 +53,11 @@ if text.count(old) != 1:
     sys.exit(f"{path}: the mutation's text occurs {text.count(old)} times, not once")
 open(path, "w").write(text.replace(old, new))
 PY
+  then
+    printf '%-45s %s\n' "$name" "NOT APPLIED (the source changed: update the list)"
+    survived=$((survived + 1))
+    continue
+  fi
   if ! cmake --build build --parallel "$(nproc)" >/dev/null 2>&1; then
     verdict="does not build"
   elif ctest --test-dir build -j "$(nproc)" --timeout 600 --stop-on-failure >/tmp/aof-mutation-ctest.$$ 2>&1; then
