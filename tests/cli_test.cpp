@@ -221,6 +221,9 @@ TEST(Cli, RenderWritesTheImageTheOcclusionBufferAndStats) {
   EXPECT_EQ(pfm.size(), std::string("Pf\n96 64\n-1.0\n").size() + 96 * 64 * 4);
   EXPECT_NE(render.out.find("3 frames at 96x64"), std::string::npos) << render.out;
   EXPECT_NE(render.out.find("fields "), std::string::npos) << render.out;
+  const auto ao = runAof("render " + dir.path("scene.json") + " -o " + dir.path("view.png") + " --mode shaded,ao");
+  ASSERT_EQ(ao.exitCode, 0) << ao.err;
+  EXPECT_EQ(test::readText(dir.path("view-ao.png")).substr(1, 3), "PNG") << "--mode ao writes OUT-ao.png";
 }
 
 TEST(Cli, RenderErrors) {

@@ -88,6 +88,20 @@ TEST_F(GlRender, AgreesWithTheCpuEvaluator) {
   }
 }
 
+// --mode ao's image: 1 - A as sRGB grey where something is seen, mid grey where nothing is.
+TEST(OcclusionImage, WhiteMinusOcclusionInSrgb) {
+  const std::vector<float> occlusion = {0.0f, 0.5f, 1.0f, 0.3f};
+  const std::vector<float> position = {0, 0, 0, 1, 0, 0, 0, 0.5f, 0, 0, 0, 1, 0, 0, 0, 0};
+  const auto rgba = gl::occlusionImage(2, 2, occlusion, position);
+  ASSERT_EQ(rgba.size(), 16u);
+  EXPECT_EQ(rgba[0], 255);       // unoccluded: white
+  EXPECT_EQ(rgba[4], 188);       // 1 - 0.5 in sRGB; a non-receiver is shown too (w 0.5)
+  EXPECT_EQ(rgba[8], 0);         // fully occluded
+  EXPECT_EQ(rgba[12], 96);       // nothing there
+  EXPECT_EQ(rgba[5], rgba[4]);   // grey
+  EXPECT_EQ(rgba[15], 255);      // opaque
+}
+
 // A sheet's field (remapped look-up, lens, half-plane inside: aof_runtime.h and field.frag)
 // renders in GL as the CPU evaluates it: scenes/coplanar.json's rug, tile and label, with
 // receivers beside, above and under the lens.

@@ -174,8 +174,9 @@ int runCli(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   renderCommand
       ->add_option("--mode", render.mode,
-                   "shaded (fields), reference (ray-traced AO), error (|field - reference| heat map), or a comma "
-                   "list: each mode after the first writes OUT-MODE.png")
+                   "shaded (fields), ao (1 - A alone, white surfaces: to judge the fields), reference (ray-traced "
+                   "AO), error (|field - reference| heat map), or a comma list: each mode after the first writes "
+                   "OUT-MODE.png")
       ->capture_default_str();
   renderCommand->add_option("--size", render.size, "Image size WxH, overriding the scene's");
   renderCommand->add_flag("--no-ground", render.noGround,

@@ -73,8 +73,8 @@ void runRender(const RenderCommand& command) {
   for (std::size_t at = 0; at <= command.mode.size();) {
     const std::size_t comma = std::min(command.mode.find(',', at), command.mode.size());
     modes.push_back(command.mode.substr(at, comma - at));
-    if (modes.back() != "shaded" && modes.back() != "reference" && modes.back() != "error")
-      fail(ErrorKind::Usage, "--mode: unknown mode '", modes.back(), "' (shaded, reference, error)");
+    if (modes.back() != "shaded" && modes.back() != "reference" && modes.back() != "error" && modes.back() != "ao")
+      fail(ErrorKind::Usage, "--mode: unknown mode '", modes.back(), "' (shaded, ao, reference, error)");
     at = comma + 1;
   }
   Scene scene = loadScene(command.scene);
@@ -94,9 +94,12 @@ void runRender(const RenderCommand& command) {
   for (std::size_t m = 0; m < modes.size(); ++m) {
     const std::string& mode = modes[m];
     const std::string path = m == 0 ? command.output : withSuffix(command.output, "-" + mode);
-    if (mode != "shaded" && reference.empty()) reference = groundTruthOcclusion(prepared, out, command.rays);
+    if (mode != "shaded" && mode != "ao" && reference.empty())
+      reference = groundTruthOcclusion(prepared, out, command.rays);
     if (mode == "shaded") {
       gl::writePng(path, out.width, out.height, out.rgba);
+    } else if (mode == "ao") {
+      gl::writePng(path, out.width, out.height, gl::occlusionImage(out.width, out.height, out.occlusion, out.position));
     } else if (mode == "reference") {
       gl::writePng(path, out.width, out.height, renderer.shadeWithOcclusion(reference));
       if (m == 0) occlusion = reference;

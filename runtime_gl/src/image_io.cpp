@@ -76,6 +76,21 @@ std::vector<std::uint8_t> errorHeatMap(int width, int height, const std::vector<
   return rgba;
 }
 
+std::vector<std::uint8_t> occlusionImage(int width, int height, const std::vector<float>& occlusion,
+                                         const std::vector<float>& position) {
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width) * height * 4, 255);
+  for (std::size_t p = 0; p < occlusion.size(); ++p) {
+    std::uint8_t grey = 96;
+    if (position[4 * p + 3] != 0.0f) {
+      const float linear = std::min(std::max(1.0f - occlusion[p], 0.0f), 1.0f);
+      const float srgb = linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
+      grey = static_cast<std::uint8_t>(std::lround(255.0f * srgb));
+    }
+    rgba[4 * p] = rgba[4 * p + 1] = rgba[4 * p + 2] = grey;
+  }
+  return rgba;
+}
+
 // Portable float map, one channel; PFM stores rows bottom first, little-endian (scale -1).
 void writePfm(const std::string& path, int width, int height, const std::vector<float>& values) {
   AOF_CHECK(values.size() == static_cast<std::size_t>(width) * height);

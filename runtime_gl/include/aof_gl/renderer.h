@@ -60,6 +60,11 @@ class SceneRenderer {
 std::vector<std::uint8_t> errorHeatMap(int width, int height, const std::vector<float>& error,
                                        const std::vector<bool>& mask, float scale);
 
+// The occlusion alone, for judging fields: white surfaces under ambient light only, 1 - A
+// as sRGB grey where something is seen (position w > 0), mid grey elsewhere.
+std::vector<std::uint8_t> occlusionImage(int width, int height, const std::vector<float>& occlusion,
+                                         const std::vector<float>& position);
+
 // Image outputs, written atomically.
 void writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgba);
 void writePfm(const std::string& path, int width, int height, const std::vector<float>& values);  // one channel
