@@ -234,6 +234,9 @@ TEST(Cli, RenderErrors) {
   expectOneLineError(runAof("render " + dir.path("nofield.json") + " -o " + dir.path("x.png")), 2, "missing.aof");
   expectOneLineError(runAof("render " + dir.path("bad.json") + " -o " + dir.path("x.png") + " --frames 0"), 1,
                      "frames");
+  test::writeText(dir.path("plain box.json"), R"({"objects": [{"mesh": "builtin:box", "casts": false}]})");
+  expectOneLineError(runAof("render '" + dir.path("plain box.json") + "' -o " + dir.path("x.png") + " --size 8192x8192"),
+                     1, "more pixels than a render holds");
   // No EGL vendor at all: a clear device error, not a crash.
   test::writeText(dir.path("plain.json"), R"({"objects": [{"mesh": "builtin:box", "casts": false}]})");
   expectOneLineError(runAof("render " + dir.path("plain.json") + " -o " + dir.path("x.png"),

@@ -69,6 +69,10 @@ TEST(Scene, BadScenesNameTheKey) {
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"simplify": -3}}]})", "objects[0].bake.simplify");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "spin": 3}]})", "objects[0].spin: unknown key");
   expectSceneError(R"({"image": {"width": 100000}, "objects": [)" + object + "]}", "image.width");
+  // 8192 x 8192 took 3.3 GB to render (issue 15): at most 4096 x 4096 pixels in all
+  expectSceneError(R"({"image": {"width": 8192, "height": 8192}, "objects": [)" + object + "]}",
+                   "image.width: 8192 x 8192 pixels is more than a render holds");
+  EXPECT_NO_THROW(parseScene(R"({"image": {"width": 8192, "height": 2048}, "objects": [)" + object + "]}", "s.json"));
   expectSceneError(R"({"camera": {"eye": [1, 1, 1], "target": [1, 1, 1]}, "objects": [)" + object + "]}",
                    "camera.target");
   expectSceneError(R"({"camera": {"eye": [0, 5, 0], "target": [0, 0, 0]}, "objects": [)" + object + "]}",

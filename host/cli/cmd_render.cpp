@@ -60,9 +60,11 @@ void applyGroundOption(Scene& scene, bool noGround) {
 void applyImageSize(Scene& scene, const std::string& size) {
   int width = 0, height = 0;
   char extra = 0;
-  if (std::sscanf(size.c_str(), "%dx%d%c", &width, &height, &extra) != 2 || width < 1 || height < 1 || width > 8192 ||
-      height > 8192)
-    fail(ErrorKind::Usage, "--size '", size, "': expected WxH, each 1..8192");
+  if (std::sscanf(size.c_str(), "%dx%d%c", &width, &height, &extra) != 2 || width < 1 || height < 1 ||
+      width > kMaxImageSide || height > kMaxImageSide)
+    fail(ErrorKind::Usage, "--size '", size, "': expected WxH, each 1..", kMaxImageSide);
+  if (static_cast<long long>(width) * height > kMaxImagePixels)
+    fail(ErrorKind::Usage, "--size '", size, "': more pixels than a render holds (4096 x 4096 in all)");
   scene.width = width;
   scene.height = height;
 }

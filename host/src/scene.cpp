@@ -180,8 +180,11 @@ void readSceneOptions(const Reader& r, Scene& scene) {
   if (r.has("image")) {
     const Reader image = r.child("image");
     image.onlyKeys({"width", "height"});
-    scene.width = static_cast<int>(image.integer("width", scene.width, 1, 8192));
-    scene.height = static_cast<int>(image.integer("height", scene.height, 1, 8192));
+    scene.width = static_cast<int>(image.integer("width", scene.width, 1, kMaxImageSide));
+    scene.height = static_cast<int>(image.integer("height", scene.height, 1, kMaxImageSide));
+    if (static_cast<long long>(scene.width) * scene.height > kMaxImagePixels)
+      image.error("width", std::to_string(scene.width) + " x " + std::to_string(scene.height) +
+                               " pixels is more than a render holds (4096 x 4096 in all)");
   }
   if (r.has("camera")) {
     const Reader camera = r.child("camera");

@@ -35,6 +35,12 @@ struct SceneObject {
   glm::dvec3 toMesh(const glm::dvec3& p) const { return glm::inverse(rotation) * ((p - translation) / scale); }
 };
 
+// A render holds about 60 bytes per pixel (G-buffer, occlusion, image, read-backs): the
+// largest image is 8192 pixels a side and 4096 x 4096 in all (about 1 GB), not 8192 x 8192
+// (3.3 GB, issue 15).
+constexpr int kMaxImageSide = 8192;
+constexpr long long kMaxImagePixels = 4096LL * 4096LL;
+
 struct Scene {
   std::string path;  // for messages
   int width = 640, height = 480;
