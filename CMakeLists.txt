@@ -147,7 +147,8 @@ add_library(aof_commands STATIC
   host/cli/cmd_info.cpp
   host/cli/cmd_query.cpp
   host/cli/cmd_render.cpp
-  host/cli/json_forms.cpp)
+  host/cli/json_forms.cpp
+  host/cli/progress_display.cpp)
 target_link_libraries(aof_commands PUBLIC aof aof_gl PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(aof_cli host/cli/main.cpp)

@@ -17,6 +17,7 @@
 
 #include "commands.h"
 #include "json_forms.h"
+#include "progress_display.h"
 
 namespace aof {
 namespace {
@@ -29,34 +30,6 @@ std::string humanBytes(double bytes) {
   std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", bytes, units[unit]);
   return text;
 }
-
-// A one-line progress bar on a terminal (stderr), updated at most ten times a second.
-class ProgressDisplay {
- public:
-  explicit ProgressDisplay(std::string label)
-      : label_(std::move(label)), enabled_(!isQuiet() && isatty(STDERR_FILENO)) {}
-  ~ProgressDisplay() {
-    if (shown_) std::fprintf(stderr, "\r\033[K");
-  }
-  void operator()(std::uint64_t done, std::uint64_t total) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (shown_ && now - last_ < std::chrono::milliseconds(100) && done < total) return;
-    last_ = now;
-    shown_ = true;
-    const double fraction = total ? static_cast<double>(done) / total : 1.0;
-    const int width = 30, filled = static_cast<int>(fraction * width);
-    std::fprintf(stderr, "\r%s [%.*s%*s] %3.0f%% (%llu/%llu sample points)", label_.c_str(), filled,
-                 "==============================", width - filled, "", 100.0 * fraction,
-                 static_cast<unsigned long long>(done), static_cast<unsigned long long>(total));
-    std::fflush(stderr);
-  }
-
- private:
-  std::string label_;
-  bool enabled_, shown_ = false;
-  std::chrono::steady_clock::time_point last_;
-};
 
 }  // namespace
 
@@ -257,7 +230,7 @@ void runBake(const BakeCommand& command) {
   BakeStats stats;
   Field field;
   {
-    ProgressDisplay progress("bake " + std::filesystem::path(command.mesh).filename().string());
+    ProgressDisplay progress("bake " + std::filesystem::path(command.mesh).filename().string(), "sample points");
     field = bakeField(mesh, command.settings, *backend, &stats, std::ref(progress));
   }
   const auto writeStart = Clock::now();
