@@ -95,6 +95,9 @@ TEST(FieldFrame, SheetsAreThinInOneDirectionOnly) {
   ASSERT_TRUE(thin.isSheet());
   EXPECT_FALSE(thin.hull.degenerate);
   EXPECT_NEAR(std::fabs(thin.sheetNormal.z), 1.0, 1e-9);
+  // Up to a tenth of the bounding radius either side of the plane (a table top); not beyond.
+  EXPECT_TRUE(computeFieldFrame(loadMesh("builtin:box:x=2,y=2,z=0.2")).isSheet());
+  EXPECT_FALSE(computeFieldFrame(loadMesh("builtin:box:x=2,y=2,z=0.4")).isSheet());
 }
 
 TEST(FieldFrame, ZeroExtentMeshIsAnInputError) {

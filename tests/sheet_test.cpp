@@ -3,6 +3,7 @@
 #include <aof/bake.h>
 #include <aof/evaluate.h>
 #include <aof/field_frame.h>
+#include <aof/ground_truth.h>
 #include <aof/mesh.h>
 #include <aof/scene.h>
 
@@ -125,6 +126,35 @@ TEST(Sheets, ThinBoxIsSeenEdgeOn) {
   // Measured: in-plane 0.0002, above 0.5532.
   EXPECT_LT(worst, 0.002);
   EXPECT_NEAR(above, 0.5541, 0.02);
+}
+
+// A slab 0.2 thick on a 2 x 2 square (a table top) is a sheet: receivers near its mid-plane
+// beyond the rim, random normals, against 1024-ray truth. Measured: MAE 0.0144 at mean AO
+// 0.037 (as a solid, 0.0395 on a similar set: docs/BAKE.md, "Slabs").
+TEST(Sheets, ThickSlabNearItsPlane) {
+  const Mesh slab = loadMesh("builtin:box:x=2,y=2,z=0.2");
+  const FieldEvaluator field(bakeField(slab, BakeSettings{}, openCl()));
+  ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
+  const RayTracedOccluder truth(slab);
+  std::mt19937 random(8);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  double sum = 0.0, ao = 0.0;
+  int count = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double angle = 2 * kPi * uniform(random), rho = 1.1 + 1.9 * uniform(random);
+    const glm::dvec3 x(rho * std::cos(angle), rho * std::sin(angle), 0.1 * (2 * uniform(random) - 1));
+    if (std::max(std::fabs(x.x), std::fabs(x.y)) < 1.03) continue;
+    const glm::dvec3 n = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const double exact = truth.ambientOcclusion(x, n, 1024, 50 + k);
+    sum += std::fabs(field.occlusion(x, n) - exact);
+    ao += exact;
+    ++count;
+  }
+  std::printf("slab 0.2 thick: MAE %.4f near its plane (mean AO %.3f, %d receivers)\n", sum / count, ao / count,
+              count);
+  EXPECT_GT(count, 200);
+  EXPECT_LT(sum / count, 1.3 * 0.0144);
 }
 
 // Coplanar neighbours (issue 14 item 3): a rug lying on the floor and a label on a panel's

@@ -137,7 +137,7 @@ std::array<glm::dvec3, 3> eigenvectorsAscending(glm::dmat3 m) {
 
 // A sheet: the vertices within kSheetThickness bounding radii of the plane through the
 // centre across their direction of least spread, and spread within it (not a needle: its
-// second direction reaches 10 thicknesses). Returns its unit normal, or 0.
+// second direction reaches 0.1 bounding radii). Returns its unit normal, or 0.
 glm::dvec3 sheetNormalOf(const std::vector<glm::dvec3>& points, const glm::dvec3& centre, double radius) {
   glm::dmat3 covariance(0.0);
   for (const auto& p : points) covariance += glm::outerProduct(p - centre, p - centre);
@@ -147,7 +147,7 @@ glm::dvec3 sheetNormalOf(const std::vector<glm::dvec3>& points, const glm::dvec3
     thickness = std::max(thickness, std::fabs(glm::dot(p - centre, axes[0])));
     width = std::max(width, std::fabs(glm::dot(p - centre, axes[1])));
   }
-  return thickness <= kSheetThickness * radius && width >= 10.0 * kSheetThickness * radius ? axes[0] : glm::dvec3(0.0);
+  return thickness <= kSheetThickness * radius && width >= 0.1 * radius ? axes[0] : glm::dvec3(0.0);
 }
 
 // A hull's planes in field units: n . x_n <= d  <=>  n . x_field <= (d - n . o_n) / radius.

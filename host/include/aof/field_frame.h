@@ -25,8 +25,9 @@ ConvexHull computeConvexHull(const std::vector<glm::dvec3>& points);
 // Distance from `origin` (inside the hull) along unit `direction` to the hull's boundary.
 double hullExitDistance(const ConvexHull& hull, const glm::dvec3& origin, const glm::dvec3& direction);
 
-// A sheet: an occluder whose vertices lie within this many bounding radii of a plane through o.
-constexpr double kSheetThickness = 0.01;
+// A sheet: an occluder whose vertices lie within this many bounding radii of a plane through o
+// (a slab up to 0.07 radii thick measured better as a sheet than as a solid; at 0.14 mixed).
+constexpr double kSheetThickness = 0.1;
 // A sheet's lens: directions whose ray from o crosses the sheet's outline less than this many
 // bounding radii off its plane start their radial samples beyond the outline (docs/BAKE.md).
 constexpr double kSheetLensHeight = 0.5;
