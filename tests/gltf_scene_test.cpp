@@ -533,6 +533,31 @@ TEST(GltfScene, GpuInstancesBecomeObjectsSharingTheirMesh) {
   }
 }
 
+// Without a camera, the view frames the objects' box: a long model fills the image (every
+// corner inside it, and the widest at least 60% of the way to its edge), not the middle of
+// its bounding sphere's view.
+TEST(GltfScene, WithoutACameraALongModelFillsTheImage) {
+  test::TempDir dir;
+  GltfDocument doc;
+  doc.addMesh(makeBuiltinMesh("builtin:box:x=10,y=0.5,z=0.5"), "beam");
+  doc.json["nodes"] = {{{"name", "beam"}, {"mesh", 0}}};
+  doc.json["scenes"] = {{{"nodes", {0}}}};
+  doc.writeBinary(dir.path("beam.glb"));
+  const Scene scene = loadScene(dir.path("beam.glb"));
+  const glm::dmat4 clip = glm::perspective(glm::radians(scene.fovYDegrees), double(scene.width) / scene.height,
+                                           0.01, 1000.0) *
+                          glm::lookAt(scene.eye, scene.target, scene.up);
+  double widest = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::dvec4 p = clip * glm::dvec4((corner & 1) ? 5 : -5, (corner & 2) ? 0.25 : -0.25, (corner & 4) ? 0.25 : -0.25, 1);
+    const double x = p.x / p.w, y = p.y / p.w;
+    EXPECT_LT(std::fabs(x), 1.0) << corner;
+    EXPECT_LT(std::fabs(y), 1.0) << corner;
+    widest = std::max({widest, std::fabs(x), std::fabs(y)});
+  }
+  EXPECT_GT(widest, 0.6) << "the beam fills the view";
+}
+
 // A file with one model and nothing it could shadow (most assets): a ground is added at its
 // lowest point and said so; --no-ground leaves it without, and the skip names the fix.
 TEST(GltfScene, ALoneModelStandsOnAnAddedGround) {

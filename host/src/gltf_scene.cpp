@@ -378,9 +378,21 @@ void frameObjects(Scene& scene, const std::map<std::string, Mesh>& meshes) {
   objectBounds(scene, meshes, low, high);
   const glm::dvec3 centre = 0.5 * (low + high);
   const double radius = std::max(0.5 * glm::length(high - low), 1e-6);
+  // The nearest distance at which every corner of the box lies within 90% of the view (a long
+  // model fills the image; its bounding sphere would leave it small in the middle).
+  const glm::dvec3 back = glm::normalize(glm::dvec3(0.6, 0.5, 1.0)), forward = -back;
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, glm::dvec3(0, 1, 0))), up = glm::cross(right, forward);
+  const double tanV = 0.9 * std::tan(glm::radians(0.5 * scene.fovYDegrees));
+  const double tanH = tanV * static_cast<double>(scene.width) / scene.height;
+  double distance = 0.1 * radius;
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::dvec3 c = glm::dvec3((corner & 1) ? high.x : low.x, (corner & 2) ? high.y : low.y,
+                                    (corner & 4) ? high.z : low.z) - centre;
+    const double depth = glm::dot(c, forward);
+    distance = std::max({distance, std::fabs(glm::dot(c, right)) / tanH - depth, std::fabs(glm::dot(c, up)) / tanV - depth});
+  }
   scene.target = centre;
-  scene.eye = centre + glm::normalize(glm::dvec3(0.6, 0.5, 1.0)) *
-                           (1.2 * radius / std::sin(glm::radians(0.5 * scene.fovYDegrees)));
+  scene.eye = centre + back * distance;
   scene.up = {0.0, 1.0, 0.0};
 }
 
