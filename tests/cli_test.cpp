@@ -226,6 +226,28 @@ TEST(Cli, RenderWritesTheImageTheOcclusionBufferAndStats) {
   EXPECT_EQ(test::readText(dir.path("view-ao.png")).substr(1, 3), "PNG") << "--mode ao writes OUT-ao.png";
 }
 
+// Progress of long work (issue 16): on a terminal, the reference's ray tracing shows one line
+// redrawn in place with a count and the time left; with -q, none. (util-linux's `script`
+// gives the command a terminal.)
+TEST(Cli, ReferenceRaysShowProgressOnATerminal) {
+  test::TempDir dir;
+  test::writeText(dir.path("scene.json"), kQuickScene);
+  const std::string render = test::aofCommandLine("render " + dir.path("scene.json") + " -o " + dir.path("r.png") +
+                                                  " --size 48x32 --mode reference --rays 4");
+  auto onTerminal = [&](const std::string& command) {
+    const std::string log = dir.path("terminal.log");
+    const std::string line = "script -qec '" + command + "' /dev/null > " + log + " 2>&1";
+    EXPECT_EQ(std::system(line.c_str()), 0) << line;
+    return test::readText(log);
+  };
+  const std::string shown = onTerminal(render);
+  EXPECT_NE(shown.find("ray tracing the reference ["), std::string::npos) << shown;
+  EXPECT_NE(shown.find("pixels, 0 s left)"), std::string::npos) << shown;
+  EXPECT_NE(shown.find('\r'), std::string::npos) << "redrawn in place";
+  const std::string quiet = onTerminal(test::aofCommandLine("-q " + render.substr(std::string(AOF_CLI_PATH).size() + 1)));
+  EXPECT_EQ(quiet.find("ray tracing"), std::string::npos) << quiet;
+}
+
 TEST(Cli, RenderErrors) {
   test::TempDir dir;
   test::writeText(dir.path("bad.json"), R"({"objects": [{"mesh": "builtin:box", "scale": 0}]})");
