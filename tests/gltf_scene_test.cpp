@@ -458,6 +458,7 @@ TEST(GltfScene, CommandLineBakesAndRendersAGlb) {
   const auto bake = test::runAof("bake " + dir.path("scene.glb") + " --cache " + dir.path("cache"));
   ASSERT_EQ(bake.exitCode, 0) << bake.err;
   EXPECT_NE(bake.err.find("far ball: no receiver within r_far"), std::string::npos) << bake.err;
+  EXPECT_NE(bake.err.find("[1/"), std::string::npos) << "each field's line counts: " << bake.err;
   const auto render = test::runAof("render " + dir.path("scene.glb") + " --cache " + dir.path("cache") +
                                    " --size 160x80 -o " + dir.path("scene.png"));
   ASSERT_EQ(render.exitCode, 0) << render.err;

@@ -147,8 +147,10 @@ void runSceneBake(const BakeCommand& command) {
   options.sampler = command.backend;
   options.maxError = command.maxError;
   resolveShard(command.shardIndex, command.shardCount, options);
-  const SceneBakeReport report = bakeScene(scene, options, [&](const SceneBakeItem& item) {
-    logInfo(std::string(statusName(item.status)) + " " + std::filesystem::path(item.mesh).filename().string() + " (" +
+  const SceneBakeReport report = bakeScene(scene, options, [&](const SceneBakeItem& item, std::size_t finished,
+                                                               std::size_t total) {
+    logInfo("[" + std::to_string(finished) + "/" + std::to_string(total) + "] " + std::string(statusName(item.status)) +
+            " " + std::filesystem::path(item.mesh).filename().string() + " (" +
             std::to_string(item.objects.size()) + (item.objects.size() == 1 ? " instance" : " instances") +
             (item.status == SceneBakeItem::Status::Baked
                  ? ", " + std::to_string(item.seconds).substr(0, 5) + " s on " + item.device

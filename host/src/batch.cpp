@@ -224,6 +224,8 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
 
   // This shard's part; what the cache holds (for any device class present) is done.
   std::vector<std::size_t> work;
+  std::size_t shardItems = 0, finished = 0;
+  for (std::size_t i = 0; i < report.items.size(); ++i) shardItems += i % options.shardCount == options.shardIndex;
   for (std::size_t i = 0; i < report.items.size(); ++i) {
     SceneBakeItem& item = report.items[i];
     if (i % options.shardCount != options.shardIndex) continue;
@@ -240,7 +242,8 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
       }
     }
     if (cached) {
-      if (done) done(item);
+      ++finished;
+      if (done) done(item, finished, shardItems);
     } else {
       work.push_back(i);
     }
@@ -264,7 +267,8 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
         item.status = baked ? SceneBakeItem::Status::Baked : SceneBakeItem::Status::Cached;
         item.device = backend->deviceName();
         item.seconds = secondsSince(bakeStart);
-        if (done) done(item);
+        ++finished;
+        if (done) done(item, finished, shardItems);
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(reportMutex);

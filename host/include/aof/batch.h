@@ -68,7 +68,8 @@ struct SceneBakeReport {
   double seconds = 0.0;
 };
 
-using SceneBakeProgress = std::function<void(const SceneBakeItem& item)>;
+// Called as each of this shard's fields is settled: `finished` of `total` so far.
+using SceneBakeProgress = std::function<void(const SceneBakeItem& item, std::size_t finished, std::size_t total)>;
 SceneBakeReport bakeScene(const Scene& scene, const SceneBakeOptions& options, const SceneBakeProgress& done = {});
 
 // The field a scene bake with these options settled on for a mesh with these settings (the
