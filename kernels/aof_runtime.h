@@ -70,10 +70,9 @@ AOF_FN aof_real aofSheetSampleSine(aof_real sLookup) {
 }
 
 /* The factor on a direction's in-plane part that keeps the looked-up direction unit:
- * sqrt(1 - s'^2) / sqrt(1 - s^2) with s' = aofSheetLookupSine(s) (1 at the poles, where the
- * in-plane part is 0 anyway). */
-AOF_FN aof_real aofSheetLookupScale(aof_real s) {
-  aof_real lookup = aofSheetLookupSine(s);
+ * sqrt(1 - lookup^2) / sqrt(1 - s^2) with lookup = aofSheetLookupSine(s), which the caller
+ * has (1 at the poles, where the in-plane part is 0 anyway). */
+AOF_FN aof_real aofSheetLookupScale(aof_real s, aof_real lookup) {
   aof_real below = AOF_R(1.0) - s * s;
   return below > AOF_R(1.0e-12) ? sqrt(fmax(AOF_R(1.0) - lookup * lookup, AOF_R(0.0)) / below) : AOF_R(1.0);
 }

@@ -26,11 +26,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-BakeBackend& openCl() {
-  static std::unique_ptr<BakeBackend> backend = makeOpenClBackend("");
-  return *backend;
-}
-
 BakeSettings draft() { return bakePreset("draft"); }
 
 // The unit sphere's exact AO for a receiver at distance d >= 1 from its centre whose normal
@@ -45,7 +40,7 @@ class SphereField : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     mesh_ = new Mesh(loadMesh("builtin:sphere"));
-    field_ = new FieldEvaluator(bakeField(*mesh_, BakeSettings{}, openCl()));
+    field_ = new FieldEvaluator(bakeField(*mesh_, BakeSettings{}, test::openCl()));
     frame_ = new FieldFrame(computeFieldFrame(*mesh_));
   }
   static void TearDownTestSuite() {
@@ -252,7 +247,7 @@ TEST(Extremes, DegenerateOccludersAgreeWithGroundTruth) {
   far.source = "suzanne 3e6 away";
   cases.push_back({far, 0.06});
   for (const auto& c : cases) {
-    const Field field = bakeField(c.mesh, draft(), openCl());
+    const Field field = bakeField(c.mesh, draft(), test::openCl());
     const NearError e = nearError(c.mesh, FieldEvaluator(field));
     std::printf("%-22s near-occluder MAE %.4f (mean AO %.3f, %zu points)\n", c.mesh.source.c_str(), e.mae, e.meanAo,
                 e.points);
@@ -266,14 +261,14 @@ TEST(Extremes, DegenerateOccludersAgreeWithGroundTruth) {
 // no occlusion; receivers almost touching a very large flat occluder see Omega -> 2 pi.
 TEST(Extremes, SolidAnglesAtZeroAndTwoPi) {
   const Mesh triangle = singleTriangle();
-  const FieldEvaluator edgeOn(bakeField(triangle, draft(), openCl()));
+  const FieldEvaluator edgeOn(bakeField(triangle, draft(), test::openCl()));
   for (double x : {-3.0, 2.0, 5.0}) EXPECT_LT(edgeOn.occlusion({x, x + 0.5, 0.0}, {0, 0, 1}), 0.02) << x;
 
   Mesh plane;  // 1000 x 1000, flat
   plane.source = "large plane";
   plane.positions = {{-500, 0, -500}, {500, 0, -500}, {500, 0, 500}, {-500, 0, 500}};
   plane.triangles = {{0, 2, 1}, {0, 3, 2}};
-  const FieldEvaluator field(bakeField(plane, draft(), openCl()));
+  const FieldEvaluator field(bakeField(plane, draft(), test::openCl()));
   const RayTracedOccluder occluder(plane);
   // Above the centre, and off it at elevations the field resolves (more than a few texels
   // from the plane; within about a texel of it both sides blend, docs/ROBUSTNESS.md).
@@ -296,7 +291,7 @@ TEST(Extremes, VeryLongRadialRange) {
   settings.rNear = 900.0f;
   settings.sampling.nearestDistance = 1e-4f;
   settings.sampling.radialSamples = 12;
-  const FieldEvaluator field(bakeField(sphere, settings, openCl()));
+  const FieldEvaluator field(bakeField(sphere, settings, test::openCl()));
   const FieldFrame frame = computeFieldFrame(sphere);
   const Field& f = field.field();
   for (const glm::dvec3 w : {glm::dvec3(0, 0, 1), glm::normalize(glm::dvec3(1, -2, 0.5))}) {
@@ -337,7 +332,7 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
   std::vector<TexelModel> models;
   fitTexelsReference(problem, models);
   auto openClModels = models;
-  openCl().fitTexels(problem, openClModels);
+  test::openCl().fitTexels(problem, openClModels);
   for (const auto& m : {models[0], openClModels[0]}) {
     for (double v : {m.a, m.b, m.c, m.C0[0], m.C0[1], m.C0[2]}) ASSERT_TRUE(std::isfinite(v));
     double fitError = 0, fitResidual = 0, truthResidual = 0;
@@ -367,7 +362,7 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
 TEST(Extremes, Fp16StorageErrorIsBounded) {
   for (const char* name : {"spot.obj", "woody.obj", "beetle.obj"}) {
     const Mesh mesh = loadMesh(test::sharedMesh(name));
-    const Field full = bakeField(mesh, draft(), openCl());
+    const Field full = bakeField(mesh, draft(), test::openCl());
     const FieldEvaluator fp32(full), fp16(decodeField(encodeField(full, PayloadFormat::Float16), "fp16"));
     double worst = 0, mean = 0;
     const auto receivers = makePointSet(mesh, PointSet::Shell, 500, 4);
@@ -413,7 +408,7 @@ TEST(Extremes, RandomisedSweepNeverProducesNanOrInf) {
     settings.sampling.nearestDistance = round % 2 ? 1e-4f : 0.3f;
     Field field;
     try {
-      field = bakeField(mesh, settings, openCl());
+      field = bakeField(mesh, settings, test::openCl());
     } catch (const Error& error) {
       // A soup may have no extent to bake (every corner the same point): a clear input error.
       EXPECT_EQ(error.kind(), ErrorKind::Input) << error.what();

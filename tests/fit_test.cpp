@@ -15,15 +15,12 @@
 #include <functional>
 #include <random>
 
+#include "test_support.h"
+
 namespace aof {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
-
-BakeBackend& openCl() {
-  static auto backend = makeOpenClBackend("");
-  return *backend;
-}
 
 using Theta = std::array<double, 3>;
 
@@ -113,7 +110,7 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
       std::vector<TexelModel> reference, device;
       fitTexelsReference(problem, reference);
       device = reference;
-      openCl().fitTexels(problem, device);
+      test::openCl().fitTexels(problem, device);
       // The objective the fit minimises, in r units, with its validity constraint as a wall.
       auto objective = [&](const Theta& t) {
         double sum = 0.0;

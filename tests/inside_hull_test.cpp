@@ -22,11 +22,6 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-BakeBackend& openCl() {
-  static auto backend = makeOpenClBackend("");
-  return *backend;
-}
-
 // An open hemispherical bowl of radius 1, opening up (+z), a single sheet of triangles.
 Mesh bowl() {
   Mesh mesh;
@@ -99,7 +94,7 @@ TEST(InsideHull, OpenOccludersAgreeWithRayTracedTruth) {
   cases.push_back({bowl(), 0.2737, -0.1358});
   for (const Case& c : cases) {
     const FieldFrame frame = computeFieldFrame(c.mesh);
-    const Field baked = bakeField(c.mesh, BakeSettings{}, openCl());
+    const Field baked = bakeField(c.mesh, BakeSettings{}, test::openCl());
     const RayTracedOccluder truth(c.mesh);
     const InsideError e = insideError(c.mesh, FieldEvaluator(baked), truth, frame);
     Field wrongA0 = baked;  // a plausible bug: the inside constant taken as a closed occluder's

@@ -16,6 +16,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "test_support.h"
+
 namespace aof {
 namespace {
 
@@ -60,15 +62,10 @@ double discAo(const glm::dvec3& x, const glm::dvec3& n) {
   return sum / kPi;
 }
 
-BakeBackend& openCl() {
-  static auto backend = makeOpenClBackend("");
-  return *backend;
-}
-
 TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
   const Mesh disc = unitDisc();
   ASSERT_TRUE(computeFieldFrame(disc).isSheet());
-  const FieldEvaluator field(bakeField(disc, BakeSettings{}, openCl()));
+  const FieldEvaluator field(bakeField(disc, BakeSettings{}, test::openCl()));
   ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
   // Axis, both sides, facing the disc: A = a^2 / (a^2 + h^2).
   double axisWorst = 0.0;
@@ -125,7 +122,7 @@ TEST(Sheets, SquarePlateAgreesWithTheClosedForm) {
       plate.triangles.push_back({a, b, b + 1});
       plate.triangles.push_back({a, b + 1, a + 1});
     }
-  const FieldEvaluator field(bakeField(plate, BakeSettings{}, openCl()));
+  const FieldEvaluator field(bakeField(plate, BakeSettings{}, test::openCl()));
   ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
   // A point at height h on the axis of a square of half-side a, facing it: four corner
   // rectangles, each (1 / 2 pi) (2 X / sqrt(1 + X^2) atan(X / sqrt(1 + X^2))), X = a / h.
@@ -156,7 +153,7 @@ TEST(Sheets, SquarePlateAgreesWithTheClosedForm) {
 // A thin box (1e-3 of its width) is a sheet too: in its mid-plane beyond its rim A is ~0.
 TEST(Sheets, ThinBoxIsSeenEdgeOn) {
   const Mesh box = loadMesh("builtin:box:x=2,y=2,z=0.002");
-  const FieldEvaluator field(bakeField(box, BakeSettings{}, openCl()));
+  const FieldEvaluator field(bakeField(box, BakeSettings{}, test::openCl()));
   ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
   double worst = 0.0;
   for (const double rho : {1.2, 1.5, 2.0, 3.0})
@@ -175,7 +172,7 @@ TEST(Sheets, ThinBoxIsSeenEdgeOn) {
 // 0.037 (as a solid, 0.0395 on a similar set: docs/BAKE.md, "Slabs").
 TEST(Sheets, ThickSlabNearItsPlane) {
   const Mesh slab = loadMesh("builtin:box:x=2,y=2,z=0.2");
-  const FieldEvaluator field(bakeField(slab, BakeSettings{}, openCl()));
+  const FieldEvaluator field(bakeField(slab, BakeSettings{}, test::openCl()));
   ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
   const RayTracedOccluder truth(slab);
   std::mt19937 random(8);

@@ -1,16 +1,24 @@
 #include "test_support.h"
 
+#include <aof/bake.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 namespace aof::test {
+
+BakeBackend& openCl() {
+  static std::unique_ptr<BakeBackend> backend = makeOpenClBackend("");
+  return *backend;
+}
 
 std::string sharedMesh(const std::string& name) {
   const std::string path = std::string(AOF_SHARED_MESHES) + "/" + name;

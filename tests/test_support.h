@@ -3,7 +3,14 @@
 
 #include <string>
 
+namespace aof {
+class BakeBackend;
+}
+
 namespace aof::test {
+
+// The OpenCL backend (AOF_DEVICE or the default device), made once per test process.
+BakeBackend& openCl();
 
 // ../shared/meshes/NAME beside the project (CI provides it); fails the test if missing.
 std::string sharedMesh(const std::string& name);

@@ -115,23 +115,18 @@ void runSceneEval(const EvalCommand& command) {
   report.rays = command.rays;
   report.points.resize(pixels.size());
   ProgressDisplay progress("ray tracing the scene's receivers", "pixels");
-  const std::size_t chunk = 4096;  // receivers between progress updates
-  for (std::size_t begin = 0; begin < pixels.size(); begin += chunk) {
-    parallelFor(std::min(chunk, pixels.size() - begin), [&](std::size_t offset) {
-      const std::size_t k = begin + offset;
-      const std::size_t i = pixels[k];
-      const glm::dvec3 p = out.worldPosition(i);
-      const glm::dvec3 n = glm::normalize(glm::dvec3(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]));
-      const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
-      PointEvaluation& e = report.points[k];
-      e.reference = truth.occlusion(p, n, receiver, command.rays, receiverSeed(command.seed, i));
-      e.referenceCheck = truth.occlusion(p, n, receiver, command.rays, checkSeed(receiverSeed(command.seed, i)));
-      e.capModel =
-          truth.exactCapModel(p, n, receiver, 4 * command.rays, receiverSeed(command.seed, i) ^ 0x5851F42D4C957F2Dull);
-      e.field = out.occlusion[i];
-    });
-    progress(std::min(begin + chunk, pixels.size()), pixels.size());
-  }
+  parallelForWithProgress(pixels.size(), 4096, progress, [&](std::size_t k) {
+    const std::size_t i = pixels[k];
+    const glm::dvec3 p = out.worldPosition(i);
+    const glm::dvec3 n = glm::normalize(glm::dvec3(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]));
+    const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
+    PointEvaluation& e = report.points[k];
+    e.reference = truth.occlusion(p, n, receiver, command.rays, receiverSeed(command.seed, i));
+    e.referenceCheck = truth.occlusion(p, n, receiver, command.rays, checkSeed(receiverSeed(command.seed, i)));
+    e.capModel =
+        truth.exactCapModel(p, n, receiver, 4 * command.rays, receiverSeed(command.seed, i) ^ 0x5851F42D4C957F2Dull);
+    e.field = out.occlusion[i];
+  });
   summarise(report);
   printReport(report, command.scene + ": " + std::to_string(pixels.size()) + " receiver pixels at " + command.size,
               command.json, {{"scene", command.scene}, {"size", command.size}});

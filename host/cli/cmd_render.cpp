@@ -24,18 +24,12 @@ std::vector<float> groundTruthOcclusion(const PreparedScene& prepared, const gl:
   const SceneGroundTruth truth(prepared);
   std::vector<float> occlusion(out.occlusion.size(), 0.0f);
   ProgressDisplay progress("ray tracing the reference", "pixels");
-  const std::size_t chunk = 8192;  // pixels between progress updates
-  for (std::size_t begin = 0; begin < occlusion.size(); begin += chunk) {
-    const std::size_t count = std::min(chunk, occlusion.size() - begin);
-    parallelFor(count, [&](std::size_t k) {
-      const std::size_t i = begin + k;
-      if (out.position[4 * i + 3] != 1.0f) return;
-      const glm::dvec3 p = out.worldPosition(i);
-      const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
-      occlusion[i] = static_cast<float>(truth.occlusion(p, n, static_cast<int>(out.normal[4 * i + 3]) - 2, rays, i));
-    });
-    progress(begin + count, occlusion.size());
-  }
+  parallelForWithProgress(occlusion.size(), 8192, progress, [&](std::size_t i) {
+    if (out.position[4 * i + 3] != 1.0f) return;
+    const glm::dvec3 p = out.worldPosition(i);
+    const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
+    occlusion[i] = static_cast<float>(truth.occlusion(p, n, static_cast<int>(out.normal[4 * i + 3]) - 2, rays, i));
+  });
   return occlusion;
 }
 

@@ -63,9 +63,12 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointWorld, const glm::dvec3& 
   float values[7];
   const glm::vec3 w = r > 0.0f ? x / r : glm::vec3(0.0f, 0.0f, 1.0f);
   const glm::vec3& N = field_.sheetNormal;
-  const float s = glm::dot(w, N);  // a sheet's lookup is remapped; otherwise N = 0 and s = 0
-  sample(N == glm::vec3(0.0f) ? w : mathf::aofSheetLookupScale(s) * (w - s * N) + mathf::aofSheetLookupSine(s) * N,
-         values);
+  if (N == glm::vec3(0.0f)) {
+    sample(w, values);
+  } else {  // a sheet's look-up is remapped
+    const float s = glm::dot(w, N), lookup = mathf::aofSheetLookupSine(s);
+    sample(mathf::aofSheetLookupScale(s, lookup) * (w - s * N) + lookup * N, values);
+  }
   const glm::vec3 n(normal);
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
                                   field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,

@@ -160,7 +160,6 @@ ConvexHull toFieldUnits(const ConvexHull& normalisedHull, const glm::dvec3& cent
   return hull;
 }
 
-
 // The convex hull of 2-D points, counter-clockwise, collinear points dropped (Andrew's
 // monotone chain: O(n log n), where qhull took minutes on a 30000-gon made a little thick).
 std::vector<glm::dvec2> convexHull2d(std::vector<glm::dvec2> points) {
@@ -204,8 +203,8 @@ double FieldFrame::outlineDistance(const glm::dvec3& inPlaneDirection) const {
 
 glm::dvec3 FieldFrame::lookupDirection(const glm::dvec3& w) const {
   if (!isSheet()) return w;
-  const double s = glm::dot(w, sheetNormal);
-  return mathd::aofSheetLookupScale(s) * (w - s * sheetNormal) + mathd::aofSheetLookupSine(s) * sheetNormal;
+  const double s = glm::dot(w, sheetNormal), lookup = mathd::aofSheetLookupSine(s);
+  return mathd::aofSheetLookupScale(s, lookup) * (w - s * sheetNormal) + lookup * sheetNormal;
 }
 
 glm::dvec3 FieldFrame::sampleDirection(const glm::dvec3& lookup) const {

@@ -39,9 +39,11 @@ void main() {
     return;
   }
   vec3 w = r > 0.0 ? x / r : vec3(0.0, 0.0, 1.0);
-  float s = dot(w, sheetNormal);  // 0 for a field that is not a sheet's
-  vec3 lookup = sheetNormal == vec3(0.0) ? w
-                                         : aofSheetLookupScale(s) * (w - s * sheetNormal) + aofSheetLookupSine(s) * sheetNormal;
+  vec3 lookup = w;
+  if (sheetNormal != vec3(0.0)) {  // a sheet's look-up is remapped
+    float s = dot(w, sheetNormal), lookupSine = aofSheetLookupSine(s);
+    lookup = aofSheetLookupScale(s, lookupSine) * (w - s * sheetNormal) + lookupSine * sheetNormal;
+  }
   vec4 abcr0 = texture(abcr0Map, lookup);
   vec3 C0 = texture(c0Map, lookup).xyz;
   float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, A0, insideExponent, rNear,
