@@ -270,9 +270,10 @@ TEST(Extremes, SolidAnglesAtZeroAndTwoPi) {
   plane.triangles = {{0, 2, 1}, {0, 3, 2}};
   const FieldEvaluator field(bakeField(plane, draft(), test::openCl()));
   const RayTracedOccluder occluder(plane);
-  // Above the centre, and off it at elevations the field resolves (more than a few texels
-  // from the plane; within about a texel of it both sides blend, docs/ROBUSTNESS.md).
-  for (const glm::dvec3 x : {glm::dvec3(0, 1e-3, 0), glm::dvec3(0.3, 1.0, -0.2), glm::dvec3(3, 20, -7)}) {
+  // Above the centre, off it, and 1e-3 above it 7.6 from the middle (within a texel of the
+  // plane as seen from o: both sides blended to 0.5 before sheets, docs/ROBUSTNESS.md).
+  for (const glm::dvec3 x : {glm::dvec3(0, 1e-3, 0), glm::dvec3(0.3, 1.0, -0.2), glm::dvec3(3, 20, -7),
+                             glm::dvec3(7.6, 1e-3, 0)}) {
     const double height = x.y;
     const double A = field.occlusion(x, {0, -1, 0}), truth = occluder.ambientOcclusion(x, {0, -1, 0}, 256, 1);
     std::printf("large plane, %g above: A %.4f, ground truth %.4f\n", height, A, truth);
