@@ -91,6 +91,9 @@ add_library(aof STATIC
   host/src/gltf_scene.cpp
   host/src/simplify.cpp
   host/src/scene_ground_truth.cpp
+  host/src/self_io.cpp
+  host/src/self_occlusion.cpp
+  host/src/shading_vertices.cpp
   host/src/triangle_bvh.cpp
   ${AOF_KERNEL_SOURCE})
 target_include_directories(aof PUBLIC host/include kernels)

@@ -16,3 +16,7 @@ target_link_libraries(pocl_barrier_repro PRIVATE OpenCL::Headers OpenCL::Headers
 # Where a field's error comes from: the radial model's Omega and direction halves, by distance.
 add_executable(error_parts error_parts.cpp)
 target_link_libraries(error_parts PRIVATE aof)
+
+# Self-occlusion per shading vertex: the kernel against the Embree peer and ground truth.
+add_executable(self_occlusion_bench self_occlusion_bench.cpp)
+target_link_libraries(self_occlusion_bench PRIVATE aof)

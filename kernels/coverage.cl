@@ -440,6 +440,23 @@ static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix,
   }
 }
 
+/* The texels of depth-cube row r (face r / size, row r % size) whose centre direction d has
+ * n.d > 0: the hemisphere around a surface normal n (self-occlusion). n.d on a row is linear
+ * in the column (E = nu i + nv j + C, as aofEdgesOnFace), so they are one span. */
+static inline ulong aofHemisphereRow(float3 n, uint r, uint size) {
+  float nu, nv, nm;
+  aofFaceComponents(r / size, n.x, n.y, n.z, &nu, &nv, &nm);
+  float rest = nv * (float)(r % size) + (0.5f * (float)size) * nm - (0.5f * (float)(size - 1u)) * (nu + nv);
+  int first = 0, last = (int)size - 1;
+  if (nu == 0.0f) return rest > 0.0f ? aofSpanBits(first, last) : 0UL;
+  float crossing = clamp(-rest / nu, -2.0f, (float)size + 1.0f); /* E > 0: i > crossing (nu > 0) */
+  if (nu > 0.0f)
+    first = max(aofFloor(crossing) + 1, first);
+  else
+    last = min(aofCeil(crossing) - 1, last);
+  return first <= last ? aofSpanBits(first, last) : 0UL;
+}
+
 
 #ifdef AOF_POINT_PER_WORK_ITEM
 
@@ -765,7 +782,8 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
                                 __global const AofLevel* levels, __global const uchar* pointLevels, uint outsideHull,
                                 __global const AofSamplePoint* points, uint pointCount,
                                 __global const AofRowPrefix* rowPrefix, uint cubeSize,
-                                __global AofCoverage* coverage, __global uint* statistics) {
+                                __global AofCoverage* coverage, __global uint* statistics,
+                                __global const float* hemisphereNormals, uint hemisphere) {
   uint id = (uint)get_global_id(0);
   if (id >= pointCount) return;
   AOF_COUNT(AOF_STAT_POINTS);
@@ -775,7 +793,11 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
   int keepFacing = outsideHull != 0u && level.closedSurface != 0u ? -1 : 0;
   ulong mask[AOF_MASK_ROWS];
   uint rows = 6u * cubeSize;
-  for (uint r = 0u; r < rows + 8u; ++r) mask[r] = 0UL;
+  /* A hemisphere's lower half starts covered, so that what lies only there is skipped. */
+  float3 normal = hemisphere != 0u ? vload3(0, hemisphereNormals + 4u * id) : (float3)(0.0f);
+  ulong fullRow = aofSpanBits(0, (int)cubeSize - 1);
+  for (uint r = 0u; r < rows; ++r) mask[r] = hemisphere != 0u ? fullRow & ~aofHemisphereRow(normal, r, cubeSize) : 0UL;
+  for (uint r = rows; r < rows + 8u; ++r) mask[r] = 0UL;
   float px = points[id].x, py = points[id].y, pz = points[id].z;
   float3 p = (float3)(px, py, pz);
   float halfSize = 0.5f * (float)cubeSize;
@@ -915,7 +937,9 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
   }
   /* Reduce span by span, in row order: deterministic for a given device. */
   float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  for (uint r = 0u; r < rows; ++r) aofReduceRow(mask[r], rowPrefix + r * (cubeSize + 1u), sum);
+  for (uint r = 0u; r < rows; ++r)
+    aofReduceRow(hemisphere != 0u ? mask[r] & aofHemisphereRow(normal, r, cubeSize) : mask[r],
+                 rowPrefix + r * (cubeSize + 1u), sum);
   AofCoverage result;
   result.Omega = sum[0];
   result.upsilonX = sum[1];
@@ -957,7 +981,7 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
     __global const AofCluster* clusters, __global const float* soup, __global const AofLevel* levels,
     __global const uchar* pointLevels, uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
     __global const AofRowPrefix* rowPrefix, uint cubeSize, __global AofCoverage* coverage,
-    __global uint* statistics) {
+    __global uint* statistics, __global const float* hemisphereNormals, uint hemisphere) {
   __local uint mask[2 * AOF_MASK_ROWS];
   __local float partial[4 * AOF_LOCAL_SIZE];
   __local int skip;
@@ -969,7 +993,13 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
   uint clusterCount = level.clusterCount;
   int keepFacing = outsideHull != 0u && level.closedSurface != 0u ? -1 : 0;
   uint rows = 6u * cubeSize;
-  for (uint k = lane; k < 2u * (rows + 8u); k += AOF_LOCAL_SIZE) mask[k] = 0u;
+  float3 normal = hemisphere != 0u ? vload3(0, hemisphereNormals + 4u * pointIndex) : (float3)(0.0f);
+  ulong fullRow = aofSpanBits(0, (int)cubeSize - 1);
+  for (uint r = lane; r < rows + 8u; r += AOF_LOCAL_SIZE) {
+    ulong bits = hemisphere != 0u && r < rows ? fullRow & ~aofHemisphereRow(normal, r, cubeSize) : 0UL;
+    mask[2u * r] = (uint)bits;
+    mask[2u * r + 1u] = (uint)(bits >> 32);
+  }
   float px = points[pointIndex].x, py = points[pointIndex].y, pz = points[pointIndex].z;
   float3 p = (float3)(px, py, pz);
   barrier(CLK_LOCAL_MEM_FENCE);
@@ -987,7 +1017,9 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
   /* Each lane reduces whole rows (every lane the same rows for a given cube size), then a
    * fixed tree adds the lanes' sums: deterministic for a given device. */
   float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  for (uint r = lane; r < rows; r += AOF_LOCAL_SIZE) aofReduceRow(aofLoadRow(mask, r), rowPrefix + r * (cubeSize + 1u), sum);
+  for (uint r = lane; r < rows; r += AOF_LOCAL_SIZE)
+    aofReduceRow(hemisphere != 0u ? aofLoadRow(mask, r) & aofHemisphereRow(normal, r, cubeSize) : aofLoadRow(mask, r),
+                 rowPrefix + r * (cubeSize + 1u), sum);
   for (int k = 0; k < 4; ++k) partial[4u * lane + (uint)k] = sum[k];
   barrier(CLK_LOCAL_MEM_FENCE);
   for (uint stride = AOF_LOCAL_SIZE / 2u; stride > 0u; stride >>= 1) {

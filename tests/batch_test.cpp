@@ -39,10 +39,12 @@ const char* const kBatchScene = R"json({
   ]
 })json";
 
-std::map<std::string, std::string> cacheFiles(const std::string& directory) {
+// The cache's fields (.aof), or its self-occlusion entries (".aofself").
+std::map<std::string, std::string> cacheFiles(const std::string& directory, const std::string& extension = ".aof") {
   std::map<std::string, std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(directory))
-    files[entry.path().filename().string()] = test::readText(entry.path().string());
+    if (entry.path().extension() == extension)
+      files[entry.path().filename().string()] = test::readText(entry.path().string());
   return files;
 }
 
@@ -66,6 +68,11 @@ TEST(Batch, BakesOnlyWhatTheSceneNeedsOnceAndThenNothing) {
   EXPECT_NE(first.skipped[1].reason.find("casts no occlusion"), std::string::npos);
   const auto files = cacheFiles(options.cacheDirectory);
   EXPECT_EQ(files.size(), 2u);
+  // Every casting object's self-occlusion, once per distinct mesh, the far sphere's too: it
+  // shades itself though its field reaches nothing.
+  const auto selfFiles = cacheFiles(options.cacheDirectory, ".aofself");
+  EXPECT_EQ(selfFiles.size(), 3u);
+  EXPECT_EQ(first.selfBaked, 3u);
 
   // Unchanged: everything is a cache hit.
   const SceneBakeReport second = bakeScene(scene, options);
@@ -132,6 +139,9 @@ TEST(Batch, ParallelShardsAndTwoDevicesMatchASingleRun) {
     shards += test::aofCommandLine(bake + dir.path("shared") + " --shard-index " + std::to_string(i) + " --shard-count 3") + " & ";
   ASSERT_EQ(std::system((shards + "wait").c_str()), 0);
   EXPECT_EQ(cacheFiles(dir.path("shared")), single);
+  EXPECT_EQ(cacheFiles(dir.path("shared"), ".aofself"), cacheFiles(dir.path("single"), ".aofself"))
+      << "self-occlusion shared out among the shards, byte for byte";
+  EXPECT_EQ(cacheFiles(dir.path("single"), ".aofself").size(), 3u);
 
   const auto twoDevices = test::runAof(bake + dir.path("devices") + " --devices all --json",
                                        "POCL_DEVICES='pthread pthread'");

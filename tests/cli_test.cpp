@@ -309,7 +309,11 @@ TEST(Cli, RenderReferenceAndErrorModes) {
   ASSERT_EQ(render.exitCode, 0) << render.err;
   for (const char* name : {"a.png", "a-reference.png", "a-error.png"})
     EXPECT_EQ(test::readText(dir.path(name)).substr(1, 3), "PNG") << name;
-  EXPECT_NE(render.out.find("|field - reference| over "), std::string::npos) << render.out;
+  EXPECT_NE(render.out.find("|fields and self - reference| over "), std::string::npos) << render.out;
+  const auto fieldsOnly = runAof("render " + dir.path("scene.json") + " -o " + dir.path("c.png") +
+                                 " --mode error --rays 16 --no-self");
+  ASSERT_EQ(fieldsOnly.exitCode, 0) << fieldsOnly.err;
+  EXPECT_NE(fieldsOnly.out.find("|field - reference| over "), std::string::npos) << fieldsOnly.out;
   expectOneLineError(runAof("render " + dir.path("scene.json") + " -o " + dir.path("b.png") + " --mode xray"), 1,
                      "unknown mode 'xray'");
 }

@@ -78,6 +78,10 @@ class BakeOptions {
                                               "XDG_CACHE_HOME/aofield or ~/.cache/aofield)");
     command.add_flag("--force", bake.force, "Scene bakes: rebake what the cache holds");
     command.add_flag("--no-ground", bake.noGround, "Scene bakes: no ground plane, not even the one added under a glTF scene without receivers");
+    command.add_flag("--no-self", bake.noSelf,
+                     "No self-occlusion (the mesh's occlusion of itself at its vertices, for renders)");
+    command.add_option("--self-out", bake.selfOutput,
+                       "Mesh bakes: the self-occlusion file (default: -o's path with the extension .aofself)");
     command.add_option("--max-error", bake.maxError,
                        "Scene bakes: per occluder, the cheapest step (draft, draft auto, default, default auto, high) "
                        "whose error against ray-traced ground truth, "
@@ -174,13 +178,16 @@ int runCli(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   renderCommand
       ->add_option("--mode", render.mode,
-                   "shaded (fields), ao (1 - A alone, white surfaces: to judge the fields), reference (ray-traced "
-                   "AO), error (|field - reference| heat map), or a comma list: each mode after the first writes "
-                   "OUT-MODE.png")
+                   "shaded (fields and self-occlusion), ao (1 - A alone, white surfaces), ao-fields (the fields' "
+                   "A alone), ao-self (the objects' own A alone), reference (ray-traced AO: every object, the "
+                   "receiver too, unless --no-self), error (|A - reference| heat map), or a comma list: each mode "
+                   "after the first writes OUT-MODE.png")
       ->capture_default_str();
   renderCommand->add_option("--size", render.size, "Image size WxH, overriding the scene's");
   renderCommand->add_flag("--no-ground", render.noGround,
                           "No ground plane, not even the one added under a glTF scene without receivers");
+  renderCommand->add_flag("--no-self", render.noSelf,
+                          "Fields only: no object's occlusion of itself, in the image or the reference");
   renderCommand->add_option("--rays", render.rays, "Rays per pixel for reference and error modes")
       ->check(CLI::Range(1, 65536))
       ->capture_default_str();

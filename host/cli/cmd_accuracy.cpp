@@ -104,6 +104,7 @@ void runSceneEval(const EvalCommand& command) {
   Scene scene = loadScene(command.scene);
   applyGroundOption(scene, command.noGround);
   applyImageSize(scene, command.size);
+  scene.selfOcclusion = false;  // this judges the fields: against the other objects' occlusion
   const PreparedScene prepared = prepareScene(scene, "");
   gl::SceneRenderer renderer(prepared);
   const gl::RenderOutput out = renderer.render({});

@@ -5,6 +5,8 @@
 #include <aof/field_io.h>
 #include <aof/log.h>
 #include <aof/opencl_device.h>
+#include <aof/self_io.h>
+#include <aof/shading_vertices.h>
 #include <aof/simplify.h>
 
 #include <chrono>
@@ -139,6 +141,8 @@ void runSceneBake(const BakeCommand& command) {
     fail(ErrorKind::Usage, "bake settings come from the scene's objects[i].bake (docs/SCENES.md), not the command line");
   Scene scene = loadScene(command.mesh);
   applyGroundOption(scene, command.noGround);
+  if (command.noSelf) scene.selfOcclusion = false;
+  if (!command.selfOutput.empty()) fail(ErrorKind::Usage, "--self-out: a scene bake writes to the cache");
   SceneBakeOptions options;
   options.cacheDirectory = command.cache.empty() ? FieldCache::defaultDirectory() : command.cache;
   options.force = command.force;
@@ -168,9 +172,10 @@ void runSceneBake(const BakeCommand& command) {
   char summary[512];
   std::snprintf(summary, sizeof summary,
                 "scene %s: %zu objects, %zu fields needed (%zu baked, %zu cached, %zu on other shards), %zu objects "
-                "skipped, %.2f s -> %s",
+                "skipped, self-occlusion of %zu meshes (%zu baked, %zu cached), %.2f s -> %s",
                 command.mesh.c_str(), scene.objects.size(), report.items.size(), baked, cached, elsewhere,
-                report.skipped.size(), report.seconds, options.cacheDirectory.c_str());
+                report.skipped.size(), report.selfBaked + report.selfCached, report.selfBaked, report.selfCached,
+                report.seconds, options.cacheDirectory.c_str());
   logInfo(summary);
   if (command.json) {
     nlohmann::json items = nlohmann::json::array(), skipped = nlohmann::json::array();
@@ -205,6 +210,10 @@ void runSceneBake(const BakeCommand& command) {
                                 {"skipped", skipped},
                                 {"baked", baked},
                                 {"cached", cached},
+                                {"selfOcclusion",
+                                 {{"baked", report.selfBaked},
+                                  {"cached", report.selfCached},
+                                  {"seconds", report.selfSeconds}}},
                                 {"seconds", report.seconds}};
     std::cout << out.dump(2) << "\n";
   }
@@ -218,7 +227,12 @@ void runSceneBake(const BakeCommand& command) {
 void runBake(const BakeCommand& command) {
   if (isSceneFile(command.mesh)) return runSceneBake(command);
   if (command.output.empty()) fail(ErrorKind::Usage, "-o,--output is required when baking a mesh");
-  checkOutputPaths({command.output}, {command.mesh});
+  if (command.noSelf && !command.selfOutput.empty()) fail(ErrorKind::Usage, "--self-out with --no-self");
+  const std::string selfOutput =
+      command.noSelf ? "" : command.selfOutput.empty() ? selfOcclusionPathFor(command.output) : command.selfOutput;
+  checkOutputPaths(selfOutput.empty() ? std::vector<std::string>{command.output}
+                                      : std::vector<std::string>{command.output, selfOutput},
+                   {command.mesh});
   command.settings.validate();
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -239,6 +253,24 @@ void runBake(const BakeCommand& command) {
   const double writeSeconds = since(writeStart);
   const std::uint64_t fileBytes = std::filesystem::file_size(command.output);
   logInfo(bakeSummary(command.mesh, command.output, stats, fileBytes));
+  SelfOcclusion self;
+  if (!selfOutput.empty()) {
+    {
+      ProgressDisplay progress("self-occlusion of " + std::filesystem::path(command.mesh).filename().string(),
+                               "vertices");
+      const std::uint64_t total = shadingVertices(mesh).positions.size();
+      std::uint64_t done = 0;
+      self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, *backend, [&](std::uint64_t finished) {
+        done += finished;
+        progress(done, total);
+      });
+    }
+    writeSelfOcclusion(selfOutput, self);
+    char line[400];
+    std::snprintf(line, sizeof line, "self-occlusion of %zu shading vertices (depth cube %u), %.2f s -> %s",
+                  self.occlusion.size(), self.coverageFaceSize, self.seconds, selfOutput.c_str());
+    logInfo(line);
+  }
   ErrorStats simplificationError;
   if (command.measureSimplification && stats.bakedOccluder) {
     simplificationError = estimateSimplificationError(mesh, *stats.bakedOccluder);
@@ -316,6 +348,12 @@ void runBake(const BakeCommand& command) {
           {"coverage", stats.coverageSeconds},
           {"fit", stats.fitSeconds},
           {"write", writeSeconds}}},
+        {"selfOcclusion", selfOutput.empty() ? nlohmann::json(nullptr)
+                                             : nlohmann::json{{"output", selfOutput},
+                                                              {"shadingVertices", self.occlusion.size()},
+                                                              {"depthCube", self.coverageFaceSize},
+                                                              {"offset", self.offset},
+                                                              {"seconds", self.seconds}}},
         {"fileBytes", fileBytes},
         {"peakMemoryBytes", peakMemoryBytes()}};
     std::cout << report.dump(2) << "\n";

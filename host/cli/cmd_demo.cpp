@@ -2,6 +2,7 @@
 // it, so that it runs from a fresh clone alone.
 #include <aof/error.h>
 #include <aof/field_io.h>
+#include <aof/self_io.h>
 #include <aof/log.h>
 #include <aof/scene.h>
 #include <aof_gl/renderer.h>
@@ -40,6 +41,7 @@ void runDemo(const std::string& outputDirectory, const std::string& device) {
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const std::string path = (std::filesystem::path(outputDirectory) / ("field" + std::to_string(i) + ".aof")).string();
     writeField(path, prepared.fields[i]->field(), PayloadFormat::Float16);
+    if (prepared.selfOcclusion[i]) writeSelfOcclusion(selfOcclusionPathFor(path), *prepared.selfOcclusion[i]);
     logInfo("baked " + scene.objects[i].name + " (" + std::to_string(prepared.meshes[i].triangles.size()) +
             " triangles) -> " + path);
   }
@@ -47,7 +49,8 @@ void runDemo(const std::string& outputDirectory, const std::string& device) {
   const gl::RenderOutput out = renderer.render({});
   const std::string image = (std::filesystem::path(outputDirectory) / "demo.png").string();
   gl::writePng(image, out.width, out.height, out.rgba);
-  gl::writePfm((std::filesystem::path(outputDirectory) / "demo-ao.pfm").string(), out.width, out.height, out.occlusion);
+  gl::writePfm((std::filesystem::path(outputDirectory) / "demo-ao.pfm").string(), out.width, out.height,
+                 out.completeOcclusion());
   std::printf("rendered the demo scene (%zu occluders on a ground plane, %dx%d, %s) -> %s\n", scene.objects.size(),
               out.width, out.height, out.renderer.c_str(), image.c_str());
 }

@@ -19,8 +19,11 @@
 namespace aof {
 namespace {
 
-// Ray-traced occlusion at every receiver pixel of a render (G-buffer positions and normals).
+// Ray-traced occlusion at every receiver pixel of a render (G-buffer positions and normals):
+// with self-occlusion, everything the pixel's object and the others occlude; without, the
+// others only.
 std::vector<float> groundTruthOcclusion(const PreparedScene& prepared, const gl::RenderOutput& out, int rays) {
+  const bool complete = prepared.scene.selfOcclusion;
   const SceneGroundTruth truth(prepared);
   std::vector<float> occlusion(out.occlusion.size(), 0.0f);
   ProgressDisplay progress("ray tracing the reference", "pixels");
@@ -28,7 +31,9 @@ std::vector<float> groundTruthOcclusion(const PreparedScene& prepared, const gl:
     if (out.position[4 * i + 3] != 1.0f) return;
     const glm::dvec3 p = out.worldPosition(i);
     const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
-    occlusion[i] = static_cast<float>(truth.occlusion(p, n, static_cast<int>(out.normal[4 * i + 3]) - 2, rays, i));
+    const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
+    occlusion[i] = static_cast<float>(complete ? truth.completeOcclusion(p, n, receiver, rays, i)
+                                               : truth.occlusion(p, n, receiver, rays, i));
   });
   return occlusion;
 }
@@ -77,12 +82,15 @@ void runRender(const RenderCommand& command) {
   for (std::size_t at = 0; at <= command.mode.size();) {
     const std::size_t comma = std::min(command.mode.find(',', at), command.mode.size());
     modes.push_back(command.mode.substr(at, comma - at));
-    if (modes.back() != "shaded" && modes.back() != "reference" && modes.back() != "error" && modes.back() != "ao")
-      fail(ErrorKind::Usage, "--mode: unknown mode '", modes.back(), "' (shaded, ao, reference, error)");
+    const std::string& mode = modes.back();
+    if (mode != "shaded" && mode != "reference" && mode != "error" && mode != "ao" && mode != "ao-fields" &&
+        mode != "ao-self")
+      fail(ErrorKind::Usage, "--mode: unknown mode '", mode, "' (shaded, ao, ao-fields, ao-self, reference, error)");
     at = comma + 1;
   }
   Scene scene = loadScene(command.scene);
   applyGroundOption(scene, command.noGround);
+  if (command.noSelf) scene.selfOcclusion = false;
   if (!command.size.empty()) applyImageSize(scene, command.size);
   std::optional<FieldCache> cache;
   if (!command.cache.empty()) cache.emplace(command.cache);
@@ -94,16 +102,19 @@ void runRender(const RenderCommand& command) {
   options.halfFloatFields = command.halfFloatTextures;
   options.frames = command.frames;
   const gl::RenderOutput out = renderer.render(options);
-  std::vector<float> reference, occlusion = out.occlusion;
+  const std::vector<float> complete = out.completeOcclusion();
+  std::vector<float> reference, occlusion = complete;
   for (std::size_t m = 0; m < modes.size(); ++m) {
     const std::string& mode = modes[m];
     const std::string path = m == 0 ? command.output : withSuffix(command.output, "-" + mode);
-    if (mode != "shaded" && mode != "ao" && reference.empty())
+    if ((mode == "reference" || mode == "error") && reference.empty())
       reference = groundTruthOcclusion(prepared, out, command.rays);
     if (mode == "shaded") {
       gl::writePng(path, out.width, out.height, out.rgba);
-    } else if (mode == "ao") {
-      gl::writePng(path, out.width, out.height, gl::occlusionImage(out.width, out.height, out.occlusion, out.position));
+    } else if (mode == "ao" || mode == "ao-fields" || mode == "ao-self") {
+      const std::vector<float>& shown = mode == "ao" ? complete : mode == "ao-fields" ? out.occlusion : out.selfOcclusion;
+      gl::writePng(path, out.width, out.height, gl::occlusionImage(out.width, out.height, shown, out.position));
+      if (m == 0) occlusion = shown;
     } else if (mode == "reference") {
       gl::writePng(path, out.width, out.height, renderer.shadeWithOcclusion(reference));
       if (m == 0) occlusion = reference;
@@ -114,7 +125,7 @@ void runRender(const RenderCommand& command) {
       std::size_t count = 0;
       for (std::size_t i = 0; i < reference.size(); ++i) {
         mask[i] = out.position[4 * i + 3] == 1.0f;
-        error[i] = out.occlusion[i] - reference[i];
+        error[i] = complete[i] - reference[i];
         if (!mask[i]) continue;
         sum += std::fabs(error[i]);
         worst = std::max(worst, double(std::fabs(error[i])));
@@ -124,9 +135,9 @@ void runRender(const RenderCommand& command) {
       gl::writePng(path, out.width, out.height,
                    gl::errorHeatMap(out.width, out.height, error, mask, command.errorScale));
       std::printf(
-          "|field - reference| over %zu receiver pixels (%d rays each, mean reference AO %.4f): mean %.4f, max %.4f; "
+          "|%s - reference| over %zu receiver pixels (%d rays each, mean reference AO %.4f): mean %.4f, max %.4f; "
           "colour bar 0 .. %.3g -> %s\n",
-          count, command.rays, count ? meanReference / count : 0.0, count ? sum / count : 0.0, worst,
+          prepared.scene.selfOcclusion ? "fields and self" : "field", count, command.rays, count ? meanReference / count : 0.0, count ? sum / count : 0.0, worst,
           command.errorScale, path.c_str());
       if (m == 0) occlusion = error;
     }

@@ -22,6 +22,8 @@ struct BakeCommand {
   double maxError = 0.0;
   std::optional<std::uint32_t> shardIndex, shardCount;
   bool noGround = false;  // scene bakes: no ground where the reader would add one
+  bool noSelf = false;    // no self-occlusion (mesh bakes: no .aofself beside the field)
+  std::string selfOutput;  // mesh bakes: the self-occlusion file (default: beside -o, .aofself)
 };
 struct QueryCommand {
   std::string field, points, output;
@@ -54,6 +56,7 @@ struct RenderCommand {
   int frames = 1, rays = 64;
   float errorScale = 0.1f;
   bool noGround = false;
+  bool noSelf = false;  // fields only: no self-occlusion in the image or the reference
 };
 
 void runBake(const BakeCommand& command);

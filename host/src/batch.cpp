@@ -178,6 +178,37 @@ void resolveShard(std::optional<std::uint32_t> index, std::optional<std::uint32_
          ") (--shard-index, --shard-count, SLURM_ARRAY_TASK_*, JOB_COMPLETION_INDEX)");
 }
 
+namespace {
+
+// Each distinct casting mesh's self-occlusion into the cache (what prepareScene reads), this
+// shard's share of them in mesh-hash order, on the first device.
+void bakeSceneSelfOcclusion(const Scene& scene, const std::vector<Mesh>& meshes, const SceneBakeOptions& options,
+                            const FieldCache& cache, const std::string& device, const std::string& deviceClassName,
+                            SceneBakeReport& report) {
+  if (!scene.selfOcclusion) return;
+  std::map<std::uint64_t, std::size_t> distinct;  // mesh hash -> object
+  for (std::size_t k = 0; k < scene.objects.size(); ++k)
+    if (scene.objects[k].casts) distinct.emplace(meshHash(meshes[k]), k);
+  const SelfOcclusionSettings settings;
+  std::unique_ptr<BakeBackend> backend;
+  std::size_t index = 0;
+  for (const auto& [hash, k] : distinct) {
+    if (index++ % options.shardCount != options.shardIndex) continue;
+    const std::string key = selfOcclusionKey(meshes[k], settings, deviceClassName);
+    if (!options.force && cache.loadSelf(key, meshes[k])) {
+      ++report.selfCached;
+      continue;
+    }
+    if (!backend) backend = makeBakeBackend(options.sampler, device);
+    const SelfOcclusion self = bakeSelfOcclusion(meshes[k], settings, *backend);
+    cache.storeSelf(key, self);
+    ++report.selfBaked;
+    report.selfSeconds += self.seconds;
+  }
+}
+
+}  // namespace
+
 SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, const SceneBakeProgress& done) {
   const auto start = Clock::now();
   Scene scene = input;
@@ -282,6 +313,7 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
   worker(0);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  bakeSceneSelfOcclusion(scene, meshes, options, cache, devices.front(), classes.front(), report);
   report.seconds = secondsSince(start);
   return report;
 }

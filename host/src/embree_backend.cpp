@@ -9,6 +9,7 @@
 #include <aof/error.h>
 
 #include <embree3/rtcore.h>
+#include <glm/geometric.hpp>
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
@@ -87,6 +88,22 @@ class EmbreePacketBackend final : public BakeBackend {
 
   void computeCoverage(const std::vector<double>& points, const std::vector<std::uint8_t>& levels,
                        std::vector<double>& coverage, bool, const PointsDone& pointsDone) override {
+    traceAll(points, levels, {}, coverage, pointsDone);
+  }
+
+  void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
+                                 std::vector<double>& coverage, const PointsDone& pointsDone) override {
+    traceAll(points, {}, normals, coverage, pointsDone);
+  }
+
+  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
+    fitTexelsReference(problem, models);
+  }
+
+ private:
+  // normals: empty, or 3 per point: only the hemisphere around each counts (its rays only).
+  void traceAll(const std::vector<double>& points, const std::vector<std::uint8_t>& levels,
+                const std::vector<double>& normals, std::vector<double>& coverage, const PointsDone& pointsDone) {
     const std::size_t count = points.size() / 4;
     coverage.assign(4 * count, 0.0);
     // Points are handed out in small chunks: near points cost more than far ones.
@@ -101,10 +118,11 @@ class EmbreePacketBackend final : public BakeBackend {
       for (std::size_t begin; (begin = next.fetch_add(kChunk)) < count;) {
         for (std::size_t i = begin; i < std::min(begin + kChunk, count); ++i) {
           RTCScene scene = scenes_[levels.empty() ? 0 : levels[i]];
+          const double* normal = normals.empty() ? nullptr : &normals[3 * i];
           if (packet_ == 16)
-            tracePoint<RTCRay16, 16>(scene, &points[4 * i], context, &coverage[4 * i]);
+            tracePoint<RTCRay16, 16>(scene, &points[4 * i], normal, context, &coverage[4 * i]);
           else
-            tracePoint<RTCRay8, 8>(scene, &points[4 * i], context, &coverage[4 * i]);
+            tracePoint<RTCRay8, 8>(scene, &points[4 * i], normal, context, &coverage[4 * i]);
         }
       }
     };
@@ -116,11 +134,6 @@ class EmbreePacketBackend final : public BakeBackend {
     if (pointsDone) pointsDone(count);
   }
 
-  void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
-    fitTexelsReference(problem, models);
-  }
-
- private:
   static void occluded(const int* valid, RTCScene scene, RTCIntersectContext& context, RTCRay16& rays) {
     rtcOccluded16(valid, scene, &context, &rays);
   }
@@ -129,7 +142,8 @@ class EmbreePacketBackend final : public BakeBackend {
   }
 
   template <typename Packet, int kPacket>
-  void tracePoint(RTCScene scene, const double* point, RTCIntersectContext& context, double* out) const {
+  void tracePoint(RTCScene scene, const double* point, const double* normal, RTCIntersectContext& context,
+                  double* out) const {
     alignas(64) Packet rays;
     const float ox = static_cast<float>(point[0]), oy = static_cast<float>(point[1]), oz = static_cast<float>(point[2]);
     for (int k = 0; k < kPacket; ++k) {
@@ -143,14 +157,27 @@ class EmbreePacketBackend final : public BakeBackend {
       rays.flags[k] = 0;
     }
     double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    alignas(64) int hemisphereValid[kMaxPacket];
     for (const RayTile& tile : tiles_) {
+      const int* valid = tile.valid;
+      if (normal) {  // the texels of the tile in the hemisphere; none: no packet
+        bool any = false;
+        for (int k = 0; k < kPacket; ++k) {
+          const std::uint32_t texel = tile.texel[k];
+          const bool above = glm::dot(glm::dvec3(normal[0], normal[1], normal[2]), table_.centreDirection[texel]) > 0.0;
+          hemisphereValid[k] = tile.valid[k] && above ? -1 : 0;
+          any = any || hemisphereValid[k];
+        }
+        if (!any) continue;
+        valid = hemisphereValid;
+      }
       std::copy(tile.dirX, tile.dirX + kPacket, rays.dir_x);
       std::copy(tile.dirY, tile.dirY + kPacket, rays.dir_y);
       std::copy(tile.dirZ, tile.dirZ + kPacket, rays.dir_z);
       std::fill(rays.tfar, rays.tfar + kPacket, std::numeric_limits<float>::infinity());
-      occluded(tile.valid, scene, context, rays);
+      occluded(valid, scene, context, rays);
       for (int k = 0; k < kPacket; ++k) {
-        if (!(tile.valid[k] && rays.tfar[k] < 0.0f)) continue;  // Embree sets tfar to -inf on a hit
+        if (!(valid[k] && rays.tfar[k] < 0.0f)) continue;  // Embree sets tfar to -inf on a hit
         const std::uint32_t texel = tile.texel[k];
         const double solidAngle = table_.solidAngle[texel];
         sum[0] += solidAngle;

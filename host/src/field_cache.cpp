@@ -78,6 +78,22 @@ std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::s
   return h.hex();
 }
 
+std::string selfOcclusionKey(const Mesh& mesh, const SelfOcclusionSettings& settings, const std::string& deviceClass) {
+  Hasher h;
+  h.text("aofield self-occlusion key 1");
+  h.value(kSelfFormatVersion);
+  h.value(mesh.positions.size());
+  h.bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::dvec3));
+  h.value(mesh.triangles.size());
+  h.bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+  h.value(settings.coverageFaceSize);
+  h.value(settings.offset);
+  h.text(detail::kKernelSource);
+  h.text(openClBuildOptions());
+  h.text(deviceClass);
+  return h.hex();
+}
+
 FieldCache::FieldCache(std::string directory) : directory_(std::move(directory)) {
   std::error_code error;
   std::filesystem::create_directories(directory_, error);
@@ -131,6 +147,25 @@ std::optional<Field> FieldCache::load(const std::string& key, const Mesh& mesh, 
 
 void FieldCache::store(const std::string& key, const Field& field) const {
   writeField(path(key), field, PayloadFormat::Float32);
+}
+
+std::optional<SelfOcclusion> FieldCache::loadSelf(const std::string& key, const Mesh& mesh) const {
+  const std::string file = directory_ + "/" + key + ".aofself";
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) return std::nullopt;
+  try {
+    SelfOcclusion self = readSelfOcclusion(file);
+    if (self.meshHash == meshHash(mesh)) return self;
+    logWarning("cache entry " + file + " holds the self-occlusion of another mesh than its key says: removed, rebaking");
+  } catch (const Error& e) {
+    logWarning(std::string("corrupt cache entry, rebaking: ") + e.what());
+  }
+  std::filesystem::remove(file, error);
+  return std::nullopt;
+}
+
+void FieldCache::storeSelf(const std::string& key, const SelfOcclusion& file) const {
+  writeSelfOcclusion(directory_ + "/" + key + ".aofself", file);
 }
 
 }  // namespace aof

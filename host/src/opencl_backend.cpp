@@ -114,13 +114,27 @@ class OpenClBackend final : public BakeBackend {
     } catch (const cl::Error& error) {
       rethrowOpenCl(error, runtime().deviceName);
     }
-    coverage.resize(4 * count);
-    for (std::size_t i = 0; i < count; ++i) {
-      coverage[4 * i] = result[i].Omega;
-      coverage[4 * i + 1] = result[i].upsilonX;
-      coverage[4 * i + 2] = result[i].upsilonY;
-      coverage[4 * i + 3] = result[i].upsilonZ;
+    widen(result, coverage);
+  }
+
+  void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
+                                 std::vector<double>& coverage, const PointsDone& pointsDone) override {
+    const std::size_t count = points.size() / 4;
+    AOF_CHECK(normals.size() == 3 * count);
+    std::vector<AofSamplePoint> normalsF(count);  // the kernel reads 4 floats per normal
+    for (std::size_t i = 0; i < count; ++i)
+      normalsF[i] = {static_cast<float>(normals[3 * i]), static_cast<float>(normals[3 * i + 1]),
+                     static_cast<float>(normals[3 * i + 2]), 0.0f};
+    std::vector<AofCoverage> result(count);
+    try {
+      cl::Buffer pointBuffer = uploadPoints(points);
+      cl::Buffer normalBuffer = upload(runtime().context, normalsF);
+      cl::Buffer coverageBuffer = runCoverage(pointBuffer, {}, count, false, pointsDone, &normalBuffer);
+      runtime().queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, count * sizeof(AofCoverage), result.data());
+    } catch (const cl::Error& error) {
+      rethrowOpenCl(error, runtime().deviceName);
     }
+    widen(result, coverage);
   }
 
   void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
@@ -153,6 +167,16 @@ class OpenClBackend final : public BakeBackend {
   }
 
  private:
+  static void widen(const std::vector<AofCoverage>& result, std::vector<double>& coverage) {
+    coverage.resize(4 * result.size());
+    for (std::size_t i = 0; i < result.size(); ++i) {
+      coverage[4 * i] = result[i].Omega;
+      coverage[4 * i + 1] = result[i].upsilonX;
+      coverage[4 * i + 2] = result[i].upsilonY;
+      coverage[4 * i + 3] = result[i].upsilonZ;
+    }
+  }
+
   cl::Buffer uploadPoints(const std::vector<double>& points) {
     const std::size_t count = points.size() / 4;
     std::vector<AofSamplePoint> pointsF(count);
@@ -163,9 +187,11 @@ class OpenClBackend final : public BakeBackend {
   }
 
   // Runs the coverage kernel over `count` points in launches of at most pointsPerLaunch_;
-  // returns the coverage buffer (AofCoverage per point), complete.
+  // returns the coverage buffer (AofCoverage per point), complete. With hemisphereNormals (4
+  // floats per point), only the hemisphere around each point's normal.
   cl::Buffer runCoverage(const cl::Buffer& pointBuffer, const std::vector<std::uint8_t>& levels, std::size_t count,
-                         bool outsideHull, const PointsDone& pointsDone) {
+                         bool outsideHull, const PointsDone& pointsDone,
+                         const cl::Buffer* hemisphereNormals = nullptr) {
     for (const std::uint8_t level : levels) AOF_CHECK(level < levelCount_);
     std::vector<std::uint8_t> pointLevels(levels);
     pointLevels.resize(count, 0);
@@ -185,6 +211,8 @@ class OpenClBackend final : public BakeBackend {
     std::vector<cl_uint> statistics(AOF_STAT_COUNT * AOF_STAT_LEVELS, 0);
     cl::Buffer statisticsBuffer = upload(runtime().context, statistics, CL_MEM_READ_WRITE);
     coverageKernel_.setArg(10, statisticsBuffer);
+    coverageKernel_.setArg(11, hemisphereNormals ? *hemisphereNormals : pointBuffer);  // unread without
+    coverageKernel_.setArg(12, static_cast<cl_uint>(hemisphereNormals ? 1 : 0));
     for (std::size_t offset = 0; offset < count;) {
       const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
       try {

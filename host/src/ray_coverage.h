@@ -12,19 +12,25 @@
 #include <aof/cube_map.h>
 #include <aof/parallel.h>
 
+#include <glm/geometric.hpp>
+
 namespace aof {
 
 // points: 4 per sample (x, y, z, r); coverage: 4 per sample (Omega, integral of w dw).
 // occluded(point index, origin, direction) says whether the ray hits the occluder.
+// normals: empty, or 3 per sample: only the hemisphere n . w > 0 of the texel centres counts.
 template <typename Occluded>
 void rayCastCoverage(const std::vector<double>& points, const CubeTexelTable& table, Occluded occluded,
-                     std::vector<double>& coverage) {
+                     std::vector<double>& coverage, const std::vector<double>& normals = {}) {
   const std::size_t count = points.size() / 4;
   coverage.assign(4 * count, 0.0);
   parallelFor(count, [&](std::size_t i) {
     const glm::dvec3 origin(points[4 * i], points[4 * i + 1], points[4 * i + 2]);
+    const glm::dvec3 normal = normals.empty() ? glm::dvec3(0.0)
+                                              : glm::dvec3(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
     double sum[4] = {0, 0, 0, 0};
     for (std::size_t t = 0; t < table.solidAngle.size(); ++t) {
+      if (!normals.empty() && !(glm::dot(normal, table.centreDirection[t]) > 0.0)) continue;
       if (!occluded(i, origin, table.centreDirection[t])) continue;
       sum[0] += table.solidAngle[t];
       for (int k = 0; k < 3; ++k) sum[1 + k] += table.solidAngle[t] * table.meanDirection[t][k];
@@ -57,6 +63,14 @@ class RayCastBackend final : public BakeBackend {
     rayCastCoverage(points, table_, [&](std::size_t point, const glm::dvec3& origin, const glm::dvec3& direction) {
       return casters_[levels.empty() ? 0 : levels[point]](origin, direction);
     }, coverage);
+    if (pointsDone) pointsDone(points.size() / 4);
+  }
+
+  void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
+                                 std::vector<double>& coverage, const PointsDone& pointsDone) override {
+    rayCastCoverage(points, table_, [&](std::size_t, const glm::dvec3& origin, const glm::dvec3& direction) {
+      return casters_[0](origin, direction);
+    }, coverage, normals);
     if (pointsDone) pointsDone(points.size() / 4);
   }
 

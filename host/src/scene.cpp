@@ -207,6 +207,7 @@ void readSceneOptions(const Reader& r, Scene& scene) {
     scene.lightDirection = glm::vec3(-glm::normalize(direction));
     scene.lightColour = light.colour("colour", {1, 1, 1});
   }
+  scene.selfOcclusion = r.boolean("selfOcclusion", scene.selfOcclusion);
   if (r.has("ground")) {
     scene.groundGiven = true;
     if (r.node()["ground"].is_boolean()) {
@@ -261,7 +262,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   if (!duplicate.empty()) fail(ErrorKind::Input, path, ": key '", duplicate, "' given twice in one object");
   if (!root.is_object()) fail(ErrorKind::Input, path, ": expected a JSON object");
   const Reader r(root, "", path);
-  r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground", "objects"});
+  r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground", "selfOcclusion", "objects"});
   Scene scene;
   scene.path = path;
   readSceneOptions(r, scene);
@@ -284,7 +285,7 @@ void applySceneExtras(const std::string& extrasJson, const std::string& file, co
   const std::optional<Json> options = aofExtras(extrasJson, file, key);
   if (!options) return;
   const Reader r(*options, key + ".aof", file);
-  r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground"});
+  r.onlyKeys({"image", "camera", "ambient", "light", "background", "ground", "selfOcclusion"});
   readSceneOptions(r, scene);
 }
 
@@ -462,6 +463,41 @@ std::vector<Mesh> loadSceneMeshes(Scene& scene) {
   return meshes;
 }
 
+namespace {
+
+// Each casting object's self-occlusion, once per distinct mesh (instances share it): from the
+// cache when it holds it, else baked (and stored there).
+void prepareSelfOcclusion(PreparedScene& prepared, const std::string& device, const FieldCache* cache,
+                          std::unique_ptr<BakeBackend>& backend) {
+  const Scene& scene = prepared.scene;
+  prepared.selfOcclusion.assign(scene.objects.size(), nullptr);
+  if (!scene.selfOcclusion) return;
+  const SelfOcclusionSettings settings;
+  std::string deviceClassName;
+  std::map<std::uint64_t, std::shared_ptr<const SelfOcclusion>> byMesh;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (!scene.objects[i].casts) continue;
+    const Mesh& mesh = prepared.meshes[i];
+    std::shared_ptr<const SelfOcclusion>& self = byMesh[meshHash(mesh)];
+    if (!self) {
+      std::string key;
+      if (cache) {
+        if (deviceClassName.empty()) deviceClassName = openClDeviceClass(device);
+        key = selfOcclusionKey(mesh, settings, deviceClassName);
+        if (auto cached = cache->loadSelf(key, mesh)) self = std::make_shared<const SelfOcclusion>(std::move(*cached));
+      }
+      if (!self) {
+        if (!backend) backend = makeOpenClBackend(device);
+        self = std::make_shared<const SelfOcclusion>(bakeSelfOcclusion(mesh, settings, *backend));
+        if (cache) cache->storeSelf(key, *self);
+      }
+    }
+    prepared.selfOcclusion[i] = self;
+  }
+}
+
+}  // namespace
+
 PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress,
                            const FieldCache* cache, double maxError) {
   PreparedScene prepared;
@@ -521,6 +557,7 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
     }
     prepared.fields.push_back(std::move(field));
   }
+  prepareSelfOcclusion(prepared, device, cache, backend);
   return prepared;
 }
 

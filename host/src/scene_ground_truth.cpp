@@ -33,6 +33,19 @@ double SceneGroundTruth::occlusion(const glm::dvec3& pointWorld, const glm::dvec
                         [&](const glm::dvec3& direction) { return anyHit(pointWorld, direction, receiver); });
 }
 
+double SceneGroundTruth::completeOcclusion(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver,
+                                           int rays, std::uint64_t seed) const {
+  const glm::dvec3 n = glm::normalize(normalWorld);
+  const bool own = receiver >= 0 && static_cast<std::size_t>(receiver) < occluders_.size() && occluders_[receiver];
+  const glm::dvec3 above =
+      own ? pointWorld + SelfOcclusionSettings().offset * occluders_[receiver]->boundingRadius() *
+                             prepared_.scene.objects[receiver].scale * n
+          : pointWorld;
+  return cosineCoverage(n, rays, seed, [&](const glm::dvec3& direction) {
+    return anyHit(pointWorld, direction, receiver) || (own && hits(static_cast<std::size_t>(receiver), above, direction));
+  });
+}
+
 double SceneGroundTruth::exactCapModel(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver,
                                        int rays, std::uint64_t seed) const {
   const glm::dvec3 n = glm::normalize(normalWorld);

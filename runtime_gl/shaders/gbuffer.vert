@@ -1,6 +1,7 @@
 // G-buffer pass: world-space position and normal of every visible receiver.
 layout(location = 0) in vec3 meshPosition;
 layout(location = 1) in vec3 meshNormal;
+layout(location = 2) in float meshSelfOcclusion;  // the shading vertex's own A (self_occlusion.h)
 
 uniform mat4 modelToWorld;
 uniform mat3 normalToWorld;
@@ -8,10 +9,12 @@ uniform mat4 worldToClip;
 
 out vec3 worldPosition;
 out vec3 worldNormal;
+out float selfOcclusion;
 
 void main() {
   vec4 world = modelToWorld * vec4(meshPosition, 1.0);
   worldPosition = world.xyz;
   worldNormal = normalToWorld * meshNormal;
+  selfOcclusion = meshSelfOcclusion;
   gl_Position = worldToClip * world;
 }

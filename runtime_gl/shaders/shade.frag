@@ -1,8 +1,12 @@
-// Final image: ambient light times (1 - A), plus an optional directional light.
+// Final image: ambient light times (1 - A), plus an optional directional light. A combines the
+// fields' product (visibilityBuffer) with the object's own occlusion (selfBuffer) as the
+// paper combines occluders: visibility (1 - A_fields)(1 - A_self).
 uniform sampler2D gPosition;
 uniform sampler2D gNormal;
 uniform sampler2D gAlbedo;
 uniform sampler2D visibilityBuffer;
+uniform sampler2D selfBuffer;
+uniform float selfWeight;  // 1: multiply by 1 - A_self; 0: the visibility buffer is complete
 uniform vec3 ambient;
 uniform vec3 lightDirection;  // towards the light
 uniform vec3 lightColour;
@@ -24,7 +28,7 @@ void main() {
   }
   vec3 n = texelFetch(gNormal, pixel, 0).xyz;
   vec3 albedo = texelFetch(gAlbedo, pixel, 0).rgb;
-  float v = texelFetch(visibilityBuffer, pixel, 0).r;
+  float v = texelFetch(visibilityBuffer, pixel, 0).r * (1.0 - selfWeight * texelFetch(selfBuffer, pixel, 0).r);
   vec3 lit = albedo * (ambient * v + lightColour * max(dot(n, lightDirection), 0.0));
   colour = vec4(toSrgb(lit), 1.0);
 }

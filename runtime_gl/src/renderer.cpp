@@ -2,6 +2,7 @@
 
 #include <aof/error.h>
 #include <aof/kernel_math.h>
+#include <aof/shading_vertices.h>
 #include <aof_gl/headless_context.h>
 #include <aof_gl/renderer.h>
 
@@ -75,34 +76,22 @@ GLuint linkProgram(const std::vector<const char*>& vertex, const std::vector<con
 
 GLint location(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
 
-// Vertex normals averaged over the faces around a vertex whose normals are within 45 degrees
-// of the corner's own face: smooth surfaces stay smooth, creases (a box's edges) stay sharp.
-std::vector<float> interleavedVertices(const Mesh& mesh) {
-  std::vector<glm::dvec3> faceNormals(mesh.triangles.size());
-  std::vector<std::vector<std::uint32_t>> facesOfVertex(mesh.positions.size());
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    const auto& t = mesh.triangles[f];
-    faceNormals[f] =
-        glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
-    for (auto v : t) facesOfVertex[v].push_back(static_cast<std::uint32_t>(f));
-  }
+// Per triangle corner: position, the renderer's shading normal (shading_vertices.h) and the
+// shading vertex's self-occlusion A (0 without).
+constexpr int kVertexFloats = 7;
+std::vector<float> interleavedVertices(const Mesh& mesh, const SelfOcclusion* self) {
+  const ShadingVertices shading = shadingVertices(mesh);
+  AOF_CHECK(!self || self->occlusion.size() == shading.positions.size());
   std::vector<float> out;
-  out.reserve(mesh.triangles.size() * 18);
-  const double cosCrease = std::cos(glm::radians(45.0));
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    const double length = glm::length(faceNormals[f]);
-    const glm::dvec3 own = length > 0 ? faceNormals[f] / length : glm::dvec3(0, 1, 0);
-    for (auto v : mesh.triangles[f]) {
-      glm::dvec3 sum(0.0);
-      for (auto g : facesOfVertex[v]) {
-        const double gl = glm::length(faceNormals[g]);
-        if (gl > 0 && glm::dot(faceNormals[g] / gl, own) >= cosCrease) sum += faceNormals[g];
-      }
-      const glm::dvec3 n = glm::length(sum) > 0 ? glm::normalize(sum) : own;
-      const glm::dvec3& p = mesh.positions[v];
-      out.insert(out.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z)});
+  out.reserve(mesh.triangles.size() * 3 * kVertexFloats);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = shading.cornerVertex[3 * f + k];
+      const glm::dvec3& p = mesh.positions[mesh.triangles[f][k]];
+      const glm::dvec3& n = shading.normals[v];
+      out.insert(out.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z),
+                             self ? self->occlusion[v] : 0.0f});
     }
-  }
   return out;
 }
 
@@ -119,11 +108,14 @@ Geometry uploadGeometry(const std::vector<float>& interleaved) {
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(),
                GL_STATIC_DRAW);
+  const GLsizei stride = kVertexFloats * sizeof(float);
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-  g.vertices = static_cast<GLsizei>(interleaved.size() / 6);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+  g.vertices = static_cast<GLsizei>(interleaved.size() / kVertexFloats);
   return g;
 }
 
@@ -189,7 +181,7 @@ struct SceneRenderer::Impl {
   std::map<bool, std::vector<std::array<GLuint, 2>>> fieldTextures;  // by half-float flag, per object
   GLuint gbufferFbo = 0, visibilityFbo = 0, colourFbo = 0;
   GLuint positionTexture = 0, normalTexture = 0, albedoTexture = 0, depthTexture = 0, visibilityTexture = 0,
-         colourTexture = 0;
+         colourTexture = 0, selfTexture = 0;
   GLuint timers[2] = {0, 0};
   glm::dvec3 origin{0.0};                  // render space = world - origin
   std::vector<glm::dvec3> meshCentres;     // vertex buffers hold positions relative to these
@@ -204,23 +196,25 @@ struct SceneRenderer::Impl {
         linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kLookupPrelude, kRuntimeHeaderSource, kFieldFragSource},
                     "field shader (LUT)");
     shadeProgram = linkProgram({kPrelude, kScreenVertSource}, {kPrelude, kShadeFragSource}, "shading shader");
-    for (const Mesh& mesh : scene.meshes) {
+    for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+      const Mesh& mesh = scene.meshes[i];
       // Relative to the bounding box's centre: a mesh far from its own origin keeps its detail.
       const glm::dvec3 centre = mesh.positions.empty() ? glm::dvec3(0.0) : meshBounds(mesh).centre();
       Mesh local = mesh;
       for (auto& p : local.positions) p -= centre;
       meshCentres.push_back(centre);
-      objects.push_back(uploadGeometry(interleavedVertices(local)));
+      const SelfOcclusion* self = i < scene.selfOcclusion.size() ? scene.selfOcclusion[i].get() : nullptr;
+      objects.push_back(uploadGeometry(interleavedVertices(local, self)));
     }
     const float h = static_cast<float>(0.5 * scene.scene.groundSize), y = 0.0f;  // at groundHeight by its matrix
-    ground = uploadGeometry({-h, y, -h, 0, 1, 0, -h, y, h, 0, 1, 0, h, y, h,  0, 1, 0,
-                             -h, y, -h, 0, 1, 0, h,  y, h, 0, 1, 0, h, y, -h, 0, 1, 0});
+    ground = uploadGeometry({-h, y, -h, 0, 1, 0, 0, -h, y, h, 0, 1, 0, 0, h, y, h,  0, 1, 0, 0,
+                             -h, y, -h, 0, 1, 0, 0, h,  y, h, 0, 1, 0, 0, h, y, -h, 0, 1, 0, 0});
     std::vector<float> cubeVertices;
     const Mesh box = makeBuiltinMesh("builtin:box:x=2,y=2,z=2");
     for (const auto& t : box.triangles)
       for (auto v : t)
-        cubeVertices.insert(cubeVertices.end(),
-                            {float(box.positions[v].x), float(box.positions[v].y), float(box.positions[v].z), 0, 0, 0});
+        cubeVertices.insert(cubeVertices.end(), {float(box.positions[v].x), float(box.positions[v].y),
+                                                 float(box.positions[v].z), 0, 0, 0, 0});
     cube = uploadGeometry(cubeVertices);
     glGenVertexArrays(1, &emptyVao);
     acapTable = acapTableTexture();
@@ -235,15 +229,17 @@ struct SceneRenderer::Impl {
     albedoTexture = renderTarget(GL_RGBA8, width, height);
     depthTexture = renderTarget(GL_DEPTH_COMPONENT32F, width, height);
     visibilityTexture = renderTarget(GL_R32F, width, height);
+    selfTexture = renderTarget(GL_R32F, width, height);
     colourTexture = renderTarget(GL_RGBA8, width, height);
     glGenFramebuffers(1, &gbufferFbo);
     glBindFramebuffer(GL_FRAMEBUFFER, gbufferFbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, positionTexture, 0);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, normalTexture, 0);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, albedoTexture, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT3, GL_TEXTURE_2D, selfTexture, 0);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depthTexture, 0);
-    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-    glDrawBuffers(3, buffers);
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
+    glDrawBuffers(4, buffers);
     checkFramebuffer("G-buffer");
     glGenFramebuffers(1, &visibilityFbo);
     glBindFramebuffer(GL_FRAMEBUFFER, visibilityFbo);
@@ -301,6 +297,7 @@ struct SceneRenderer::Impl {
     glClearBufferfv(GL_COLOR, 0, zero);
     glClearBufferfv(GL_COLOR, 1, zero);
     glClearBufferfv(GL_COLOR, 2, zero);
+    glClearBufferfv(GL_COLOR, 3, zero);
     glClear(GL_DEPTH_BUFFER_BIT);
     glUseProgram(gbufferProgram);
     glUniformMatrix4fv(location(gbufferProgram, "worldToClip"), 1, GL_FALSE, glm::value_ptr(toFloat(clip)));
@@ -381,12 +378,15 @@ struct SceneRenderer::Impl {
     glDisable(GL_CULL_FACE);
   }
 
-  void shadePass() {
+  // withSelf: the visibility buffer holds the fields' product only, and each vertex's
+  // self-occlusion multiplies it; without, it is the complete visibility (a reference's).
+  void shadePass(bool withSelf) {
     glBindFramebuffer(GL_FRAMEBUFFER, colourFbo);
     glUseProgram(shadeProgram);
-    const char* samplers[] = {"gPosition", "gNormal", "gAlbedo", "visibilityBuffer"};
-    const GLuint inputs[] = {positionTexture, normalTexture, albedoTexture, visibilityTexture};
-    for (int k = 0; k < 4; ++k) {
+    const char* samplers[] = {"gPosition", "gNormal", "gAlbedo", "visibilityBuffer", "selfBuffer"};
+    const GLuint inputs[] = {positionTexture, normalTexture, albedoTexture, visibilityTexture, selfTexture};
+    glUniform1f(location(shadeProgram, "selfWeight"), withSelf ? 1.0f : 0.0f);
+    for (int k = 0; k < 5; ++k) {
       glUniform1i(location(shadeProgram, samplers[k]), k);
       glActiveTexture(GL_TEXTURE0 + k);
       glBindTexture(GL_TEXTURE_2D, inputs[k]);
@@ -436,7 +436,7 @@ RenderOutput SceneRenderer::render(const RenderOptions& options) {
     glBeginQuery(GL_TIME_ELAPSED, r.timers[1]);
     r.fieldPass(clip, options);
     glEndQuery(GL_TIME_ELAPSED);
-    r.shadePass();
+    r.shadePass(true);
     GLuint64 nanoseconds[2] = {0, 0};
     for (int k = 0; k < 2; ++k) glGetQueryObjectui64v(r.timers[k], GL_QUERY_RESULT, &nanoseconds[k]);
     out.gbufferMs.push_back(nanoseconds[0] * 1e-6);
@@ -446,6 +446,7 @@ RenderOutput SceneRenderer::render(const RenderOptions& options) {
   out.position = r.readBack<float>(r.gbufferFbo, GL_COLOR_ATTACHMENT0, GL_RGBA, GL_FLOAT, 4);
   out.normal = r.readBack<float>(r.gbufferFbo, GL_COLOR_ATTACHMENT1, GL_RGBA, GL_FLOAT, 4);
   const auto visibility = r.readBack<float>(r.visibilityFbo, GL_COLOR_ATTACHMENT0, GL_RED, GL_FLOAT, 1);
+  out.selfOcclusion = r.readBack<float>(r.gbufferFbo, GL_COLOR_ATTACHMENT3, GL_RED, GL_FLOAT, 1);
   out.occlusion.resize(visibility.size());
   for (std::size_t i = 0; i < visibility.size(); ++i)
     out.occlusion[i] = out.position[4 * i + 3] == 0.0f ? 0.0f : 1.0f - visibility[i];
@@ -465,7 +466,7 @@ std::vector<std::uint8_t> SceneRenderer::shadeWithOcclusion(const std::vector<fl
   glBindTexture(GL_TEXTURE_2D, r.visibilityTexture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RED, GL_FLOAT, visibility.data());
-  r.shadePass();
+  r.shadePass(false);
   return r.readBack<std::uint8_t>(r.colourFbo, GL_COLOR_ATTACHMENT0, GL_RGBA, GL_UNSIGNED_BYTE, 4);
 }
 

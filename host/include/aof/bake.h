@@ -136,6 +136,11 @@ class BakeBackend {
                        const PointsDone& pointsDone) {
     computeCoverage(points, {}, coverage, outsideHull, pointsDone);
   }
+  // Self-occlusion's coverage (self_occlusion.h): at each point (4 doubles, the r unused), of
+  // the hemisphere n . w > 0 around its unit normal (3 doubles per point) only, on level 0,
+  // from points anywhere (no culling hints); 4 doubles each (Omega, integral of w dw).
+  virtual void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
+                                         std::vector<double>& coverage, const PointsDone& pointsDone) = 0;
   virtual void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) = 0;
 
   // One batch of the bake: coverage at the points outside the hull, then the fit of

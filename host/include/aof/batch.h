@@ -65,6 +65,10 @@ struct SceneBakeSkip {
 struct SceneBakeReport {
   std::vector<SceneBakeItem> items;  // in content-key order
   std::vector<SceneBakeSkip> skipped;
+  // Self-occlusion (the scene's selfOcclusion): one per distinct casting mesh, this shard's
+  // share, baked or found in the cache; seconds baking them.
+  std::size_t selfBaked = 0, selfCached = 0;
+  double selfSeconds = 0.0;
   double seconds = 0.0;
 };
 

@@ -10,6 +10,7 @@
 #include <aof/bake.h>
 #include <aof/field.h>
 #include <aof/mesh.h>
+#include <aof/self_io.h>
 
 namespace aof {
 
@@ -18,6 +19,10 @@ namespace aof {
 // the device class (platform and device name: results are identical on the same kind).
 std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::string& sampler,
                     const std::string& deviceClass);
+
+// The same for a mesh's self-occlusion (self_occlusion.h): the mesh, its settings, the kernel
+// sources and the device class; not the field's settings, which it does not depend on.
+std::string selfOcclusionKey(const Mesh& mesh, const SelfOcclusionSettings& settings, const std::string& deviceClass);
 
 class FieldCache {
  public:
@@ -35,6 +40,9 @@ class FieldCache {
   // merge of shards gone wrong) is reported, removed and a miss too.
   std::optional<Field> load(const std::string& key, const Mesh& mesh, const BakeSettings& settings) const;
   void store(const std::string& key, const Field& field) const;
+  // Self-occlusion entries (KEY.aofself): an entry of another mesh is removed and a miss.
+  std::optional<SelfOcclusion> loadSelf(const std::string& key, const Mesh& mesh) const;
+  void storeSelf(const std::string& key, const SelfOcclusion& file) const;
 
  private:
   std::string directory_;

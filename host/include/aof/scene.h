@@ -16,6 +16,7 @@
 #include <aof/field.h>
 #include <aof/field_frame.h>
 #include <aof/mesh.h>
+#include <aof/self_occlusion.h>
 
 namespace aof {
 
@@ -58,6 +59,9 @@ struct Scene {
   bool groundAdded = false;  // the reader put one under a scene that had no receiver (glTF)
   double groundHeight = 0.0, groundSize = 20.0;
   glm::vec3 groundColour{0.75f, 0.75f, 0.72f};
+  // Each casting object's occlusion of itself (self_occlusion.h) shades it too (key
+  // "selfOcclusion", --no-self).
+  bool selfOcclusion = true;
   std::vector<SceneObject> objects;
   // Meshes that live in the scene file itself (glTF), by the name objects[i].mesh gives them.
   std::shared_ptr<const std::map<std::string, Mesh>> embeddedMeshes;
@@ -84,6 +88,9 @@ struct PreparedScene {
   Scene scene;
   std::vector<Mesh> meshes;                           // per object
   std::vector<std::optional<FieldEvaluator>> fields;  // per object: set for casters
+  // Per object: per shading vertex (shading_vertices.h) of its mesh, for casters when the
+  // scene has self-occlusion; instances share one.
+  std::vector<std::shared_ptr<const SelfOcclusion>> selfOcclusion;
 };
 // Reads every object's mesh and applies `restOn` (the scene's placements change): one mesh
 // per object.
@@ -129,6 +136,10 @@ class SceneGroundTruth {
   ~SceneGroundTruth();
   double occlusion(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
                    std::uint64_t seed) const;
+  // Everything, the receiver itself included (what a render with self-occlusion shows): rays
+  // meet the receiver's own mesh from the offset a self-occlusion bake uses above the point.
+  double completeOcclusion(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
+                           std::uint64_t seed) const;
   // The method with exact inputs: 1 - prod_k (1 - Acap(Omega_k, n . Upsilon_k)) over the
   // other casters, each Omega_k, Upsilon_k ray traced over the whole sphere.
   double exactCapModel(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,

@@ -25,7 +25,14 @@ struct RenderOptions {
 struct RenderOutput {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;          // sRGB, top row first
-  std::vector<float> occlusion;            // combined A per pixel, top row first (0 where nothing)
+  std::vector<float> occlusion;            // the fields' combined A per pixel, top row first (0 where nothing)
+  std::vector<float> selfOcclusion;        // the seen object's own A per pixel (0: none, or the ground)
+  // Everything: 1 - (1 - fields' A)(1 - own A) per pixel.
+  std::vector<float> completeOcclusion() const {
+    std::vector<float> all(occlusion.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = 1.0f - (1.0f - occlusion[i]) * (1.0f - selfOcclusion[i]);
+    return all;
+  }
   // 4 per pixel: xyz relative to `origin` (render space); w 0 nothing, 1 receives, 0.5 not.
   std::vector<float> position;
   std::vector<float> normal;               // 4 per pixel: world normal; w receiver id (object + 2, ground 1)

@@ -1,0 +1,129 @@
+// Self-occlusion (issue 18): per shading vertex, the OpenCL kernel against the Embree packet
+// peer computing the same hemisphere coverage, both in this process (medians of repeated
+// runs), against the field bake of the same mesh at the `default` preset, and the kernel's
+// error against ray-traced ground truth (cosine-weighted rays from the same points, the full
+// mesh) on a deterministic subset of the vertices.
+//   build/bench/self_occlusion_bench [--reps N] [--depth-cube N] [--rays N] [--truth-vertices N]
+//                                    [--no-peer] MESH...
+// One line per mesh: vertices, seconds (kernel, peer, field bake), ratios, and the error: MAE,
+// 95th percentile, bias and mean true A over the subset, and MAE over vertices whose true A
+// is at least 0.05.
+#include <aof/bake.h>
+#include <aof/error.h>
+#include <aof/field_frame.h>
+#include <aof/ground_truth.h>
+#include <aof/mesh.h>
+#include <aof/parallel.h>
+#include <aof/self_occlusion.h>
+#include <aof/shading_vertices.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+double medianSeconds(int reps, const std::function<void()>& run) {
+  run();  // warm-up
+  std::vector<double> seconds;
+  for (int i = 0; i < reps; ++i) {
+    const auto start = Clock::now();
+    run();
+    seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  return median(seconds);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  int reps = 5, rays = 4096, truthVertices = 2000;
+  bool peer = true;
+  aof::SelfOcclusionSettings settings;
+  std::vector<std::string> meshes;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&] {
+      if (i + 1 >= argc) aof::fail(aof::ErrorKind::Usage, arg, " needs a value");
+      return std::atoi(argv[++i]);
+    };
+    if (arg == "--reps") reps = std::max(1, value());
+    else if (arg == "--depth-cube") settings.coverageFaceSize = static_cast<std::uint32_t>(value());
+    else if (arg == "--rays") rays = std::max(16, value());
+    else if (arg == "--truth-vertices") truthVertices = std::max(0, value());
+    else if (arg == "--no-peer") peer = false;
+    else meshes.push_back(arg);
+  }
+  if (meshes.empty()) aof::fail(aof::ErrorKind::Usage, "usage: self_occlusion_bench [options] MESH...");
+  auto opencl = aof::makeOpenClBackend("");
+  auto embree = aof::makeEmbreeBackend(16);
+  std::printf("# %s; peer %s; depth cube %u, offset %g bounding radii, truth %d cosine rays\n",
+              opencl->deviceName().c_str(), embree->deviceName().c_str(), settings.coverageFaceSize, settings.offset,
+              rays);
+  std::printf("mesh\ttriangles\tshading vertices\tkernel s\tpeer s\tfield bake s\tpeer/kernel\tkernel/field\t"
+              "MAE\tp95\tbias\tmean A\tMAE (A >= 0.05)\tvertices (A >= 0.05)\n");
+  for (const std::string& path : meshes) {
+    const aof::Mesh mesh = aof::loadMesh(path);
+    const aof::FieldFrame frame = aof::computeFieldFrame(mesh);
+    aof::SelfOcclusion self;
+    const double kernelSeconds =
+        medianSeconds(reps, [&] { self = aof::bakeSelfOcclusion(mesh, frame, settings, *opencl); });
+    double peerSeconds = 0.0;
+    aof::SelfOcclusion peerSelf;
+    if (peer) peerSeconds = medianSeconds(reps, [&] { peerSelf = aof::bakeSelfOcclusion(mesh, frame, settings, *embree); });
+    const double fieldSeconds = medianSeconds(reps, [&] { aof::bakeField(mesh, aof::BakeSettings{}, *opencl); });
+    // Ground truth on every k-th shading vertex.
+    const aof::ShadingVertices vertices = aof::shadingVertices(mesh);
+    const std::size_t count = vertices.positions.size();
+    const std::size_t step = truthVertices > 0 ? std::max<std::size_t>(1, count / truthVertices) : count + 1;
+    std::vector<std::size_t> chosen;
+    for (std::size_t v = 0; v < count; v += step) chosen.push_back(v);
+    const aof::RayTracedOccluder truth(mesh);
+    std::vector<double> trueA(chosen.size());
+    aof::parallelFor(chosen.size(), [&](std::size_t k) {
+      const std::size_t v = chosen[k];
+      const glm::dvec3 point = vertices.positions[v] + settings.offset * frame.boundingRadius * vertices.normals[v];
+      trueA[k] = truth.ambientOcclusion(point, vertices.normals[v], rays, 1000003ull * v + 17);
+    });
+    std::vector<double> errors;
+    double bias = 0, meanA = 0, nearSum = 0;
+    std::size_t nearCount = 0;
+    for (std::size_t k = 0; k < chosen.size(); ++k) {
+      const double error = self.occlusion[chosen[k]] - trueA[k];
+      errors.push_back(std::fabs(error));
+      bias += error;
+      meanA += trueA[k];
+      if (trueA[k] >= 0.05) {
+        nearSum += std::fabs(error);
+        ++nearCount;
+      }
+    }
+    double mae = 0;
+    for (double e : errors) mae += e;
+    const std::size_t n = std::max<std::size_t>(errors.size(), 1);
+    std::sort(errors.begin(), errors.end());
+    const double p95 = errors.empty() ? 0.0 : errors[std::min(errors.size() - 1, errors.size() * 95 / 100)];
+    std::printf("%s\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.2fx\t%.2fx\t%.4f\t%.4f\t%+.4f\t%.3f\t%.4f\t%zu\n",
+                path.substr(path.find_last_of('/') + 1).c_str(), mesh.triangles.size(), count, kernelSeconds,
+                peerSeconds, fieldSeconds, peer ? peerSeconds / kernelSeconds : 0.0, kernelSeconds / fieldSeconds,
+                mae / n, p95, bias / n, meanA / n, nearCount ? nearSum / nearCount : 0.0, nearCount);
+    std::fflush(stdout);
+  }
+  return 0;
+} catch (const aof::Error& error) {
+  std::fprintf(stderr, "self_occlusion_bench: %s\n", error.what());
+  return 1;
+}

@@ -1,0 +1,46 @@
+// Self-occlusion: an occluder's ambient occlusion of itself at its own shading vertices
+// (shading_vertices.h), the other half of the seed paper's AO, precomputed once per mesh and
+// reused wherever the object is placed. The same depth cubes as a field's samples: at each
+// shading vertex, moved a little along its normal, the occluder is rendered into a depth cube
+// of which only the hemisphere around the normal counts, and A = n . Upsilon / pi (the
+// cosine-weighted visibility: Upsilon is the integral of w over the covered directions).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <aof/bake.h>
+#include <aof/field_frame.h>
+#include <aof/mesh.h>
+
+namespace aof {
+
+struct SelfOcclusionSettings {
+  std::uint32_t coverageFaceSize = 32;  // depth-cube face at each vertex
+  double offset = 1e-4;                 // along the normal, bounding radii
+  void validate() const;                // throws aof::Error (Usage) naming the absurd value
+};
+
+struct SelfOcclusion {
+  std::uint64_t meshHash = 0;  // of the mesh it was baked from (meshHash in mesh.h)
+  std::uint32_t meshTriangles = 0;
+  std::uint32_t coverageFaceSize = 0;
+  float offset = 0.0f;             // bounding radii
+  std::vector<float> occlusion;    // A per shading vertex, in [0, 1]
+  double seconds = 0.0;            // the coverage's wall time
+};
+
+// The occluder the kernel sees is the mesh itself (every triangle: the nearest geometry
+// decides a vertex's occlusion, where any simplification would move it), in `frame`.
+SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const SelfOcclusionSettings& settings,
+                                BakeBackend& backend, const PointsDone& pointsDone = {});
+
+// The same in the mesh's own field frame (computeFieldFrame).
+SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const SelfOcclusionSettings& settings, BakeBackend& backend,
+                                const PointsDone& pointsDone = {});
+
+// A = n . Upsilon / pi, clamped to [0, 1]: from one point's hemisphere coverage (Omega,
+// Upsilon) and its unit normal.
+double selfOcclusionFromCoverage(const double* coverage, const glm::dvec3& normal);
+
+}  // namespace aof

@@ -1,0 +1,62 @@
+#include <aof/cube_map.h>
+#include <aof/kernel_math.h>
+#include <aof/error.h>
+#include <aof/self_occlusion.h>
+#include <aof/shading_vertices.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include <glm/geometric.hpp>
+
+namespace aof {
+
+void SelfOcclusionSettings::validate() const {
+  if (!(coverageFaceSize >= 4 && coverageFaceSize <= AOF_MAX_COVERAGE_FACE))
+    fail(ErrorKind::Usage, "self-occlusion depth cube = ", coverageFaceSize, " is outside [4, ", AOF_MAX_COVERAGE_FACE,
+         "]");
+  if (!(offset > 0.0 && offset <= 0.1))
+    fail(ErrorKind::Usage, "self-occlusion offset = ", offset, " bounding radii is outside (0, 0.1]");
+}
+
+double selfOcclusionFromCoverage(const double* coverage, const glm::dvec3& normal) {
+  const double A = glm::dot(normal, glm::dvec3(coverage[1], coverage[2], coverage[3])) / 3.141592653589793;
+  return std::clamp(A, 0.0, 1.0);
+}
+
+SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const SelfOcclusionSettings& settings,
+                                BakeBackend& backend, const PointsDone& pointsDone) {
+  settings.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const ShadingVertices vertices = shadingVertices(mesh);
+  const std::size_t count = vertices.positions.size();
+  std::vector<double> points(4 * count), normals(3 * count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const glm::dvec3 normal = vertices.normals[i];
+    const glm::dvec3 point = frame.toField(vertices.positions[i]) + settings.offset * normal;
+    for (int k = 0; k < 3; ++k) {
+      points[4 * i + k] = point[k];
+      normals[3 * i + k] = normal[k];
+    }
+  }
+  backend.setOccluder(fieldOccluder(mesh, frame), makeCubeTexelTable(settings.coverageFaceSize));
+  std::vector<double> coverage;
+  backend.computeHemisphereCoverage(points, normals, coverage, pointsDone);
+  SelfOcclusion out;
+  out.meshHash = meshHash(mesh);
+  out.meshTriangles = static_cast<std::uint32_t>(mesh.triangles.size());
+  out.coverageFaceSize = settings.coverageFaceSize;
+  out.offset = static_cast<float>(settings.offset);
+  out.occlusion.resize(count);
+  for (std::size_t i = 0; i < count; ++i)
+    out.occlusion[i] = static_cast<float>(selfOcclusionFromCoverage(&coverage[4 * i], vertices.normals[i]));
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const SelfOcclusionSettings& settings, BakeBackend& backend,
+                                const PointsDone& pointsDone) {
+  return bakeSelfOcclusion(mesh, computeFieldFrame(mesh), settings, backend, pointsDone);
+}
+
+}  // namespace aof
