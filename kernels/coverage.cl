@@ -44,8 +44,9 @@
 /* AOF_COVERAGE_STATS (a profiling build, AOF_COVERAGE_STATS=1 in the environment): counts of
  * what the work-item layout did, per level of detail, in `statistics`. */
 #ifdef AOF_COVERAGE_STATS
-#define AOF_COUNT(what) atomic_inc(statistics + AOF_STAT_COUNT * pointLevels[id] + (what))
-#define AOF_COUNT_MORE(what, count) atomic_add(statistics + AOF_STAT_COUNT * pointLevels[id] + (what), (count))
+#define AOF_COUNT(what) atomic_inc(statistics + AOF_STAT_COUNT * min(pointLevels[id], AOF_STAT_LEVELS - 1u) + (what))
+#define AOF_COUNT_MORE(what, count) \
+  atomic_add(statistics + AOF_STAT_COUNT * min(pointLevels[id], AOF_STAT_LEVELS - 1u) + (what), (count))
 #else
 #define AOF_COUNT(what)
 #define AOF_COUNT_MORE(what, count)
@@ -779,7 +780,7 @@ static void aofRasteriseLowBoxesN(aofFloatN ax, aofFloatN ay, aofFloatN az, aofF
 /* Point i sees the occluder's level pointLevels[i]; outsideHull: every point lies outside the
  * convex hull, so a closed oriented level needs only the triangles with det < 0. */
 __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global const float* soup,
-                                __global const AofLevel* levels, __global const uchar* pointLevels, uint outsideHull,
+                                __global const AofLevel* levels, __global const uint* pointLevels, uint outsideHull,
                                 __global const AofSamplePoint* points, uint pointCount,
                                 __global const AofRowPrefix* rowPrefix, uint cubeSize,
                                 __global AofCoverage* coverage, __global uint* statistics,
@@ -833,9 +834,13 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
   for (uint m = 0u; m < clusterCount; ++m) {
     __global const AofCluster* cluster = clusters + (sorted ? (uint)order[m] : m);
     AOF_COUNT(AOF_STAT_CLUSTERS);
+    if (hemisphere != 0u && normal.x * (cluster->centreX - px) + normal.y * (cluster->centreY - py) +
+                                    normal.z * (cluster->centreZ - pz) + cluster->radius <= 0.0f)
+      continue; /* wholly below the hemisphere's plane */
     if (aofClusterSkipped8(mask, cluster, px, py, pz, keepFacing, cubeSize)) continue;
     __global const float* clusterSoup = soup + cluster->soupOffset;
     uint triangleCount = cluster->triangleCount;
+    float nearLimitSq = cluster->nearLimit * cluster->nearLimit;
     AOF_COUNT(AOF_STAT_CLUSTERS_KEPT);
     AOF_COUNT_MORE(AOF_STAT_TRIANGLES, triangleCount);
     for (uint first = 0u; first < triangleCount; first += AOF_FILTER_LANES) {
@@ -854,6 +859,14 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
        * triangle: edge-on ones (0) drop out, and a closed level's det > 0 ones. */
       aofFloatN det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
       aofIntN kept = keepFacing < 0 ? det < 0.0f : det != 0.0f;
+      if (nearLimitSq > 0.0f)
+        kept &= (ax * ax + ay * ay + az * az >= nearLimitSq) & (bx * bx + by * by + bz * bz >= nearLimitSq) &
+                (cx * cx + cy * cy + cz * cz >= nearLimitSq);
+      /* A triangle on or below the hemisphere's plane reaches no direction of it (exact). */
+      if (hemisphere != 0u)
+        kept &= (normal.x * ax + normal.y * ay + normal.z * az > 0.0f) |
+                (normal.x * bx + normal.y * by + normal.z * bz > 0.0f) |
+                (normal.x * cx + normal.y * cy + normal.z * cz > 0.0f);
       AOF_COUNT(AOF_STAT_BLOCKS);
       if (aofLaneBitsN(kept) == 0u) { /* every triangle faces away or is edge-on */
         AOF_COUNT(AOF_STAT_BLOCKS_AWAY);
@@ -979,7 +992,7 @@ static void aofRasteriseTriangle(AOF_MASK_SPACE AofMaskWord* mask, float3 a, flo
 
 __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRenderCoverage(
     __global const AofCluster* clusters, __global const float* soup, __global const AofLevel* levels,
-    __global const uchar* pointLevels, uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
+    __global const uint* pointLevels, uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
     __global const AofRowPrefix* rowPrefix, uint cubeSize, __global AofCoverage* coverage,
     __global uint* statistics, __global const float* hemisphereNormals, uint hemisphere) {
   __local uint mask[2 * AOF_MASK_ROWS];
@@ -1009,8 +1022,12 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
     barrier(CLK_LOCAL_MEM_FENCE);
     if (!skip && lane < cluster->triangleCount) {
       __global const float* clusterSoup = soup + cluster->soupOffset;
-      aofRasteriseTriangle(mask, aofCorner(clusterSoup, lane, 0u, p), aofCorner(clusterSoup, lane, 1u, p),
-                           aofCorner(clusterSoup, lane, 2u, p), keepFacing, cubeSize);
+      float3 a = aofCorner(clusterSoup, lane, 0u, p), b = aofCorner(clusterSoup, lane, 1u, p),
+             c = aofCorner(clusterSoup, lane, 2u, p);
+      float nearLimitSq = cluster->nearLimit * cluster->nearLimit;
+      bool above = hemisphere == 0u || dot(normal, a) > 0.0f || dot(normal, b) > 0.0f || dot(normal, c) > 0.0f;
+      if (above && !(dot(a, a) < nearLimitSq || dot(b, b) < nearLimitSq || dot(c, c) < nearLimitSq))
+        aofRasteriseTriangle(mask, a, b, c, keepFacing, cubeSize);
     }
     barrier(CLK_LOCAL_MEM_FENCE);
   }
