@@ -22,6 +22,7 @@ add_executable(aof_tests
   extremes_test.cpp
   sheet_test.cpp
   inside_hull_test.cpp
+  self_occlusion_test.cpp
   several_occluders_test.cpp
   fit_test.cpp
   batch_test.cpp

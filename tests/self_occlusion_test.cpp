@@ -1,0 +1,333 @@
+// Self-occlusion (issue 18): the kernel's hemisphere coverage against the double-precision
+// reference, closed forms (a bowl's bottom, inside a closed sphere, the foot of a wall),
+// ray-traced ground truth on shared meshes with and without levels of detail, the .aofself
+// file, and the GL runtime's complete AO against a ray-traced render.
+#include <aof/bake.h>
+#include <aof/cube_map.h>
+#include <aof/error.h>
+#include <aof/field_frame.h>
+#include <aof/ground_truth.h>
+#include <aof/parallel.h>
+#include <aof/scene.h>
+#include <aof/self_io.h>
+#include <aof/self_occlusion.h>
+#include <aof/shading_vertices.h>
+#include <aof_gl/renderer.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <glm/geometric.hpp>
+
+#include "test_support.h"
+
+namespace aof {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+// An open hemispherical bowl of radius 1 opening up (+y), one sheet, its faces towards the
+// inside (the side the bottom's normal points to: up).
+Mesh bowl() {
+  Mesh mesh;
+  mesh.source = "bowl";
+  const int rings = 32, segments = 96;
+  mesh.positions.push_back({0, -1, 0});
+  for (int i = 1; i <= rings; ++i) {
+    const double polar = 0.5 * kPi * i / rings;
+    for (int j = 0; j < segments; ++j) {
+      const double azimuth = 2 * kPi * j / segments;
+      mesh.positions.push_back({std::sin(polar) * std::cos(azimuth), -std::cos(polar), std::sin(polar) * std::sin(azimuth)});
+    }
+  }
+  auto at = [&](int ring, int j) { return std::uint32_t(1 + (ring - 1) * segments + (j % segments)); };
+  for (int j = 0; j < segments; ++j) mesh.triangles.push_back({0, at(1, j + 1), at(1, j)});
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      mesh.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+    }
+  return mesh;
+}
+
+// Appends `part` (its own vertices) to `mesh`.
+void append(Mesh& mesh, const Mesh& part) {
+  const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+  mesh.positions.insert(mesh.positions.end(), part.positions.begin(), part.positions.end());
+  for (const auto& t : part.triangles) mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+// A quad a, b, c, d (counter-clockwise seen from the side its normal points to) in n x n cells.
+Mesh quad(glm::dvec3 a, glm::dvec3 b, glm::dvec3 d, int n) {
+  Mesh mesh;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) mesh.positions.push_back(a + (b - a) * (double(i) / n) + (d - a) * (double(j) / n));
+  auto at = [&](int i, int j) { return std::uint32_t(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      mesh.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return mesh;
+}
+
+// The shading vertex nearest `where`.
+std::size_t nearestVertex(const ShadingVertices& vertices, const glm::dvec3& where) {
+  std::size_t best = 0;
+  for (std::size_t v = 1; v < vertices.positions.size(); ++v)
+    if (glm::length(vertices.positions[v] - where) < glm::length(vertices.positions[best] - where)) best = v;
+  return best;
+}
+
+// Both ways of computing the hemisphere's coverage count the same texel centres, but for
+// those within rounding of an edge; here on the whole mesh (no levels), from points just above
+// the surface and from points inside it, with their shading normals and random ones.
+TEST(SelfOcclusion, KernelAgreesWithTheReferenceOnTheHemisphere) {
+  const Mesh mesh = loadMesh(test::sharedMesh("spot.obj"));
+  const FieldFrame frame = computeFieldFrame(mesh);
+  const ShadingVertices vertices = shadingVertices(mesh);
+  const CubeTexelTable table = makeCubeTexelTable(16);
+  auto reference = makeReferenceBackend();
+  test::openCl().setOccluder(fieldOccluder(mesh, frame), table);
+  reference->setOccluder(fieldOccluder(mesh, frame), table);
+  std::mt19937 random(5);
+  std::normal_distribution<double> gaussian;
+  std::vector<double> points, normals;
+  for (std::size_t v = 0; v < vertices.positions.size(); v += 11) {
+    const bool randomNormal = v % 2 == 1;
+    const glm::dvec3 n = randomNormal ? glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)))
+                                      : vertices.normals[v];
+    const glm::dvec3 p = frame.toField(vertices.positions[v]) + (v % 3 == 0 ? -0.01 : 1e-4) * vertices.normals[v];
+    points.insert(points.end(), {p.x, p.y, p.z, 0.0});
+    normals.insert(normals.end(), {n.x, n.y, n.z});
+  }
+  std::vector<double> got, expected;
+  test::openCl().computeHemisphereCoverage(points, normals, {}, got, {});
+  reference->computeHemisphereCoverage(points, normals, {}, expected, {});
+  const std::size_t count = points.size() / 4;
+  std::size_t differing = 0;
+  double meanA = 0, maxDifference = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const glm::dvec3 n(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
+    const double a = selfOcclusionFromCoverage(&got[4 * i], n), b = selfOcclusionFromCoverage(&expected[4 * i], n);
+    meanA += b / count;
+    maxDifference = std::max(maxDifference, std::fabs(a - b));
+    differing += std::fabs(got[4 * i] - expected[4 * i]) > 1e-4;
+  }
+  std::printf("%zu points, mean A %.3f, %zu with Omega differing by > 1e-4 sr, largest |A difference| %.2g\n", count,
+              meanA, differing, maxDifference);
+  EXPECT_GT(meanA, 0.1) << "points inside the mesh see it over their whole hemisphere";
+  EXPECT_LE(differing, count / 100);
+  EXPECT_LT(maxDifference, 0.01);
+}
+
+// From the bottom of a hemispherical bowl, facing up, the sky is a cone of 45 degrees around
+// the normal: A = 1 - sin^2(45) = 1/2.
+TEST(SelfOcclusion, BowlBottomSeesA45DegreeCone) {
+  const Mesh mesh = bowl();
+  const ShadingVertices vertices = shadingVertices(mesh);
+  const std::size_t bottom = nearestVertex(vertices, {0, -1, 0});
+  ASSERT_GT(vertices.normals[bottom].y, 0.999) << "the bowl's faces look inside";
+  for (const bool levels : {true, false}) {
+    SelfOcclusionSettings settings;
+    settings.distanceLevels = levels;
+    const SelfOcclusion self = bakeSelfOcclusion(mesh, settings, test::openCl());
+    ASSERT_EQ(self.occlusion.size(), vertices.positions.size());
+    EXPECT_NEAR(self.occlusion[bottom], 0.5, 0.01) << "levels " << levels;
+  }
+}
+
+// A point inside a closed surface is occluded whichever way it faces: a small box inside a
+// closed sphere, one mesh.
+TEST(SelfOcclusion, InsideAClosedSphereIsOne) {
+  Mesh mesh = makeBuiltinMesh("builtin:sphere");
+  append(mesh, makeBuiltinMesh("builtin:box:x=0.2,y=0.2,z=0.2"));
+  const ShadingVertices vertices = shadingVertices(mesh);
+  const SelfOcclusion self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, test::openCl());
+  std::size_t inside = 0;
+  double outsideMax = 0.0;
+  for (std::size_t v = 0; v < vertices.positions.size(); ++v) {
+    if (glm::length(vertices.positions[v]) < 0.5) {
+      EXPECT_NEAR(self.occlusion[v], 1.0, 5e-3) << v;
+      ++inside;
+    } else {
+      outsideMax = std::max(outsideMax, double(self.occlusion[v]));  // a convex surface: nothing
+    }
+  }
+  EXPECT_EQ(inside, 24u) << "the box's corners, three normals each";
+  EXPECT_LT(outsideMax, 0.01);
+}
+
+// On a floor at the foot of a tall wide wall, facing up, the wall fills half the hemisphere:
+// A tends to 1/2. The exact value for this finite wall is integrated here independently
+// (cosine-weighted directions through its rectangle).
+TEST(SelfOcclusion, FootOfATallWideWallTendsToOneHalf) {
+  const double wallX = 0.004, height = 2.0, halfWidth = 2.0;
+  Mesh mesh = quad({-1, 0, -1}, {-1, 0, 1}, {1, 0, -1}, 8);  // the floor, facing up
+  append(mesh, quad({wallX, 0, halfWidth}, {wallX, 0, -halfWidth}, {wallX, height, halfWidth}, 8));  // facing -x
+  const FieldFrame frame = computeFieldFrame(mesh);
+  const ShadingVertices vertices = shadingVertices(mesh);
+  const std::size_t foot = nearestVertex(vertices, {0, 0, 0});
+  ASSERT_GT(vertices.normals[foot].y, 0.999);
+  const SelfOcclusion self = bakeSelfOcclusion(mesh, frame, SelfOcclusionSettings{}, test::openCl());
+  // The same point the bake uses, and 1000 x 1000 stratified cosine-weighted directions.
+  const double y = SelfOcclusionSettings().offset * frame.boundingRadius;
+  const int side = 1000;
+  double hits = 0;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      const double u1 = (i + 0.5) / side, u2 = (j + 0.5) / side, radial = std::sqrt(u1), phi = 2 * kPi * u2;
+      const glm::dvec3 d(radial * std::cos(phi), std::sqrt(1 - u1), radial * std::sin(phi));
+      if (d.x <= 0) continue;
+      const double t = wallX / d.x, hitY = y + t * d.y, hitZ = t * d.z;
+      hits += hitY <= height && std::fabs(hitZ) <= halfWidth;
+    }
+  const double exact = hits / (double(side) * side);
+  std::printf("foot of the wall: A %.4f, exact for this wall %.4f\n", self.occlusion[foot], exact);
+  EXPECT_GT(exact, 0.45) << "the wall is tall and wide against its distance";
+  EXPECT_LT(exact, 0.5);
+  EXPECT_NEAR(self.occlusion[foot], exact, 0.01);
+}
+
+struct VertexError {
+  double mae = 0, p95 = 0, bias = 0, meanA = 0;
+};
+
+VertexError errorAgainstTruth(const Mesh& mesh, const SelfOcclusion& self, std::size_t step, int rays) {
+  const FieldFrame frame = computeFieldFrame(mesh);
+  const ShadingVertices vertices = shadingVertices(mesh);
+  const RayTracedOccluder truth(mesh);
+  std::vector<std::size_t> chosen;
+  for (std::size_t v = 0; v < vertices.positions.size(); v += step) chosen.push_back(v);
+  std::vector<double> errors(chosen.size()), trueA(chosen.size());
+  parallelFor(chosen.size(), [&](std::size_t k) {
+    const std::size_t v = chosen[k];
+    const glm::dvec3 point = vertices.positions[v] + self.offset * frame.boundingRadius * vertices.normals[v];
+    trueA[k] = truth.ambientOcclusion(point, vertices.normals[v], rays, 1000003ull * v + 17);
+    errors[k] = self.occlusion[v] - trueA[k];
+  });
+  VertexError out;
+  for (std::size_t k = 0; k < errors.size(); ++k) {
+    out.mae += std::fabs(errors[k]) / errors.size();
+    out.bias += errors[k] / errors.size();
+    out.meanA += trueA[k] / errors.size();
+  }
+  for (double& e : errors) e = std::fabs(e);
+  std::sort(errors.begin(), errors.end());
+  out.p95 = errors[errors.size() * 95 / 100];
+  return out;
+}
+
+// Per-vertex self-occlusion against ray-traced truth (4096 stratified cosine rays from the
+// same points, the full mesh), with the levels of detail by distance and without. Bounds are
+// 1.3x what this measured (bench/self_occlusion_bench gives every shared mesh; docs/ACCURACY.md).
+TEST(SelfOcclusion, AgreesWithRayTracedTruthOnSharedMeshes) {
+  struct Case {
+    const char* mesh;
+    double mae, p95;
+  };
+  for (const Case& c : {Case{"spot.obj", 0.0012, 0.0037}, Case{"suzanne.obj", 0.0012, 0.0037}}) {
+    const Mesh mesh = loadMesh(test::sharedMesh(c.mesh));
+    for (const bool levels : {true, false}) {
+      SelfOcclusionSettings settings;
+      settings.distanceLevels = levels;
+      const SelfOcclusion self = bakeSelfOcclusion(mesh, settings, test::openCl());
+      const VertexError error = errorAgainstTruth(mesh, self, 3, 4096);
+      std::printf("%s, levels %s: MAE %.4f, p95 %.4f, bias %+.4f, mean A %.3f\n", c.mesh, levels ? "on" : "off",
+                  error.mae, error.p95, error.bias, error.meanA);
+      EXPECT_GT(error.meanA, 0.05) << c.mesh;
+      EXPECT_LE(error.mae, c.mae) << c.mesh << " levels " << levels;
+      EXPECT_LE(error.p95, c.p95) << c.mesh << " levels " << levels;
+    }
+  }
+}
+
+TEST(SelfOcclusion, FileRoundTripsAndRejectsDamage) {
+  const Mesh mesh = makeBuiltinMesh("builtin:torus");
+  const SelfOcclusion self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, test::openCl());
+  test::TempDir dir;
+  const std::string path = dir.path("t.aofself");
+  writeSelfOcclusion(path, self);
+  const SelfOcclusion read = readSelfOcclusion(path);
+  ASSERT_EQ(read.occlusion.size(), self.occlusion.size());
+  double largest = 0;
+  for (std::size_t v = 0; v < self.occlusion.size(); ++v)
+    largest = std::max(largest, double(std::fabs(read.occlusion[v] - self.occlusion[v])));
+  EXPECT_LE(largest, 0.5 / 65535 + 1e-7) << "unorm16";
+  EXPECT_EQ(read.meshHash, meshHash(mesh));
+  EXPECT_EQ(read.coverageFaceSize, self.coverageFaceSize);
+  EXPECT_NO_THROW(checkSelfOcclusionMatches(read, mesh, shadingVertices(mesh).positions.size(), path));
+  auto message = [&](const std::vector<std::uint8_t>& bytes) {
+    try {
+      decodeSelfOcclusion(bytes, "x.aofself");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Input);
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::vector<std::uint8_t> bytes = encodeSelfOcclusion(self);
+  auto flipped = bytes;
+  flipped[60] ^= 0x10;
+  EXPECT_NE(message(flipped).find("checksum mismatch"), std::string::npos);
+  EXPECT_NE(message({bytes.begin(), bytes.begin() + 100}).find("truncated"), std::string::npos);
+  auto huge = bytes;
+  huge[31] = 0x7f;  // 2 billion vertices claimed: refused before anything is allocated
+  EXPECT_NE(message(huge).find("shading vertices"), std::string::npos) << message(huge);
+  auto magic = bytes;
+  magic[0] = 'X';
+  EXPECT_NE(message(magic).find("bad magic"), std::string::npos);
+  const Mesh other = makeBuiltinMesh("builtin:sphere");
+  EXPECT_THROW(checkSelfOcclusionMatches(read, other, shadingVertices(other).positions.size(), path), Error);
+}
+
+// The GL runtime's complete AO (the fields' product times each vertex's own 1 - A) against a
+// ray trace of everything, the receiver itself included, at every receiver pixel: a torus (its
+// inside occludes itself) over a ground.
+TEST(SelfOcclusion, RenderAgreesWithARayTracedCompleteReference) {
+  const char* const json = R"({"image": {"width": 160, "height": 120},
+    "camera": {"eye": [0, 2.2, 2.6], "target": [0, 0.2, 0]},
+    "objects": [{"mesh": "builtin:torus:major=0.6,minor=0.25,segments=48", "restOn": "ground"}]})";
+  const PreparedScene prepared = prepareScene(parseScene(json, "torus.json"), "");
+  ASSERT_TRUE(prepared.selfOcclusion[0]);
+  gl::SceneRenderer renderer(prepared);
+  const gl::RenderOutput out = renderer.render({});
+  const std::vector<float> complete = out.completeOcclusion();
+  const SceneGroundTruth truth(prepared);
+  std::vector<std::size_t> pixels;
+  for (std::size_t i = 0; i < complete.size(); ++i)
+    if (out.position[4 * i + 3] == 1.0f && out.normal[4 * i + 3] == 2.0f) pixels.push_back(i);  // the torus
+  ASSERT_GT(pixels.size(), 2000u);
+  std::vector<double> error(pixels.size()), reference(pixels.size()), self(pixels.size());
+  parallelFor(pixels.size(), [&](std::size_t k) {
+    const std::size_t i = pixels[k];
+    const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
+    reference[k] = truth.completeOcclusion(out.worldPosition(i), n, 0, 1024, i);
+    error[k] = complete[i] - reference[k];
+    self[k] = out.selfOcclusion[i];
+  });
+  double mae = 0, bias = 0, meanReference = 0, meanSelf = 0;
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    mae += std::fabs(error[k]) / pixels.size();
+    bias += error[k] / pixels.size();
+    meanReference += reference[k] / pixels.size();
+    meanSelf += self[k] / pixels.size();
+  }
+  std::printf("torus: %zu pixels, mean reference A %.3f (own A %.3f), MAE %.4f, bias %+.4f\n", pixels.size(),
+              meanReference, meanSelf, mae, bias);
+  EXPECT_GT(meanSelf, 0.05) << "the torus occludes itself";
+  EXPECT_LT(mae, 0.004) << "0.0021 measured on llvmpipe, 1024 rays";
+  EXPECT_LT(std::fabs(bias), 0.002);
+  // Without self-occlusion the same image misses it: the error is the torus's own A.
+  Scene fieldsOnly = prepared.scene;
+  fieldsOnly.selfOcclusion = false;
+  const PreparedScene withoutSelf = prepareScene(fieldsOnly, "");
+  EXPECT_FALSE(withoutSelf.selfOcclusion[0]);
+}
+
+}  // namespace
+}  // namespace aof
