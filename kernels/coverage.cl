@@ -271,6 +271,19 @@ static inline float3 aofCorner(__global const float* soup, uint t, uint k, float
  * false for an edge-on triangle (det = 0) or one that keepFacing < 0 culls (det > 0). The
  * three cross products at once, each component the same expression as one at a time (for
  * the shared edges' bitwise negation). */
+/* A point within AOF_EDGE_ON (relative to its distance) of a triangle's plane sees it edge-on:
+ * its cone is flat and covers no direction, but rounding can give the three edge functions
+ * one side of that plane each, which covers a half-space. det = a . (b x c) = N . a, N the
+ * triangle's unnormalised normal, so |det| <= eps |N| max(|a|, |b|, |c|) says it. */
+#define AOF_EDGE_ON 1.0e-5f
+static inline bool aofEdgeOn(float3 a, float3 b, float3 c, float det) {
+  float ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z, vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+  float nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+  float farthest = aofMax(a.x * a.x + a.y * a.y + a.z * a.z,
+                     aofMax(b.x * b.x + b.y * b.y + b.z * b.z, c.x * c.x + c.y * c.y + c.z * c.z));
+  return det * det <= AOF_EDGE_ON * AOF_EDGE_ON * (nx * nx + ny * ny + nz * nz) * farthest;
+}
+
 static inline bool aofEdgeNormals(float3 a, float3 b, float3 c, int keepFacing, AofEdgeNormals* n) {
   float3 x = (float3)(a.x, b.x, c.x), y = (float3)(a.y, b.y, c.y), z = (float3)(a.z, b.z, c.z);
   float3 xNext = x.yzx, yNext = y.yzx, zNext = z.yzx; /* b, c, a */
@@ -278,7 +291,7 @@ static inline bool aofEdgeNormals(float3 a, float3 b, float3 c, int keepFacing, 
   n->y = z * xNext - x * zNext;
   n->z = x * yNext - y * xNext;
   float det = a.x * n->x.y + a.y * n->y.y + a.z * n->z.y; /* a . (b x c) */
-  if (det == 0.0f || (keepFacing < 0 && det > 0.0f)) return false;
+  if (det == 0.0f || (keepFacing < 0 && det > 0.0f) || aofEdgeOn(a, b, c, det)) return false;
   if (det < 0.0f) {
     n->x = -n->x;
     n->y = -n->y;
@@ -683,6 +696,14 @@ static inline void aofProjectN(aofFloatN x, aofFloatN y, aofFloatN z, float half
 
 static inline aofFloatN aofMinN(aofFloatN a, aofFloatN b) { return select(a, b, b < a); }
 static inline aofFloatN aofMaxN(aofFloatN a, aofFloatN b) { return select(a, b, b > a); }
+/* aofEdgeOn, AOF_FILTER_LANES triangles at a time (the same expressions lane by lane). */
+static inline aofIntN aofEdgeOnN(aofFloatN ax, aofFloatN ay, aofFloatN az, aofFloatN bx, aofFloatN by, aofFloatN bz,
+                                 aofFloatN cx, aofFloatN cy, aofFloatN cz, aofFloatN det) {
+  aofFloatN ux = bx - ax, uy = by - ay, uz = bz - az, vx = cx - ax, vy = cy - ay, vz = cz - az;
+  aofFloatN nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+  aofFloatN farthest = aofMaxN(ax * ax + ay * ay + az * az, aofMaxN(bx * bx + by * by + bz * bz, cx * cx + cy * cy + cz * cz));
+  return det * det <= AOF_EDGE_ON * AOF_EDGE_ON * (nx * nx + ny * ny + nz * nz) * farthest;
+}
 static inline aofIntN aofFloorN(aofFloatN x) {
   aofIntN t = AOF_N(convert_int)(x);
   return t + (x < AOF_N(convert_float)(t));
@@ -858,7 +879,8 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
       /* det(a, b, c) exactly as aofEdgeNormals computes it, so that both agree on every
        * triangle: edge-on ones (0) drop out, and a closed level's det > 0 ones. */
       aofFloatN det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-      aofIntN kept = keepFacing < 0 ? det < 0.0f : det != 0.0f;
+      aofIntN kept = (keepFacing < 0 ? det < 0.0f : det != 0.0f) &
+                     ~aofEdgeOnN(ax, ay, az, bx, by, bz, cx, cy, cz, det);
       if (nearLimitSq > 0.0f)
         kept &= (ax * ax + ay * ay + az * az >= nearLimitSq) & (bx * bx + by * by + bz * bz >= nearLimitSq) &
                 (cx * cx + cy * cy + cz * cz >= nearLimitSq);

@@ -3,6 +3,7 @@
 #include <aof/field_io.h>
 #include <aof/log.h>
 #include <aof/opencl_device.h>
+#include <aof/shading_vertices.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -155,7 +156,8 @@ std::optional<SelfOcclusion> FieldCache::loadSelf(const std::string& key, const 
   if (!std::filesystem::exists(file, error)) return std::nullopt;
   try {
     SelfOcclusion self = readSelfOcclusion(file);
-    if (self.meshHash == meshHash(mesh)) return self;
+    if (self.meshHash == meshHash(mesh) && self.occlusion.size() == shadingVertices(mesh).positions.size())
+      return self;
     logWarning("cache entry " + file + " holds the self-occlusion of another mesh than its key says: removed, rebaking");
   } catch (const Error& e) {
     logWarning(std::string("corrupt cache entry, rebaking: ") + e.what());

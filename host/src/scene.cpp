@@ -10,6 +10,8 @@
 #include <aof/batch.h>
 #include <aof/log.h>
 #include <aof/simplify.h>
+#include <aof/self_io.h>
+#include <aof/shading_vertices.h>
 
 #include "scene_options.h"
 
@@ -479,6 +481,14 @@ void prepareSelfOcclusion(PreparedScene& prepared, const std::string& device, co
     if (!scene.objects[i].casts) continue;
     const Mesh& mesh = prepared.meshes[i];
     std::shared_ptr<const SelfOcclusion>& self = byMesh[meshHash(mesh)];
+    // A baked field named by the scene brings the self-occlusion file beside it, if there is one.
+    const std::string besideField =
+        scene.objects[i].fieldPath.empty() ? "" : selfOcclusionPathFor(scene.objects[i].fieldPath);
+    if (!self && !besideField.empty() && std::filesystem::exists(besideField)) {
+      SelfOcclusion read = readSelfOcclusion(besideField);
+      checkSelfOcclusionMatches(read, mesh, shadingVertices(mesh).positions.size(), besideField);
+      self = std::make_shared<const SelfOcclusion>(std::move(read));
+    }
     if (!self) {
       std::string key;
       if (cache) {
