@@ -4,7 +4,7 @@
 // error against ray-traced ground truth (cosine-weighted rays from the same points, the full
 // mesh) on a deterministic subset of the vertices.
 //   build/bench/self_occlusion_bench [--reps N] [--depth-cube N] [--rays N] [--truth-vertices N]
-//                                    [--no-peer] [--no-levels] MESH...
+//                                    [--no-peer] MESH...
 // One line per mesh: vertices, seconds (kernel, peer, field bake), ratios, and the error: MAE,
 // 95th percentile, bias and mean true A over the subset, and MAE over vertices whose true A
 // is at least 0.05.
@@ -65,7 +65,6 @@ int main(int argc, char** argv) try {
     else if (arg == "--rays") rays = std::max(16, value());
     else if (arg == "--truth-vertices") truthVertices = std::max(0, value());
     else if (arg == "--no-peer") peer = false;
-    else if (arg == "--no-levels") settings.distanceLevels = false;
     else meshes.push_back(arg);
   }
   if (meshes.empty()) aof::fail(aof::ErrorKind::Usage, "usage: self_occlusion_bench [options] MESH...");

@@ -47,9 +47,6 @@ typedef struct {
    * sinSpread >= 1: no such cone (normals spread over a hemisphere or more). */
   float axisX, axisY, axisZ, sinSpread;
   aof_u32 soupOffset, triangleCount;
-  /* Triangles with a corner nearer than this to the point are skipped: in a self-occlusion
-   * view, a coarse level's part that a finer level covers (0: none). */
-  float nearLimit;
 } AofCluster;
 
 /* One level of detail of the occluder: a range of clusters, and whether that level is a

@@ -44,9 +44,8 @@
 /* AOF_COVERAGE_STATS (a profiling build, AOF_COVERAGE_STATS=1 in the environment): counts of
  * what the work-item layout did, per level of detail, in `statistics`. */
 #ifdef AOF_COVERAGE_STATS
-#define AOF_COUNT(what) atomic_inc(statistics + AOF_STAT_COUNT * min(pointLevels[id], AOF_STAT_LEVELS - 1u) + (what))
-#define AOF_COUNT_MORE(what, count) \
-  atomic_add(statistics + AOF_STAT_COUNT * min(pointLevels[id], AOF_STAT_LEVELS - 1u) + (what), (count))
+#define AOF_COUNT(what) atomic_inc(statistics + AOF_STAT_COUNT * pointLevels[id] + (what))
+#define AOF_COUNT_MORE(what, count) atomic_add(statistics + AOF_STAT_COUNT * pointLevels[id] + (what), (count))
 #else
 #define AOF_COUNT(what)
 #define AOF_COUNT_MORE(what, count)
@@ -801,7 +800,7 @@ static void aofRasteriseLowBoxesN(aofFloatN ax, aofFloatN ay, aofFloatN az, aofF
 /* Point i sees the occluder's level pointLevels[i]; outsideHull: every point lies outside the
  * convex hull, so a closed oriented level needs only the triangles with det < 0. */
 __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global const float* soup,
-                                __global const AofLevel* levels, __global const uint* pointLevels, uint outsideHull,
+                                __global const AofLevel* levels, __global const uchar* pointLevels, uint outsideHull,
                                 __global const AofSamplePoint* points, uint pointCount,
                                 __global const AofRowPrefix* rowPrefix, uint cubeSize,
                                 __global AofCoverage* coverage, __global uint* statistics,
@@ -861,7 +860,6 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
     if (aofClusterSkipped8(mask, cluster, px, py, pz, keepFacing, cubeSize)) continue;
     __global const float* clusterSoup = soup + cluster->soupOffset;
     uint triangleCount = cluster->triangleCount;
-    float nearLimitSq = cluster->nearLimit * cluster->nearLimit;
     AOF_COUNT(AOF_STAT_CLUSTERS_KEPT);
     AOF_COUNT_MORE(AOF_STAT_TRIANGLES, triangleCount);
     for (uint first = 0u; first < triangleCount; first += AOF_FILTER_LANES) {
@@ -881,9 +879,6 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
       aofFloatN det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
       aofIntN kept = (keepFacing < 0 ? det < 0.0f : det != 0.0f) &
                      ~aofEdgeOnN(ax, ay, az, bx, by, bz, cx, cy, cz, det);
-      if (nearLimitSq > 0.0f)
-        kept &= (ax * ax + ay * ay + az * az >= nearLimitSq) & (bx * bx + by * by + bz * bz >= nearLimitSq) &
-                (cx * cx + cy * cy + cz * cz >= nearLimitSq);
       /* A triangle on or below the hemisphere's plane reaches no direction of it (exact). */
       if (hemisphere != 0u)
         kept &= (normal.x * ax + normal.y * ay + normal.z * az > 0.0f) |
@@ -1014,7 +1009,7 @@ static void aofRasteriseTriangle(AOF_MASK_SPACE AofMaskWord* mask, float3 a, flo
 
 __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRenderCoverage(
     __global const AofCluster* clusters, __global const float* soup, __global const AofLevel* levels,
-    __global const uint* pointLevels, uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
+    __global const uchar* pointLevels, uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
     __global const AofRowPrefix* rowPrefix, uint cubeSize, __global AofCoverage* coverage,
     __global uint* statistics, __global const float* hemisphereNormals, uint hemisphere) {
   __local uint mask[2 * AOF_MASK_ROWS];
@@ -1046,9 +1041,8 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
       __global const float* clusterSoup = soup + cluster->soupOffset;
       float3 a = aofCorner(clusterSoup, lane, 0u, p), b = aofCorner(clusterSoup, lane, 1u, p),
              c = aofCorner(clusterSoup, lane, 2u, p);
-      float nearLimitSq = cluster->nearLimit * cluster->nearLimit;
-      bool above = hemisphere == 0u || dot(normal, a) > 0.0f || dot(normal, b) > 0.0f || dot(normal, c) > 0.0f;
-      if (above && !(dot(a, a) < nearLimitSq || dot(b, b) < nearLimitSq || dot(c, c) < nearLimitSq))
+      /* a triangle on or below the hemisphere's plane reaches no direction of it (exact) */
+      if (hemisphere == 0u || dot(normal, a) > 0.0f || dot(normal, b) > 0.0f || dot(normal, c) > 0.0f)
         aofRasteriseTriangle(mask, a, b, c, keepFacing, cubeSize);
     }
     barrier(CLK_LOCAL_MEM_FENCE);

@@ -1,7 +1,7 @@
 // Self-occlusion (issue 18): the kernel's hemisphere coverage against the double-precision
 // reference, closed forms (a bowl's bottom, inside a closed sphere, the foot of a wall),
-// ray-traced ground truth on shared meshes with and without levels of detail, the .aofself
-// file, and the GL runtime's complete AO against a ray-traced render.
+// ray-traced ground truth on shared meshes, the .aofself file, and the GL runtime's complete
+// AO against a ray-traced render.
 #include <aof/bake.h>
 #include <aof/cube_map.h>
 #include <aof/error.h>
@@ -106,8 +106,8 @@ TEST(SelfOcclusion, KernelAgreesWithTheReferenceOnTheHemisphere) {
     normals.insert(normals.end(), {n.x, n.y, n.z});
   }
   std::vector<double> got, expected;
-  test::openCl().computeHemisphereCoverage(points, normals, {}, got, {});
-  reference->computeHemisphereCoverage(points, normals, {}, expected, {});
+  test::openCl().computeHemisphereCoverage(points, normals, got, {});
+  reference->computeHemisphereCoverage(points, normals, expected, {});
   const std::size_t count = points.size() / 4;
   std::size_t differing = 0;
   double meanA = 0, maxDifference = 0;
@@ -132,13 +132,9 @@ TEST(SelfOcclusion, BowlBottomSeesA45DegreeCone) {
   const ShadingVertices vertices = shadingVertices(mesh);
   const std::size_t bottom = nearestVertex(vertices, {0, -1, 0});
   ASSERT_GT(vertices.normals[bottom].y, 0.999) << "the bowl's faces look inside";
-  for (const bool levels : {true, false}) {
-    SelfOcclusionSettings settings;
-    settings.distanceLevels = levels;
-    const SelfOcclusion self = bakeSelfOcclusion(mesh, settings, test::openCl());
-    ASSERT_EQ(self.occlusion.size(), vertices.positions.size());
-    EXPECT_NEAR(self.occlusion[bottom], 0.5, 0.01) << "levels " << levels;
-  }
+  const SelfOcclusion self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, test::openCl());
+  ASSERT_EQ(self.occlusion.size(), vertices.positions.size());
+  EXPECT_NEAR(self.occlusion[bottom], 0.5, 0.01);
 }
 
 // A point inside a closed surface is occluded whichever way it faces: a small box inside a
@@ -223,26 +219,23 @@ VertexError errorAgainstTruth(const Mesh& mesh, const SelfOcclusion& self, std::
 }
 
 // Per-vertex self-occlusion against ray-traced truth (4096 stratified cosine rays from the
-// same points, the full mesh), with the levels of detail by distance and without. Bounds are
-// 1.3x what this measured (bench/self_occlusion_bench gives every shared mesh; docs/ACCURACY.md).
+// same points, the full mesh). Bounds are 1.3x what this measured (bench/self_occlusion.sh
+// gives every shared mesh; docs/ACCURACY.md). fandisk's concave creases put the point in the
+// plane of the crease's other face, which the kernel must see edge-on.
 TEST(SelfOcclusion, AgreesWithRayTracedTruthOnSharedMeshes) {
   struct Case {
     const char* mesh;
     double mae, p95;
   };
-  for (const Case& c : {Case{"spot.obj", 0.0012, 0.0037}, Case{"suzanne.obj", 0.0012, 0.0037}}) {
+  for (const Case& c : {Case{"spot.obj", 0.0012, 0.0037}, Case{"suzanne.obj", 0.0012, 0.0037}, Case{"fandisk.obj", 0.0015, 0.0040}}) {
     const Mesh mesh = loadMesh(test::sharedMesh(c.mesh));
-    for (const bool levels : {true, false}) {
-      SelfOcclusionSettings settings;
-      settings.distanceLevels = levels;
-      const SelfOcclusion self = bakeSelfOcclusion(mesh, settings, test::openCl());
-      const VertexError error = errorAgainstTruth(mesh, self, 3, 4096);
-      std::printf("%s, levels %s: MAE %.4f, p95 %.4f, bias %+.4f, mean A %.3f\n", c.mesh, levels ? "on" : "off",
-                  error.mae, error.p95, error.bias, error.meanA);
-      EXPECT_GT(error.meanA, 0.05) << c.mesh;
-      EXPECT_LE(error.mae, c.mae) << c.mesh << " levels " << levels;
-      EXPECT_LE(error.p95, c.p95) << c.mesh << " levels " << levels;
-    }
+    const SelfOcclusion self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, test::openCl());
+    const VertexError error = errorAgainstTruth(mesh, self, 3, 4096);
+    std::printf("%s: MAE %.4f, p95 %.4f, bias %+.4f, mean A %.3f\n", c.mesh, error.mae, error.p95, error.bias,
+                error.meanA);
+    EXPECT_GT(error.meanA, 0.05) << c.mesh;
+    EXPECT_LE(error.mae, c.mae) << c.mesh;
+    EXPECT_LE(error.p95, c.p95) << c.mesh;
   }
 }
 

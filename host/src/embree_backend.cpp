@@ -92,8 +92,7 @@ class EmbreePacketBackend final : public BakeBackend {
   }
 
   void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
-                                 const std::vector<std::uint32_t>&, std::vector<double>& coverage,
-                                 const PointsDone& pointsDone) override {
+                                 std::vector<double>& coverage, const PointsDone& pointsDone) override {
     traceAll(points, {}, normals, coverage, pointsDone);
   }
 

@@ -50,7 +50,6 @@ void normalCone(const std::vector<glm::dvec3>& normals, AofCluster& cluster) {
   for (const glm::dvec3& n : normals) sum += n;
   cluster.axisX = cluster.axisY = cluster.axisZ = 0.0f;
   cluster.sinSpread = 2.0f;
-  cluster.nearLimit = 0.0f;
   if (normals.empty() || !(glm::length(sum) > 0.0)) return;
   const glm::dvec3 axis = glm::normalize(sum);
   double cosMin = 1.0;

@@ -94,34 +94,6 @@ class OpenClBackend final : public BakeBackend {
     uploadClusters(all, levelTable, table);
   }
 
-  bool takesOccluderViews() const override { return true; }
-  void setOccluderViews(const std::vector<OccluderClusters>& levels, const std::vector<std::vector<std::uint32_t>>& views,
-                        const CubeTexelTable& table) override {
-    // Every level's soup once; each view its own copies of the cluster records it lists.
-    OccluderClusters all;
-    std::vector<const AofCluster*> numbered;
-    std::vector<aof_u32> soupBase;
-    for (const OccluderClusters& level : levels) {
-      const auto base = static_cast<aof_u32>(all.soup.size());
-      all.soup.insert(all.soup.end(), level.soup.begin(), level.soup.end());
-      for (const AofCluster& cluster : level.clusters) {
-        numbered.push_back(&cluster);
-        soupBase.push_back(base);
-      }
-    }
-    std::vector<AofLevel> viewTable;
-    for (const auto& view : views) {
-      viewTable.push_back({static_cast<aof_u32>(all.clusters.size()), static_cast<aof_u32>(view.size()), 0u, 0u});
-      for (std::uint32_t index : view) {
-        AOF_CHECK(index < numbered.size());
-        AofCluster cluster = *numbered[index];
-        cluster.soupOffset += soupBase[index];
-        all.clusters.push_back(cluster);
-      }
-    }
-    uploadClusters(all, viewTable, table);
-  }
-
   void uploadClusters(const OccluderClusters& all, const std::vector<AofLevel>& levelTable,
                       const CubeTexelTable& table) {
     levelCount_ = levelTable.size();
@@ -151,8 +123,7 @@ class OpenClBackend final : public BakeBackend {
   }
 
   void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
-                                 const std::vector<std::uint32_t>& pointViews, std::vector<double>& coverage,
-                                 const PointsDone& pointsDone) override {
+                                 std::vector<double>& coverage, const PointsDone& pointsDone) override {
     const std::size_t count = points.size() / 4;
     AOF_CHECK(normals.size() == 3 * count);
     std::vector<AofSamplePoint> normalsF(count);  // the kernel reads 4 floats per normal
@@ -163,7 +134,7 @@ class OpenClBackend final : public BakeBackend {
     try {
       cl::Buffer pointBuffer = uploadPoints(points);
       cl::Buffer normalBuffer = upload(runtime().context, normalsF);
-      cl::Buffer coverageBuffer = runCoverage(pointBuffer, pointViews, count, false, pointsDone, &normalBuffer);
+      cl::Buffer coverageBuffer = runCoverage(pointBuffer, {}, count, false, pointsDone, &normalBuffer);
       runtime().queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, count * sizeof(AofCoverage), result.data());
     } catch (const cl::Error& error) {
       rethrowOpenCl(error, runtime().deviceName);
@@ -223,12 +194,11 @@ class OpenClBackend final : public BakeBackend {
   // Runs the coverage kernel over `count` points in launches of at most pointsPerLaunch_;
   // returns the coverage buffer (AofCoverage per point), complete. With hemisphereNormals (4
   // floats per point), only the hemisphere around each point's normal.
-  template <typename Level>
-  cl::Buffer runCoverage(const cl::Buffer& pointBuffer, const std::vector<Level>& levels, std::size_t count,
+  cl::Buffer runCoverage(const cl::Buffer& pointBuffer, const std::vector<std::uint8_t>& levels, std::size_t count,
                          bool outsideHull, const PointsDone& pointsDone,
                          const cl::Buffer* hemisphereNormals = nullptr) {
-    for (const Level level : levels) AOF_CHECK(level < levelCount_);
-    std::vector<cl_uint> pointLevels(levels.begin(), levels.end());
+    for (const std::uint8_t level : levels) AOF_CHECK(level < levelCount_);
+    std::vector<std::uint8_t> pointLevels(levels);
     pointLevels.resize(count, 0);
     cl::Buffer levelBuffer = upload(runtime().context, pointLevels);
     cl::Buffer coverageBuffer(runtime().context, CL_MEM_READ_WRITE,

@@ -67,8 +67,7 @@ class RayCastBackend final : public BakeBackend {
   }
 
   void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
-                                 const std::vector<std::uint32_t>&, std::vector<double>& coverage,
-                                 const PointsDone& pointsDone) override {
+                                 std::vector<double>& coverage, const PointsDone& pointsDone) override {
     rayCastCoverage(points, table_, [&](std::size_t, const glm::dvec3& origin, const glm::dvec3& direction) {
       return casters_[0](origin, direction);
     }, coverage, normals);

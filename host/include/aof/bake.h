@@ -11,14 +11,12 @@
 #include <vector>
 
 #include <aof/cube_map.h>
-#include <aof/error.h>
 #include <aof/field.h>
 #include <aof/mesh.h>
 
 namespace aof {
 
 struct FieldFrame;
-struct OccluderClusters;  // occluder_clusters.h
 
 struct BakeSettings {
   std::uint32_t faceSize = 16;  // stored cube map face
@@ -139,21 +137,10 @@ class BakeBackend {
     computeCoverage(points, {}, coverage, outsideHull, pointsDone);
   }
   // Self-occlusion's coverage (self_occlusion.h): at each point (4 doubles, the r unused), of
-  // the hemisphere n . w > 0 around its unit normal (3 doubles per point) only, from points
-  // anywhere (no culling hints); 4 doubles each (Omega, integral of w dw). On level 0, or
-  // with pointViews, point i on the view pointViews[i] of setOccluderViews.
+  // the hemisphere n . w > 0 around its unit normal (3 doubles per point) only, on level 0,
+  // from points anywhere (no culling hints); 4 doubles each (Omega, integral of w dw).
   virtual void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
-                                         const std::vector<std::uint32_t>& pointViews, std::vector<double>& coverage,
-                                         const PointsDone& pointsDone) = 0;
-  // Views of clustered levels of detail (self_occlusion.cpp): view v is the clusters
-  // views[v] lists, numbered through every level's clusters in order. Only a backend that
-  // takes them (the kernel; the ray casters need no levels and cover on level 0).
-  virtual bool takesOccluderViews() const { return false; }
-  virtual void setOccluderViews(const std::vector<OccluderClusters>& levels,
-                                const std::vector<std::vector<std::uint32_t>>& views, const CubeTexelTable& table) {
-    (void)levels, (void)views, (void)table;
-    AOF_CHECK(!"a backend that takes no views");
-  }
+                                         std::vector<double>& coverage, const PointsDone& pointsDone) = 0;
   virtual void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) = 0;
 
   // One batch of the bake: coverage at the points outside the hull, then the fit of

@@ -38,7 +38,7 @@ typedef double aof_real;
 #undef AOF_GLOBAL
 #undef AOF_R
 
-static_assert(sizeof(AofCluster) == 68, "AofCluster layout");
+static_assert(sizeof(AofCluster) == 64, "AofCluster layout");
 static_assert(sizeof(AofLevel) == 16, "AofLevel layout");
 static_assert(sizeof(AofRowPrefix) == 16, "AofRowPrefix layout");
 static_assert(sizeof(AofSamplePoint) == 16, "AofSamplePoint layout");

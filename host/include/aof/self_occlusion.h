@@ -18,9 +18,6 @@ namespace aof {
 struct SelfOcclusionSettings {
   std::uint32_t coverageFaceSize = 32;  // depth-cube face at each vertex
   double offset = 1e-4;                 // along the normal, bounding radii
-  // Levels of detail by distance from each vertex: the mesh itself nearby, coarser versions
-  // farther out, each only where its deviation is below a depth-cube texel (docs/BAKE.md).
-  bool distanceLevels = true;
   void validate() const;                // throws aof::Error (Usage) naming the absurd value
 };
 
@@ -33,9 +30,9 @@ struct SelfOcclusion {
   double seconds = 0.0;            // the coverage's wall time
 };
 
-// The occluder the kernel sees is the mesh itself near each vertex (the nearest geometry
-// decides its occlusion), with distanceLevels coarser versions of it where they are farther
-// than their deviation can be seen; in `frame`.
+// The occluder the kernel sees is the mesh itself, every triangle (the nearest geometry
+// decides a vertex's occlusion, where a simplification would move it; levels of detail by
+// distance were tried and cost more than they saved, docs/BAKE.md), in `frame`.
 SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const SelfOcclusionSettings& settings,
                                 BakeBackend& backend, const PointsDone& pointsDone = {});
 
