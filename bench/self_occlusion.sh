@@ -13,4 +13,4 @@ for mesh in ../shared/meshes/*.obj; do meshes+=("$mesh"); done
   build/bench/self_occlusion_bench --reps 5 "${meshes[@]}"
 } > "$out.tmp"
 mv "$out.tmp" "$out"
-column -t -s $'\t' "$out" | cut -c1-220
+grep -v "^#" "$out" | cut -f1-14 | column -t -s $'\t'

@@ -37,6 +37,9 @@ typedef struct {
  * normal cone. A cluster's triangles are corner soups in blocks of AOF_SOUP_BLOCK
  * (kernels/coverage.cl), padded to whole blocks, from float index soupOffset on. */
 #define AOF_CLUSTER_MAX_VERTICES 48
+/* Clusters in a group (occluder_clusters.h): the kernel tests a group's bounds first where it
+ * walks many clusters in their order. */
+#define AOF_CLUSTER_GROUP 16
 #define AOF_CLUSTER_MAX_TRIANGLES 32
 #define AOF_SOUP_BLOCK 16
 

@@ -804,12 +804,14 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
                                 __global const AofSamplePoint* points, uint pointCount,
                                 __global const AofRowPrefix* rowPrefix, uint cubeSize,
                                 __global AofCoverage* coverage, __global uint* statistics,
-                                __global const float* hemisphereNormals, uint hemisphere) {
+                                __global const float* hemisphereNormals, uint hemisphere,
+                                __global const AofCluster* groups) {
   uint id = (uint)get_global_id(0);
   if (id >= pointCount) return;
   AOF_COUNT(AOF_STAT_POINTS);
   AofLevel level = levels[pointLevels[id]];
-  clusters += level.clusterBegin;
+  uint clusterBegin = level.clusterBegin;
+  clusters += clusterBegin;
   uint clusterCount = level.clusterCount;
   int keepFacing = outsideHull != 0u && level.closedSurface != 0u ? -1 : 0;
   ulong mask[AOF_MASK_ROWS];
@@ -852,6 +854,18 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
       boxJ0[AOF_CLUSTER_MAX_TRIANGLES], boxJ1[AOF_CLUSTER_MAX_TRIANGLES];
   float slackLow = -AOF_BOX_SLACK, limit = (float)cubeSize;
   for (uint m = 0u; m < clusterCount; ++m) {
+    /* Walking many clusters in their order (a spatial one), a group at a time: a group wholly
+     * below the hemisphere's plane, or whose bounds would be skipped, is skipped whole. */
+    if (!sorted && (m == 0u || (clusterBegin + m) % AOF_CLUSTER_GROUP == 0u)) {
+      __global const AofCluster* group = groups + (clusterBegin + m) / AOF_CLUSTER_GROUP;
+      bool below = hemisphere != 0u && normal.x * (group->centreX - px) + normal.y * (group->centreY - py) +
+                                               normal.z * (group->centreZ - pz) + group->radius <=
+                                           0.0f;
+      if (below || aofClusterSkipped8(mask, group, px, py, pz, keepFacing, cubeSize)) {
+        m = min(((clusterBegin + m) / AOF_CLUSTER_GROUP + 1u) * AOF_CLUSTER_GROUP - clusterBegin, clusterCount) - 1u;
+        continue;
+      }
+    }
     __global const AofCluster* cluster = clusters + (sorted ? (uint)order[m] : m);
     AOF_COUNT(AOF_STAT_CLUSTERS);
     if (hemisphere != 0u && normal.x * (cluster->centreX - px) + normal.y * (cluster->centreY - py) +
@@ -1011,7 +1025,8 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
     __global const AofCluster* clusters, __global const float* soup, __global const AofLevel* levels,
     __global const uchar* pointLevels, uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
     __global const AofRowPrefix* rowPrefix, uint cubeSize, __global AofCoverage* coverage,
-    __global uint* statistics, __global const float* hemisphereNormals, uint hemisphere) {
+    __global uint* statistics, __global const float* hemisphereNormals, uint hemisphere,
+    __global const AofCluster* groups) {
   __local uint mask[2 * AOF_MASK_ROWS];
   __local float partial[4 * AOF_LOCAL_SIZE];
   __local int skip;

@@ -152,7 +152,66 @@ OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
     normalCone(normals, cluster);
     result.clusters.push_back(cluster);
   }
+  // Clusters along a Morton curve of their centres: AOF_CLUSTER_GROUP consecutive ones are
+  // near each other, so that their group's bounds are tight (coverage does not depend on the
+  // order: it is an OR).
+  if (result.clusters.size() > 1) {
+    glm::dvec3 low(INFINITY), high(-INFINITY);
+    for (const AofCluster& c : result.clusters) {
+      low = glm::min(low, glm::dvec3(c.centreX, c.centreY, c.centreZ));
+      high = glm::max(high, glm::dvec3(c.centreX, c.centreY, c.centreZ));
+    }
+    const glm::dvec3 extent = glm::max(high - low, glm::dvec3(1e-30));
+    auto morton = [&](const AofCluster& c) {
+      const glm::dvec3 unit = (glm::dvec3(c.centreX, c.centreY, c.centreZ) - low) / extent;
+      std::uint64_t code = 0;
+      const auto quantise = [](double x) { return static_cast<std::uint64_t>(std::clamp(x, 0.0, 1.0) * 1023.0); };
+      const std::uint64_t q[3] = {quantise(unit.x), quantise(unit.y), quantise(unit.z)};
+      for (int bit = 9; bit >= 0; --bit)
+        for (int axis = 0; axis < 3; ++axis) code = code << 1 | ((q[axis] >> bit) & 1u);
+      return code;
+    };
+    std::vector<std::pair<std::uint64_t, std::size_t>> keys;
+    for (std::size_t i = 0; i < result.clusters.size(); ++i) keys.emplace_back(morton(result.clusters[i]), i);
+    std::sort(keys.begin(), keys.end());
+    std::vector<AofCluster> ordered;
+    for (const auto& key : keys) ordered.push_back(result.clusters[key.second]);
+    result.clusters = std::move(ordered);
+  }
   return result;
+}
+
+std::vector<AofCluster> clusterGroups(const std::vector<AofCluster>& clusters) {
+  std::vector<AofCluster> groups;
+  for (std::size_t first = 0; first < clusters.size(); first += AOF_CLUSTER_GROUP) {
+    const std::size_t end = std::min(clusters.size(), first + AOF_CLUSTER_GROUP);
+    glm::dvec3 low(INFINITY), high(-INFINITY);
+    for (std::size_t i = first; i < end; ++i) {
+      low = glm::min(low, glm::dvec3(clusters[i].lowX, clusters[i].lowY, clusters[i].lowZ));
+      high = glm::max(high, glm::dvec3(clusters[i].highX, clusters[i].highY, clusters[i].highZ));
+    }
+    AofCluster group{};
+    group.lowX = static_cast<float>(low.x);  // the bounds of floats: exact
+    group.lowY = static_cast<float>(low.y);
+    group.lowZ = static_cast<float>(low.z);
+    group.highX = static_cast<float>(high.x);
+    group.highY = static_cast<float>(high.y);
+    group.highZ = static_cast<float>(high.z);
+    const glm::dvec3 centre = 0.5 * (low + high);
+    const glm::dvec3 centreF(static_cast<float>(centre.x), static_cast<float>(centre.y), static_cast<float>(centre.z));
+    double radius = 0.0;
+    for (std::size_t i = first; i < end; ++i)
+      radius = std::max(radius, glm::length(glm::dvec3(clusters[i].centreX, clusters[i].centreY, clusters[i].centreZ) -
+                                            centreF) + clusters[i].radius);
+    group.centreX = static_cast<float>(centreF.x);
+    group.centreY = static_cast<float>(centreF.y);
+    group.centreZ = static_cast<float>(centreF.z);
+    group.radius = static_cast<float>(radius * (1.0 + 1e-5) + 1e-6 * (1.0 + glm::length(centreF)));
+    group.sinSpread = 2.0f;  // no cone: the saturation and plane tests only
+    group.triangleCount = 0;
+    groups.push_back(group);
+  }
+  return groups;
 }
 
 }  // namespace aof

@@ -20,4 +20,8 @@ struct OccluderClusters {
 
 OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder);
 
+// Bounds of each AOF_CLUSTER_GROUP consecutive clusters (box and sphere; no cone): the kernel
+// skips a group whole where it would skip each of them (kernels/coverage.cl).
+std::vector<AofCluster> clusterGroups(const std::vector<AofCluster>& clusters);
+
 }  // namespace aof

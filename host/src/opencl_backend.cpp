@@ -103,6 +103,7 @@ class OpenClBackend final : public BakeBackend {
       soup_ = upload(runtime().context, all.soup);
       levels_ = upload(runtime().context, levelTable);
       rowPrefix_ = upload(runtime().context, makeRowPrefix(table));
+      groups_ = upload(runtime().context, clusterGroups(all.clusters));
     } catch (const cl::Error& error) {
       rethrowOpenCl(error, runtime().deviceName);
     }
@@ -134,6 +135,7 @@ class OpenClBackend final : public BakeBackend {
     try {
       cl::Buffer pointBuffer = uploadPoints(points);
       cl::Buffer normalBuffer = upload(runtime().context, normalsF);
+      // No one-facing cull: a closed mesh's parts may intersect, putting vertices inside its solid.
       cl::Buffer coverageBuffer = runCoverage(pointBuffer, {}, count, false, pointsDone, &normalBuffer);
       runtime().queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, count * sizeof(AofCoverage), result.data());
     } catch (const cl::Error& error) {
@@ -218,6 +220,7 @@ class OpenClBackend final : public BakeBackend {
     coverageKernel_.setArg(10, statisticsBuffer);
     coverageKernel_.setArg(11, hemisphereNormals ? *hemisphereNormals : pointBuffer);  // unread without
     coverageKernel_.setArg(12, static_cast<cl_uint>(hemisphereNormals ? 1 : 0));
+    coverageKernel_.setArg(13, groups_);
     for (std::size_t offset = 0; offset < count;) {
       const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
       try {
@@ -327,7 +330,7 @@ class OpenClBackend final : public BakeBackend {
   std::shared_future<OpenClRuntime*> pending_;
   mutable OpenClRuntime* runtime_ = nullptr;
   mutable cl::Kernel coverageKernel_, fitKernel_;
-  cl::Buffer clusters_, soup_, levels_, rowPrefix_;
+  cl::Buffer clusters_, soup_, levels_, rowPrefix_, groups_;
   std::size_t levelCount_ = 0;
   cl_uint coverageFaceSize_ = 0;
   std::size_t pointsPerLaunch_ = kPointsPerLaunch;
