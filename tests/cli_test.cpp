@@ -49,6 +49,19 @@ TEST(Cli, BakeInfoQuery) {
   EXPECT_EQ(json["faceSize"], 4);
   EXPECT_EQ(json["payload"], "fp16");
   EXPECT_EQ(json["mesh"]["triangles"], 12);
+  // The self-occlusion beside it (a box is convex: nothing), shown with the field and alone.
+  EXPECT_NE(bake.err.find("self-occlusion of 24 shading vertices"), std::string::npos) << bake.err;
+  EXPECT_EQ(json["selfOcclusion"]["shadingVertices"], 24);
+  EXPECT_EQ(json["selfOcclusion"]["sides"], 1);
+  EXPECT_EQ(json["selfOcclusion"]["maxA"], 0.0);
+  const auto selfInfo = runAof("info " + dir.path("box.aofself"));
+  ASSERT_EQ(selfInfo.exitCode, 0) << selfInfo.err;
+  EXPECT_NE(selfInfo.out.find("24 shading vertices"), std::string::npos) << selfInfo.out;
+  const auto noSelf = runAof("bake builtin:box -o " + dir.path("plain.aof") + " --face-size 4 --no-self");
+  ASSERT_EQ(noSelf.exitCode, 0) << noSelf.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("plain.aofself")));
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("p.aof") + " --no-self --self-out " + dir.path("x")), 1,
+                     "--self-out with --no-self");
 
   // Under the box (its bottom at y = -0.5), facing up, then far away.
   test::writeText(dir.path("points.csv"), "x,y,z,nx,ny,nz\n0,-0.55,0,0,1,0\n0,-0.55,0,0,-1,0\n0.1,-40,0,0,2,0\n");

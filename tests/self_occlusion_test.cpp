@@ -135,6 +135,16 @@ TEST(SelfOcclusion, BowlBottomSeesA45DegreeCone) {
   const SelfOcclusion self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, test::openCl());
   ASSERT_EQ(self.occlusion.size(), vertices.positions.size());
   EXPECT_NEAR(self.occlusion[bottom], 0.5, 0.01);
+  // An open surface is seen from both sides: under the bowl, facing down, nothing occludes.
+  ASSERT_EQ(self.backOcclusion.size(), self.occlusion.size());
+  EXPECT_LT(self.backOcclusion[bottom], 0.001);
+  // ... and the file keeps both sides.
+  test::TempDir dir;
+  writeSelfOcclusion(dir.path("bowl.aofself"), self);
+  const SelfOcclusion read = readSelfOcclusion(dir.path("bowl.aofself"));
+  ASSERT_EQ(read.backOcclusion.size(), self.backOcclusion.size());
+  EXPECT_NEAR(read.occlusion[bottom], self.occlusion[bottom], 1e-4);
+  EXPECT_NEAR(read.backOcclusion[bottom], self.backOcclusion[bottom], 1e-4);
 }
 
 // A point inside a closed surface is occluded whichever way it faces: a small box inside a
@@ -253,6 +263,7 @@ TEST(SelfOcclusion, FileRoundTripsAndRejectsDamage) {
   EXPECT_LE(largest, 0.5 / 65535 + 1e-7) << "unorm16";
   EXPECT_EQ(read.meshHash, meshHash(mesh));
   EXPECT_EQ(read.coverageFaceSize, self.coverageFaceSize);
+  EXPECT_TRUE(read.backOcclusion.empty()) << "a closed surface: its front only";
   EXPECT_NO_THROW(checkSelfOcclusionMatches(read, mesh, shadingVertices(mesh).positions.size(), path));
   auto message = [&](const std::vector<std::uint8_t>& bytes) {
     try {

@@ -1,9 +1,12 @@
+#include <aof/error.h>
 #include <aof/field_io.h>
+#include <aof/self_io.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -11,8 +14,49 @@
 #include "json_forms.h"
 
 namespace aof {
+namespace {
+
+nlohmann::ordered_json selfInfo(const std::string& path) {
+  const SelfOcclusion self = readSelfOcclusion(path);
+  double mean = 0.0, largest = 0.0;
+  for (float A : self.occlusion) mean += A, largest = std::max(largest, double(A));
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(self.meshHash));
+  return {{"file", path},
+          {"bytes", std::filesystem::file_size(path)},
+          {"shadingVertices", self.occlusion.size()},
+          {"sides", self.backOcclusion.empty() ? 1 : 2},
+          {"meanA", self.occlusion.empty() ? 0.0 : mean / self.occlusion.size()},
+          {"maxA", largest},
+          {"depthCubeFaceSize", self.coverageFaceSize},
+          {"offset", self.offset},
+          {"mesh", {{"triangles", self.meshTriangles}, {"hash", hash}}}};
+}
+
+void printSelfInfo(const nlohmann::ordered_json& self, const char* indent) {
+  std::printf("%s%llu shading vertices, %s, A mean %.4f, max %.4f (depth cube %u, offset %.3g bounding radii)\n",
+              indent, static_cast<unsigned long long>(self["shadingVertices"].get<std::uint64_t>()),
+              self["sides"].get<int>() == 2 ? "both sides (an open surface)" : "front side (a closed surface)",
+              self["meanA"].get<double>(), self["maxA"].get<double>(), self["depthCubeFaceSize"].get<unsigned>(),
+              self["offset"].get<double>());
+}
+
+}  // namespace
 
 void runInfo(const std::string& fieldPath, bool json) {
+  if (std::filesystem::path(fieldPath).extension() == ".aofself") {
+    const nlohmann::ordered_json self = selfInfo(fieldPath);
+    if (json) {
+      std::printf("%s\n", self.dump(2).c_str());
+      return;
+    }
+    std::printf("%s: aofield self-occlusion v%u, %llu bytes\n", fieldPath.c_str(), kSelfFormatVersion,
+                static_cast<unsigned long long>(self["bytes"].get<std::uint64_t>()));
+    printSelfInfo(self, "  ");
+    std::printf("  mesh          %u triangles, hash %s\n", self["mesh"]["triangles"].get<unsigned>(),
+                self["mesh"]["hash"].get<std::string>().c_str());
+    return;
+  }
   PayloadFormat format;
   const Field field = readField(fieldPath, &format);
   std::uint32_t empty = 0;
@@ -52,6 +96,15 @@ void runInfo(const std::string& fieldPath, bool json) {
         {"distanceLevels", field.bake.distanceLevels}}},
       {"mesh", {{"triangles", field.meshTriangles}, {"hash", hash}}},
   };
+  // The self-occlusion file beside the field, when there is one (aof bake writes it).
+  const std::string selfPath = selfOcclusionPathFor(fieldPath);
+  std::optional<nlohmann::ordered_json> self;
+  if (std::filesystem::exists(selfPath)) {
+    self = selfInfo(selfPath);
+    if ((*self)["mesh"]["hash"] != info["mesh"]["hash"])
+      fail(ErrorKind::Input, selfPath, ": baked from another mesh than the field beside it");
+  }
+  info["selfOcclusion"] = self ? *self : nlohmann::ordered_json(nullptr);
   if (json) {
     std::printf("%s\n", info.dump(2).c_str());
     return;
@@ -74,6 +127,12 @@ void runInfo(const std::string& fieldPath, bool json) {
               field.bake.supersampling, field.bake.radialSamples, field.bake.coverageFaceSize,
               field.bake.nearestDistance, field.bake.filterWidth, field.bake.distanceLevels ? "on" : "off");
   std::printf("  mesh          %u triangles, hash %s\n", field.meshTriangles, hash);
+  if (self) {
+    std::printf("  self          %s:", selfPath.c_str());
+    printSelfInfo(*self, " ");
+  } else {
+    std::printf("  self          none beside it (%s)\n", selfPath.c_str());
+  }
 }
 
 }  // namespace aof

@@ -41,9 +41,12 @@ std::vector<std::uint8_t> encodeSelfOcclusion(const SelfOcclusion& file) {
   put<std::uint32_t>(out, static_cast<std::uint32_t>(file.occlusion.size()));
   put<std::uint32_t>(out, file.coverageFaceSize);
   put<float>(out, file.offset);
+  AOF_CHECK(file.backOcclusion.empty() || file.backOcclusion.size() == file.occlusion.size());
+  put<std::uint32_t>(out, file.backOcclusion.empty() ? 1u : 2u);
   out.resize(kSelfHeaderBytes, 0);  // reserved, zero
-  for (float A : file.occlusion)
-    put<std::uint16_t>(out, static_cast<std::uint16_t>(std::lround(std::clamp(A, 0.0f, 1.0f) * 65535.0f)));
+  for (const auto* side : {&file.occlusion, &file.backOcclusion})
+    for (float A : *side)
+      put<std::uint16_t>(out, static_cast<std::uint16_t>(std::lround(std::clamp(A, 0.0f, 1.0f) * 65535.0f)));
   put<std::uint64_t>(out, XXH3_64bits(out.data(), out.size()));
   return out;
 }
@@ -67,9 +70,11 @@ SelfOcclusion decodeSelfOcclusion(const std::vector<std::uint8_t>& bytes, const 
   const auto count = get<std::uint32_t>(bytes, 28);
   file.coverageFaceSize = get<std::uint32_t>(bytes, 32);
   file.offset = get<float>(bytes, 36);
+  const auto sides = get<std::uint32_t>(bytes, 40);
   if (count > kMaxSelfVertices)
     fail(ErrorKind::Input, name, ": ", count, " shading vertices (at most ", kMaxSelfVertices, ")");
-  const std::uint64_t expected = kSelfHeaderBytes + 2ull * count + kChecksumBytes;
+  if (sides != 1 && sides != 2) fail(ErrorKind::Input, name, ": ", sides, " sides (1 or 2)");
+  const std::uint64_t expected = kSelfHeaderBytes + 2ull * count * sides + kChecksumBytes;
   if (bytes.size() != expected)
     fail(ErrorKind::Input, name,
          bytes.size() < expected ? ": truncated self-occlusion file (" : ": trailing bytes in self-occlusion file (",
@@ -83,6 +88,11 @@ SelfOcclusion decodeSelfOcclusion(const std::vector<std::uint8_t>& bytes, const 
   file.occlusion.resize(count);
   for (std::uint32_t i = 0; i < count; ++i)
     file.occlusion[i] = get<std::uint16_t>(bytes, kSelfHeaderBytes + 2ull * i) / 65535.0f;
+  if (sides == 2) {
+    file.backOcclusion.resize(count);
+    for (std::uint32_t i = 0; i < count; ++i)
+      file.backOcclusion[i] = get<std::uint16_t>(bytes, kSelfHeaderBytes + 2ull * (count + i)) / 65535.0f;
+  }
   return file;
 }
 
@@ -95,7 +105,7 @@ SelfOcclusion readSelfOcclusion(const std::string& path) {
   std::error_code error;
   const auto size = std::filesystem::file_size(path, error);
   if (error) fail(ErrorKind::Input, path, ": cannot read self-occlusion file (", error.message(), ")");
-  if (size > kSelfHeaderBytes + 2ull * kMaxSelfVertices + kChecksumBytes)
+  if (size > kSelfHeaderBytes + 4ull * kMaxSelfVertices + kChecksumBytes)
     fail(ErrorKind::Input, path, ": ", size, " bytes is larger than any valid self-occlusion file");
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes(size);

@@ -30,15 +30,20 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
   const auto start = std::chrono::steady_clock::now();
   const ShadingVertices vertices = shadingVertices(mesh);
   const std::size_t count = vertices.positions.size();
-  std::vector<double> points(4 * count), normals(3 * count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const glm::dvec3 normal = vertices.normals[i];
-    const glm::dvec3 point = frame.toField(vertices.positions[i]) + settings.offset * normal;
-    for (int k = 0; k < 3; ++k) {
-      points[4 * i + k] = point[k];
-      normals[3 * i + k] = normal[k];
+  // A closed oriented surface is seen from its front only; any other from both sides (the
+  // renderer shades a back face with its normal flipped), each side its own hemisphere.
+  const int sides = isClosedOrientedSurface(mesh) ? 1 : 2;
+  std::vector<double> points(4 * count * sides), normals(3 * count * sides);
+  for (int side = 0; side < sides; ++side)
+    for (std::size_t i = 0; i < count; ++i) {
+      const glm::dvec3 normal = side == 0 ? vertices.normals[i] : -vertices.normals[i];
+      const glm::dvec3 point = frame.toField(vertices.positions[i]) + settings.offset * normal;
+      const std::size_t at = side * count + i;
+      for (int k = 0; k < 3; ++k) {
+        points[4 * at + k] = point[k];
+        normals[3 * at + k] = normal[k];
+      }
     }
-  }
   backend.setOccluder(fieldOccluder(mesh, frame), makeCubeTexelTable(settings.coverageFaceSize));
   std::vector<double> coverage;
   backend.computeHemisphereCoverage(points, normals, coverage, pointsDone);
@@ -48,8 +53,14 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
   out.coverageFaceSize = settings.coverageFaceSize;
   out.offset = static_cast<float>(settings.offset);
   out.occlusion.resize(count);
-  for (std::size_t i = 0; i < count; ++i)
-    out.occlusion[i] = static_cast<float>(selfOcclusionFromCoverage(&coverage[4 * i], vertices.normals[i]));
+  if (sides == 2) out.backOcclusion.resize(count);
+  for (int side = 0; side < sides; ++side)
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t at = side * count + i;
+      const glm::dvec3 normal(normals[3 * at], normals[3 * at + 1], normals[3 * at + 2]);
+      (side == 0 ? out.occlusion : out.backOcclusion)[i] =
+          static_cast<float>(selfOcclusionFromCoverage(&coverage[4 * at], normal));
+    }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

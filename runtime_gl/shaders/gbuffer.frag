@@ -1,6 +1,6 @@
 in vec3 worldPosition;
 in vec3 worldNormal;
-in float selfOcclusion;
+in vec2 selfOcclusion;
 
 uniform float receiverId;     // object index + 2; the ground is 1
 uniform float receivesFlag;   // 1: receives occlusion, 0.5: does not
@@ -17,5 +17,5 @@ void main() {
   gPosition = vec4(worldPosition, receivesFlag);
   gNormal = vec4(n, receiverId);
   gAlbedo = vec4(albedo, 1.0);
-  gSelf = receivesFlag == 1.0 ? clamp(selfOcclusion, 0.0, 1.0) : 0.0;
+  gSelf = receivesFlag == 1.0 ? clamp(gl_FrontFacing ? selfOcclusion.x : selfOcclusion.y, 0.0, 1.0) : 0.0;
 }

@@ -1,7 +1,7 @@
 // G-buffer pass: world-space position and normal of every visible receiver.
 layout(location = 0) in vec3 meshPosition;
 layout(location = 1) in vec3 meshNormal;
-layout(location = 2) in float meshSelfOcclusion;  // the shading vertex's own A (self_occlusion.h)
+layout(location = 2) in vec2 meshSelfOcclusion;  // the shading vertex's own A, front and back (self_occlusion.h)
 
 uniform mat4 modelToWorld;
 uniform mat3 normalToWorld;
@@ -9,7 +9,7 @@ uniform mat4 worldToClip;
 
 out vec3 worldPosition;
 out vec3 worldNormal;
-out float selfOcclusion;
+out vec2 selfOcclusion;
 
 void main() {
   vec4 world = modelToWorld * vec4(meshPosition, 1.0);

@@ -77,8 +77,9 @@ GLuint linkProgram(const std::vector<const char*>& vertex, const std::vector<con
 GLint location(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
 
 // Per triangle corner: position, the renderer's shading normal (shading_vertices.h) and the
-// shading vertex's self-occlusion A (0 without).
-constexpr int kVertexFloats = 7;
+// shading vertex's self-occlusion A on its front and back (0 without; a closed mesh's back
+// is never seen, its front's value stands in).
+constexpr int kVertexFloats = 8;
 std::vector<float> interleavedVertices(const Mesh& mesh, const SelfOcclusion* self) {
   const ShadingVertices shading = shadingVertices(mesh);
   AOF_CHECK(!self || self->occlusion.size() == shading.positions.size());
@@ -89,8 +90,9 @@ std::vector<float> interleavedVertices(const Mesh& mesh, const SelfOcclusion* se
       const std::uint32_t v = shading.cornerVertex[3 * f + k];
       const glm::dvec3& p = mesh.positions[mesh.triangles[f][k]];
       const glm::dvec3& n = shading.normals[v];
-      out.insert(out.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z),
-                             self ? self->occlusion[v] : 0.0f});
+      const float front = self ? self->occlusion[v] : 0.0f;
+      const float back = self && !self->backOcclusion.empty() ? self->backOcclusion[v] : front;
+      out.insert(out.end(), {float(p.x), float(p.y), float(p.z), float(n.x), float(n.y), float(n.z), front, back});
     }
   return out;
 }
@@ -114,7 +116,7 @@ Geometry uploadGeometry(const std::vector<float>& interleaved) {
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
   g.vertices = static_cast<GLsizei>(interleaved.size() / kVertexFloats);
   return g;
 }
@@ -207,14 +209,14 @@ struct SceneRenderer::Impl {
       objects.push_back(uploadGeometry(interleavedVertices(local, self)));
     }
     const float h = static_cast<float>(0.5 * scene.scene.groundSize), y = 0.0f;  // at groundHeight by its matrix
-    ground = uploadGeometry({-h, y, -h, 0, 1, 0, 0, -h, y, h, 0, 1, 0, 0, h, y, h,  0, 1, 0, 0,
-                             -h, y, -h, 0, 1, 0, 0, h,  y, h, 0, 1, 0, 0, h, y, -h, 0, 1, 0, 0});
+    ground = uploadGeometry({-h, y, -h, 0, 1, 0, 0, 0, -h, y, h, 0, 1, 0, 0, 0, h, y, h,  0, 1, 0, 0, 0,
+                             -h, y, -h, 0, 1, 0, 0, 0, h,  y, h, 0, 1, 0, 0, 0, h, y, -h, 0, 1, 0, 0, 0});
     std::vector<float> cubeVertices;
     const Mesh box = makeBuiltinMesh("builtin:box:x=2,y=2,z=2");
     for (const auto& t : box.triangles)
       for (auto v : t)
         cubeVertices.insert(cubeVertices.end(), {float(box.positions[v].x), float(box.positions[v].y),
-                                                 float(box.positions[v].z), 0, 0, 0, 0});
+                                                 float(box.positions[v].z), 0, 0, 0, 0, 0});
     cube = uploadGeometry(cubeVertices);
     glGenVertexArrays(1, &emptyVao);
     acapTable = acapTableTexture();

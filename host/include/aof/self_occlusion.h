@@ -26,7 +26,10 @@ struct SelfOcclusion {
   std::uint32_t meshTriangles = 0;
   std::uint32_t coverageFaceSize = 0;
   float offset = 0.0f;             // bounding radii
-  std::vector<float> occlusion;    // A per shading vertex, in [0, 1]
+  std::vector<float> occlusion;    // A per shading vertex, in [0, 1], on its normal's side
+  // The same on the other side (around -n, from the point offset along -n), for a mesh that
+  // is not a closed oriented surface (its back faces can be seen); empty for one that is.
+  std::vector<float> backOcclusion;
   double seconds = 0.0;            // the coverage's wall time
 };
 
