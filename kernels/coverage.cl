@@ -830,43 +830,60 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
    * branches (an insertion sort's shifting cost more than the clusters' whole test). */
   ushort order[AOF_SORTED_CLUSTERS];
   float distance[AOF_SORTED_CLUSTERS + AOF_FILTER_LANES];
+  /* More clusters than that: their groups (AOF_CLUSTER_GROUP consecutive clusters, near each
+   * other) nearest first instead, each group's clusters in their order. */
+  uint groupFirst = clusterBegin / AOF_CLUSTER_GROUP;
+  uint groupCount = (clusterBegin + clusterCount + AOF_CLUSTER_GROUP - 1u) / AOF_CLUSTER_GROUP - groupFirst;
   uint sorted = clusterCount <= AOF_SORTED_CLUSTERS ? clusterCount : 0u;
-  for (uint m = 0u; m < sorted; ++m) {
-    __global const AofCluster* cluster = clusters + m;
-    float dx = cluster->centreX - px, dy = cluster->centreY - py, dz = cluster->centreZ - pz;
-    distance[m] = sqrt(dx * dx + dy * dy + dz * dz) - cluster->radius;
+  uint sortedGroups = sorted == 0u && groupCount <= AOF_SORTED_CLUSTERS ? groupCount : 0u;
+  uint items = sorted != 0u ? sorted : sortedGroups;
+  for (uint m = 0u; m < items; ++m) {
+    __global const AofCluster* item = sorted != 0u ? clusters + m : groups + groupFirst + m;
+    float dx = item->centreX - px, dy = item->centreY - py, dz = item->centreZ - pz;
+    distance[m] = sqrt(dx * dx + dy * dy + dz * dz) - item->radius;
   }
-  for (uint m = sorted; m < sorted + AOF_FILTER_LANES; ++m) distance[m] = INFINITY;
-  for (uint m0 = 0u; m0 < sorted; m0 += AOF_FILTER_LANES) {
+  for (uint m = items; m < items + AOF_FILTER_LANES; ++m) distance[m] = INFINITY;
+  for (uint m0 = 0u; m0 < items; m0 += AOF_FILTER_LANES) {
     aofFloatN own = AOF_N(vload)(0, distance + m0);
     aofIntN index = (aofIntN)((int)m0) + AOF_LANE_INDICES, rank = (aofIntN)(0);
-    for (uint k = 0u; k < sorted; ++k) {
+    for (uint k = 0u; k < items; ++k) {
       float other = distance[k];
       rank -= (other < own) | ((other == own) & ((int)k < index)); /* a true comparison is -1 */
     }
     int ranks[AOF_FILTER_LANES];
     AOF_N(vstore)(rank, 0, ranks);
-    uint lanes = min(sorted - m0, (uint)AOF_FILTER_LANES);
+    uint lanes = min(items - m0, (uint)AOF_FILTER_LANES);
     for (uint k = 0u; k < lanes; ++k) order[ranks[k]] = (ushort)(m0 + k);
   }
   /* The filter's verdict on one cluster's triangles: face (6: spanning faces) and texel box. */
   int boxFace[AOF_CLUSTER_MAX_TRIANGLES], boxI0[AOF_CLUSTER_MAX_TRIANGLES], boxI1[AOF_CLUSTER_MAX_TRIANGLES],
       boxJ0[AOF_CLUSTER_MAX_TRIANGLES], boxJ1[AOF_CLUSTER_MAX_TRIANGLES];
   float slackLow = -AOF_BOX_SLACK, limit = (float)cubeSize;
-  for (uint m = 0u; m < clusterCount; ++m) {
-    /* Walking many clusters in their order (a spatial one), a group at a time: a group wholly
-     * below the hemisphere's plane, or whose bounds would be skipped, is skipped whole. */
-    if (!sorted && (m == 0u || (clusterBegin + m) % AOF_CLUSTER_GROUP == 0u)) {
-      __global const AofCluster* group = groups + (clusterBegin + m) / AOF_CLUSTER_GROUP;
-      bool below = hemisphere != 0u && normal.x * (group->centreX - px) + normal.y * (group->centreY - py) +
-                                               normal.z * (group->centreZ - pz) + group->radius <=
-                                           0.0f;
-      if (below || aofClusterSkipped8(mask, group, px, py, pz, keepFacing, cubeSize)) {
-        m = min(((clusterBegin + m) / AOF_CLUSTER_GROUP + 1u) * AOF_CLUSTER_GROUP - clusterBegin, clusterCount) - 1u;
-        continue;
+  uint slots = sortedGroups != 0u ? sortedGroups * AOF_CLUSTER_GROUP : clusterCount;
+  for (uint m = 0u; m < slots; ++m) {
+    uint index = sorted != 0u ? (uint)order[m] : m; /* within the level */
+    if (sorted == 0u) {
+      /* Many clusters, a group at a time: a group wholly below the hemisphere's plane, or whose
+       * bounds would be skipped, is skipped whole. */
+      uint overall = sortedGroups != 0u ? (groupFirst + (uint)order[m / AOF_CLUSTER_GROUP]) * AOF_CLUSTER_GROUP +
+                                             m % AOF_CLUSTER_GROUP
+                                       : clusterBegin + m;
+      if (m == 0u || overall % AOF_CLUSTER_GROUP == 0u) {
+        __global const AofCluster* group = groups + overall / AOF_CLUSTER_GROUP;
+        bool below = hemisphere != 0u && normal.x * (group->centreX - px) + normal.y * (group->centreY - py) +
+                                                 normal.z * (group->centreZ - pz) + group->radius <=
+                                             0.0f;
+        if (below || aofClusterSkipped8(mask, group, px, py, pz, keepFacing, cubeSize)) {
+          m = sortedGroups != 0u ? (m / AOF_CLUSTER_GROUP + 1u) * AOF_CLUSTER_GROUP - 1u
+                                 : min((overall / AOF_CLUSTER_GROUP + 1u) * AOF_CLUSTER_GROUP - clusterBegin,
+                                       clusterCount) - 1u;
+          continue;
+        }
       }
+      if (overall < clusterBegin || overall >= clusterBegin + clusterCount) continue; /* a partial group */
+      index = overall - clusterBegin;
     }
-    __global const AofCluster* cluster = clusters + (sorted ? (uint)order[m] : m);
+    __global const AofCluster* cluster = clusters + index;
     AOF_COUNT(AOF_STAT_CLUSTERS);
     if (hemisphere != 0u && normal.x * (cluster->centreX - px) + normal.y * (cluster->centreY - py) +
                                     normal.z * (cluster->centreZ - pz) + cluster->radius <= 0.0f)

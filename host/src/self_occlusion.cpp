@@ -30,9 +30,11 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
   const auto start = std::chrono::steady_clock::now();
   const ShadingVertices vertices = shadingVertices(mesh);
   const std::size_t count = vertices.positions.size();
-  // A closed oriented surface is seen from its front only; any other from both sides (the
-  // renderer shades a back face with its normal flipped), each side its own hemisphere.
-  const int sides = isClosedOrientedSurface(mesh) ? 1 : 2;
+  // An open surface is seen from both sides (the renderer shades a back face with its normal
+  // flipped), each side its own hemisphere; a surface closed but for small holes (boundary
+  // edges under kBackSideBoundaryFraction of its edges: a scan's) shows its inside only
+  // through them, and gets its front only, as a closed one does.
+  const int sides = boundaryEdgeFraction(mesh) >= kBackSideBoundaryFraction ? 2 : 1;
   std::vector<double> points(4 * count * sides), normals(3 * count * sides);
   for (int side = 0; side < sides; ++side)
     for (std::size_t i = 0; i < count; ++i) {

@@ -34,6 +34,9 @@ bool isBuiltinMesh(const std::string& source);
 // triangles of one facing alone cover everything the whole mesh covers.
 bool isClosedOrientedSurface(const Mesh& mesh);
 
+// The fraction of the mesh's distinct undirected edges that only one triangle uses.
+double boundaryEdgeFraction(const Mesh& mesh);
+
 // The axis-aligned box of the vertices (low > high, infinite, when there are none).
 struct MeshBounds {
   glm::dvec3 low, high;

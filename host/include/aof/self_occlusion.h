@@ -15,6 +15,9 @@
 
 namespace aof {
 
+// Boundary edges from which a mesh's back side is baked too (self_occlusion.cpp).
+constexpr double kBackSideBoundaryFraction = 0.01;
+
 struct SelfOcclusionSettings {
   std::uint32_t coverageFaceSize = 32;  // depth-cube face at each vertex
   double offset = 1e-4;                 // along the normal, bounding radii
@@ -27,8 +30,8 @@ struct SelfOcclusion {
   std::uint32_t coverageFaceSize = 0;
   float offset = 0.0f;             // bounding radii
   std::vector<float> occlusion;    // A per shading vertex, in [0, 1], on its normal's side
-  // The same on the other side (around -n, from the point offset along -n), for a mesh that
-  // is not a closed oriented surface (its back faces can be seen); empty for one that is.
+  // The same on the other side (around -n, from the point offset along -n), for an open mesh
+  // (boundary edges at least kBackSideBoundaryFraction of its edges); empty otherwise.
   std::vector<float> backOcclusion;
   double seconds = 0.0;            // the coverage's wall time
 };
