@@ -6,8 +6,8 @@
 //   build/bench/self_occlusion_bench [--reps N] [--depth-cube N] [--rays N] [--truth-vertices N]
 //                                    [--no-peer] MESH...
 // One line per mesh: vertices, seconds (kernel, peer, field bake), ratios, and the error: MAE,
-// 95th percentile, bias and mean true A over the subset, and MAE over vertices whose true A
-// is at least 0.05.
+// 95th percentile, bias and mean true A over the subset (both sides of an open mesh), and
+// MAE over vertices whose true A is at least 0.05; then the sides baked.
 #include <aof/bake.h>
 #include <aof/error.h>
 #include <aof/field_frame.h>
@@ -74,7 +74,7 @@ int main(int argc, char** argv) try {
               opencl->deviceName().c_str(), embree->deviceName().c_str(), settings.coverageFaceSize, settings.offset,
               rays);
   std::printf("mesh\ttriangles\tshading vertices\tkernel s\tpeer s\tfield bake s\tpeer/kernel\tkernel/field\t"
-              "MAE\tp95\tbias\tmean A\tMAE (A >= 0.05)\tvertices (A >= 0.05)\n");
+              "MAE\tp95\tbias\tmean A\tMAE (A >= 0.05)\tvertices (A >= 0.05)\tsides\n");
   for (const std::string& path : meshes) {
     const aof::Mesh mesh = aof::loadMesh(path);
     const aof::FieldFrame frame = aof::computeFieldFrame(mesh);
@@ -89,20 +89,25 @@ int main(int argc, char** argv) try {
     const aof::ShadingVertices vertices = aof::shadingVertices(mesh);
     const std::size_t count = vertices.positions.size();
     const std::size_t step = truthVertices > 0 ? std::max<std::size_t>(1, count / truthVertices) : count + 1;
+    // Both sides where the bake made both (an open mesh): side 1 is the back, around -n.
+    const std::size_t sides = self.backOcclusion.empty() ? 1 : 2;
     std::vector<std::size_t> chosen;
-    for (std::size_t v = 0; v < count; v += step) chosen.push_back(v);
+    for (std::size_t side = 0; side < sides; ++side)
+      for (std::size_t v = 0; v < count; v += step) chosen.push_back(side * count + v);
     const aof::RayTracedOccluder truth(mesh);
     std::vector<double> trueA(chosen.size());
     aof::parallelFor(chosen.size(), [&](std::size_t k) {
-      const std::size_t v = chosen[k];
-      const glm::dvec3 point = vertices.positions[v] + settings.offset * frame.boundingRadius * vertices.normals[v];
-      trueA[k] = truth.ambientOcclusion(point, vertices.normals[v], rays, 1000003ull * v + 17);
+      const std::size_t v = chosen[k] % count;
+      const glm::dvec3 normal = chosen[k] < count ? vertices.normals[v] : -vertices.normals[v];
+      const glm::dvec3 point = vertices.positions[v] + settings.offset * frame.boundingRadius * normal;
+      trueA[k] = truth.ambientOcclusion(point, normal, rays, 1000003ull * chosen[k] + 17);
     });
     std::vector<double> errors;
     double bias = 0, meanA = 0, nearSum = 0;
     std::size_t nearCount = 0;
     for (std::size_t k = 0; k < chosen.size(); ++k) {
-      const double error = self.occlusion[chosen[k]] - trueA[k];
+      const std::size_t v = chosen[k] % count;
+      const double error = (chosen[k] < count ? self.occlusion[v] : self.backOcclusion[v]) - trueA[k];
       errors.push_back(std::fabs(error));
       bias += error;
       meanA += trueA[k];
@@ -116,10 +121,10 @@ int main(int argc, char** argv) try {
     const std::size_t n = std::max<std::size_t>(errors.size(), 1);
     std::sort(errors.begin(), errors.end());
     const double p95 = errors.empty() ? 0.0 : errors[std::min(errors.size() - 1, errors.size() * 95 / 100)];
-    std::printf("%s\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.2fx\t%.2fx\t%.4f\t%.4f\t%+.4f\t%.3f\t%.4f\t%zu\n",
+    std::printf("%s\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.2fx\t%.2fx\t%.4f\t%.4f\t%+.4f\t%.3f\t%.4f\t%zu\t%zu\n",
                 path.substr(path.find_last_of('/') + 1).c_str(), mesh.triangles.size(), count, kernelSeconds,
                 peerSeconds, fieldSeconds, peer ? peerSeconds / kernelSeconds : 0.0, kernelSeconds / fieldSeconds,
-                mae / n, p95, bias / n, meanA / n, nearCount ? nearSum / nearCount : 0.0, nearCount);
+                mae / n, p95, bias / n, meanA / n, nearCount ? nearSum / nearCount : 0.0, nearCount, sides);
     std::fflush(stdout);
   }
   return 0;
