@@ -38,6 +38,10 @@ bilinear look-up takes the wrong neighbour	host/src/evaluate.cpp	texel(face, sta
 GL shader halves A	runtime_gl/shaders/field.frag	visibility = vec4(1.0 - A);	visibility = vec4(1.0 - 0.5 * A);
 writer stores rFar as rNear	host/src/field_io.cpp	out.put<float>(field.rNear);	out.put<float>(field.rFar);
 reader skips the checksum	host/src/field_io.cpp	if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)	if (false)
+self-occlusion counts the whole sphere	kernels/coverage.cl	    aofReduceRow(hemisphere != 0u ? mask[r] & aofHemisphereRow(normal, r, cubeSize) : mask[r],	    aofReduceRow(mask[r],
+self-occlusion back faces take the front's value	runtime_gl/shaders/gbuffer.frag	clamp(gl_FrontFacing ? selfOcclusion.x : selfOcclusion.y, 0.0, 1.0)	clamp(selfOcclusion.x, 0.0, 1.0)
+self-occlusion reference forgets the receiver	host/src/scene_ground_truth.cpp	return anyHit(pointWorld, direction, receiver) || (own && hits(static_cast<std::size_t>(receiver), above, direction));	return anyHit(pointWorld, direction, receiver);
+edge-on triangles not dropped	kernels/coverage.cl	#define AOF_EDGE_ON 1.0e-5f	#define AOF_EDGE_ON 0.0f
 LIST
 )
 caught=0

@@ -333,5 +333,51 @@ TEST(SelfOcclusion, RenderAgreesWithARayTracedCompleteReference) {
   EXPECT_FALSE(withoutSelf.selfOcclusion[0]);
 }
 
+// An open surface seen from its back: the renderer shades the back faces with their normals
+// flipped and must take the back side's self-occlusion. The bowl from below, no ground: its
+// outside sees nothing of itself, its inside (the front side) up to a half.
+TEST(SelfOcclusion, RenderTakesTheBackSideOfAnOpenSurface) {
+  test::TempDir dir;
+  const Mesh mesh = bowl();
+  std::string obj;
+  char line[128];
+  for (const auto& p : mesh.positions) {
+    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x, p.y, p.z);
+    obj += line;
+  }
+  for (const auto& t : mesh.triangles) {
+    std::snprintf(line, sizeof line, "f %u %u %u\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    obj += line;
+  }
+  test::writeText(dir.path("bowl.obj"), obj);
+  for (const bool fromBelow : {true, false}) {
+    const std::string json = std::string(R"({"image": {"width": 96, "height": 72}, "ground": false,
+      "camera": {"eye": )") + (fromBelow ? "[0.3, -3, 0.4]" : "[0.3, 3, 0.4]") +
+                             R"(, "target": [0, -0.5, 0]},
+      "objects": [{"mesh": "bowl.obj"}]})";
+    const PreparedScene prepared = prepareScene(parseScene(json, dir.path("bowl.json")), "");
+    ASSERT_TRUE(prepared.selfOcclusion[0]);
+    ASSERT_FALSE(prepared.selfOcclusion[0]->backOcclusion.empty());
+    gl::SceneRenderer renderer(prepared);
+    const gl::RenderOutput out = renderer.render({});
+    const SceneGroundTruth truth(prepared);
+    double error = 0, own = 0;
+    std::size_t pixels = 0;
+    for (std::size_t i = 0; i < out.selfOcclusion.size(); ++i) {
+      if (out.position[4 * i + 3] != 1.0f) continue;
+      const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
+      error += std::fabs(out.selfOcclusion[i] - truth.completeOcclusion(out.worldPosition(i), n, 0, 256, i));
+      own += out.selfOcclusion[i];
+      ++pixels;
+    }
+    ASSERT_GT(pixels, 500u);
+    std::printf("bowl from %s: %zu pixels, own A %.3f, MAE %.4f\n", fromBelow ? "below" : "above", pixels,
+                own / pixels, error / pixels);
+    EXPECT_LT(error / pixels, 0.01);
+    if (fromBelow) EXPECT_LT(own / pixels, 0.005) << "the outside occludes nothing";
+    else EXPECT_GT(own / pixels, 0.1) << "the inside does";
+  }
+}
+
 }  // namespace
 }  // namespace aof
