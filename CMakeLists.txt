@@ -26,6 +26,8 @@ if(AOF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+
 # Every dependency comes from Debian's packages (scripts/setup.sh); nothing is fetched.
 find_package(OpenCLHeaders REQUIRED)
 find_package(OpenCLHeadersCpp REQUIRED)
@@ -96,7 +98,9 @@ add_library(aof STATIC
   host/src/shading_vertices.cpp
   host/src/triangle_bvh.cpp
   ${AOF_KERNEL_SOURCE})
-target_include_directories(aof PUBLIC host/include kernels)
+target_include_directories(aof PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/host/include>
+                                      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/kernels>
+                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(aof
   PUBLIC glm::glm
@@ -104,6 +108,12 @@ target_link_libraries(aof
           nlohmann_json::nlohmann_json PkgConfig::XXHASH embree meshoptimizer::meshoptimizer TinyGLTF::TinyGLTF)
 find_package(Threads REQUIRED)
 target_link_libraries(aof PRIVATE Threads::Threads)
+# A sanitized library needs its runtime wherever it is linked, an installed consumer too.
+if(AOF_SANITIZE)
+  target_link_options(aof INTERFACE -fsanitize=address,undefined)
+elseif(AOF_FUZZ)
+  target_link_options(aof INTERFACE -fsanitize=address)
+endif()
 
 # ---- The OpenGL runtime: headless EGL context, shaders embedded like the kernels ----
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
@@ -169,6 +179,26 @@ if(AOF_FUZZ)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()
+
+# ---- Install: the command line, the library with its headers and an exported CMake package
+# (find_package(aofield) -> aofield::aof), the run-time GLSL, the docs (docs/EMBEDDING.md) ----
+install(TARGETS aof_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS aof EXPORT aofieldTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY host/include/aof DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES kernels/aof_types.h kernels/aof_math.h kernels/aof_runtime.h kernels/aof_device.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES kernels/aof_runtime.h runtime_gl/shaders/field.vert runtime_gl/shaders/field.frag
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/aofield/glsl)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
+install(EXPORT aofieldTargets NAMESPACE aofield:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aofield)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/aofieldConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/aofieldConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aofield)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/aofieldConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aofieldConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/aofieldConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aofield)
 
 if(AOF_BUILD_TESTS)
   enable_testing()

@@ -69,3 +69,9 @@ set_tests_properties(SelfOcclusion.WorkGroupLayout PROPERTIES
 add_test(NAME SelfOcclusion.EightLaneFilter COMMAND aof_tests --gtest_filter=${AOF_SELF_KERNEL_TESTS})
 set_tests_properties(SelfOcclusion.EightLaneFilter PROPERTIES
   ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu;AOF_FILTER_LANES=8")
+
+# The installed package, built against by examples/field_query (issue 16 item 8).
+add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(Install.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES
+  ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu")
