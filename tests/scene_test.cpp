@@ -95,5 +95,26 @@ TEST(Scene, RestOnPlacesObjectsOnTheGroundAndOnEachOther) {
   EXPECT_DOUBLE_EQ(prepared.scene.objects[1].translation.y, 2.5);  // height 2 on top at 1.5
 }
 
+// Instances of one mesh share one field and one self-occlusion, baked once per scene (issue
+// 15 item 8: 1024 instances baked 1024 fields; the renderer and the ray tracer share the
+// mesh's buffers and Embree scene too).
+TEST(Scene, InstancesOfOneMeshShareOneBake) {
+  std::string objects;
+  for (int i = 0; i < 40; ++i)
+    objects += std::string(i ? "," : "") + R"({"mesh": "builtin:torus:major=0.3,minor=0.1", "translation": [)" +
+               std::to_string((i % 8) * 0.9) + ", 0.1, " + std::to_string((i / 8) * 0.9) +
+               R"(], "bake": {"preset": "draft"}})";
+  const Scene scene = parseScene(R"({"ground": {"height": 0, "size": 20}, "objects": [)" + objects + "]}", "many.json");
+  std::size_t bakesFinished = 0;
+  const PreparedScene prepared =
+      prepareScene(scene, "", [&](std::uint64_t done, std::uint64_t total) { bakesFinished += done == total; });
+  EXPECT_EQ(bakesFinished, 1u) << "one field for 40 instances";
+  for (std::size_t k = 1; k < prepared.fields.size(); ++k) {
+    ASSERT_TRUE(prepared.fields[k]);
+    EXPECT_EQ(prepared.fields[k]->field().abcr0, prepared.fields[0]->field().abcr0);
+    EXPECT_EQ(prepared.selfOcclusion[k], prepared.selfOcclusion[0]) << "one self-occlusion, shared";
+  }
+}
+
 }  // namespace
 }  // namespace aof

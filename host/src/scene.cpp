@@ -521,6 +521,7 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
   // share it, and its estimate (a ray trace of the scene's receivers near all of them) is
   // made once, as the bake made it.
   std::map<std::string, std::optional<Field>> settledByContent;
+  std::map<std::string, Field> fieldsByContent;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     SceneObject& object = prepared.scene.objects[i];
     std::optional<FieldEvaluator> field;
@@ -532,14 +533,16 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
           fail(ErrorKind::Input, scene.path, ": objects[", i, "].field: ", object.fieldPath,
                " was baked from another mesh than ", object.mesh);
       } else {
+        // Instances of one mesh with one bake's settings share one field, found or baked once.
+        const std::string content = bakeKey(prepared.meshes[i], object.bake, "opencl", "");
+        if (const auto done = fieldsByContent.find(content); done != fieldsByContent.end()) field.emplace(done->second);
         // Through the cache when there is one: the key's device class is the device's own.
         std::string key;
-        if (cache) {
+        if (!field && cache) {
           if (deviceClassName.empty()) deviceClassName = openClDeviceClass(device);
           key = bakeKey(prepared.meshes[i], object.bake, "opencl", deviceClassName);
           if (maxError > 0) {
-            const std::string content = bakeKey(prepared.meshes[i], object.bake, "", "");
-            auto [settled, fresh] = settledByContent.try_emplace(content);
+            auto [settled, fresh] = settledByContent.try_emplace(bakeKey(prepared.meshes[i], object.bake, "", ""));
             if (fresh) {
               SceneBakeOptions options;
               options.maxError = maxError;
@@ -563,6 +566,7 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
           field.emplace(bakeField(prepared.meshes[i], object.bake, *backend, nullptr, progress));
           if (cache) cache->store(key, field->field());
         }
+        fieldsByContent.emplace(content, field->field());
       }
     }
     prepared.fields.push_back(std::move(field));

@@ -3,15 +3,23 @@
 #include <aof/scene.h>
 
 #include <cmath>
+#include <map>
 
 #include <glm/geometric.hpp>
 
 namespace aof {
 
 SceneGroundTruth::SceneGroundTruth(const PreparedScene& prepared) : prepared_(prepared) {
-  for (std::size_t i = 0; i < prepared.scene.objects.size(); ++i)
-    occluders_.push_back(prepared.scene.objects[i].casts ? std::make_unique<RayTracedOccluder>(prepared.meshes[i])
-                                                         : nullptr);
+  std::map<std::uint64_t, std::shared_ptr<const RayTracedOccluder>> byMesh;  // one Embree scene per mesh
+  for (std::size_t i = 0; i < prepared.scene.objects.size(); ++i) {
+    if (!prepared.scene.objects[i].casts) {
+      occluders_.push_back(nullptr);
+      continue;
+    }
+    auto& shared = byMesh[meshHash(prepared.meshes[i])];
+    if (!shared) shared = std::make_shared<const RayTracedOccluder>(prepared.meshes[i]);
+    occluders_.push_back(shared);
+  }
 }
 
 SceneGroundTruth::~SceneGroundTruth() = default;

@@ -198,14 +198,22 @@ struct SceneRenderer::Impl {
         linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kLookupPrelude, kRuntimeHeaderSource, kFieldFragSource},
                     "field shader (LUT)");
     shadeProgram = linkProgram({kPrelude, kScreenVertSource}, {kPrelude, kShadeFragSource}, "shading shader");
+    // Instances of one mesh (with one self-occlusion) share their vertex buffer.
+    std::map<std::pair<std::uint64_t, const SelfOcclusion*>, std::size_t> uploaded;
     for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
       const Mesh& mesh = scene.meshes[i];
+      const SelfOcclusion* self = i < scene.selfOcclusion.size() ? scene.selfOcclusion[i].get() : nullptr;
+      const auto [at, fresh] = uploaded.emplace(std::make_pair(meshHash(mesh), self), i);
+      if (!fresh) {
+        meshCentres.push_back(meshCentres[at->second]);
+        objects.push_back(objects[at->second]);
+        continue;
+      }
       // Relative to the bounding box's centre: a mesh far from its own origin keeps its detail.
       const glm::dvec3 centre = mesh.positions.empty() ? glm::dvec3(0.0) : meshBounds(mesh).centre();
       Mesh local = mesh;
       for (auto& p : local.positions) p -= centre;
       meshCentres.push_back(centre);
-      const SelfOcclusion* self = i < scene.selfOcclusion.size() ? scene.selfOcclusion[i].get() : nullptr;
       objects.push_back(uploadGeometry(interleavedVertices(local, self)));
     }
     const float h = static_cast<float>(0.5 * scene.scene.groundSize), y = 0.0f;  // at groundHeight by its matrix

@@ -149,7 +149,8 @@ class SceneGroundTruth {
   bool anyHit(const glm::dvec3& pointWorld, const glm::dvec3& direction, int receiver) const;
   bool hits(std::size_t occluder, const glm::dvec3& pointWorld, const glm::dvec3& direction) const;
   const PreparedScene& prepared_;
-  std::vector<std::unique_ptr<class RayTracedOccluder>> occluders_;  // per object; null if not casting
+  // Per object, null if not casting; instances of one mesh share one.
+  std::vector<std::shared_ptr<const class RayTracedOccluder>> occluders_;
 };
 
 // The CPU evaluation of the scene's occlusion at a world-space receiver: 1 - prod (1 - A_k)
