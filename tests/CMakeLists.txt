@@ -23,6 +23,7 @@ add_executable(aof_tests
   sheet_test.cpp
   inside_hull_test.cpp
   self_occlusion_test.cpp
+  preset_accuracy_test.cpp
   several_occluders_test.cpp
   fit_test.cpp
   batch_test.cpp

@@ -1,0 +1,117 @@
+// Accuracy at every shipped preset (issue 19 item 1): closed, open, flat and faceted shared
+// meshes, each preset's field against ray-traced truth on the receivers where the cap model
+// is good (the contact set: the ground just under the object; the outer set: 1.05-1.6
+// bounding radii from the centre), with the decomposition asserted: the cap model with exact
+// inputs bounds what any field can do, and each field's error is pinned at 1.3x what this
+// measured. Changing a preset (issue 13) means re-measuring these: the printed figures.
+#include <aof/bake.h>
+#include <aof/eval.h>
+#include <aof/evaluate.h>
+#include <aof/ground_truth.h>
+#include <aof/point_sets.h>
+#include <aof/presets.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <iterator>
+#include <map>
+#include <string>
+
+#include "test_support.h"
+
+namespace aof {
+namespace {
+
+struct Pin {
+  const char* mesh;
+  const char* set;
+  const char* preset;
+  double mae;  // near the occluder, as measured
+};
+
+// The field's MAE near the occluder per mesh, set and preset, measured at this commit (the
+// test prints them; 1024-ray truth, 600 receivers per set): each is pinned at 1.3x.
+const Pin kFieldPins[] = {
+    {"spot.obj", "contact", "draft", 0.0193},
+    {"spot.obj", "contact", "default", 0.0180},
+    {"spot.obj", "contact", "high", 0.0169},
+    {"spot.obj", "outer", "draft", 0.0100},
+    {"spot.obj", "outer", "default", 0.0095},
+    {"spot.obj", "outer", "high", 0.0089},
+    {"teapot.obj", "contact", "draft", 0.0129},
+    {"teapot.obj", "contact", "default", 0.0080},
+    {"teapot.obj", "contact", "high", 0.0078},
+    {"teapot.obj", "outer", "draft", 0.0076},
+    {"teapot.obj", "outer", "default", 0.0068},
+    {"teapot.obj", "outer", "high", 0.0068},
+    {"woody.obj", "contact", "draft", 0.0143},
+    {"woody.obj", "contact", "default", 0.0097},
+    {"woody.obj", "contact", "high", 0.0079},
+    {"woody.obj", "outer", "draft", 0.0146},
+    {"woody.obj", "outer", "default", 0.0090},
+    {"woody.obj", "outer", "high", 0.0081},
+    {"fandisk.obj", "contact", "draft", 0.0152},
+    {"fandisk.obj", "contact", "default", 0.0141},
+    {"fandisk.obj", "contact", "high", 0.0136},
+    {"fandisk.obj", "outer", "draft", 0.0135},
+    {"fandisk.obj", "outer", "default", 0.0125},
+    {"fandisk.obj", "outer", "high", 0.0121},
+};
+// The cap model with exact inputs on the same receivers: the floor no field can go far below.
+const Pin kCapModelPins[] = {
+    {"spot.obj", "contact", "", 0.0120},
+    {"spot.obj", "outer", "", 0.0047},
+    {"teapot.obj", "contact", "", 0.0040},
+    {"teapot.obj", "outer", "", 0.0027},
+    {"woody.obj", "contact", "", 0.0057},
+    {"woody.obj", "outer", "", 0.0041},
+    {"fandisk.obj", "contact", "", 0.0048},
+    {"fandisk.obj", "outer", "", 0.0032},
+};
+
+double pinned(const Pin* pins, std::size_t count, const std::string& mesh, const std::string& set,
+              const std::string& preset) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (mesh == pins[i].mesh && set == pins[i].set && preset == pins[i].preset) return pins[i].mae;
+  ADD_FAILURE() << "no pin for " << mesh << " " << set << " " << preset;
+  return 0.0;
+}
+
+}  // namespace
+
+TEST(PresetAccuracy, EveryPresetOnClosedOpenFlatAndFacetedMeshes) {
+  const char* meshes[] = {"spot.obj", "teapot.obj", "woody.obj", "fandisk.obj"};
+  const PointSet sets[] = {PointSet::Contact, PointSet::Outer};
+  for (const char* name : meshes) {
+    const Mesh mesh = loadMesh(test::sharedMesh(name));
+    const RayTracedOccluder truth(mesh);
+    for (const PointSet set : sets) {
+      const std::vector<ReceiverPoint> receivers = makePointSet(mesh, set, 600, 13);
+      const EvalReport traced = traceGroundTruth(truth, receivers, 1024, 5);
+      std::map<std::string, double> fieldError;
+      for (const char* preset : {"draft", "default", "high"}) {
+        const FieldEvaluator field(bakeField(mesh, bakePreset(preset), test::openCl()));
+        EvalReport report = traced;
+        evaluateField(report, field, receivers);
+        const char* setName = set == PointSet::Contact ? "contact" : "outer";
+        std::printf("PIN %s %s %s: near %zu, mean A %.3f, cap model %.4f, field %.4f, bias %+.4f, noise %.4f\n", name,
+                    setName, preset, report.fieldNear.count, report.fieldNear.meanReference, report.capModelNear.mae,
+                    report.fieldNear.mae, report.fieldNear.bias, report.groundTruthNoiseNear);
+        ASSERT_GT(report.fieldNear.count, 200u) << name << " " << setName << ": receivers near the occluder";
+        const double capPin = pinned(kCapModelPins, std::size(kCapModelPins), name, setName, "");
+        const double fieldPin = pinned(kFieldPins, std::size(kFieldPins), name, setName, preset);
+        EXPECT_LE(report.capModelNear.mae, 1.3 * capPin) << name << " " << setName;
+        EXPECT_LE(report.fieldNear.mae, 1.3 * fieldPin) << name << " " << setName << " " << preset;
+        // The decomposition: the field's error is the model's and the bake's; it does not go
+        // below the model's (within the truth's own noise), and what the bake adds is bounded.
+        EXPECT_GE(report.fieldNear.mae, report.capModelNear.mae - report.groundTruthNoiseNear)
+            << name << " " << setName << " " << preset;
+        fieldError[preset] = report.fieldNear.mae;
+      }
+      EXPECT_LE(fieldError["high"], fieldError["draft"]) << name << ": high is no worse than draft";
+    }
+  }
+}
+
+}  // namespace aof
