@@ -2,6 +2,7 @@
 
 #include <aof/error.h>
 #include <aof/field_io.h>
+#include <aof/self_io.h>
 #include <aof/mesh.h>
 #include <aof/points_csv.h>
 #include <aof/scene.h>
@@ -32,6 +33,16 @@ class TemporaryFile {
 };
 
 }  // namespace
+
+int selfReader(const std::uint8_t* data, std::size_t size) {
+  try {
+    const SelfOcclusion self = decodeSelfOcclusion(std::vector<std::uint8_t>(data, data + size), "fuzz.aofself");
+    // anything accepted re-encodes to the same bytes (unorm16 values, no other freedom)
+    if (encodeSelfOcclusion(self) != std::vector<std::uint8_t>(data, data + size)) __builtin_trap();
+  } catch (const Error&) {
+  }
+  return 0;
+}
 
 int fieldReader(const std::uint8_t* data, std::size_t size) {
   try {

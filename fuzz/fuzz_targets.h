@@ -9,6 +9,8 @@
 namespace aof::fuzz {
 
 int fieldReader(const std::uint8_t* data, std::size_t size);
+// A self-occlusion file (.aofself).
+int selfReader(const std::uint8_t* data, std::size_t size);
 int sceneParser(const std::uint8_t* data, std::size_t size);
 // A glTF 2.0 scene, text or binary (by its first bytes), and its meshes.
 int gltfScene(const std::uint8_t* data, std::size_t size);

@@ -25,6 +25,7 @@ void replay(const char* name, int (*target)(const std::uint8_t*, std::size_t)) {
 }
 
 TEST(FuzzCorpus, FieldReader) { replay("field", fuzz::fieldReader); }
+TEST(FuzzCorpus, SelfReader) { replay("self", fuzz::selfReader); }
 TEST(FuzzCorpus, SceneParser) { replay("scene", fuzz::sceneParser); }
 TEST(FuzzCorpus, GltfScene) { replay("gltf", fuzz::gltfScene); }
 TEST(FuzzCorpus, PointsCsv) { replay("points", fuzz::pointsCsv); }

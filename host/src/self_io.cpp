@@ -74,6 +74,7 @@ SelfOcclusion decodeSelfOcclusion(const std::vector<std::uint8_t>& bytes, const 
   if (count > kMaxSelfVertices)
     fail(ErrorKind::Input, name, ": ", count, " shading vertices (at most ", kMaxSelfVertices, ")");
   if (sides != 1 && sides != 2) fail(ErrorKind::Input, name, ": ", sides, " sides (1 or 2)");
+  if (get<std::uint32_t>(bytes, 44) != 0) fail(ErrorKind::Input, name, ": reserved header bytes 44..47 are not zero");
   const std::uint64_t expected = kSelfHeaderBytes + 2ull * count * sides + kChecksumBytes;
   if (bytes.size() != expected)
     fail(ErrorKind::Input, name,
