@@ -23,7 +23,16 @@
  *    already covered or onto no texel centre (coverage saturates: Masked Occlusion Culling's
  *    early out), or, for a closed oriented occluder seen from outside its hull, when its
  *    normal cone shows every triangle faces away. Clusters are taken nearest first, so that
- *    what the near ones cover saturates early.
+ *    what the near ones cover saturates early; past AOF_SORTED_CLUSTERS, their groups of
+ *    AOF_CLUSTER_GROUP (consecutive in a Morton order, so near each other) are taken nearest
+ *    first and tested before their clusters.
+ *  - A hemisphere mode (self-occlusion, host/src/self_occlusion.cpp): per point a normal n;
+ *    the cube's lower half starts covered and only directions with n.d > 0 are reduced, and
+ *    clusters and triangles on or below the plane through p are dropped (they reach no such
+ *    direction).
+ *  - A triangle seen edge-on (p within AOF_EDGE_ON of its plane, relative to its distance)
+ *    covers nothing and is dropped: rounding could otherwise put its three edge functions on
+ *    one side of the plane, a half-space.
  *  - On CPUs the triangles of a cluster are filtered sixteen at a time in vector registers:
  *    each corner's face and texel coordinates, the facing, the texel box and whether it holds
  *    a texel centre. Corners are projected per triangle, in SIMD, rather than once per vertex
