@@ -62,9 +62,10 @@ PY
     survived=$((survived + 1))
     continue
   fi
-  if ! cmake --build build --parallel "$(nproc)" >/dev/null 2>&1; then
+  # </dev/null: a test's child reading standard input would eat the rest of the list
+  if ! cmake --build build --parallel "$(nproc)" >/dev/null 2>&1 </dev/null; then
     verdict="does not build"
-  elif ctest --test-dir build -j "$(nproc)" --timeout 600 --stop-on-failure >/tmp/aof-mutation-ctest.$$ 2>&1; then
+  elif ctest --test-dir build -j "$(nproc)" --timeout 600 --stop-on-failure >/tmp/aof-mutation-ctest.$$ 2>&1 </dev/null; then
     verdict="SURVIVED"
     survived=$((survived + 1))
   else
