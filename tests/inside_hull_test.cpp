@@ -22,29 +22,6 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-// An open hemispherical bowl of radius 1, opening up (+z), a single sheet of triangles.
-Mesh bowl() {
-  Mesh mesh;
-  mesh.source = "bowl";
-  const int rings = 24, segments = 64;
-  mesh.positions.push_back({0, 0, -1});
-  for (int i = 1; i <= rings; ++i) {
-    const double polar = 0.5 * kPi * i / rings;  // from the bottom to the rim
-    for (int j = 0; j < segments; ++j) {
-      const double azimuth = 2 * kPi * j / segments;
-      mesh.positions.push_back({std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), -std::cos(polar)});
-    }
-  }
-  auto at = [&](int ring, int j) { return std::uint32_t(1 + (ring - 1) * segments + (j % segments)); };
-  for (int j = 0; j < segments; ++j) mesh.triangles.push_back({0, at(1, j + 1), at(1, j)});
-  for (int i = 1; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      mesh.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
-      mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
-    }
-  return mesh;
-}
-
 struct InsideError {
   double mae = 0.0, bias = 0.0, meanAo = 0.0;
   std::size_t points = 0;
@@ -91,7 +68,7 @@ TEST(InsideHull, OpenOccludersAgreeWithRayTracedTruth) {
   std::vector<Case> cases;
   cases.push_back({loadMesh(test::sharedMesh("beetle.obj")), 0.1910, -0.0881});
   cases.push_back({loadMesh(test::sharedMesh("teapot.obj")), 0.2244, -0.1672});
-  cases.push_back({bowl(), 0.2737, -0.1358});
+  cases.push_back({test::hemisphericalBowl(24, 64), 0.2737, -0.1358});
   for (const Case& c : cases) {
     const FieldFrame frame = computeFieldFrame(c.mesh);
     const Field baked = bakeField(c.mesh, BakeSettings{}, test::openCl());

@@ -30,27 +30,11 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-// An open hemispherical bowl of radius 1 opening up (+y), one sheet, its faces towards the
-// inside (the side the bottom's normal points to: up).
+// test::hemisphericalBowl turned to open up (+y): y and z swapped, a mirror, so that its faces
+// look inside (the side the bottom's normal points to: up).
 Mesh bowl() {
-  Mesh mesh;
-  mesh.source = "bowl";
-  const int rings = 32, segments = 96;
-  mesh.positions.push_back({0, -1, 0});
-  for (int i = 1; i <= rings; ++i) {
-    const double polar = 0.5 * kPi * i / rings;
-    for (int j = 0; j < segments; ++j) {
-      const double azimuth = 2 * kPi * j / segments;
-      mesh.positions.push_back({std::sin(polar) * std::cos(azimuth), -std::cos(polar), std::sin(polar) * std::sin(azimuth)});
-    }
-  }
-  auto at = [&](int ring, int j) { return std::uint32_t(1 + (ring - 1) * segments + (j % segments)); };
-  for (int j = 0; j < segments; ++j) mesh.triangles.push_back({0, at(1, j + 1), at(1, j)});
-  for (int i = 1; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      mesh.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
-      mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
-    }
+  Mesh mesh = test::hemisphericalBowl(32, 96);
+  for (glm::dvec3& p : mesh.positions) std::swap(p.y, p.z);
   return mesh;
 }
 

@@ -1,9 +1,11 @@
 #include "test_support.h"
 
 #include <aof/bake.h>
+#include <aof/mesh.h>
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,28 @@
 #include <unistd.h>
 
 namespace aof::test {
+
+Mesh hemisphericalBowl(int rings, int segments) {
+  constexpr double kPi = 3.141592653589793;
+  Mesh mesh;
+  mesh.source = "bowl";
+  mesh.positions.push_back({0, 0, -1});
+  for (int i = 1; i <= rings; ++i) {
+    const double polar = 0.5 * kPi * i / rings;  // from the bottom to the rim
+    for (int j = 0; j < segments; ++j) {
+      const double azimuth = 2 * kPi * j / segments;
+      mesh.positions.push_back({std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth), -std::cos(polar)});
+    }
+  }
+  auto at = [&](int ring, int j) { return std::uint32_t(1 + (ring - 1) * segments + (j % segments)); };
+  for (int j = 0; j < segments; ++j) mesh.triangles.push_back({0, at(1, j + 1), at(1, j)});
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      mesh.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+    }
+  return mesh;
+}
 
 BakeBackend& openCl() {
   static std::unique_ptr<BakeBackend> backend = makeOpenClBackend("");

@@ -5,12 +5,17 @@
 
 namespace aof {
 class BakeBackend;
+struct Mesh;
 }
 
 namespace aof::test {
 
 // The OpenCL backend (AOF_DEVICE or the default device), made once per test process.
 BakeBackend& openCl();
+
+// An open hemispherical bowl of radius 1 around the origin, opening up (+z), one sheet of
+// `rings` x `segments` quads (a fan at the bottom), its faces' normals towards the outside.
+Mesh hemisphericalBowl(int rings, int segments);
 
 // ../shared/meshes/NAME beside the project (CI provides it); fails the test if missing.
 std::string sharedMesh(const std::string& name);

@@ -6,7 +6,6 @@
 #include <aof/log.h>
 #include <aof/opencl_device.h>
 #include <aof/self_io.h>
-#include <aof/shading_vertices.h>
 #include <aof/simplify.h>
 
 #include <chrono>
@@ -257,13 +256,8 @@ void runBake(const BakeCommand& command) {
   if (!selfOutput.empty()) {
     {
       ProgressDisplay progress("self-occlusion of " + std::filesystem::path(command.mesh).filename().string(),
-                               "vertices");
-      const std::uint64_t total = shadingVertices(mesh).positions.size();
-      std::uint64_t done = 0;
-      self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, *backend, [&](std::uint64_t finished) {
-        done += finished;
-        progress(done, total);
-      });
+                               "vertex sides");
+      self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, *backend, std::ref(progress));
     }
     writeSelfOcclusion(selfOutput, self);
     char line[400];

@@ -47,6 +47,21 @@ class Hasher {
   XXH3_state_t* state_;
 };
 
+// What every key holds of the mesh: its content, positions and triangles as read.
+void hashMesh(Hasher& h, const Mesh& mesh) {
+  h.value(mesh.positions.size());
+  h.bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::dvec3));
+  h.value(mesh.triangles.size());
+  h.bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+}
+
+// ... and of what computes: the kernel sources, their build options and the device class.
+void hashDevice(Hasher& h, const std::string& deviceClass) {
+  h.text(detail::kKernelSource);
+  h.text(openClBuildOptions());
+  h.text(deviceClass);
+}
+
 }  // namespace
 
 std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::string& sampler,
@@ -54,10 +69,7 @@ std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::s
   Hasher h;
   h.text("aofield bake key 1");
   h.value(kFieldFormatVersion);
-  h.value(mesh.positions.size());
-  h.bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::dvec3));
-  h.value(mesh.triangles.size());
-  h.bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+  hashMesh(h, mesh);
   // Field by field: no padding bytes in the key.
   const BakeParameters& p = settings.sampling;
   h.value(settings.faceSize);
@@ -73,9 +85,7 @@ std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::s
   h.value(static_cast<std::uint32_t>(p.simplifier));
   h.value(static_cast<std::uint32_t>(p.distanceLevels));
   h.text(sampler);
-  h.text(detail::kKernelSource);
-  h.text(openClBuildOptions());
-  h.text(deviceClass);
+  hashDevice(h, deviceClass);
   return h.hex();
 }
 
@@ -83,15 +93,10 @@ std::string selfOcclusionKey(const Mesh& mesh, const SelfOcclusionSettings& sett
   Hasher h;
   h.text("aofield self-occlusion key 1");
   h.value(kSelfFormatVersion);
-  h.value(mesh.positions.size());
-  h.bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::dvec3));
-  h.value(mesh.triangles.size());
-  h.bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+  hashMesh(h, mesh);
   h.value(settings.coverageFaceSize);
   h.value(settings.offset);
-  h.text(detail::kKernelSource);
-  h.text(openClBuildOptions());
-  h.text(deviceClass);
+  hashDevice(h, deviceClass);
   return h.hex();
 }
 

@@ -19,27 +19,40 @@ namespace {
 // meshoptimizer's documentation suggests for back-face culling.
 constexpr float kConeWeight = 0.25f;
 
-// A sphere around the vertices as floats: the centroid and the largest distance, grown by a
-// relative margin that covers the device's float arithmetic on them.
-void boundingSphere(const std::vector<glm::dvec3>& points, AofCluster& cluster) {
-  glm::dvec3 low(INFINITY), high(-INFINITY);
-  for (const glm::dvec3& p : points) low = glm::min(low, p), high = glm::max(high, p);
-  cluster.lowX = static_cast<float>(low.x);  // the points are floats: exact
+// The box's bounds; they are bounds of floats, so exact as floats.
+void setBox(const glm::dvec3& low, const glm::dvec3& high, AofCluster& cluster) {
+  cluster.lowX = static_cast<float>(low.x);
   cluster.lowY = static_cast<float>(low.y);
   cluster.lowZ = static_cast<float>(low.z);
   cluster.highX = static_cast<float>(high.x);
   cluster.highY = static_cast<float>(high.y);
   cluster.highZ = static_cast<float>(high.z);
-  glm::dvec3 centre(0.0);
-  for (const glm::dvec3& p : points) centre += p;
-  centre /= static_cast<double>(points.size());
-  const glm::dvec3 centreF(static_cast<float>(centre.x), static_cast<float>(centre.y), static_cast<float>(centre.z));
-  double radius = 0.0;
-  for (const glm::dvec3& p : points) radius = std::max(radius, glm::length(p - centreF));
+}
+
+glm::dvec3 asFloats(const glm::dvec3& p) {
+  return glm::dvec3(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+}
+
+// The sphere at centreF (floats) of `radius` (measured from centreF), grown by a relative
+// margin that covers the device's float arithmetic on it.
+void setSphere(const glm::dvec3& centreF, double radius, AofCluster& cluster) {
   cluster.centreX = static_cast<float>(centreF.x);
   cluster.centreY = static_cast<float>(centreF.y);
   cluster.centreZ = static_cast<float>(centreF.z);
   cluster.radius = static_cast<float>(radius * (1.0 + 1e-5) + 1e-6 * (1.0 + glm::length(centreF)));
+}
+
+// The box and a sphere around the vertices as floats: the centroid and the largest distance.
+void boundingSphere(const std::vector<glm::dvec3>& points, AofCluster& cluster) {
+  glm::dvec3 low(INFINITY), high(-INFINITY);
+  for (const glm::dvec3& p : points) low = glm::min(low, p), high = glm::max(high, p);
+  setBox(low, high, cluster);
+  glm::dvec3 centre(0.0);
+  for (const glm::dvec3& p : points) centre += p;
+  const glm::dvec3 centreF = asFloats(centre / static_cast<double>(points.size()));
+  double radius = 0.0;
+  for (const glm::dvec3& p : points) radius = std::max(radius, glm::length(p - centreF));
+  setSphere(centreF, radius, cluster);
 }
 
 // The cone around the unit normals (b - a) x (c - a) of the cluster's non-degenerate
@@ -191,22 +204,13 @@ std::vector<AofCluster> clusterGroups(const std::vector<AofCluster>& clusters) {
       high = glm::max(high, glm::dvec3(clusters[i].highX, clusters[i].highY, clusters[i].highZ));
     }
     AofCluster group{};
-    group.lowX = static_cast<float>(low.x);  // the bounds of floats: exact
-    group.lowY = static_cast<float>(low.y);
-    group.lowZ = static_cast<float>(low.z);
-    group.highX = static_cast<float>(high.x);
-    group.highY = static_cast<float>(high.y);
-    group.highZ = static_cast<float>(high.z);
-    const glm::dvec3 centre = 0.5 * (low + high);
-    const glm::dvec3 centreF(static_cast<float>(centre.x), static_cast<float>(centre.y), static_cast<float>(centre.z));
-    double radius = 0.0;
+    setBox(low, high, group);
+    const glm::dvec3 centreF = asFloats(0.5 * (low + high));
+    double radius = 0.0;  // around its clusters' spheres
     for (std::size_t i = first; i < end; ++i)
       radius = std::max(radius, glm::length(glm::dvec3(clusters[i].centreX, clusters[i].centreY, clusters[i].centreZ) -
                                             centreF) + clusters[i].radius);
-    group.centreX = static_cast<float>(centreF.x);
-    group.centreY = static_cast<float>(centreF.y);
-    group.centreZ = static_cast<float>(centreF.z);
-    group.radius = static_cast<float>(radius * (1.0 + 1e-5) + 1e-6 * (1.0 + glm::length(centreF)));
+    setSphere(centreF, radius, group);
     group.sinSpread = 2.0f;  // no cone: the saturation and plane tests only
     group.triangleCount = 0;
     groups.push_back(group);

@@ -25,7 +25,7 @@ double selfOcclusionFromCoverage(const double* coverage, const glm::dvec3& norma
 }
 
 SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const SelfOcclusionSettings& settings,
-                                BakeBackend& backend, const PointsDone& pointsDone) {
+                                BakeBackend& backend, const BakeProgress& progress) {
   settings.validate();
   const auto start = std::chrono::steady_clock::now();
   const ShadingVertices vertices = shadingVertices(mesh);
@@ -48,7 +48,12 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
     }
   backend.setOccluder(fieldOccluder(mesh, frame), makeCubeTexelTable(settings.coverageFaceSize));
   std::vector<double> coverage;
-  backend.computeHemisphereCoverage(points, normals, coverage, pointsDone);
+  std::uint64_t done = 0;
+  const std::uint64_t total = points.size() / 4;  // every side's points
+  backend.computeHemisphereCoverage(points, normals, coverage, [&](std::uint64_t finished) {
+    done += finished;
+    if (progress) progress(done, total);
+  });
   SelfOcclusion out;
   out.meshHash = meshHash(mesh);
   out.meshTriangles = static_cast<std::uint32_t>(mesh.triangles.size());
@@ -68,8 +73,8 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
 }
 
 SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const SelfOcclusionSettings& settings, BakeBackend& backend,
-                                const PointsDone& pointsDone) {
-  return bakeSelfOcclusion(mesh, computeFieldFrame(mesh), settings, backend, pointsDone);
+                                const BakeProgress& progress) {
+  return bakeSelfOcclusion(mesh, computeFieldFrame(mesh), settings, backend, progress);
 }
 
 }  // namespace aof

@@ -38,13 +38,14 @@ struct SelfOcclusion {
 
 // The occluder the kernel sees is the mesh itself, every triangle (the nearest geometry
 // decides a vertex's occlusion, where a simplification would move it; levels of detail by
-// distance were tried and cost more than they saved, docs/BAKE.md), in `frame`.
+// distance were tried and cost more than they saved, docs/BAKE.md), in `frame`. progress:
+// (done, total) of the points, a shading vertex's each side one.
 SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const SelfOcclusionSettings& settings,
-                                BakeBackend& backend, const PointsDone& pointsDone = {});
+                                BakeBackend& backend, const BakeProgress& progress = {});
 
 // The same in the mesh's own field frame (computeFieldFrame).
 SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const SelfOcclusionSettings& settings, BakeBackend& backend,
-                                const PointsDone& pointsDone = {});
+                                const BakeProgress& progress = {});
 
 // A = n . Upsilon / pi, clamped to [0, 1]: from one point's hemisphere coverage (Omega,
 // Upsilon) and its unit normal.
