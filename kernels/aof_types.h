@@ -36,11 +36,11 @@ typedef struct {
  * AOF_CLUSTER_MAX_TRIANGLES triangles, each with a bounding box, a bounding sphere and a
  * normal cone. A cluster's triangles are corner soups in blocks of AOF_SOUP_BLOCK
  * (kernels/coverage.cl), padded to whole blocks, from float index soupOffset on. */
-#define AOF_CLUSTER_MAX_VERTICES 48
+#define AOF_CLUSTER_MAX_VERTICES 64
 /* Clusters in a group (occluder_clusters.h): the kernel tests a group's bounds first where it
  * walks many clusters in their order. */
 #define AOF_CLUSTER_GROUP 16
-#define AOF_CLUSTER_MAX_TRIANGLES 32
+#define AOF_CLUSTER_MAX_TRIANGLES 64 /* at most AOF_LOCAL_SIZE: a lane per triangle on GPUs */
 #define AOF_SOUP_BLOCK 16
 
 typedef struct {

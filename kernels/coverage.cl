@@ -292,20 +292,25 @@ static inline bool aofEdgeOn(float3 a, float3 b, float3 c, float det) {
   return det * det <= AOF_EDGE_ON * AOF_EDGE_ON * (nx * nx + ny * ny + nz * nz) * farthest;
 }
 
-static inline bool aofEdgeNormals(float3 a, float3 b, float3 c, int keepFacing, AofEdgeNormals* n) {
+/* The edge normals, oriented by s = sign det(a, b, c); returns det. */
+static inline float aofSignedEdgeNormals(float3 a, float3 b, float3 c, AofEdgeNormals* n) {
   float3 x = (float3)(a.x, b.x, c.x), y = (float3)(a.y, b.y, c.y), z = (float3)(a.z, b.z, c.z);
   float3 xNext = x.yzx, yNext = y.yzx, zNext = z.yzx; /* b, c, a */
   n->x = y * zNext - z * yNext;
   n->y = z * xNext - x * zNext;
   n->z = x * yNext - y * xNext;
   float det = a.x * n->x.y + a.y * n->y.y + a.z * n->z.y; /* a . (b x c) */
-  if (det == 0.0f || (keepFacing < 0 && det > 0.0f) || aofEdgeOn(a, b, c, det)) return false;
   if (det < 0.0f) {
     n->x = -n->x;
     n->y = -n->y;
     n->z = -n->z;
   }
-  return true;
+  return det;
+}
+
+static inline bool aofEdgeNormals(float3 a, float3 b, float3 c, int keepFacing, AofEdgeNormals* n) {
+  float det = aofSignedEdgeNormals(a, b, c, n);
+  return !(det == 0.0f || (keepFacing < 0 && det > 0.0f) || aofEdgeOn(a, b, c, det));
 }
 
 /* A triangle whose corners project onto `face`, within texel box [i0, i1] x [j0, j1]. */
@@ -572,9 +577,7 @@ static bool aofClusterSkipped8(const ulong* mask, __global const AofCluster* clu
 
 /* aofRasteriseSpanning with the six faces' boxes in the lanes of a float8: the same
  * arithmetic lane by lane; then the faces with a box, in order. */
-static void aofRasteriseSpanning8(ulong* mask, float3 a, float3 b, float3 c, int keepFacing, uint size) {
-  AofEdgeNormals n;
-  if (!aofEdgeNormals(a, b, c, keepFacing, &n)) return;
+static void aofRasteriseSpanning8(ulong* mask, float3 a, float3 b, float3 c, const AofEdgeNormals* n, uint size) {
   /* each corner's e_u, e_v, e_m components on the six faces: the axis, times its sign
    * (exact, and the same bits as a negation) */
   float8 au = aofAxis8(AOF_U_AXIS, a.x, a.y, a.z) * AOF_U_SIGN, bu = aofAxis8(AOF_U_AXIS, b.x, b.y, b.z) * AOF_U_SIGN,
@@ -650,7 +653,7 @@ static void aofRasteriseSpanning8(ulong* mask, float3 a, float3 b, float3 c, int
     uint face = 31u - clz(faces & (0u - faces));
     faces &= faces - 1u;
     if (aofBoxCovered(mask, face, boxI0[face], boxI1[face], boxJ0[face], boxJ1[face], size)) continue;
-    AofEdges edges = aofEdgesOnFace(&n, face, size);
+    AofEdges edges = aofEdgesOnFace(n, face, size);
     aofRasteriseBox(mask, face, &edges, boxI0[face], boxI1[face], boxJ0[face], boxJ1[face], size);
   }
 }
@@ -750,16 +753,6 @@ static inline uint aofLaneBitsN(aofIntN m) {
   return (uint)(c.x | c.y);
 }
 
-/* aofFaceComponents for AOF_FILTER_LANES lanes, each on its own face. */
-static inline void aofFaceComponentsN(aofIntN face, aofFloatN x, aofFloatN y, aofFloatN z, aofFloatN* cu, aofFloatN* cv,
-                                       aofFloatN* cm) {
-  aofIntN isX = face < 2, isY = (face >> 1) == 1, negative = (face & 1) == 1;
-  *cm = select(select(z, y, isY), x, isX);
-  *cm = select(*cm, -*cm, negative);
-  *cu = select(select(select(x, -x, negative), x, isY), select(-z, z, negative), isX);
-  *cv = select(-y, select(z, -z, negative), isY);
-}
-
 /* The row spans of AOF_FILTER_LANES one-face triangles (corners a, b, c relative to p, det(a, b, c) as
  * the filter computed it) in the first two rows of their boxes, exactly as aofEdgeNormals,
  * aofEdgesOnFace and aofRasteriseBox compute them one triangle at a time: the same
@@ -767,7 +760,6 @@ static inline void aofFaceComponentsN(aofIntN face, aofFloatN x, aofFloatN y, ao
 static void aofRasteriseLowBoxesN(aofFloatN ax, aofFloatN ay, aofFloatN az, aofFloatN bx, aofFloatN by, aofFloatN bz,
                                    aofFloatN cx, aofFloatN cy, aofFloatN cz, aofFloatN det, aofIntN face, aofIntN i0, aofIntN i1,
                                    aofIntN j0, aofIntN j1, uint size, aofUlongN* span0, aofUlongN* span1) {
-  aofIntN flip = det < 0.0f;
   /* s (a x b), s (b x c), s (c x a) */
   aofFloatN nx[3], ny[3], nz[3];
   nx[0] = ay * bz - az * by;
@@ -779,13 +771,18 @@ static void aofRasteriseLowBoxesN(aofFloatN ax, aofFloatN ay, aofFloatN az, aofF
   nx[2] = cy * az - cz * ay;
   ny[2] = cz * ax - cx * az;
   nz[2] = cx * ay - cy * ax;
+  /* aofFaceComponents per lane as an axis times a sign, s folded in: a product with -1 is the
+   * negation's bits, so each component is what aofEdgesOnFace computes */
+  aofIntN isX = face < 2, isY = (face >> 1) == 1, negative = (face & 1) == 1;
+  aofFloatN flip = select((aofFloatN)(1.0f), (aofFloatN)(-1.0f), det < 0.0f);
+  aofFloatN uSign = select(flip, -flip, (face == 0) | (face == 5)), vSign = select(-flip, flip, face == 2);
+  aofFloatN mSign = select(flip, -flip, negative);
   aofFloatN low = AOF_N(convert_float)(i0) - 1.0f, high = AOF_N(convert_float)(i1) + 1.0f;
   aofFloatN from[2] = {low, low}, to[2] = {high, high};
   float halfSize = 0.5f * (float)size, halfSizeLess = 0.5f * (float)(size - 1u);
   for (int k = 0; k < 3; ++k) {
-    aofFloatN nu, nv, nm;
-    aofFaceComponentsN(face, select(nx[k], -nx[k], flip), select(ny[k], -ny[k], flip), select(nz[k], -nz[k], flip),
-                        &nu, &nv, &nm);
+    aofFloatN nu = select(nx[k], nz[k], isX) * uSign, nv = select(ny[k], nz[k], isY) * vSign;
+    aofFloatN nm = select(select(nz[k], ny[k], isY), nx[k], isX) * mSign;
     aofFloatN A = nu, B = nv, C = halfSize * nm - halfSizeLess * (nu + nv);
     aofFloatN negInverse = select((aofFloatN)(0.0f), -1.0f / A, A != 0.0f);
     aofIntN below = A > 0.0f, above = A < 0.0f, parallel = A == 0.0f;
@@ -917,18 +914,19 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
       /* det(a, b, c) exactly as aofEdgeNormals computes it, so that both agree on every
        * triangle: edge-on ones (0) drop out, and a closed level's det > 0 ones. */
       aofFloatN det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
-      aofIntN kept = (keepFacing < 0 ? det < 0.0f : det != 0.0f) &
-                     ~aofEdgeOnN(ax, ay, az, bx, by, bz, cx, cy, cz, det);
+      aofIntN kept = keepFacing < 0 ? det < 0.0f : det != 0.0f;
+      AOF_COUNT(AOF_STAT_BLOCKS);
+      if (aofLaneBitsN(kept) == 0u) { /* every triangle faces away (or is degenerate padding) */
+        AOF_COUNT(AOF_STAT_BLOCKS_AWAY);
+        continue;
+      }
+      kept &= ~aofEdgeOnN(ax, ay, az, bx, by, bz, cx, cy, cz, det);
       /* A triangle on or below the hemisphere's plane reaches no direction of it (exact). */
       if (hemisphere != 0u)
         kept &= (normal.x * ax + normal.y * ay + normal.z * az > 0.0f) |
                 (normal.x * bx + normal.y * by + normal.z * bz > 0.0f) |
                 (normal.x * cx + normal.y * cy + normal.z * cz > 0.0f);
-      AOF_COUNT(AOF_STAT_BLOCKS);
-      if (aofLaneBitsN(kept) == 0u) { /* every triangle faces away or is edge-on */
-        AOF_COUNT(AOF_STAT_BLOCKS_AWAY);
-        continue;
-      }
+      if (aofLaneBitsN(kept) == 0u) continue; /* every triangle left is edge-on or below the plane */
       aofIntN face0, face1, face2;
       aofFloatN x0, y0, x1, y1, x2, y2;
       aofProjectN(ax, ay, az, halfSize, &face0, &x0, &y0);
@@ -992,13 +990,18 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
         float3 a = aofCorner(clusterSoup, t, 0u, p), b = aofCorner(clusterSoup, t, 1u, p),
                c = aofCorner(clusterSoup, t, 2u, p);
         uint face = (uint)boxFace[t];
+        /* the filter kept it: facing, not edge-on (the same det and test as aofEdgeNormals) */
+        AofEdgeNormals n;
         if (face == 6u) {
           AOF_COUNT(AOF_STAT_SPANNING);
-          aofRasteriseSpanning8(mask, a, b, c, keepFacing, cubeSize);
+          aofSignedEdgeNormals(a, b, c, &n);
+          aofRasteriseSpanning8(mask, a, b, c, &n, cubeSize);
         } else if (!aofBoxCovered(mask, face, boxI0[t], boxI1[t], boxJ0[t], boxJ1[t], cubeSize)) {
           AOF_COUNT(AOF_STAT_RASTERISED);
           AOF_COUNT_MORE(AOF_STAT_ROWS, boxJ1[t] - boxJ0[t] + 1);
-          aofRasteriseOnFace(mask, a, b, c, keepFacing, face, boxI0[t], boxI1[t], boxJ0[t], boxJ1[t], cubeSize);
+          aofSignedEdgeNormals(a, b, c, &n);
+          AofEdges edges = aofEdgesOnFace(&n, face, cubeSize);
+          aofRasteriseBox(mask, face, &edges, boxI0[t], boxI1[t], boxJ0[t], boxJ1[t], cubeSize);
         } else {
           AOF_COUNT(AOF_STAT_COVERED);
         }

@@ -118,6 +118,7 @@ OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
     indices.insert(indices.end(), tri.begin(), tri.end());
   }
   if (indices.empty()) return result;
+  static_assert(AOF_CLUSTER_MAX_TRIANGLES <= AOF_LOCAL_SIZE, "the work-group layout gives each triangle of a cluster a lane");
   const std::size_t bound =
       meshopt_buildMeshletsBound(indices.size(), AOF_CLUSTER_MAX_VERTICES, AOF_CLUSTER_MAX_TRIANGLES);
   std::vector<meshopt_Meshlet> meshlets(bound);
