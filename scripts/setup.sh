@@ -3,7 +3,8 @@
 # Run as root on a fresh machine; nothing is downloaded at build time.
 set -euo pipefail
 
-# --bench adds what bench/sweep.py needs beyond the build (matplotlib for its plot).
+# --bench adds what bench/sweep.py needs beyond the build (matplotlib for its plot); --test what
+# the suite needs beyond it (a real single-node Slurm for the job-array test: slurm-wlm, munge).
 packages=(
   build-essential cmake pkg-config ninja-build git
   pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo
@@ -12,7 +13,13 @@ packages=(
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang-15 time python3
 )
-if [ "${1:-}" = "--bench" ]; then packages+=(python3-matplotlib); fi
+for option in "$@"; do
+  case "$option" in
+    --bench) packages+=(python3-matplotlib) ;;
+    --test) packages+=(slurm-wlm munge) ;;
+    *) echo "setup: unknown option '$option' (--bench, --test)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -76,3 +76,14 @@ add_test(NAME Install.ConsumerBuildsAgainstTheInstalledPackage
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(Install.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES
   ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu")
+
+# docs/BATCH.md's Slurm job array on a real single-node Slurm that the script starts and stops
+# (issue 16 item 9); scripts/setup.sh --test (which scripts/test.sh runs) installs it.
+find_program(AOF_SBATCH sbatch)
+if(AOF_SBATCH)
+  add_test(NAME Slurm.ArrayShardsMatchOneProcess COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:aof_cli>)
+  set_tests_properties(Slurm.ArrayShardsMatchOneProcess PROPERTIES TIMEOUT 600
+    ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu")
+else()
+  message(STATUS "sbatch not found: Slurm.ArrayShardsMatchOneProcess not registered (scripts/setup.sh --test installs slurm-wlm and munge)")
+endif()
