@@ -60,6 +60,7 @@ add_custom_command(
 add_library(aof STATIC
   host/src/atomic_file.cpp
   host/src/bake.cpp
+  host/src/low_pass_filter.cpp
   host/src/batch.cpp
   host/src/field_cache.cpp
   host/src/presets.cpp
@@ -142,11 +143,19 @@ add_custom_command(
   COMMAND aof_embed_kernels --raw ${AOF_RUNTIME_HEADER_SOURCE} kRuntimeHeaderSource ${CMAKE_CURRENT_SOURCE_DIR}/kernels aof_runtime.h
   DEPENDS aof_embed_kernels kernels/aof_runtime.h
   VERBATIM)
+set(AOF_GBUFFER_ENCODING_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/gbuffer_encoding.cpp)
+add_custom_command(
+  OUTPUT ${AOF_GBUFFER_ENCODING_SOURCE}
+  COMMAND aof_embed_kernels --raw ${AOF_GBUFFER_ENCODING_SOURCE} kGbufferEncodingSource
+          ${CMAKE_CURRENT_SOURCE_DIR}/runtime_gl/include/aof_gl gbuffer_encoding.h
+  DEPENDS aof_embed_kernels runtime_gl/include/aof_gl/gbuffer_encoding.h
+  VERBATIM)
 add_library(aof_gl STATIC
   runtime_gl/src/headless_context.cpp
   runtime_gl/src/image_io.cpp
   runtime_gl/src/renderer.cpp
-  ${AOF_SHADER_SOURCES} ${AOF_RUNTIME_HEADER_SOURCE})
+  runtime_gl/src/render_truth.cpp
+  ${AOF_SHADER_SOURCES} ${AOF_RUNTIME_HEADER_SOURCE} ${AOF_GBUFFER_ENCODING_SOURCE})
 target_include_directories(aof_gl PUBLIC runtime_gl/include)
 target_link_libraries(aof_gl PUBLIC aof PRIVATE PkgConfig::EPOXY PNG::PNG)
 
@@ -187,8 +196,8 @@ install(TARGETS aof EXPORT aofieldTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LI
 install(DIRECTORY host/include/aof DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES kernels/aof_types.h kernels/aof_math.h kernels/aof_runtime.h kernels/aof_device.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES kernels/aof_runtime.h runtime_gl/shaders/field.vert runtime_gl/shaders/field.frag
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/aofield/glsl)
+install(FILES kernels/aof_runtime.h runtime_gl/include/aof_gl/gbuffer_encoding.h runtime_gl/shaders/field.vert
+        runtime_gl/shaders/field.frag DESTINATION ${CMAKE_INSTALL_DATADIR}/aofield/glsl)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
 install(EXPORT aofieldTargets NAMESPACE aofield:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aofield)

@@ -27,11 +27,9 @@ struct Agreement {
 Agreement compare(const PreparedScene& prepared, const gl::RenderOutput& out) {
   Agreement a;
   for (std::size_t i = 0; i < out.occlusion.size(); ++i) {
-    if (out.position[4 * i + 3] != 1.0f) continue;
-    const glm::dvec3 p = out.worldPosition(i);
-    const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
-    const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
-    const double expected = sceneOcclusion(prepared, p, glm::normalize(n), receiver);
+    if (!out.receives(i)) continue;
+    const double expected =
+        sceneOcclusion(prepared, out.worldPosition(i), glm::normalize(out.worldNormal(i)), out.receiverObject(i));
     const double error = std::fabs(expected - out.occlusion[i]);
     a.maxError = std::max(a.maxError, error);
     a.meanError += error;
@@ -233,7 +231,7 @@ TEST_F(GlRender, SameOcclusionAtEveryScaleAndFarFromTheOrigin) {
     double sameDifference = 0;
     std::size_t samePixels = 0;
     for (std::size_t i = 0; i < out.occlusion.size(); ++i) {
-      if (out.position[4 * i + 3] != 1.0f || reference.position[4 * i + 3] != 1.0f) continue;
+      if (!out.receives(i) || !reference.receives(i)) continue;
       sameDifference += std::fabs(out.occlusion[i] - reference.occlusion[i]);
       ++samePixels;
     }

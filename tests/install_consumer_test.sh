@@ -10,7 +10,7 @@ scratch=$(mktemp -d "${TMPDIR:-/tmp}/aof-install.XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
 cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
 for f in bin/aof include/aof/evaluate.h include/aof_runtime.h share/aofield/glsl/field.frag \
-         share/aofield/glsl/aof_runtime.h lib/cmake/aofield/aofieldConfig.cmake share/doc/aofield/FORMAT.md; do
+         share/aofield/glsl/aof_runtime.h share/aofield/glsl/gbuffer_encoding.h lib/cmake/aofield/aofieldConfig.cmake share/doc/aofield/FORMAT.md; do
   [ -e "$scratch/prefix/$f" ] || { echo "not installed: $f"; exit 1; }
 done
 cmake -S "$source/examples/field_query" -B "$scratch/example" -G Ninja -DCMAKE_BUILD_TYPE=Release \

@@ -288,7 +288,7 @@ TEST(SelfOcclusion, RenderAgreesWithARayTracedCompleteReference) {
   const SceneGroundTruth truth(prepared);
   std::vector<std::size_t> pixels;
   for (std::size_t i = 0; i < complete.size(); ++i)
-    if (out.position[4 * i + 3] == 1.0f && out.normal[4 * i + 3] == 2.0f) pixels.push_back(i);  // the torus
+    if (out.receives(i) && out.receiverObject(i) == 0) pixels.push_back(i);  // the torus
   ASSERT_GT(pixels.size(), 2000u);
   std::vector<double> error(pixels.size()), reference(pixels.size()), self(pixels.size());
   parallelFor(pixels.size(), [&](std::size_t k) {
@@ -348,7 +348,7 @@ TEST(SelfOcclusion, RenderTakesTheBackSideOfAnOpenSurface) {
     double error = 0, own = 0;
     std::size_t pixels = 0;
     for (std::size_t i = 0; i < out.selfOcclusion.size(); ++i) {
-      if (out.position[4 * i + 3] != 1.0f) continue;
+      if (!out.receives(i)) continue;
       const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
       error += std::fabs(out.selfOcclusion[i] - truth.completeOcclusion(out.worldPosition(i), n, 0, 256, i));
       own += out.selfOcclusion[i];

@@ -191,6 +191,8 @@ int runCli(int argc, char** argv) {
   renderCommand->add_option("--rays", render.rays, "Rays per pixel for reference and error modes")
       ->check(CLI::Range(1, 65536))
       ->capture_default_str();
+  renderCommand->add_option("--seed", render.seed, "Seed of the reference's rays (as eval's --seed)")
+      ->capture_default_str();
   renderCommand->add_option("--error-scale", render.errorScale, "AO error at the top of the heat map's colour bar")
       ->check(CLI::Range(1e-4, 1.0))
       ->capture_default_str();

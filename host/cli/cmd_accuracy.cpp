@@ -7,9 +7,11 @@
 #include <aof/parallel.h>
 #include <aof/point_sets.h>
 #include <aof/scene.h>
+#include <aof_gl/render_truth.h>
 #include <aof_gl/renderer.h>
 
 #include <cstdio>
+#include <functional>
 #include <thread>
 
 #include <glm/geometric.hpp>
@@ -108,28 +110,9 @@ void runSceneEval(const EvalCommand& command) {
   const PreparedScene prepared = prepareScene(scene, "");
   gl::SceneRenderer renderer(prepared);
   const gl::RenderOutput out = renderer.render({});
-  const SceneGroundTruth truth(prepared);
-  std::vector<std::size_t> pixels;
-  for (std::size_t i = 0; i < out.occlusion.size(); ++i)
-    if (out.position[4 * i + 3] == 1.0f) pixels.push_back(i);
-  EvalReport report;
-  report.rays = command.rays;
-  report.points.resize(pixels.size());
   ProgressDisplay progress("ray tracing the scene's receivers", "pixels");
-  parallelForWithProgress(pixels.size(), 4096, progress, [&](std::size_t k) {
-    const std::size_t i = pixels[k];
-    const glm::dvec3 p = out.worldPosition(i);
-    const glm::dvec3 n = glm::normalize(glm::dvec3(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]));
-    const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
-    PointEvaluation& e = report.points[k];
-    e.reference = truth.occlusion(p, n, receiver, command.rays, receiverSeed(command.seed, i));
-    e.referenceCheck = truth.occlusion(p, n, receiver, command.rays, checkSeed(receiverSeed(command.seed, i)));
-    e.capModel =
-        truth.exactCapModel(p, n, receiver, 4 * command.rays, receiverSeed(command.seed, i) ^ 0x5851F42D4C957F2Dull);
-    e.field = out.occlusion[i];
-  });
-  summarise(report);
-  printReport(report, command.scene + ": " + std::to_string(pixels.size()) + " receiver pixels at " + command.size,
+  const EvalReport report = gl::evaluateRender(prepared, out, command.rays, command.seed, std::ref(progress));
+  printReport(report, command.scene + ": " + std::to_string(report.points.size()) + " receiver pixels at " + command.size,
               command.json, {{"scene", command.scene}, {"size", command.size}});
 }
 

@@ -4,6 +4,7 @@
 #include <aof/log.h>
 #include <aof/parallel.h>
 #include <aof/scene.h>
+#include <aof_gl/render_truth.h>
 #include <aof_gl/renderer.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <optional>
 #include <sstream>
 #include <cstdio>
+#include <functional>
 #include <thread>
 
 #include "commands.h"
@@ -18,25 +20,6 @@
 
 namespace aof {
 namespace {
-
-// Ray-traced occlusion at every receiver pixel of a render (G-buffer positions and normals):
-// with self-occlusion, everything the pixel's object and the others occlude; without, the
-// others only.
-std::vector<float> groundTruthOcclusion(const PreparedScene& prepared, const gl::RenderOutput& out, int rays) {
-  const bool complete = prepared.scene.selfOcclusion;
-  const SceneGroundTruth truth(prepared);
-  std::vector<float> occlusion(out.occlusion.size(), 0.0f);
-  ProgressDisplay progress("ray tracing the reference", "pixels");
-  parallelForWithProgress(occlusion.size(), 8192, progress, [&](std::size_t i) {
-    if (out.position[4 * i + 3] != 1.0f) return;
-    const glm::dvec3 p = out.worldPosition(i);
-    const glm::dvec3 n(out.normal[4 * i], out.normal[4 * i + 1], out.normal[4 * i + 2]);
-    const int receiver = static_cast<int>(out.normal[4 * i + 3]) - 2;
-    occlusion[i] = static_cast<float>(complete ? truth.completeOcclusion(p, n, receiver, rays, i)
-                                               : truth.occlusion(p, n, receiver, rays, i));
-  });
-  return occlusion;
-}
 
 // out.png + "-error" -> out-error.png
 std::string withSuffix(const std::string& path, const std::string& suffix) {
@@ -108,7 +91,10 @@ void runRender(const RenderCommand& command) {
     const std::string& mode = modes[m];
     const std::string path = m == 0 ? command.output : withSuffix(command.output, "-" + mode);
     if ((mode == "reference" || mode == "error") && reference.empty())
-      reference = groundTruthOcclusion(prepared, out, command.rays);
+      reference = [&] {
+        ProgressDisplay progress("ray tracing the reference", "pixels");
+        return gl::referenceOcclusion(prepared, out, command.rays, command.seed, std::ref(progress));
+      }();
     if (mode == "shaded") {
       gl::writePng(path, out.width, out.height, out.rgba);
     } else if (mode == "ao" || mode == "ao-fields" || mode == "ao-self") {
@@ -119,27 +105,15 @@ void runRender(const RenderCommand& command) {
       gl::writePng(path, out.width, out.height, renderer.shadeWithOcclusion(reference));
       if (m == 0) occlusion = reference;
     } else {
-      std::vector<float> error(reference.size());
-      std::vector<bool> mask(reference.size());
-      double sum = 0, worst = 0, meanReference = 0;
-      std::size_t count = 0;
-      for (std::size_t i = 0; i < reference.size(); ++i) {
-        mask[i] = out.position[4 * i + 3] == 1.0f;
-        error[i] = complete[i] - reference[i];
-        if (!mask[i]) continue;
-        sum += std::fabs(error[i]);
-        worst = std::max(worst, double(std::fabs(error[i])));
-        meanReference += reference[i];
-        ++count;
-      }
+      const gl::RenderError error = gl::renderError(out, complete, reference);
       gl::writePng(path, out.width, out.height,
-                   gl::errorHeatMap(out.width, out.height, error, mask, command.errorScale));
+                   gl::errorHeatMap(out.width, out.height, error.error, error.mask, command.errorScale));
       std::printf(
           "|%s - reference| over %zu receiver pixels (%d rays each, mean reference AO %.4f): mean %.4f, max %.4f; "
           "colour bar 0 .. %.3g -> %s\n",
-          prepared.scene.selfOcclusion ? "fields and self" : "field", count, command.rays, count ? meanReference / count : 0.0, count ? sum / count : 0.0, worst,
-          command.errorScale, path.c_str());
-      if (m == 0) occlusion = error;
+          prepared.scene.selfOcclusion ? "fields and self" : "field", error.pixels, command.rays, error.meanReference,
+          error.meanAbs, error.maxAbs, command.errorScale, path.c_str());
+      if (m == 0) occlusion = error.error;
     }
   }
   if (!command.aoOutput.empty()) gl::writePfm(command.aoOutput, out.width, out.height, occlusion);

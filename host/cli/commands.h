@@ -54,6 +54,9 @@ struct RenderCommand {
   std::string size;             // WxH overriding the scene's image size
   bool lookupTable = false, halfFloatTextures = false, stats = false;
   int frames = 1, rays = 64;
+  // The reference's rays: pixel i's seeded receiverSeed(seed, i), as eval --scene's receivers
+  // (0: the images earlier versions made).
+  std::uint64_t seed = 0;
   float errorScale = 0.1f;
   bool noGround = false;
   bool noSelf = false;  // fields only: no self-occlusion in the image or the reference

@@ -7,7 +7,7 @@ uniform samplerCube c0Map;     // C0
 uniform sampler2D acapTable;   // Acap over (Omega / 2 pi, (cos beta + 1) / 2)
 uniform mat4 worldToField;     // to the field frame, in bounding radii
 uniform mat3 normalToField;    // rotation part
-uniform float occluderId;      // object index + 2
+uniform float occluderId;      // its object's id in the G-buffer (gbuffer_encoding.h)
 uniform float A0;
 uniform float insideExponent;  // p
 uniform float rNear;
@@ -27,7 +27,7 @@ void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 position = texelFetch(gPosition, pixel, 0);
   vec4 normal = texelFetch(gNormal, pixel, 0);
-  if (position.w != 1.0 || normal.w == occluderId) {  // nothing, non-receiver, or itself
+  if (position.w != AOF_GBUFFER_RECEIVER || normal.w == occluderId) {  // nothing, non-receiver, or itself
     visibility = vec4(1.0);
     return;
   }

@@ -22,7 +22,7 @@ vec3 toSrgb(vec3 linear) {
 void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 position = texelFetch(gPosition, pixel, 0);
-  if (position.w == 0.0) {
+  if (position.w == AOF_GBUFFER_NOTHING) {
     colour = vec4(toSrgb(background), 1.0);
     return;
   }

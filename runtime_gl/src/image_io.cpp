@@ -81,7 +81,7 @@ std::vector<std::uint8_t> occlusionImage(int width, int height, const std::vecto
   std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width) * height * 4, 255);
   for (std::size_t p = 0; p < occlusion.size(); ++p) {
     std::uint8_t grey = 96;
-    if (position[4 * p + 3] != 0.0f) {
+    if (position[4 * p + 3] != float(AOF_GBUFFER_NOTHING)) {
       const float linear = std::min(std::max(1.0f - occlusion[p], 0.0f), 1.0f);
       const float srgb = linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
       grey = static_cast<std::uint8_t>(std::lround(255.0f * srgb));

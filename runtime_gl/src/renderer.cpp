@@ -20,6 +20,7 @@
 
 namespace aof::detail {
 extern const char* const kRuntimeHeaderSource;
+extern const char* const kGbufferEncodingSource;
 extern const char* const kGbufferVertSource;
 extern const char* const kGbufferFragSource;
 extern const char* const kFieldVertSource;
@@ -191,13 +192,17 @@ struct SceneRenderer::Impl {
   explicit Impl(const PreparedScene& s) : scene(s), origin(s.scene.target) {
     context = HeadlessContext::create();
     using namespace aof::detail;
-    gbufferProgram = linkProgram({kPrelude, kGbufferVertSource}, {kPrelude, kGbufferFragSource}, "G-buffer shader");
+    gbufferProgram =
+        linkProgram({kPrelude, kGbufferVertSource}, {kPrelude, kGbufferEncodingSource, kGbufferFragSource}, "G-buffer shader");
     fieldProgram =
-        linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kRuntimeHeaderSource, kFieldFragSource}, "field shader");
+        linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kGbufferEncodingSource, kRuntimeHeaderSource, kFieldFragSource},
+                    "field shader");
     fieldLookupProgram =
-        linkProgram({kPrelude, kFieldVertSource}, {kPrelude, kLookupPrelude, kRuntimeHeaderSource, kFieldFragSource},
+        linkProgram({kPrelude, kFieldVertSource},
+                    {kPrelude, kGbufferEncodingSource, kLookupPrelude, kRuntimeHeaderSource, kFieldFragSource},
                     "field shader (LUT)");
-    shadeProgram = linkProgram({kPrelude, kScreenVertSource}, {kPrelude, kShadeFragSource}, "shading shader");
+    shadeProgram =
+        linkProgram({kPrelude, kScreenVertSource}, {kPrelude, kGbufferEncodingSource, kShadeFragSource}, "shading shader");
     // Instances of one mesh (with one self-occlusion) share their vertex buffer.
     std::map<std::pair<std::uint64_t, const SelfOcclusion*>, std::size_t> uploaded;
     for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
@@ -316,18 +321,19 @@ struct SceneRenderer::Impl {
       glUniformMatrix4fv(location(gbufferProgram, "modelToWorld"), 1, GL_FALSE, glm::value_ptr(toFloat(model)));
       glUniformMatrix3fv(location(gbufferProgram, "normalToWorld"), 1, GL_FALSE, glm::value_ptr(glm::mat3(normal)));
       glUniform1f(location(gbufferProgram, "receiverId"), id);
-      glUniform1f(location(gbufferProgram, "receivesFlag"), receives ? 1.0f : 0.5f);
+      glUniform1f(location(gbufferProgram, "receivesFlag"),
+                  float(receives ? AOF_GBUFFER_RECEIVER : AOF_GBUFFER_NON_RECEIVER));
       glUniform3fv(location(gbufferProgram, "albedo"), 1, glm::value_ptr(albedo));
       glBindVertexArray(g.vao);
       glDrawArrays(GL_TRIANGLES, 0, g.vertices);
     };
     if (scene.scene.hasGround)
       draw(ground, worldToRender() * glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, scene.scene.groundHeight, 0.0)),
-           glm::dmat3(1.0), 1.0f, true, scene.scene.groundColour);
+           glm::dmat3(1.0), float(AOF_GBUFFER_GROUND), true, scene.scene.groundColour);
     for (std::size_t i = 0; i < objects.size(); ++i) {
       const SceneObject& o = scene.scene.objects[i];
       const glm::dmat4 model = worldToRender() * modelToWorld(o) * glm::translate(glm::dmat4(1.0), meshCentres[i]);
-      draw(objects[i], model, glm::mat3_cast(o.rotation), float(i + 2), o.receives, o.colour);
+      draw(objects[i], model, glm::mat3_cast(o.rotation), gbufferObjectId(i), o.receives, o.colour);
     }
   }
 
@@ -372,7 +378,7 @@ struct SceneRenderer::Impl {
                          glm::value_ptr(toFloat(meshToField * worldToMesh)));
       glUniformMatrix3fv(location(program, "normalToField"), 1, GL_FALSE,
                          glm::value_ptr(glm::mat3(glm::mat3_cast(glm::inverse(o.rotation)))));
-      glUniform1f(location(program, "occluderId"), float(i + 2));
+      glUniform1f(location(program, "occluderId"), gbufferObjectId(i));
       glUniform1f(location(program, "A0"), field.A0);
       glUniform1f(location(program, "insideExponent"), field.p);
       glUniform1f(location(program, "rNear"), field.rNear);
@@ -459,7 +465,7 @@ RenderOutput SceneRenderer::render(const RenderOptions& options) {
   out.selfOcclusion = r.readBack<float>(r.gbufferFbo, GL_COLOR_ATTACHMENT3, GL_RED, GL_FLOAT, 1);
   out.occlusion.resize(visibility.size());
   for (std::size_t i = 0; i < visibility.size(); ++i)
-    out.occlusion[i] = out.position[4 * i + 3] == 0.0f ? 0.0f : 1.0f - visibility[i];
+    out.occlusion[i] = out.shows(i) ? 1.0f - visibility[i] : 0.0f;
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR) fail(ErrorKind::Device, "OpenGL error 0x", std::hex, error, " while rendering");
   return out;

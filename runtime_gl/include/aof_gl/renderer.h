@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include <aof/scene.h>
+#include <aof_gl/gbuffer_encoding.h>
 
 namespace aof::gl {
 
@@ -33,9 +34,9 @@ struct RenderOutput {
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = 1.0f - (1.0f - occlusion[i]) * (1.0f - selfOcclusion[i]);
     return all;
   }
-  // 4 per pixel: xyz relative to `origin` (render space); w 0 nothing, 1 receives, 0.5 not.
+  // 4 per pixel: xyz relative to `origin` (render space); w what it shows (gbuffer_encoding.h).
   std::vector<float> position;
-  std::vector<float> normal;               // 4 per pixel: world normal; w receiver id (object + 2, ground 1)
+  std::vector<float> normal;               // 4 per pixel: world normal; w whose surface (gbuffer_encoding.h)
   std::vector<double> gbufferMs, fieldMs;  // per frame, GPU time from timer queries
   std::string renderer, version, platform;
   // Render space is world space minus `origin` (the camera's target), kept in double on the
@@ -44,7 +45,20 @@ struct RenderOutput {
   glm::dvec3 worldPosition(std::size_t pixel) const {
     return origin + glm::dvec3(position[4 * pixel], position[4 * pixel + 1], position[4 * pixel + 2]);
   }
+  glm::dvec3 worldNormal(std::size_t pixel) const {
+    return glm::dvec3(normal[4 * pixel], normal[4 * pixel + 1], normal[4 * pixel + 2]);
+  }
+  // The G-buffer decoded (gbuffer_encoding.h): a surface at all, one that receives occlusion,
+  // and whose: the scene object's index, or -1 for the ground.
+  bool shows(std::size_t pixel) const { return position[4 * pixel + 3] != float(AOF_GBUFFER_NOTHING); }
+  bool receives(std::size_t pixel) const { return position[4 * pixel + 3] == float(AOF_GBUFFER_RECEIVER); }
+  int receiverObject(std::size_t pixel) const {
+    return static_cast<int>(normal[4 * pixel + 3] - float(AOF_GBUFFER_FIRST_OBJECT));
+  }
 };
+
+// What the G-buffer stores for scene object `index` (gbuffer_encoding.h).
+inline float gbufferObjectId(std::size_t index) { return float(index) + float(AOF_GBUFFER_FIRST_OBJECT); }
 
 class SceneRenderer {
  public:
