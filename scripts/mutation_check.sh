@@ -25,7 +25,7 @@ fi
 mutations=$(cat <<'LIST'
 A0 taken as a closed occluder's	host/src/bake.cpp	const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);	const double A0 = 1.0;
 C0 fit skipped (C0 = o)	kernels/aof_math.h	flags |= aofFitC0(model + 3, AOF_SAMPLE_PASS);	model[3] = model[4] = model[5] = AOF_R(0.0);
-low-pass filter twice as wide	host/src/bake.cpp	const double sigma = settings.sampling.filterWidth * texelAngle;	const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
+low-pass filter twice as wide	host/src/low_pass_filter.cpp	const double sigma = settings.sampling.filterWidth * texelAngle;	const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
 Omega fit unweighted by sensitivity	kernels/aof_math.h	aof_real slope = fmax(AOF_R(1.0) - Omega / AOF_TWO_PI, AOF_R(1.0) / AOF_PI);	aof_real slope = AOF_R(1.0);
 radial samples forget the hull	host/src/radial_samples.cpp	radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);	radii[k] = nearest * std::pow(farthest / nearest, fraction);
 coverage boxes half a texel short	kernels/coverage.cl	#define AOF_BOX_SLACK 1.0e-3f	#define AOF_BOX_SLACK -0.5f
