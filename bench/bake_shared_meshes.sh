@@ -23,7 +23,7 @@ for mesh in "$meshes"/*.obj; do
     walls=()
     for ((k = 0; k < runs; ++k)); do
       start=$(date +%s.%N)
-      /usr/bin/time -f "%M" -o "$out/rss" "$build/aof" bake "$mesh" --preset $preset -o "$out/f.aof" --json -q > "$out/report.json"
+      /usr/bin/time -f "%M" -o "$out/rss" "$build/aof" bake "$mesh" --preset $preset --no-self -o "$out/f.aof" --json -q > "$out/report.json"
       walls+=("$(echo "$(date +%s.%N) - $start" | bc -l)")
     done
     median=$(printf '%s\n' "${walls[@]}" | sort -g | sed -n "$(( (runs + 1) / 2 ))p")

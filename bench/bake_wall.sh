@@ -4,7 +4,8 @@
 # 12's target, at most 0.35 s warm for the bunny on 2 cores), and each phase from --json:
 # median of RUNS warm runs (after one untimed run that fills the kernel caches). With a second
 # binary, the two run alternately, so that both see the same machine load (an earlier build's
-# `aof`, say: it must take the same flags, so pass EXTRA= to drop what it lacks).
+# `aof`, say: it must take the same flags, so pass EXTRA= to drop what it lacks). The field
+# bake alone: a binary that also bakes self-occlusion by default (issue 18) gets --no-self.
 # Usage: bench/bake_wall.sh [MESH] [AOF] [OTHER_AOF]   (RUNS=9, EXTRA="--lod on")
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,12 +17,18 @@ extra=${EXTRA---lod on}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 flags=(--face-size 16 --supersampling 1 --radial-samples 6 --depth-cube 24 --simplify 1000 $extra)
-for aof in "${binaries[@]}"; do "$aof" bake "$mesh" -o "$out/warm.aof" "${flags[@]}" -q; done
+own=()
+for aof in "${binaries[@]}"; do
+  if "$aof" bake --help 2>/dev/null | grep -q -- --no-self; then own+=(--no-self); else own+=(""); fi
+done
+for index in "${!binaries[@]}"; do
+  "${binaries[$index]}" bake "$mesh" -o "$out/warm.aof" "${flags[@]}" ${own[$index]} -q
+done
 for run in $(seq "$runs"); do
   for index in "${!binaries[@]}"; do
     aof=${binaries[$index]}
     start=$EPOCHREALTIME
-    "$aof" bake "$mesh" -o "$out/f.aof" "${flags[@]}" --json > "$out/bake-$index-$run.json" 2>/dev/null
+    "$aof" bake "$mesh" -o "$out/f.aof" "${flags[@]}" ${own[$index]} --json > "$out/bake-$index-$run.json" 2>/dev/null
     echo "$start $EPOCHREALTIME" > "$out/wall-$index-$run.txt"
   done
 done

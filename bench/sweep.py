@@ -96,7 +96,9 @@ def bake(aof, mesh, sampler, options, field, cache_dir):
     # Both kernel caches, PoCL's and the project's binary cache, in cache_dir: an empty one
     # is a cold start.
     env = dict(os.environ, POCL_CACHE_DIR=cache_dir, AOF_KERNEL_CACHE_DIR=os.path.join(cache_dir, "kernels"))
-    out, wall = run([aof, "bake", mesh, "-o", field, "--sampler", sampler, "--json", "-q"] + options, env)
+    # The field bake alone: aof bake also bakes self-occlusion by default (issue 18, timed by
+    # bench/self_occlusion.sh).
+    out, wall = run([aof, "bake", mesh, "-o", field, "--sampler", sampler, "--no-self", "--json", "-q"] + options, env)
     return json.loads(out), wall
 
 
