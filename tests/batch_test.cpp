@@ -252,7 +252,7 @@ TEST(Batch, EstimateReceiversAreTheScenesNearTheOccluder) {
       {"name": "near", "mesh": "builtin:box", "translation": [1.2, 0.5, 0], "scale": 0.5, "casts": false},
       {"name": "far", "mesh": "builtin:box", "translation": [9, 0.5, 0], "scale": 0.5, "casts": false}]})",
                            dir.path("scene.json"));
-  const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  const SceneMeshes meshes = loadSceneMeshes(scene);
   const SceneReach reach = measureSceneReach(scene, meshes);
   const std::vector<std::size_t> instances = fieldInstances(scene, meshes, reach, 0);
   ASSERT_EQ(instances, std::vector<std::size_t>{0});

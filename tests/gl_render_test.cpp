@@ -153,7 +153,7 @@ TEST_F(GlRender, RandomFieldsNeverGiveNanPixels) {
     object.scale = k == 3 ? 1e-3 : 0.4;
     prepared.scene.objects.push_back(object);
     prepared.fields.emplace_back(bakeField(soup, settings, *backend));
-    prepared.meshes.push_back(std::move(soup));
+    prepared.meshes.add(std::move(soup));
   }
   const gl::RenderOutput out = gl::SceneRenderer(prepared).render({});
   for (std::size_t i = 0; i < out.occlusion.size(); ++i) {
@@ -181,7 +181,8 @@ TEST_F(GlRender, LookUpTableEdgesAgreeWithTheClosedForm) {
     prepared.scene.objects[1].translation = {0.5, 0.5, 0.0};  // a receiving sphere beside it
     prepared.scene.objects[1].scale = 0.4;
     prepared.scene.objects[1].casts = false;
-    prepared.meshes = {loadMesh("builtin:sphere:subdivisions=2"), loadMesh("builtin:sphere:subdivisions=2")};
+    prepared.meshes.add(loadMesh("builtin:sphere:subdivisions=2"));
+    prepared.meshes.addShared(0);
     Field field;
     field.faceSize = 2;
     field.boundingRadius = 1.0;

@@ -188,7 +188,7 @@ TEST(GltfScene, NodesBecomeObjectsPlacedByTheirWorldTransforms) {
   EXPECT_TRUE(named(scene, "floor").receives);
   EXPECT_EQ(named(scene, "torus a").bake.faceSize, 8u) << "extras.aof.bake: the draft preset";
 
-  const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  const SceneMeshes meshes = loadSceneMeshes(scene);
   const Mesh torus = asFloats(makeBuiltinMesh("builtin:torus"));
   // torus b: parent translation (2, 0, 0), then its own T * R(90 degrees about y) * S(0.5).
   const SceneObject& b = named(scene, "torus b");
@@ -244,7 +244,8 @@ TEST(GltfScene, BinaryTextAndExternalBufferReadTheSame) {
   for (const char* name : {"a.glb", "b.gltf", "c.gltf"}) {
     Scene scene = loadScene(dir.path(name));
     std::vector<std::uint64_t> row;
-    for (const Mesh& mesh : loadSceneMeshes(scene)) row.push_back(meshHash(mesh));
+    const SceneMeshes meshes = loadSceneMeshes(scene);
+    for (std::size_t k = 0; k < meshes.size(); ++k) row.push_back(meshHash(meshes[k]));
     hashes.push_back(row);
   }
   EXPECT_EQ(hashes[0], hashes[1]);
@@ -490,7 +491,7 @@ TEST(GltfScene, QuantizedPositionsReadAsTheirFloats) {
   doc.json["scenes"] = {{{"nodes", {0}}}};
   doc.writeBinary(dir.path("quantized.glb"));
   Scene scene = loadScene(dir.path("quantized.glb"));
-  const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  const SceneMeshes meshes = loadSceneMeshes(scene);
   ASSERT_EQ(meshes[0].positions.size(), box.positions.size());
   for (std::size_t i = 0; i < box.positions.size(); ++i)
     EXPECT_NEAR(glm::length(scene.objects[0].toWorld(meshes[0].positions[i]) - 3.0 * box.positions[i]), 0.0,

@@ -95,9 +95,10 @@ TEST(Scene, RestOnPlacesObjectsOnTheGroundAndOnEachOther) {
   EXPECT_DOUBLE_EQ(prepared.scene.objects[1].translation.y, 2.5);  // height 2 on top at 1.5
 }
 
-// Instances of one mesh share one field and one self-occlusion, baked once per scene (issue
-// 15 item 8: 1024 instances baked 1024 fields; the renderer and the ray tracer share the
-// mesh's buffers and Embree scene too).
+// Instances of one mesh share one field and one self-occlusion, baked once per scene, and one
+// copy of the mesh (issue 15 item 8: 1024 instances baked 1024 fields; 256 instances of the
+// bunny held 641 MB of mesh copies); the renderer and the ray tracer share the mesh's buffers
+// and Embree scene too.
 TEST(Scene, InstancesOfOneMeshShareOneBake) {
   std::string objects;
   for (int i = 0; i < 40; ++i)
@@ -113,6 +114,8 @@ TEST(Scene, InstancesOfOneMeshShareOneBake) {
     ASSERT_TRUE(prepared.fields[k]);
     EXPECT_EQ(prepared.fields[k]->field().abcr0, prepared.fields[0]->field().abcr0);
     EXPECT_EQ(prepared.selfOcclusion[k], prepared.selfOcclusion[0]) << "one self-occlusion, shared";
+    EXPECT_EQ(&prepared.meshes[k], &prepared.meshes[0]) << "one mesh in memory, shared";
+    EXPECT_EQ(prepared.meshes.hash(k), meshHash(prepared.meshes[0]));
   }
 }
 

@@ -182,13 +182,13 @@ namespace {
 
 // Each distinct casting mesh's self-occlusion into the cache (what prepareScene reads), this
 // shard's share of them in mesh-hash order, on the first device.
-void bakeSceneSelfOcclusion(const Scene& scene, const std::vector<Mesh>& meshes, const SceneBakeOptions& options,
+void bakeSceneSelfOcclusion(const Scene& scene, const SceneMeshes& meshes, const SceneBakeOptions& options,
                             const FieldCache& cache, const std::string& device, const std::string& deviceClassName,
                             SceneBakeReport& report) {
   if (!scene.selfOcclusion) return;
   std::map<std::uint64_t, std::size_t> distinct;  // mesh hash -> object
   for (std::size_t k = 0; k < scene.objects.size(); ++k)
-    if (scene.objects[k].casts) distinct.emplace(meshHash(meshes[k]), k);
+    if (scene.objects[k].casts) distinct.emplace(meshes.hash(k), k);
   const SelfOcclusionSettings settings;
   std::unique_ptr<BakeBackend> backend;
   std::size_t index = 0;
@@ -212,7 +212,7 @@ void bakeSceneSelfOcclusion(const Scene& scene, const std::vector<Mesh>& meshes,
 SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, const SceneBakeProgress& done) {
   const auto start = Clock::now();
   Scene scene = input;
-  const std::vector<Mesh> meshes = loadSceneMeshes(scene);
+  const SceneMeshes meshes = loadSceneMeshes(scene);
   const SceneReach reach = measureSceneReach(scene, meshes);
   fitFieldRanges(scene, meshes, reach, options.maxError);
   const FieldCache cache(options.cacheDirectory);

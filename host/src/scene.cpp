@@ -368,7 +368,7 @@ double fieldReach(const Scene& scene, const SceneReach& reach, std::size_t k) {
 
 }  // namespace
 
-SceneReach measureSceneReach(const Scene& scene, const std::vector<Mesh>& meshes) {
+SceneReach measureSceneReach(const Scene& scene, const SceneMeshes& meshes) {
   SceneReach reach;
   reach.frames.resize(scene.objects.size());
   reach.boundCentres.resize(scene.objects.size());
@@ -408,7 +408,7 @@ std::optional<std::string> fieldNotNeeded(const Scene& scene, const SceneReach& 
   return reason.str();
 }
 
-void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const SceneReach& reach, double maxError) {
+void fitFieldRanges(Scene& scene, const SceneMeshes& meshes, const SceneReach& reach, double maxError) {
   // The farthest distance, in the occluder's bounding radii, at which a receiver within its
   // r_far can lie: per object, then the largest over the instances that share its field.
   std::vector<double> farthest(scene.objects.size(), -1.0);
@@ -442,24 +442,35 @@ void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const SceneRe
   }
 }
 
-std::vector<Mesh> loadSceneMeshes(Scene& scene) {
-  std::vector<Mesh> meshes;
+void SceneMeshes::add(Mesh mesh) {
+  hashes_.push_back(meshHash(mesh));
+  meshes_.push_back(std::make_shared<const Mesh>(std::move(mesh)));
+}
+
+void SceneMeshes::addShared(std::size_t sameAsObject) {
+  AOF_CHECK(sameAsObject < meshes_.size());
+  meshes_.push_back(meshes_[sameAsObject]);
+  hashes_.push_back(hashes_[sameAsObject]);
+}
+
+SceneMeshes loadSceneMeshes(Scene& scene) {
+  SceneMeshes meshes;
   std::map<std::string, std::size_t> loaded;  // instances of one file are read once
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     SceneObject& object = scene.objects[i];
     const auto [at, fresh] = loaded.emplace(object.mesh, meshes.size());
     if (!fresh) {
-      meshes.push_back(meshes[at->second]);
+      meshes.addShared(at->second);
     } else if (scene.embeddedMeshes && scene.embeddedMeshes->count(object.mesh)) {
-      meshes.push_back(scene.embeddedMeshes->at(object.mesh));
+      meshes.add(scene.embeddedMeshes->at(object.mesh));
     } else {
-      meshes.push_back(loadMesh(object.mesh));
+      meshes.add(loadMesh(object.mesh));
     }
     if (!object.restOn.empty()) {
       double top = scene.groundHeight;
       for (std::size_t j = 0; j < i; ++j)
         if (scene.objects[j].name == object.restOn) top = verticalExtent(scene.objects[j], meshes[j]).second;
-      object.translation.y += top - verticalExtent(object, meshes.back()).first;
+      object.translation.y += top - verticalExtent(object, meshes[i]).first;
     }
   }
   return meshes;
@@ -480,7 +491,7 @@ void prepareSelfOcclusion(PreparedScene& prepared, const std::string& device, co
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     if (!scene.objects[i].casts) continue;
     const Mesh& mesh = prepared.meshes[i];
-    std::shared_ptr<const SelfOcclusion>& self = byMesh[meshHash(mesh)];
+    std::shared_ptr<const SelfOcclusion>& self = byMesh[prepared.meshes.hash(i)];
     // A baked field named by the scene brings the self-occlusion file beside it, if there is one.
     const std::string besideField =
         scene.objects[i].fieldPath.empty() ? "" : selfOcclusionPathFor(scene.objects[i].fieldPath);
@@ -529,7 +540,7 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
     if (object.casts && needed) {
       if (!object.fieldPath.empty()) {
         field.emplace(readField(object.fieldPath));
-        if (field->field().meshHash != meshHash(prepared.meshes[i]))
+        if (field->field().meshHash != prepared.meshes.hash(i))
           fail(ErrorKind::Input, scene.path, ": objects[", i, "].field: ", object.fieldPath,
                " was baked from another mesh than ", object.mesh);
       } else {

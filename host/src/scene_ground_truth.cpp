@@ -16,7 +16,7 @@ SceneGroundTruth::SceneGroundTruth(const PreparedScene& prepared) : prepared_(pr
       occluders_.push_back(nullptr);
       continue;
     }
-    auto& shared = byMesh[meshHash(prepared.meshes[i])];
+    auto& shared = byMesh[prepared.meshes.hash(i)];
     if (!shared) shared = std::make_shared<const RayTracedOccluder>(prepared.meshes[i]);
     occluders_.push_back(shared);
   }

@@ -13,7 +13,7 @@
 
 namespace aof {
 
-std::vector<std::size_t> fieldInstances(const Scene& scene, const std::vector<Mesh>& meshes, const SceneReach& reach,
+std::vector<std::size_t> fieldInstances(const Scene& scene, const SceneMeshes& meshes, const SceneReach& reach,
                                         std::size_t k) {
   const std::string key = bakeKey(meshes[k], scene.objects[k].bake, "", "");
   std::vector<std::size_t> instances;
@@ -35,7 +35,7 @@ ReceiverPoint inMeshCoordinates(const SceneObject& occluder, const glm::dvec3& p
 
 }  // namespace
 
-std::vector<ReceiverPoint> sceneReceiversNear(const Scene& scene, const std::vector<Mesh>& meshes,
+std::vector<ReceiverPoint> sceneReceiversNear(const Scene& scene, const SceneMeshes& meshes,
                                               const SceneReach& reach, const std::vector<std::size_t>& instances,
                                               std::size_t count, std::uint64_t seed) {
   std::mt19937_64 random(seed);

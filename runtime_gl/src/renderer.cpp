@@ -208,7 +208,7 @@ struct SceneRenderer::Impl {
     for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
       const Mesh& mesh = scene.meshes[i];
       const SelfOcclusion* self = i < scene.selfOcclusion.size() ? scene.selfOcclusion[i].get() : nullptr;
-      const auto [at, fresh] = uploaded.emplace(std::make_pair(meshHash(mesh), self), i);
+      const auto [at, fresh] = uploaded.emplace(std::make_pair(scene.meshes.hash(i), self), i);
       if (!fresh) {
         meshCentres.push_back(meshCentres[at->second]);
         objects.push_back(objects[at->second]);

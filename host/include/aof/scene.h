@@ -83,18 +83,36 @@ Scene loadGltfScene(const std::string& path);
 // relative to `path`.
 Scene parseGltfScene(const std::string& bytes, const std::string& path);
 
+// Each object's mesh, by object index; instances of one file share one copy (and its hash),
+// so that thousands of instances cost one mesh's memory.
+class SceneMeshes {
+ public:
+  const Mesh& operator[](std::size_t object) const { return *meshes_[object]; }
+  std::size_t size() const { return meshes_.size(); }
+  bool empty() const { return meshes_.empty(); }
+  // meshHash of object's mesh, computed once per distinct mesh.
+  std::uint64_t hash(std::size_t object) const { return hashes_[object]; }
+  // The next object's mesh: a new one, or another object's (shared).
+  void add(Mesh mesh);
+  void addShared(std::size_t sameAsObject);
+
+ private:
+  std::vector<std::shared_ptr<const Mesh>> meshes_;
+  std::vector<std::uint64_t> hashes_;
+};
+
 // A scene with its meshes read and the casters' fields loaded or baked.
 struct PreparedScene {
   Scene scene;
-  std::vector<Mesh> meshes;                           // per object
+  SceneMeshes meshes;                                 // per object
   std::vector<std::optional<FieldEvaluator>> fields;  // per object: set for casters
   // Per object: per shading vertex (shading_vertices.h) of its mesh, for casters when the
   // scene has self-occlusion; instances share one.
   std::vector<std::shared_ptr<const SelfOcclusion>> selfOcclusion;
 };
 // Reads every object's mesh and applies `restOn` (the scene's placements change): one mesh
-// per object.
-std::vector<Mesh> loadSceneMeshes(Scene& scene);
+// per object, each file read once.
+SceneMeshes loadSceneMeshes(Scene& scene);
 
 // What the reach tests need of a placed scene, computed once: each caster's field frame
 // (centre, bounding radius, hull; once per distinct mesh, empty for objects that cast nothing)
@@ -105,7 +123,7 @@ struct SceneReach {
   std::vector<double> boundRadii;
 };
 // `meshes` as loadSceneMeshes gives them.
-SceneReach measureSceneReach(const Scene& scene, const std::vector<Mesh>& meshes);
+SceneReach measureSceneReach(const Scene& scene, const SceneMeshes& meshes);
 
 // Shrinks each caster's r_near and r_far (keeping their ratio) to what the scene needs: when
 // every receiver within its r_far lies closer than r_near, r_near becomes the farthest such
@@ -115,7 +133,7 @@ SceneReach measureSceneReach(const Scene& scene, const std::vector<Mesh>& meshes
 // 0, AO units), r_near is also at most 1 / sqrt(maxError) bounding radii, beyond which the
 // occluder's A is at most maxError. Bakes and renders apply it alike, so their cache keys
 // agree.
-void fitFieldRanges(Scene& scene, const std::vector<Mesh>& meshes, const SceneReach& reach, double maxError = 0.0);
+void fitFieldRanges(Scene& scene, const SceneMeshes& meshes, const SceneReach& reach, double maxError = 0.0);
 
 // Why object k needs no field (nullopt: it needs one): it casts nothing, it names a baked
 // field, or no receiver lies within its r_far (the field would add exactly 0 everywhere).

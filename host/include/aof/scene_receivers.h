@@ -23,7 +23,7 @@ constexpr double kReceiverReachRadii = 3.0;
 
 // The objects that share object k's field as a scene bake groups them (the same mesh content
 // and bake settings, each needing a field: fieldNotNeeded), k among them, in scene order.
-std::vector<std::size_t> fieldInstances(const Scene& scene, const std::vector<Mesh>& meshes, const SceneReach& reach,
+std::vector<std::size_t> fieldInstances(const Scene& scene, const SceneMeshes& meshes, const SceneReach& reach,
                                         std::size_t k);
 
 // Points where the scene receives occlusion from `instances` (objects sharing one field):
@@ -31,7 +31,7 @@ std::vector<std::size_t> fieldInstances(const Scene& scene, const std::vector<Me
 // kReceiverReachRadii bounding radii of its field centre (facing up), and `count` points
 // uniform over each other receiving object's surface of which those within that reach are
 // kept (facing out of their triangles); in the occluder's mesh coordinates, deterministic.
-std::vector<ReceiverPoint> sceneReceiversNear(const Scene& scene, const std::vector<Mesh>& meshes,
+std::vector<ReceiverPoint> sceneReceiversNear(const Scene& scene, const SceneMeshes& meshes,
                                               const SceneReach& reach, const std::vector<std::size_t>& instances,
                                               std::size_t count, std::uint64_t seed);
 
