@@ -40,6 +40,10 @@ find_package(CLI11 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(TinyGLTF REQUIRED)
+# Draco (KHR_draco_mesh_compression in glTF): its shared library, linked after TinyGLTF. libdraco
+# carries its own copy of tinygltf; the static archive would lend the executable that copy (to
+# satisfy libtinygltf.so's stb references), and the loader's calls would then bind to it.
+find_package(draco REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
@@ -106,7 +110,8 @@ target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(aof
   PUBLIC glm::glm
   PRIVATE OpenCL::Headers OpenCL::HeadersCpp OpenCL::OpenCL OpenMeshCore OpenMeshTools Qhull::qhull_r
-          nlohmann_json::nlohmann_json PkgConfig::XXHASH embree meshoptimizer::meshoptimizer TinyGLTF::TinyGLTF)
+          nlohmann_json::nlohmann_json PkgConfig::XXHASH embree meshoptimizer::meshoptimizer TinyGLTF::TinyGLTF
+          draco::draco)
 find_package(Threads REQUIRED)
 target_link_libraries(aof PRIVATE Threads::Threads)
 # A sanitized library needs its runtime wherever it is linked, an installed consumer too.

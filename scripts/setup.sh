@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config ninja-build git
   pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo
   libglm-dev libopenmesh-dev libqhull-dev libxxhash-dev
-  libembree-dev libmeshoptimizer-dev libtinygltf-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl1 libglx0 libpng-dev glslang-tools
+  libembree-dev libmeshoptimizer-dev libtinygltf-dev libdraco-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgl1 libglx0 libpng-dev glslang-tools
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang-15 time python3
 )

@@ -31,7 +31,10 @@ add_executable(aof_tests
   goldens.cpp
   test_support.cpp)
 find_package(PNG REQUIRED)
-target_link_libraries(aof_tests PRIVATE aof aof_gl aof_commands aof_fuzz_targets GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG)
+# libdraco carries a copy of tinygltf (for its own glTF tools): Debian's libtinygltf must come
+# first among the libraries the tests need (see the top-level CMakeLists.txt).
+target_link_libraries(aof_tests PRIVATE aof aof_gl aof_commands aof_fuzz_targets GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG
+                                        TinyGLTF::TinyGLTF draco::draco)
 target_compile_definitions(aof_tests PRIVATE
   AOF_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
   AOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

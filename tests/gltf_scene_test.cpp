@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <draco/compression/encode.h>
+#include <draco/mesh/triangle_soup_mesh_builder.h>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -368,10 +371,10 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
   expectRejected(
       "required extension",
       [](GltfDocument& d) {
-        d.json["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-        d.json["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+        d.json["extensionsRequired"] = {"EXT_meshopt_compression"};
+        d.json["extensionsUsed"] = {"EXT_meshopt_compression"};
       },
-      "KHR_draco_mesh_compression");
+      "extensionsRequired: 'EXT_meshopt_compression' is not supported");
   expectRejected(
       "unknown aof key", [](GltfDocument& d) { d.json["nodes"][0]["extras"]["aof"]["shadow"] = 1; },
       "nodes[0].extras.aof.shadow: unknown key");
@@ -391,12 +394,19 @@ TEST(GltfScene, RejectsMalformedAndHostileFiles) {
       },
       "translation: a non-finite or huge number");
   expectRejected(
-      "Draco-compressed primitive",
+      "Draco primitive whose buffer view is not Draco data",
       [](GltfDocument& d) {
         d.json["meshes"][0]["primitives"][0]["extensions"] = {
             {"KHR_draco_mesh_compression", {{"bufferView", 0}, {"attributes", {{"POSITION", 0}}}}}};
       },
-      "Draco-compressed (KHR_draco_mesh_compression) meshes are not read");
+      "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression: Draco could not decode it");
+  expectRejected(
+      "Draco primitive without a buffer view",
+      [](GltfDocument& d) {
+        d.json["meshes"][0]["primitives"][0]["extensions"] = {
+            {"KHR_draco_mesh_compression", {{"bufferView", 9}, {"attributes", {{"POSITION", 0}}}}}};
+      },
+      "KHR_draco_mesh_compression: buffer view 9 does not exist");
   expectRejected(
       "external buffer is a folder", [](GltfDocument& d) { d.bufferUri = "."; }, "not a regular file");
   expectRejected(
@@ -497,6 +507,88 @@ TEST(GltfScene, QuantizedPositionsReadAsTheirFloats) {
     EXPECT_NEAR(glm::length(scene.objects[0].toWorld(meshes[0].positions[i]) - 3.0 * box.positions[i]), 0.0,
                 3.0 * 1.0 / 32767.0)
         << i;
+}
+
+// KHR_draco_mesh_compression (Debian's libdraco decodes it): a torus encoded with Draco, its
+// accessors describing the decoded data only (no buffer view), reads as the same triangles,
+// positions within the encoder's 16-bit quantisation; a cut-off Draco buffer is one line.
+TEST(GltfScene, DracoCompressedMeshesAreDecoded) {
+  test::TempDir dir;
+  const Mesh torus = makeBuiltinMesh("builtin:torus");
+  draco::TriangleSoupMeshBuilder builder;
+  builder.Start(static_cast<int>(torus.triangles.size()));
+  const int position = builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
+  for (std::size_t f = 0; f < torus.triangles.size(); ++f) {
+    float corner[3][3];
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i) corner[k][i] = static_cast<float>(torus.positions[torus.triangles[f][k]][i]);
+    builder.SetAttributeValuesForFace(position, draco::FaceIndex(static_cast<std::uint32_t>(f)), corner[0], corner[1],
+                                      corner[2]);
+  }
+  const std::unique_ptr<draco::Mesh> soup = builder.Finalize();
+  ASSERT_TRUE(soup);
+  draco::Encoder encoder;
+  encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 16);
+  draco::EncoderBuffer encoded;
+  ASSERT_TRUE(encoder.EncodeMeshToBuffer(*soup, &encoded).ok());
+
+  auto write = [&](std::size_t bytes, const std::string& path) {
+    GltfDocument doc;
+    doc.buffer.assign(encoded.data(), bytes);
+    doc.json["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", bytes}}};
+    const MeshBounds box = meshBounds(torus);
+    doc.json["accessors"] = {{{"componentType", 5126}, {"count", torus.positions.size()}, {"type", "VEC3"},
+                              {"min", {box.low.x, box.low.y, box.low.z}}, {"max", {box.high.x, box.high.y, box.high.z}}},
+                             {{"componentType", 5125}, {"count", 3 * torus.triangles.size()}, {"type", "SCALAR"}}};
+    doc.json["meshes"] = {{{"name", "torus"},
+                           {"primitives",
+                            {{{"attributes", {{"POSITION", 0}}},
+                              {"indices", 1},
+                              {"extensions",
+                               {{"KHR_draco_mesh_compression",
+                                 {{"bufferView", 0}, {"attributes", {{"POSITION", soup->attribute(position)->unique_id()}}}}}}}}}}}};
+    doc.json["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+    doc.json["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    doc.json["nodes"] = {{{"name", "torus"}, {"mesh", 0}}};
+    doc.json["scenes"] = {{{"nodes", {0}}}};
+    doc.writeBinary(path);
+  };
+  write(encoded.size(), dir.path("draco.glb"));
+  Scene scene = loadScene(dir.path("draco.glb"));
+  const SceneMeshes meshes = loadSceneMeshes(scene);
+  ASSERT_EQ(meshes.size(), 1u);
+  const Mesh& decoded = meshes[0];
+  EXPECT_EQ(decoded.triangles.size(), torus.triangles.size());
+  // Draco reorders the points: compare every decoded triangle with the nearest original one
+  // through their centroids, and the bounds.
+  const MeshBounds original = meshBounds(torus), read = meshBounds(decoded);
+  EXPECT_NEAR(glm::length(original.low - read.low), 0.0, 1e-4);
+  EXPECT_NEAR(glm::length(original.high - read.high), 0.0, 1e-4);
+  std::vector<glm::dvec3> centroids;
+  for (const auto& t : torus.triangles)
+    centroids.push_back((torus.positions[t[0]] + torus.positions[t[1]] + torus.positions[t[2]]) / 3.0);
+  double worst = 0;
+  for (const auto& t : decoded.triangles) {
+    const glm::dvec3 c = (decoded.positions[t[0]] + decoded.positions[t[1]] + decoded.positions[t[2]]) / 3.0;
+    double nearest = 1e9;
+    for (const glm::dvec3& o : centroids) nearest = std::min(nearest, glm::length(c - o));
+    worst = std::max(worst, nearest);
+  }
+  EXPECT_LT(worst, 1e-4) << "every decoded triangle is an original one (16-bit quantisation of a ~2.6 wide torus)";
+
+  write(encoded.size() / 2, dir.path("cut.glb"));
+  EXPECT_THROW(
+      {
+        try {
+          Scene cut = loadScene(dir.path("cut.glb"));
+          loadSceneMeshes(cut);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression: Draco could not decode it"), std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      Error);
 }
 
 // EXT_mesh_gpu_instancing: each instance is an object placed by node x instance transform;

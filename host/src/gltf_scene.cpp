@@ -9,6 +9,8 @@
 
 #include <tiny_gltf.h>
 
+#include <draco/compression/decode.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -180,6 +182,85 @@ class GltfReader {
     return instances;
   }
 
+  // The bytes of buffer view `index`, checked against its buffer.
+  std::pair<const unsigned char*, std::size_t> bufferViewBytes(int index, const std::string& use) const {
+    if (index < 0 || static_cast<std::size_t>(index) >= model_.bufferViews.size())
+      error(use, ": buffer view ", index, " does not exist");
+    const tinygltf::BufferView& view = model_.bufferViews[index];
+    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model_.buffers.size())
+      error(use, ": buffer ", view.buffer, " does not exist");
+    const std::vector<unsigned char>& data = model_.buffers[view.buffer].data;
+    if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
+      error(use, ": buffer view ", index, " lies outside its buffer (", data.size(), " bytes)");
+    return {data.data() + view.byteOffset, view.byteLength};
+  }
+
+  // KHR_draco_mesh_compression: the primitive's positions (3 per vertex) and triangle corners,
+  // decoded from its buffer view with Draco; the accessors only describe the decoded data.
+  void dracoPrimitive(const tinygltf::Value& extension, const std::string& where, std::vector<double>& xyz,
+                      std::vector<std::uint32_t>& corners) const {
+    const std::string use = where + ".extensions.KHR_draco_mesh_compression";
+    const tinygltf::Value& view = extension.Get("bufferView");
+    const tinygltf::Value& attributes = extension.Get("attributes");
+    if (!view.IsNumber() && !view.IsInt()) error(use, ": no bufferView");
+    if (!attributes.IsObject() || !attributes.Has("POSITION") ||
+        !(attributes.Get("POSITION").IsInt() || attributes.Get("POSITION").IsNumber()))
+      error(use, ": no POSITION attribute id");
+    const int positionId = attributes.Get("POSITION").GetNumberAsInt();
+    const auto [bytes, size] = bufferViewBytes(view.GetNumberAsInt(), use);
+    draco::DecoderBuffer buffer;
+    buffer.Init(reinterpret_cast<const char*>(bytes), size);
+    draco::Decoder decoder;
+    std::unique_ptr<draco::Mesh> decoded;
+    try {
+      auto result = decoder.DecodeMeshFromBuffer(&buffer);
+      if (!result.ok()) error(use, ": Draco could not decode it (", result.status().error_msg_string(), ")");
+      decoded = std::move(result).value();
+    } catch (const std::bad_alloc&) {
+      error(use, ": Draco ran out of memory decoding it");
+    }
+    if (!decoded) error(use, ": Draco decoded no mesh");
+    const draco::PointAttribute* position =
+        positionId >= 0 ? decoded->GetAttributeByUniqueId(static_cast<std::uint32_t>(positionId)) : nullptr;
+    if (!position || position->attribute_type() != draco::GeometryAttribute::POSITION || position->num_components() != 3)
+      error(use, ": attribute ", positionId, " is not a 3-component POSITION in the Draco mesh");
+    const std::size_t points = decoded->num_points();
+    if (points > (1u << 28) || decoded->num_faces() > kMaxTriangles)
+      error(use, ": ", points, " points and ", decoded->num_faces(), " faces: too many");
+    xyz.resize(3 * points);
+    for (std::size_t i = 0; i < points; ++i) {
+      float value[3];
+      if (!position->ConvertValue<float>(position->mapped_index(draco::PointIndex(static_cast<std::uint32_t>(i))), 3,
+                                         value))
+        error(use, ": POSITION of point ", i, " unreadable");
+      for (int k = 0; k < 3; ++k) xyz[3 * i + k] = value[k];
+    }
+    corners.clear();
+    corners.reserve(3 * static_cast<std::size_t>(decoded->num_faces()));
+    for (draco::FaceIndex f(0); f < decoded->num_faces(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t corner = decoded->face(f)[k].value();
+        if (corner >= points) error(use, ": face ", f.value(), " names point ", corner, " of ", points);
+        corners.push_back(corner);
+      }
+  }
+
+  void appendPositions(const std::vector<double>& xyz, const std::string& where, Mesh& mesh) const {
+    for (std::size_t i = 0; i < xyz.size() / 3; ++i) {
+      const glm::dvec3 point(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      if (!std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z) ||
+          std::fabs(point.x) > 1e30 || std::fabs(point.y) > 1e30 || std::fabs(point.z) > 1e30)
+        error(where, ": vertex ", i, " has a non-finite or huge coordinate");
+      mesh.positions.push_back(point);
+    }
+  }
+
+  void addTriangle(Mesh& mesh, const std::string& where, std::uint32_t a, std::uint32_t b, std::uint32_t c) const {
+    if (a == b || b == c || a == c) return;  // degenerate, as the mesh readers drop them
+    if (mesh.triangles.size() >= kMaxTriangles) error(where, ": more than ", kMaxTriangles, " triangles");
+    mesh.triangles.push_back({a, b, c});
+  }
+
   // All triangles of a mesh's primitives, in the mesh's own coordinates.
   Mesh mesh(int index) const {
     const tinygltf::Mesh& m = model_.meshes[index];
@@ -191,15 +272,25 @@ class GltfReader {
       const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
       if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN)
         continue;  // points and lines occlude nothing
+      std::vector<double> xyz;
+      std::vector<std::uint32_t> corners;
+      const auto draco = primitive.extensions.find("KHR_draco_mesh_compression");
+      if (draco != primitive.extensions.end()) {
+        // Draco decodes triangles, from a list or a strip alike.
+        dracoPrimitive(draco->second, where, xyz, corners);
+        const std::uint32_t first = static_cast<std::uint32_t>(mesh.positions.size());
+        appendPositions(xyz, where, mesh);
+        for (std::size_t i = 0; i + 2 < corners.size(); i += 3)
+          addTriangle(mesh, where, first + corners[i], first + corners[i + 1], first + corners[i + 2]);
+        continue;
+      }
       const auto position = primitive.attributes.find("POSITION");
       if (position == primitive.attributes.end()) error(where, ": no POSITION attribute");
-      const std::vector<double> xyz =
-          accessor(position->second, TINYGLTF_TYPE_VEC3, where + " POSITION",
-                   {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                    TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                   "FLOAT or (KHR_mesh_quantization) byte or short");
+      xyz = accessor(position->second, TINYGLTF_TYPE_VEC3, where + " POSITION",
+                     {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                      TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                     "FLOAT or (KHR_mesh_quantization) byte or short");
       const std::size_t vertices = xyz.size() / 3;
-      std::vector<std::uint32_t> corners;
       if (primitive.indices >= 0) {
         const std::vector<double> indices =
             accessor(primitive.indices, TINYGLTF_TYPE_SCALAR, where + " indices",
@@ -215,18 +306,8 @@ class GltfReader {
         for (std::size_t i = 0; i < vertices; ++i) corners.push_back(static_cast<std::uint32_t>(i));
       }
       const std::uint32_t first = static_cast<std::uint32_t>(mesh.positions.size());
-      for (std::size_t i = 0; i < vertices; ++i) {
-        const glm::dvec3 point(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-        if (!std::isfinite(point.x) || !std::isfinite(point.y) || !std::isfinite(point.z) ||
-            std::fabs(point.x) > 1e30 || std::fabs(point.y) > 1e30 || std::fabs(point.z) > 1e30)
-          error(where, ": vertex ", i, " has a non-finite or huge coordinate");
-        mesh.positions.push_back(point);
-      }
-      auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-        if (a == b || b == c || a == c) return;  // degenerate, as the mesh readers drop them
-        if (mesh.triangles.size() >= kMaxTriangles) error(where, ": more than ", kMaxTriangles, " triangles");
-        mesh.triangles.push_back({first + a, first + b, first + c});
-      };
+      appendPositions(xyz, where, mesh);
+      auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) { addTriangle(mesh, where, first + a, first + b, first + c); };
       if (mode == TINYGLTF_MODE_TRIANGLES) {
         for (std::size_t i = 0; i + 2 < corners.size(); i += 3) add(corners[i], corners[i + 1], corners[i + 2]);
       } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
@@ -468,7 +549,8 @@ Scene buildScene(const tinygltf::Model& model, const std::string& path) {
   if (!model.asset.minVersion.empty() && model.asset.minVersion.rfind("2.", 0) != 0)
     reader.error("asset.minVersion '", model.asset.minVersion, "': only glTF 2.x is read");
   for (const auto& extension : model.extensionsRequired)
-    if (extension != "KHR_mesh_quantization" && extension != "EXT_mesh_gpu_instancing")  // both read
+    if (extension != "KHR_mesh_quantization" && extension != "EXT_mesh_gpu_instancing" &&
+        extension != "KHR_draco_mesh_compression")  // all three read
       reader.error("extensionsRequired: '", extension, "' is not supported");
   if (model.scenes.empty()) reader.error("no scene");
   const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
@@ -569,19 +651,6 @@ void checkJson(std::string_view json, const std::string& path) {
       (document.contains("meshes") && document["meshes"].is_object()) || document.contains("techniques");
   if (version1)
     fail(ErrorKind::Input, path, ": glTF 1.0: only glTF 2.0 is read (convert it, e.g. with gltf-pipeline)");
-  if (document.contains("meshes") && document["meshes"].is_array()) {
-    const nlohmann::json& meshes = document["meshes"];
-    for (std::size_t m = 0; m < meshes.size(); ++m) {
-      if (!meshes[m].is_object() || !meshes[m].contains("primitives") || !meshes[m]["primitives"].is_array()) continue;
-      const nlohmann::json& primitives = meshes[m]["primitives"];
-      for (std::size_t i = 0; i < primitives.size(); ++i)
-        if (primitives[i].is_object() && primitives[i].contains("extensions") && primitives[i]["extensions"].is_object() &&
-            primitives[i]["extensions"].contains("KHR_draco_mesh_compression"))
-          fail(ErrorKind::Input, path, ": meshes[", m, "].primitives[", i,
-               "]: Draco-compressed (KHR_draco_mesh_compression) meshes are not read; decompress the file first "
-               "(e.g. gltf-transform copy)");
-    }
-  }
   if (!document.contains("nodes") || !document["nodes"].is_array()) return;
   const nlohmann::json& nodes = document["nodes"];
   for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -594,7 +663,32 @@ void checkJson(std::string_view json, const std::string& path) {
   }
 }
 
+namespace {
+
+// Draco primitives' indices accessors have no buffer view (the indices come out of the Draco
+// buffer), which tinygltf 2.7 refuses ("accessor[N] invalid bufferView"): the JSON without those
+// "indices" keys, or empty when no primitive is Draco-compressed with one. The JSON is already
+// checked (checkJson), depth included.
+std::string withoutDracoIndices(std::string_view json) {
+  nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+  if (!document.is_object() || !document.contains("meshes") || !document["meshes"].is_array()) return {};
+  bool changed = false;
+  for (auto& mesh : document["meshes"]) {
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (auto& primitive : mesh["primitives"])
+      if (primitive.is_object() && primitive.contains("extensions") && primitive["extensions"].is_object() &&
+          primitive["extensions"].contains("KHR_draco_mesh_compression") && primitive.contains("indices")) {
+        primitive.erase("indices");
+        changed = true;
+      }
+  }
+  return changed ? document.dump() : std::string();
+}
+
+}  // namespace
+
 Scene parseGltfScene(const std::string& bytes, const std::string& path) {
+  std::string patched;  // the bytes with Draco primitives' indices dropped, when there are any
   if (bytes.size() > kMaxFileBytes) fail(ErrorKind::Input, path, ": larger than 1 GiB");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   if (binary) {
@@ -608,9 +702,21 @@ Scene parseGltfScene(const std::string& bytes, const std::string& path) {
     if (header[3] > bytes.size() - sizeof header || header[4] != 0x4E4F534A)
       fail(ErrorKind::Input, path, ": GLB JSON chunk malformed");
     checkJson(std::string_view(bytes).substr(sizeof header, header[3]), path);
+    std::string json = withoutDracoIndices(std::string_view(bytes).substr(sizeof header, header[3]));
+    if (!json.empty()) {  // the same container around the new JSON chunk
+      while (json.size() % 4) json += ' ';
+      const std::string rest = bytes.substr(sizeof header + header[3]);
+      const std::uint32_t fresh[5] = {header[0], 2u, static_cast<std::uint32_t>(sizeof header + json.size() + rest.size()),
+                                      static_cast<std::uint32_t>(json.size()), header[4]};
+      patched.assign(reinterpret_cast<const char*>(fresh), sizeof fresh);
+      patched += json;
+      patched += rest;
+    }
   } else {
     checkJson(bytes, path);
+    patched = withoutDracoIndices(bytes);
   }
+  const std::string& input = patched.empty() ? bytes : patched;
   tinygltf::TinyGLTF loader;
   loader.SetStoreOriginalJSONForExtrasAndExtensions(true);
   loader.SetImageLoader(skipImage, nullptr);
@@ -621,10 +727,10 @@ Scene parseGltfScene(const std::string& bytes, const std::string& path) {
   bool ok = false;
   try {
     ok = binary ? loader.LoadBinaryFromMemory(&model, &errors, &warnings,
-                                              reinterpret_cast<const unsigned char*>(bytes.data()),
-                                              static_cast<unsigned int>(bytes.size()), base)
-                : loader.LoadASCIIFromString(&model, &errors, &warnings, bytes.data(),
-                                             static_cast<unsigned int>(bytes.size()), base);
+                                              reinterpret_cast<const unsigned char*>(input.data()),
+                                              static_cast<unsigned int>(input.size()), base)
+                : loader.LoadASCIIFromString(&model, &errors, &warnings, input.data(),
+                                             static_cast<unsigned int>(input.size()), base);
   } catch (const std::bad_alloc&) {
     fail(ErrorKind::Input, path, ": out of memory while reading (corrupt lengths?)");
   } catch (const std::exception& e) {
