@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <algorithm>
 #include <array>
 #include <string>
@@ -413,6 +415,25 @@ TEST(MeshIo, NulBytesInTextMeshesAreRefusedEarly) {
       {"late.off", "OFF\n3 1 0\n" + std::string(100, '\0'), "a NUL byte at offset 10"},
   };
   for (const auto& c : cases) expectRejected(dir, c);
+}
+
+// A valid text header followed by gigabytes of anything is refused by its size before a byte
+// is allocated for it (issue 15 item 8); the file here is sparse, so it costs no disk.
+TEST(MeshIo, TextMeshesOverTheSizeCapAreRefusedUnread) {
+  test::TempDir dir;
+  for (const char* name : {"huge.obj", "huge.off"}) {
+    const std::string path = dir.path(name);
+    test::writeText(path, std::string(name).find(".off") != std::string::npos ? "OFF\n3 1 0\n" : "v 0 0 0\n");
+    std::filesystem::resize_file(path, (1ull << 30) + 1);
+    try {
+      loadMesh(path);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const Error& error) {
+      EXPECT_NE(std::string(error.what()).find("1073741825 bytes, more than the 1 GiB a text mesh may be"),
+                std::string::npos)
+          << error.what();
+    }
+  }
 }
 
 TEST(MeshTopology, ClosedOrientedSurfaces) {

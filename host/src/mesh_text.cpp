@@ -17,6 +17,8 @@ namespace aof::mesh_text {
 std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool text) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) fail(ErrorKind::Input, path, ": cannot open (", std::strerror(errno), ")");
+  if (text && fileSize > kMaxTextMeshBytes)
+    fail(ErrorKind::Input, path, ": ", fileSize, " bytes, more than the 1 GiB a text mesh may be (binary PLY or STL hold larger meshes)");
   if (text) {
     // Gigabytes of NUL bytes named .obj were read whole before anything looked at them
     // (issue 15): a text format holds none, so the first 64 KiB are looked at first.

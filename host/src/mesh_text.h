@@ -18,8 +18,14 @@ constexpr std::uint64_t kMaxElements = 100'000'000;
 
 inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
+// A text mesh file (OBJ, OFF) is read whole, so its size is capped before anything is
+// allocated: 1 GiB, like a glTF file, holds some 30 million OBJ vertices; larger meshes come
+// as binary PLY or STL. (A valid header followed by gigabytes of junk was read whole.)
+constexpr std::uint64_t kMaxTextMeshBytes = 1ull << 30;
+
 // The whole of a regular file of fileSize bytes; throws aof::Error (Input) naming it. With
-// `text`, a NUL byte in its first 64 KiB is refused before the whole is allocated.
+// `text`, a file over kMaxTextMeshBytes, or a NUL byte in its first 64 KiB, is refused before
+// the whole is allocated.
 std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool text = false);
 
 // The text without a leading UTF-8 byte order mark (editors on Windows write one; it made
