@@ -417,13 +417,19 @@ TEST(MeshIo, NulBytesInTextMeshesAreRefusedEarly) {
   for (const auto& c : cases) expectRejected(dir, c);
 }
 
-// A valid text header followed by gigabytes of anything is refused by its size before a byte
-// is allocated for it (issue 15 item 8); the file here is sparse, so it costs no disk.
+// A valid text header (OBJ, OFF, ASCII PLY) followed by gigabytes of anything is refused by its
+// size before a byte is allocated for it (issue 15 item 8); the file here is sparse, so it costs
+// no disk.
 TEST(MeshIo, TextMeshesOverTheSizeCapAreRefusedUnread) {
   test::TempDir dir;
-  for (const char* name : {"huge.obj", "huge.off"}) {
+  const std::pair<const char*, const char*> files[] = {
+      {"huge.obj", "v 0 0 0\n"},
+      {"huge.off", "OFF\n3 1 0\n"},
+      {"huge.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uchar int vertex_indices\nend_header\n"}};
+  for (const auto& [name, header] : files) {
     const std::string path = dir.path(name);
-    test::writeText(path, std::string(name).find(".off") != std::string::npos ? "OFF\n3 1 0\n" : "v 0 0 0\n");
+    test::writeText(path, header);
     std::filesystem::resize_file(path, (1ull << 30) + 1);
     try {
       loadMesh(path);

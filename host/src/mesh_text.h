@@ -18,7 +18,7 @@ constexpr std::uint64_t kMaxElements = 100'000'000;
 
 inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
-// A text mesh file (OBJ, OFF) is read whole, so its size is capped before anything is
+// A text mesh file (OBJ, OFF, ASCII PLY) is read whole, so its size is capped before anything is
 // allocated: 1 GiB, like a glTF file, holds some 30 million OBJ vertices; larger meshes come
 // as binary PLY or STL. (A valid header followed by gigabytes of junk was read whole.)
 constexpr std::uint64_t kMaxTextMeshBytes = 1ull << 30;

@@ -12,6 +12,7 @@
 #include "mesh_text.h"
 
 #include <algorithm>
+#include <fstream>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -227,7 +228,26 @@ class BodyReader {
 
 }  // namespace
 
+namespace {
+
+// Whether the file's format line (the second, after "ply") says ascii: looked at before a
+// large file is read whole.
+bool declaresAscii(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string magic, format, kind;
+  std::getline(in, magic);
+  in >> format >> kind;
+  return format == "format" && kind == "ascii";
+}
+
+}  // namespace
+
 Mesh readPly(const std::string& path, std::uint64_t fileSize) {
+  // A text PLY is capped as OBJ and OFF are (mesh_text::kMaxTextMeshBytes); a binary one holds
+  // larger meshes, and is still read whole.
+  if (fileSize > mesh_text::kMaxTextMeshBytes && declaresAscii(path))
+    fail(ErrorKind::Input, path, ": ", fileSize,
+         " bytes, more than the 1 GiB a text mesh may be (binary PLY or STL hold larger meshes)");
   const std::string text = mesh_text::readWholeFile(path, fileSize);
   const Header header = readHeader(path, text);
   const Element* vertexElement = nullptr;
