@@ -3,12 +3,9 @@
 // once the work has run that long; nothing with -q.
 #pragma once
 
-#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <string>
-
-#include <aof/parallel.h>
 
 namespace aof {
 
@@ -26,15 +23,5 @@ class ProgressDisplay {
   bool quiet_, terminal_, shown_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
-
-// parallelFor over `count` items, `chunk` at a time, reporting after each chunk.
-template <typename Body>
-void parallelForWithProgress(std::size_t count, std::size_t chunk, ProgressDisplay& progress, Body body) {
-  for (std::size_t begin = 0; begin < count; begin += chunk) {
-    const std::size_t size = std::min(chunk, count - begin);
-    parallelFor(size, [&](std::size_t offset) { body(begin + offset); });
-    progress(begin + size, count);
-  }
-}
 
 }  // namespace aof

@@ -7,19 +7,6 @@
 #include <glm/geometric.hpp>
 
 namespace aof::gl {
-namespace {
-
-// parallelFor over `count` items, `chunk` at a time, reporting (done, count) after each.
-template <typename Body>
-void parallelInChunks(std::size_t count, std::size_t chunk, const BakeProgress& progress, Body body) {
-  for (std::size_t begin = 0; begin < count; begin += chunk) {
-    const std::size_t size = std::min(chunk, count - begin);
-    parallelFor(size, [&](std::size_t offset) { body(begin + offset); });
-    if (progress) progress(begin + size, count);
-  }
-}
-
-}  // namespace
 
 std::vector<std::size_t> receiverPixels(const RenderOutput& out) {
   std::vector<std::size_t> pixels;
@@ -34,7 +21,7 @@ std::vector<float> referenceOcclusion(const PreparedScene& prepared, const Rende
   const bool complete = prepared.scene.selfOcclusion;
   const SceneGroundTruth truth(prepared);
   std::vector<float> occlusion(out.position.size() / 4, 0.0f);
-  parallelInChunks(occlusion.size(), 8192, progress, [&](std::size_t i) {
+  parallelForInChunks(occlusion.size(), 8192, progress, [&](std::size_t i) {
     if (!out.receives(i)) return;
     const glm::dvec3 p = out.worldPosition(i), n = out.worldNormal(i);
     const int receiver = out.receiverObject(i);
@@ -52,7 +39,7 @@ EvalReport evaluateRender(const PreparedScene& prepared, const RenderOutput& out
   EvalReport report;
   report.rays = rays;
   report.points.resize(pixels.size());
-  parallelInChunks(pixels.size(), 4096, progress, [&](std::size_t k) {
+  parallelForInChunks(pixels.size(), 4096, progress, [&](std::size_t k) {
     const std::size_t i = pixels[k];
     const glm::dvec3 p = out.worldPosition(i), n = glm::normalize(out.worldNormal(i));
     const int receiver = out.receiverObject(i);

@@ -21,4 +21,15 @@ void parallelFor(std::size_t count, Body body, unsigned maxThreads = 16) {
   for (auto& worker : workers) worker.join();
 }
 
+// parallelFor over `count` items, `chunk` at a time, calling progress(done, count) after each
+// chunk (long loops that report as they go; `progress` may be empty).
+template <typename Progress, typename Body>
+void parallelForInChunks(std::size_t count, std::size_t chunk, const Progress& progress, Body body) {
+  for (std::size_t begin = 0; begin < count; begin += chunk) {
+    const std::size_t size = std::min(chunk, count - begin);
+    parallelFor(size, [&](std::size_t offset) { body(begin + offset); });
+    if (progress) progress(begin + size, count);
+  }
+}
+
 }  // namespace aof
