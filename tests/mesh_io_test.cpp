@@ -7,6 +7,8 @@
 
 #include <filesystem>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <array>
 #include <string>
@@ -440,6 +442,32 @@ TEST(MeshIo, TextMeshesOverTheSizeCapAreRefusedUnread) {
           << error.what();
     }
   }
+}
+
+// A binary PLY is read only as far as its header's elements can reach (a uchar-counted face
+// list: at most 255 corners, any list at most 10^6), so gigabytes after a valid body are never
+// read: the mesh loads, and the process does not grow by the file's size (issue 15 item 8).
+TEST(MeshIo, BinaryPlyIsReadOnlyAsFarAsItsHeaderReaches) {
+  test::TempDir dir;
+  for (const std::string countType : {"uchar", "int"}) {  // an int-counted list: at most 10^6 entries
+    const std::string path = dir.path("padded-" + countType + ".ply");
+    std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                        "property float z\nelement face 1\nproperty list " + countType + " int vertex_indices\nend_header\n";
+    const float corners[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    bytes.append(reinterpret_cast<const char*>(corners), sizeof corners);
+    const std::int32_t three = 3;
+    bytes.append(reinterpret_cast<const char*>(&three), countType == "uchar" ? 1 : 4);
+    const std::int32_t face[3] = {0, 1, 2};
+    bytes.append(reinterpret_cast<const char*>(face), sizeof face);
+    test::writeText(path, bytes);
+    std::filesystem::resize_file(path, (2ull << 30) + 7);  // sparse: 2 GiB of zeros after the body
+    const Mesh mesh = loadMesh(path);
+    EXPECT_EQ(mesh.positions.size(), 3u) << countType;
+    EXPECT_EQ(mesh.triangles.size(), 1u) << countType;
+  }
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  EXPECT_LT(usage.ru_maxrss, 1024 * 1024) << "peak KB: a file's 2 GiB were read";
 }
 
 TEST(MeshTopology, ClosedOrientedSurfaces) {

@@ -35,6 +35,15 @@ std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool 
   return contents;
 }
 
+std::string readFilePrefix(const std::string& path, std::uint64_t fileSize, std::uint64_t bytes) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!file) fail(ErrorKind::Input, path, ": cannot open (", std::strerror(errno), ")");
+  std::string contents(std::min(fileSize, bytes), '\0');
+  const std::size_t read = std::fread(contents.data(), 1, contents.size(), file.get());
+  if (read != contents.size()) fail(ErrorKind::Input, path, ": read ", read, " of ", contents.size(), " bytes");
+  return contents;
+}
+
 bool Lines::next(std::string_view& line) {
   if (at_ >= text_.size()) return false;
   std::size_t end = text_.find('\n', at_);

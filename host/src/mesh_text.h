@@ -27,6 +27,8 @@ constexpr std::uint64_t kMaxTextMeshBytes = 1ull << 30;
 // `text`, a file over kMaxTextMeshBytes, or a NUL byte in its first 64 KiB, is refused before
 // the whole is allocated.
 std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool text = false);
+// Its first `bytes` bytes (at most the file).
+std::string readFilePrefix(const std::string& path, std::uint64_t fileSize, std::uint64_t bytes);
 
 // The text without a leading UTF-8 byte order mark (editors on Windows write one; it made
 // an OBJ's first vertex line unreadable, so that every index was off by one).

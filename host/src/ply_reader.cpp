@@ -23,6 +23,8 @@ namespace aof {
 namespace {
 
 using mesh_text::kMaxElements;
+// A list property longer than this is refused (a hostile count, not a polygon).
+constexpr std::uint64_t kMaxListLength = 1'000'000;
 
 const bool kHostLittleEndian = [] {
   const std::uint16_t one = 1;
@@ -140,6 +142,25 @@ Header readHeader(const std::string& path, std::string_view text) {
 
 // The smallest size an item of `element` can have in the body: two bytes a value in text (a
 // digit and a separator or the newline), its bytes in binary.
+// The most bytes one binary item of `element` can take: a list at most as long as its count
+// type can say (uchar: 255 entries) and the reader accepts (kMaxListLength).
+std::uint64_t maximumItemBytes(const Element& element) {
+  std::uint64_t bytes = 0;
+  for (const Property& property : element.properties) {
+    std::uint64_t item = typeSize(property.type);
+    if (property.list) {
+      const std::uint64_t countBytes = typeSize(property.countType);
+      const bool signedCount = property.countType == "char" || property.countType == "int8" ||
+                               property.countType == "short" || property.countType == "int16";
+      const std::uint64_t longest =
+          countBytes > 2 ? kMaxListLength : ((countBytes == 1 ? 255u : 65535u) >> (signedCount ? 1 : 0));
+      item = countBytes + std::min(longest, kMaxListLength) * item;
+    }
+    bytes += item;
+  }
+  return bytes;
+}
+
 std::uint64_t minimumItemBytes(const Element& element, bool ascii) {
   std::uint64_t bytes = 0;
   for (const Property& property : element.properties)
@@ -230,6 +251,9 @@ class BodyReader {
 
 namespace {
 
+// The header is looked for in the file's first bytes (a longer header is refused as cut off).
+constexpr std::uint64_t kHeaderPrefixBytes = 16ull << 20;
+
 // Whether the file's format line (the second, after "ply") says ascii: looked at before a
 // large file is read whole.
 bool declaresAscii(const std::string& path) {
@@ -248,8 +272,23 @@ Mesh readPly(const std::string& path, std::uint64_t fileSize) {
   if (fileSize > mesh_text::kMaxTextMeshBytes && declaresAscii(path))
     fail(ErrorKind::Input, path, ": ", fileSize,
          " bytes, more than the 1 GiB a text mesh may be (binary PLY or STL hold larger meshes)");
-  const std::string text = mesh_text::readWholeFile(path, fileSize);
-  const Header header = readHeader(path, text);
+  // A binary body is read only as far as its header's elements can reach: a valid header
+  // followed by gigabytes of anything reads those gigabytes no more (issue 15 item 8).
+  std::string text = mesh_text::readFilePrefix(path, fileSize, kHeaderPrefixBytes);
+  Header header = readHeader(path, text);
+  if (text.size() < fileSize) {
+    std::uint64_t reach = header.ascii ? fileSize : header.bodyOffset;
+    for (const Element& element : header.elements) {
+      if (reach >= fileSize) break;
+      const std::uint64_t item = maximumItemBytes(element);
+      if (element.count && item > (fileSize - reach) / element.count)
+        reach = fileSize;
+      else
+        reach += element.count * item;
+    }
+    text = mesh_text::readFilePrefix(path, fileSize, std::max<std::uint64_t>(reach, text.size()));
+    header = readHeader(path, text);
+  }
   const Element* vertexElement = nullptr;
   const Element* faceElement = nullptr;
   for (const Element& element : header.elements) {
@@ -300,7 +339,7 @@ Mesh readPly(const std::string& path, std::uint64_t fileSize) {
         }
         const double count = body.value(property.countType);
         const bool indices = isFace && (property.name == "vertex_indices" || property.name == "vertex_index");
-        if (!(count >= 0.0) || count != std::floor(count) || count > 1e6 ||
+        if (!(count >= 0.0) || count != std::floor(count) || count > static_cast<double>(kMaxListLength) ||
             (indices && (count < 3.0 || count > std::max<double>(vertices, 3.0)))) {
           if (body.ascii()) body.badLine("a bad " + property.name + " count");
           fail(ErrorKind::Input, path, ": ", element.name, " ", item, " has a bad ", property.name, " count ", count);
