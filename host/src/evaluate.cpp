@@ -55,8 +55,8 @@ void FieldEvaluator::sample(const glm::vec3& direction, float values[7]) const {
   }
 }
 
-float FieldEvaluator::occlusion(const glm::dvec3& pointWorld, const glm::dvec3& normal) const {
-  const glm::dvec3 local = (pointWorld - field_.centre) / field_.boundingRadius;
+float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& normal) const {
+  const glm::dvec3 local = (pointMesh - field_.centre) / field_.boundingRadius;
   const glm::vec3 x(local);
   const float r = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
   if (!(r < field_.rFar)) return 0.0f;

@@ -13,7 +13,7 @@ class FieldEvaluator {
   explicit FieldEvaluator(Field field);
 
   // A at a receiver point and unit normal, both in the mesh's own coordinates.
-  float occlusion(const glm::dvec3& pointWorld, const glm::dvec3& normal) const;
+  float occlusion(const glm::dvec3& pointMesh, const glm::dvec3& normal) const;
 
   // The seven texel values (a, b, c, r0, C0) at a direction, bilinearly filtered with
   // seamless cube-map filtering as OpenGL defines it (GL 4.6, section 8.13.1): texels past
