@@ -307,7 +307,9 @@ class GltfReader {
       }
       const std::uint32_t first = static_cast<std::uint32_t>(mesh.positions.size());
       appendPositions(xyz, where, mesh);
-      auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) { addTriangle(mesh, where, first + a, first + b, first + c); };
+      auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        addTriangle(mesh, where, first + a, first + b, first + c);
+      };
       if (mode == TINYGLTF_MODE_TRIANGLES) {
         for (std::size_t i = 0; i + 2 < corners.size(); i += 3) add(corners[i], corners[i + 1], corners[i + 2]);
       } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
@@ -623,55 +625,13 @@ bool isGltfScene(const std::string& path) {
   return ext == ".gltf" || ext == ".glb";
 }
 
-// The JSON read once before tinygltf sees it, for what tinygltf cannot be trusted with:
-// - nesting deeper than any glTF needs: tinygltf converts JSON values (extras, extensions)
-//   recursively, and 20000 nested arrays in a 40 KB file overflowed the stack (issue 15);
-//   nlohmann's parser is iterative, and stops at the first container too deep;
-// - what glTF forbids and tinygltf reads without a word: a node with a matrix and
-//   translation, rotation or scale (it keeps the matrix), a negative mesh index (read as "no
-//   mesh").
-// A JSON nlohmann cannot parse is left to tinygltf's message.
-constexpr int kMaxJsonDepth = 256;
-void checkJson(std::string_view json, const std::string& path) {
-  const nlohmann::json::parser_callback_t limitDepth = [&](int depth, nlohmann::json::parse_event_t event,
-                                                           nlohmann::json&) {
-    if ((event == nlohmann::json::parse_event_t::object_start || event == nlohmann::json::parse_event_t::array_start) &&
-        depth >= kMaxJsonDepth)
-      fail(ErrorKind::Input, path, ": JSON nested deeper than ", kMaxJsonDepth, " levels");
-    return true;
-  };
-  const nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), limitDepth, false);
-  if (!document.is_object()) return;
-  // glTF 1.0 keys its nodes, meshes and accessors by id (objects, not arrays), and may lack
-  // "asset": tinygltf then says only '"asset" object not found'.
-  const bool version1 =
-      (document.contains("asset") && document["asset"].is_object() && document["asset"].contains("version") &&
-       document["asset"]["version"].is_string() && document["asset"]["version"].get<std::string>().rfind("1.", 0) == 0) ||
-      (document.contains("nodes") && document["nodes"].is_object()) ||
-      (document.contains("meshes") && document["meshes"].is_object()) || document.contains("techniques");
-  if (version1)
-    fail(ErrorKind::Input, path, ": glTF 1.0: only glTF 2.0 is read (convert it, e.g. with gltf-pipeline)");
-  if (!document.contains("nodes") || !document["nodes"].is_array()) return;
-  const nlohmann::json& nodes = document["nodes"];
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const nlohmann::json& node = nodes[i];
-    if (!node.is_object()) continue;
-    if (node.contains("matrix") && (node.contains("translation") || node.contains("rotation") || node.contains("scale")))
-      fail(ErrorKind::Input, path, ": nodes[", i, "].matrix: given with translation, rotation or scale (glTF allows one or the other)");
-    if (node.contains("mesh") && node["mesh"].is_number() && node["mesh"].get<double>() < 0)
-      fail(ErrorKind::Input, path, ": nodes[", i, "].mesh ", node["mesh"].dump(), " is not an index");
-  }
-}
-
 namespace {
 
 // Draco primitives' indices accessors have no buffer view (the indices come out of the Draco
-// buffer), which tinygltf 2.7 refuses ("accessor[N] invalid bufferView"): the JSON without those
-// "indices" keys, or empty when no primitive is Draco-compressed with one. The JSON is already
-// checked (checkJson), depth included.
-std::string withoutDracoIndices(std::string_view json) {
-  nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
-  if (!document.is_object() || !document.contains("meshes") || !document["meshes"].is_array()) return {};
+// buffer), which tinygltf 2.7 refuses ("accessor[N] invalid bufferView"): the JSON with those
+// "indices" keys set aside, or empty when there are none.
+std::string withoutDracoIndices(nlohmann::json& document) {
+  if (!document.contains("meshes") || !document["meshes"].is_array()) return {};
   bool changed = false;
   for (auto& mesh : document["meshes"]) {
     if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
@@ -683,6 +643,49 @@ std::string withoutDracoIndices(std::string_view json) {
       }
   }
   return changed ? document.dump() : std::string();
+}
+
+// The JSON read once before tinygltf sees it, for what tinygltf cannot be trusted with:
+// - nesting deeper than any glTF needs: tinygltf converts JSON values (extras, extensions)
+//   recursively, and 20000 nested arrays in a 40 KB file overflowed the stack (issue 15);
+//   nlohmann's parser is iterative, and stops at the first container too deep;
+// - what glTF forbids and tinygltf reads without a word: a node with a matrix and
+//   translation, rotation or scale (it keeps the matrix), a negative mesh index (read as "no
+//   mesh").
+// A JSON nlohmann cannot parse is left to tinygltf's message. Returns the JSON tinygltf should
+// read instead (withoutDracoIndices), or empty for the file's own.
+constexpr int kMaxJsonDepth = 256;
+std::string checkJson(std::string_view json, const std::string& path) {
+  const nlohmann::json::parser_callback_t limitDepth = [&](int depth, nlohmann::json::parse_event_t event,
+                                                           nlohmann::json&) {
+    if ((event == nlohmann::json::parse_event_t::object_start || event == nlohmann::json::parse_event_t::array_start) &&
+        depth >= kMaxJsonDepth)
+      fail(ErrorKind::Input, path, ": JSON nested deeper than ", kMaxJsonDepth, " levels");
+    return true;
+  };
+  nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), limitDepth, false);
+  if (!document.is_object()) return {};
+  // glTF 1.0 keys its nodes, meshes and accessors by id (objects, not arrays), and may lack
+  // "asset": tinygltf then says only '"asset" object not found'.
+  const bool version1 =
+      (document.contains("asset") && document["asset"].is_object() && document["asset"].contains("version") &&
+       document["asset"]["version"].is_string() && document["asset"]["version"].get<std::string>().rfind("1.", 0) == 0) ||
+      (document.contains("nodes") && document["nodes"].is_object()) ||
+      (document.contains("meshes") && document["meshes"].is_object()) || document.contains("techniques");
+  if (version1)
+    fail(ErrorKind::Input, path, ": glTF 1.0: only glTF 2.0 is read (convert it, e.g. with gltf-pipeline)");
+  if (document.contains("nodes") && document["nodes"].is_array()) {
+    const nlohmann::json& nodes = document["nodes"];
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const nlohmann::json& node = nodes[i];
+      if (!node.is_object()) continue;
+      if (node.contains("matrix") && (node.contains("translation") || node.contains("rotation") || node.contains("scale")))
+        fail(ErrorKind::Input, path, ": nodes[", i, "].matrix: given with translation, rotation or scale (glTF allows one or the other)");
+      if (node.contains("mesh") && node["mesh"].is_number() && node["mesh"].get<double>() < 0)
+        fail(ErrorKind::Input, path, ": nodes[", i, "].mesh ", node["mesh"].dump(), " is not an index");
+    }
+  }
+  return withoutDracoIndices(document);
 }
 
 }  // namespace
@@ -701,8 +704,7 @@ Scene parseGltfScene(const std::string& bytes, const std::string& path) {
       fail(ErrorKind::Input, path, ": GLB length ", header[2], " but the file has ", bytes.size(), " bytes");
     if (header[3] > bytes.size() - sizeof header || header[4] != 0x4E4F534A)
       fail(ErrorKind::Input, path, ": GLB JSON chunk malformed");
-    checkJson(std::string_view(bytes).substr(sizeof header, header[3]), path);
-    std::string json = withoutDracoIndices(std::string_view(bytes).substr(sizeof header, header[3]));
+    std::string json = checkJson(std::string_view(bytes).substr(sizeof header, header[3]), path);
     if (!json.empty()) {  // the same container around the new JSON chunk
       while (json.size() % 4) json += ' ';
       const std::string rest = bytes.substr(sizeof header + header[3]);
@@ -713,8 +715,7 @@ Scene parseGltfScene(const std::string& bytes, const std::string& path) {
       patched += rest;
     }
   } else {
-    checkJson(bytes, path);
-    patched = withoutDracoIndices(bytes);
+    patched = checkJson(bytes, path);
   }
   const std::string& input = patched.empty() ? bytes : patched;
   tinygltf::TinyGLTF loader;

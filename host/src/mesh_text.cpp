@@ -14,12 +14,32 @@
 
 namespace aof::mesh_text {
 
-std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool text) {
+namespace {
+
+std::unique_ptr<std::FILE, int (*)(std::FILE*)> openForReading(const std::string& path) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) fail(ErrorKind::Input, path, ": cannot open (", std::strerror(errno), ")");
-  if (text && fileSize > kMaxTextMeshBytes)
+  return file;
+}
+
+std::string readBytes(std::FILE* file, std::uint64_t count, const std::string& path) {
+  std::string contents(count, '\0');
+  const std::size_t read = std::fread(contents.data(), 1, contents.size(), file);
+  if (read != contents.size()) fail(ErrorKind::Input, path, ": read ", read, " of ", count, " bytes");
+  return contents;
+}
+
+}  // namespace
+
+void checkTextMeshSize(const std::string& path, std::uint64_t fileSize) {
+  if (fileSize > kMaxTextMeshBytes)
     fail(ErrorKind::Input, path, ": ", fileSize, " bytes, more than the 1 GiB a text mesh may be (binary PLY or STL hold larger meshes)");
+}
+
+std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool text) {
+  auto file = openForReading(path);
   if (text) {
+    checkTextMeshSize(path, fileSize);
     // Gigabytes of NUL bytes named .obj were read whole before anything looked at them
     // (issue 15): a text format holds none, so the first 64 KiB are looked at first.
     char head[65536];
@@ -29,19 +49,11 @@ std::string readWholeFile(const std::string& path, std::uint64_t fileSize, bool 
            static_cast<const char*>(nul) - head, ")");
     std::rewind(file.get());
   }
-  std::string contents(fileSize, '\0');
-  const std::size_t read = std::fread(contents.data(), 1, contents.size(), file.get());
-  if (read != contents.size()) fail(ErrorKind::Input, path, ": read ", read, " of ", fileSize, " bytes");
-  return contents;
+  return readBytes(file.get(), fileSize, path);
 }
 
 std::string readFilePrefix(const std::string& path, std::uint64_t fileSize, std::uint64_t bytes) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!file) fail(ErrorKind::Input, path, ": cannot open (", std::strerror(errno), ")");
-  std::string contents(std::min(fileSize, bytes), '\0');
-  const std::size_t read = std::fread(contents.data(), 1, contents.size(), file.get());
-  if (read != contents.size()) fail(ErrorKind::Input, path, ": read ", read, " of ", contents.size(), " bytes");
-  return contents;
+  return readBytes(openForReading(path).get(), std::min(fileSize, bytes), path);
 }
 
 bool Lines::next(std::string_view& line) {

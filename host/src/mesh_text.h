@@ -22,6 +22,8 @@ inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == 
 // allocated: 1 GiB, like a glTF file, holds some 30 million OBJ vertices; larger meshes come
 // as binary PLY or STL. (A valid header followed by gigabytes of junk was read whole.)
 constexpr std::uint64_t kMaxTextMeshBytes = 1ull << 30;
+// Refuses (aof::Error, Input) a text mesh file larger than that.
+void checkTextMeshSize(const std::string& path, std::uint64_t fileSize);
 
 // The whole of a regular file of fileSize bytes; throws aof::Error (Input) naming it. With
 // `text`, a file over kMaxTextMeshBytes, or a NUL byte in its first 64 KiB, is refused before

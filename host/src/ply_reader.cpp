@@ -12,7 +12,6 @@
 #include "mesh_text.h"
 
 #include <algorithm>
-#include <fstream>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -25,6 +24,8 @@ namespace {
 using mesh_text::kMaxElements;
 // A list property longer than this is refused (a hostile count, not a polygon).
 constexpr std::uint64_t kMaxListLength = 1'000'000;
+// The header is looked for in the file's first bytes (a longer header is refused as cut off).
+constexpr std::uint64_t kHeaderPrefixBytes = 16ull << 20;
 
 const bool kHostLittleEndian = [] {
   const std::uint16_t one = 1;
@@ -140,8 +141,6 @@ Header readHeader(const std::string& path, std::string_view text) {
   return header;
 }
 
-// The smallest size an item of `element` can have in the body: two bytes a value in text (a
-// digit and a separator or the newline), its bytes in binary.
 // The most bytes one binary item of `element` can take: a list at most as long as its count
 // type can say (uchar: 255 entries) and the reader accepts (kMaxListLength).
 std::uint64_t maximumItemBytes(const Element& element) {
@@ -154,13 +153,15 @@ std::uint64_t maximumItemBytes(const Element& element) {
                                property.countType == "short" || property.countType == "int16";
       const std::uint64_t longest =
           countBytes > 2 ? kMaxListLength : ((countBytes == 1 ? 255u : 65535u) >> (signedCount ? 1 : 0));
-      item = countBytes + std::min(longest, kMaxListLength) * item;
+      item = countBytes + longest * item;
     }
     bytes += item;
   }
   return bytes;
 }
 
+// The smallest size an item of `element` can have in the body: two bytes a value in text (a
+// digit and a separator or the newline), its bytes in binary.
 std::uint64_t minimumItemBytes(const Element& element, bool ascii) {
   std::uint64_t bytes = 0;
   for (const Property& property : element.properties)
@@ -249,33 +250,13 @@ class BodyReader {
 
 }  // namespace
 
-namespace {
-
-// The header is looked for in the file's first bytes (a longer header is refused as cut off).
-constexpr std::uint64_t kHeaderPrefixBytes = 16ull << 20;
-
-// Whether the file's format line (the second, after "ply") says ascii: looked at before a
-// large file is read whole.
-bool declaresAscii(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string magic, format, kind;
-  std::getline(in, magic);
-  in >> format >> kind;
-  return format == "format" && kind == "ascii";
-}
-
-}  // namespace
-
 Mesh readPly(const std::string& path, std::uint64_t fileSize) {
-  // A text PLY is capped as OBJ and OFF are (mesh_text::kMaxTextMeshBytes); a binary one holds
-  // larger meshes, and is still read whole.
-  if (fileSize > mesh_text::kMaxTextMeshBytes && declaresAscii(path))
-    fail(ErrorKind::Input, path, ": ", fileSize,
-         " bytes, more than the 1 GiB a text mesh may be (binary PLY or STL hold larger meshes)");
-  // A binary body is read only as far as its header's elements can reach: a valid header
+  // The header first. A text PLY is capped as OBJ and OFF are; a binary one (how larger meshes
+  // come) is read only as far as its header's elements can reach, so that a valid header
   // followed by gigabytes of anything reads those gigabytes no more (issue 15 item 8).
   std::string text = mesh_text::readFilePrefix(path, fileSize, kHeaderPrefixBytes);
   Header header = readHeader(path, text);
+  if (header.ascii) mesh_text::checkTextMeshSize(path, fileSize);
   if (text.size() < fileSize) {
     std::uint64_t reach = header.ascii ? fileSize : header.bodyOffset;
     for (const Element& element : header.elements) {
