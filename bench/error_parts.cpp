@@ -3,8 +3,9 @@
 // the radial model alone does to the cap model with exact inputs:
 //   Omega part: Acap(field Omega, n . exact Upsilon) - Acap(exact Omega, n . exact Upsilon)
 //   direction part: Acap(exact Omega, n . field Upsilon) - Acap(exact Omega, n . exact Upsilon)
+//   (field Upsilon = normalize(C0 + C1 / (1 + r) - r w), aof_runtime.h)
 // Means per bin of r - r0 (bounding radii). Usage:
-//   error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096]
+//   error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096] [SEED=1]
 #include <aof/error.h>
 #include <aof/eval.h>
 #include <aof/evaluate.h>
@@ -37,7 +38,7 @@ struct Parts {
 int run(int argc, char** argv) {
   using namespace aof;
   if (argc < 3) {
-    std::fprintf(stderr, "usage: error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096]\n");
+    std::fprintf(stderr, "usage: error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096] [SEED=1]\n");
     return 1;
   }
   const Mesh mesh = loadMesh(argv[1]);
@@ -46,20 +47,23 @@ int run(int argc, char** argv) {
   const PointSet set = parsePointSet(argc > 3 ? argv[3] : "contact");
   const std::size_t count = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 1000;
   const int rays = argc > 5 ? std::atoi(argv[5]) : 4096;
+  const std::uint64_t seed = argc > 6 ? std::strtoull(argv[6], nullptr, 10) : 1;
   const FieldEvaluator evaluator(field);
   const RayTracedOccluder occluder(mesh);
-  const auto receivers = makePointSet(mesh, set, count, 1);
+  const auto receivers = makePointSet(mesh, set, count, seed);
   std::vector<Parts> parts(receivers.size());
   parallelFor(receivers.size(), [&](std::size_t i) {
     const glm::dvec3 position = receivers[i].position, normal = receivers[i].normal;
     const glm::dvec3 x = (position - field.centre) / field.boundingRadius;
     const double r = glm::length(x);
-    float values[7];
+    float values[kTexelValues];
     evaluator.sample(glm::vec3(x / r), values);
     const double r0 = values[3], rc = std::max(r, r0);
     const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], rc);
-    const glm::dvec3 towardsC0 = glm::dvec3(values[4], values[5], values[6]) - rc * (x / r);
-    const double modelCosine = glm::dot(normal, glm::normalize(towardsC0));
+    const glm::dvec3 towardsCentre = glm::dvec3(values[4], values[5], values[6]) +
+                                     mathd::aofCentreDrift(rc) * glm::dvec3(values[7], values[8], values[9]) -
+                                     rc * (x / r);
+    const double modelCosine = glm::dot(normal, glm::normalize(towardsCentre));
     const SolidAngle exact = occluder.solidAngle(position, 4 * rays, receiverSeed(1, i) ^ 0x5851F42D4C957F2Dull);
     const double exactCosine = glm::dot(normal, exact.Upsilon);
     Parts& p = parts[i];

@@ -12,8 +12,10 @@
 #define AOF_Q_EMPTY AOF_R(1.0e4)
 /* Levenberg-Marquardt iterations at most (each stops earlier once converged). */
 #define AOF_FIT_ITERATIONS 30
-/* C0 is a point near the occluder (bounding radius 1); bound it so fp16 stays safe. */
+/* C0 is a point near the occluder (bounding radius 1) and C1 / (1 + r) its drift with
+ * distance; bound both so fp16 stays safe. */
 #define AOF_C0_MAX_RADIUS AOF_R(4.0)
+#define AOF_C1_MAX_LENGTH AOF_R(4.0)
 
 /* ---- Cube-map convention: exactly OpenGL's (GL 4.6 core, section 8.13, Table 8.19) ---- */
 
@@ -126,56 +128,67 @@ AOF_FN aof_real aofTexelSolidAngle(aof_u32 column, aof_u32 row, aof_u32 size) {
       for (aof_real weight = fineWeight[n_], once_ = AOF_R(1.0); once_ > AOF_R(0.0);       \
            once_ = AOF_R(0.0))
 
-/* Solves the symmetric positive definite 3x3 system m x = rhs (m row-major) by Cholesky.
- * Returns 0 (x untouched) when m is not numerically positive definite. */
-AOF_FN int aofSolveSpd3(const aof_real* m, const aof_real* rhs, aof_real* x) {
-  aof_real d0 = m[0];
-  if (!(d0 > AOF_R(0.0))) return 0;
-  aof_real l00 = sqrt(d0);
-  aof_real l10 = m[3] / l00, l20 = m[6] / l00;
-  aof_real d1 = m[4] - l10 * l10;
-  if (!(d1 > AOF_R(1.0e-12) * m[4])) return 0;
-  aof_real l11 = sqrt(d1);
-  aof_real l21 = (m[7] - l20 * l10) / l11;
-  aof_real d2 = m[8] - l20 * l20 - l21 * l21;
-  if (!(d2 > AOF_R(1.0e-12) * m[8])) return 0;
-  aof_real l22 = sqrt(d2);
-  aof_real y0 = rhs[0] / l00;
-  aof_real y1 = (rhs[1] - l10 * y0) / l11;
-  aof_real y2 = (rhs[2] - l20 * y0 - l21 * y1) / l22;
-  aof_real x2 = y2 / l22;
-  aof_real x1 = (y1 - l21 * x2) / l11;
-  aof_real x0 = (y0 - l10 * x1 - l20 * x2) / l00;
-  if (!(fabs(x0) < AOF_R(1.0e30) && fabs(x1) < AOF_R(1.0e30) && fabs(x2) < AOF_R(1.0e30)))
-    return 0;
-  x[0] = x0;
-  x[1] = x1;
-  x[2] = x2;
+/* Largest system the fits solve: the direction model's (C0, C1). */
+#define AOF_MAX_UNKNOWNS 6
+
+/* Solves the symmetric positive definite n x n system m x = rhs (m row-major, n at most
+ * AOF_MAX_UNKNOWNS) by Cholesky. Returns 0 (x untouched) when m is not numerically
+ * positive definite. */
+AOF_FN int aofSolveSpd(const aof_real* m, const aof_real* rhs, aof_real* x, int n) {
+  aof_real l[AOF_MAX_UNKNOWNS * AOF_MAX_UNKNOWNS];
+  aof_real y[AOF_MAX_UNKNOWNS];
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      aof_real sum = m[n * i + j];
+      for (int k = 0; k < j; ++k) sum -= l[n * i + k] * l[n * j + k];
+      if (i == j) {
+        /* The first pivot only has to be positive; later ones must not have cancelled. */
+        if (!(sum > (i == 0 ? AOF_R(0.0) : AOF_R(1.0e-12) * m[n * i + i]))) return 0;
+        l[n * i + i] = sqrt(sum);
+      } else {
+        l[n * i + j] = sum / l[n * j + j];
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    aof_real sum = rhs[i];
+    for (int k = 0; k < i; ++k) sum -= l[n * i + k] * y[k];
+    y[i] = sum / l[n * i + i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    aof_real sum = y[i];
+    for (int k = i + 1; k < n; ++k) sum -= l[n * k + i] * y[k];
+    y[i] = sum / l[n * i + i];
+    if (!(fabs(y[i]) < AOF_R(1.0e30))) return 0;
+  }
+  for (int i = 0; i < n; ++i) x[i] = y[i];
   return 1;
 }
 
 /* One Levenberg-Marquardt step: solves (JtJ + mu diag(JtJ) + floor I) step = rhs. */
-AOF_FN int aofDampedStep(const aof_real* jtj, const aof_real* rhs, aof_real mu, aof_real floor, aof_real* step) {
-  aof_real damped[9];
-  for (int i = 0; i < 9; ++i) damped[i] = jtj[i];
-  for (int i = 0; i < 3; ++i) damped[4 * i] += mu * jtj[4 * i] + floor;
-  return aofSolveSpd3(damped, rhs, step);
+AOF_FN int aofDampedStep(const aof_real* jtj, const aof_real* rhs, aof_real mu, aof_real floor, aof_real* step,
+                         int n) {
+  aof_real damped[AOF_MAX_UNKNOWNS * AOF_MAX_UNKNOWNS];
+  for (int i = 0; i < n * n; ++i) damped[i] = jtj[i];
+  for (int i = 0; i < n; ++i) damped[(n + 1) * i] += mu * jtj[(n + 1) * i] + floor;
+  return aofSolveSpd(damped, rhs, step, n);
 }
 
 /* Adds one weighted residual's Gauss-Newton terms: jtj += w jac jac^T, jtr += w jac r. */
-AOF_FN void aofAccumulateNormal(aof_real* jtj, aof_real* jtr, const aof_real* jac, aof_real w, aof_real residual) {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) jtj[3 * i + j] += w * jac[i] * jac[j];
+AOF_FN void aofAccumulateNormal(aof_real* jtj, aof_real* jtr, const aof_real* jac, aof_real w, aof_real residual,
+                                int n) {
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) jtj[n * i + j] += w * jac[i] * jac[j];
     jtr[i] += w * jac[i] * residual;
   }
 }
 
 /* Takes the candidate when it lowers the objective: returns 1 (improved), -1 (improved by
  * less than 1e-7 relative: converged) or 0 (rejected). */
-AOF_FN int aofAcceptIfBetter(aof_real* params, const aof_real* candidate, aof_real candidateObjective,
+AOF_FN int aofAcceptIfBetter(aof_real* params, const aof_real* candidate, int n, aof_real candidateObjective,
                              aof_real* objective) {
   if (!(candidateObjective < *objective)) return 0;
-  for (int i = 0; i < 3; ++i) params[i] = candidate[i];
+  for (int i = 0; i < n; ++i) params[i] = candidate[i];
   const int improved = *objective - candidateObjective > AOF_R(1.0e-7) * *objective ? 1 : -1;
   *objective = candidateObjective;
   return improved;
@@ -271,7 +284,7 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
   m[0] += ridge;
   m[4] += ridge;
   m[8] += ridge;
-  if (aofSolveSpd3(m, rhs, theta) && !aofQuadraticValid(theta, tMin)) {
+  if (aofSolveSpd(m, rhs, theta, 3) && !aofQuadraticValid(theta, tMin)) {
     /* The linear fit dips below 1/(2 pi) somewhere (typically at the nearest samples, whose
      * Omega is close to 2 pi): lift it just enough to be valid, keeping its shape. */
     theta[2] += (AOF_Q_FLOOR - aofQuadraticMin(theta, tMin)) * AOF_R(1.0001) + AOF_R(1.0e-6);
@@ -298,14 +311,14 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
       aof_real residual = coverage[s] - inverse;
       aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
       aof_real jac[3] = {-t * t * inv2, -t * inv2, -inv2};
-      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual);
+      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 3);
     }
     aof_real step[3];
     int accepted = 0;
-    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step)) {
+    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 3)) {
       aof_real candidate[3] = {theta[0] + step[0], theta[1] + step[1], theta[2] + step[2]};
       if (aofQuadraticValid(candidate, tMin))
-        accepted = aofAcceptIfBetter(theta, candidate, aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS), &objective);
+        accepted = aofAcceptIfBetter(theta, candidate, 3, aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS), &objective);
     }
     if (!aofAdaptDamping(accepted, &mu)) break;
   }
@@ -313,14 +326,19 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
   return flags;
 }
 
-/* sum_i w_i (1 - Upsilon_i . normalize(C0 - x_i))^2 over samples that see the occluder. */
-AOF_FN aof_real aofC0Objective(const aof_real* C0, AOF_SAMPLE_ARGS) {
+/* sum_i w_i (1 - Upsilon_i . Upsilon~(x_i))^2 over samples that see the occluder, with
+ * Upsilon~(x) = normalize(C0 + C1 / (1 + r) - x) (aofDirectionModel in aof_runtime.h);
+ * direction = (C0x, C0y, C0z, C1x, C1y, C1z). */
+AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int centreDrift, AOF_SAMPLE_ARGS) {
   aof_real sum = AOF_R(0.0);
   AOF_FOR_EACH_SAMPLE(s, w) {
     aof_real ux = coverage[s + 1u], uy = coverage[s + 2u], uz = coverage[s + 3u];
     aof_real ulen = sqrt(ux * ux + uy * uy + uz * uz);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
-      aof_real dx = C0[0] - points[s], dy = C0[1] - points[s + 1u], dz = C0[2] - points[s + 2u];
+      aof_real g = centreDrift ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
+      aof_real dx = direction[0] + g * direction[3] - points[s];
+      aof_real dy = direction[1] + g * direction[4] - points[s + 1u];
+      aof_real dz = direction[2] + g * direction[5] - points[s + 2u];
       aof_real dlen = sqrt(dx * dx + dy * dy + dz * dz);
       aof_real cosine = dlen > AOF_R(0.0) ? (ux * dx + uy * dy + uz * dz) / (ulen * dlen)
                                           : AOF_R(0.0);
@@ -331,55 +349,71 @@ AOF_FN aof_real aofC0Objective(const aof_real* C0, AOF_SAMPLE_ARGS) {
   return sum;
 }
 
-/* Fits C0: linear start at the point closest to the lines x_i + s Upsilon_i, with a ridge
- * towards o (the centre) for the rank-deficient all-parallel case, then Levenberg-Marquardt
- * on the angular objective. Returns AOF_FIT_C0_CLAMPED when C0 had to be bounded. */
-AOF_FN aof_u32 aofFitC0(aof_real* C0, AOF_SAMPLE_ARGS) {
-  aof_real m[9] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0),
-                   AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
-  aof_real rhs[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+/* Scales the 3-vector at v down to length at most `limit`; returns 1 when it had to. */
+AOF_FN int aofClampLength(aof_real* v, aof_real limit) {
+  aof_real len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (len <= limit) return 0;
+  aof_real shrink = len < AOF_R(1.0e30) ? limit / len : AOF_R(0.0);
+  for (int i = 0; i < 3; ++i) v[i] = shrink > AOF_R(0.0) ? v[i] * shrink : AOF_R(0.0); /* NaN, inf: to 0 */
+  return 1;
+}
+
+/* Fits the direction model (C0, C1): a linear start where each sample's model centre
+ * C0 + g_i C1 (g_i = aofCentreDrift(r_i)) is closest to its line x_i + s Upsilon_i, with a
+ * small ridge towards o and C1 = 0 for the rank-deficient cases (all lines parallel, all
+ * samples at one distance), then Levenberg-Marquardt on the angular objective. Without
+ * centreDrift, C1 stays 0 (METHOD.md's model: g = 0 decouples C1, which the ridge holds at
+ * 0). */
+AOF_FN void aofFitDirectionModel(aof_real* direction, int centreDrift, AOF_SAMPLE_ARGS) {
+  aof_real m[36];
+  aof_real rhs[6];
+  for (int i = 0; i < 36; ++i) m[i] = AOF_R(0.0);
+  for (int i = 0; i < 6; ++i) rhs[i] = AOF_R(0.0);
   aof_real seenWeight = AOF_R(0.0);
   AOF_FOR_EACH_SAMPLE(s, w) {
     aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
     aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
       for (int i = 0; i < 3; ++i) u[i] /= ulen;
+      aof_real g = centreDrift ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
       aof_real px[3] = {points[s], points[s + 1u], points[s + 2u]};
       for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
-          aof_real projector = (i == j ? AOF_R(1.0) : AOF_R(0.0)) - u[i] * u[j];
-          m[3 * i + j] += w * projector;
-          rhs[i] += w * projector * px[j];
+          aof_real projector = w * ((i == j ? AOF_R(1.0) : AOF_R(0.0)) - u[i] * u[j]);
+          m[6 * i + j] += projector;
+          m[6 * i + j + 3] += g * projector;
+          m[6 * (i + 3) + j] += g * projector;
+          m[6 * (i + 3) + j + 3] += g * g * projector;
+          rhs[i] += projector * px[j];
+          rhs[i + 3] += g * projector * px[j];
         }
       }
       seenWeight += w;
     }
   }
-  C0[0] = AOF_R(0.0);
-  C0[1] = AOF_R(0.0);
-  C0[2] = AOF_R(0.0);
+  for (int i = 0; i < 6; ++i) direction[i] = AOF_R(0.0);
   if (!(seenWeight > AOF_R(0.0))) {
-    return 0u;
+    return;
   }
-  aof_real ridge = AOF_R(1.0e-3) * (m[0] + m[4] + m[8]) / AOF_R(3.0);
-  m[0] += ridge;
-  m[4] += ridge;
-  m[8] += ridge;
-  if (!aofSolveSpd3(m, rhs, C0)) {
-    C0[0] = AOF_R(0.0);
-    C0[1] = AOF_R(0.0);
-    C0[2] = AOF_R(0.0);
+  /* One ridge for both: g <= 1, so C1's block is never larger than C0's. */
+  aof_real ridge = AOF_R(1.0e-3) * (m[0] + m[7] + m[14]) / AOF_R(3.0);
+  for (int i = 0; i < 6; ++i) m[7 * i] += ridge;
+  if (!aofSolveSpd(m, rhs, direction, 6)) {
+    for (int i = 0; i < 6; ++i) direction[i] = AOF_R(0.0);
   }
-  aof_real objective = aofC0Objective(C0, AOF_SAMPLE_PASS);
+  aof_real objective = aofDirectionObjective(direction, centreDrift, AOF_SAMPLE_PASS);
   aof_real mu = AOF_R(1.0e-3);
   for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
-    aof_real jtj[9] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0),
-                       AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
-    aof_real jtr[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+    aof_real jtj[36];
+    aof_real jtr[6];
+    for (int i = 0; i < 36; ++i) jtj[i] = AOF_R(0.0);
+    for (int i = 0; i < 6; ++i) jtr[i] = AOF_R(0.0);
     AOF_FOR_EACH_SAMPLE(s, w) {
       aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
       aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-      aof_real d[3] = {C0[0] - points[s], C0[1] - points[s + 1u], C0[2] - points[s + 2u]};
+      aof_real g = centreDrift ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
+      aof_real d[3] = {direction[0] + g * direction[3] - points[s], direction[1] + g * direction[4] - points[s + 1u],
+                       direction[2] + g * direction[5] - points[s + 2u]};
       aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0) && dlen > AOF_R(1.0e-6)) {
         aof_real cosine = AOF_R(0.0);
@@ -389,41 +423,55 @@ AOF_FN aof_u32 aofFitC0(aof_real* C0, AOF_SAMPLE_ARGS) {
           cosine += u[i] * d[i];
         }
         aof_real residual = AOF_R(1.0) - cosine;
-        /* d(residual)/dC0 = -(u - (u.d) d) / |C0 - x| */
-        aof_real jac[3];
-        for (int i = 0; i < 3; ++i) jac[i] = -(u[i] - cosine * d[i]) / dlen;
-        aofAccumulateNormal(jtj, jtr, jac, w, -residual); /* residual of the model, not the data */
+        /* d(residual)/dC0 = -(u - (u.d) d) / |C0 + g C1 - x|, and g times that for C1 */
+        aof_real jac[6];
+        for (int i = 0; i < 3; ++i) {
+          jac[i] = -(u[i] - cosine * d[i]) / dlen;
+          jac[i + 3] = g * jac[i];
+        }
+        aofAccumulateNormal(jtj, jtr, jac, w, -residual, 6); /* residual of the model, not the data */
       }
     }
-    aof_real scale = (jtj[0] + jtj[4] + jtj[8]) / AOF_R(3.0) + AOF_R(1.0e-20);
-    aof_real step[3];
+    aof_real scale = (jtj[0] + jtj[7] + jtj[14]) / AOF_R(3.0) + AOF_R(1.0e-20);
+    aof_real step[6];
     int accepted = 0;
-    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-9) * scale, step)) {
-      aof_real candidate[3] = {C0[0] + step[0], C0[1] + step[1], C0[2] + step[2]};
-      accepted = aofAcceptIfBetter(C0, candidate, aofC0Objective(candidate, AOF_SAMPLE_PASS), &objective);
+    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-9) * scale, step, 6)) {
+      aof_real candidate[6];
+      for (int i = 0; i < 6; ++i) candidate[i] = direction[i] + step[i];
+      accepted = aofAcceptIfBetter(direction, candidate, 6, aofDirectionObjective(candidate, centreDrift, AOF_SAMPLE_PASS),
+                                   &objective);
     }
     if (!aofAdaptDamping(accepted, &mu)) break;
   }
-  aof_real len = sqrt(C0[0] * C0[0] + C0[1] * C0[1] + C0[2] * C0[2]);
-  if (!(len <= AOF_C0_MAX_RADIUS)) {
-    aof_real shrink = len > AOF_R(0.0) ? AOF_C0_MAX_RADIUS / len : AOF_R(0.0);
-    C0[0] *= shrink;
-    C0[1] *= shrink;
-    C0[2] *= shrink;
-    return AOF_FIT_C0_CLAMPED;
-  }
-  return 0u;
 }
 
-/* Fits one stored texel: model = (a, b, c, C0x, C0y, C0z) with a, b, c for r in bounding
- * radii, valid for r in [rMin, rMax]. */
-AOF_FN aof_u32 aofFitTexel(aof_real rMin, aof_real rMax, aof_real* model, aof_real* omegaRms,
+/* The length of the 3-vector at v. */
+AOF_FN aof_real aofLength3(const aof_real* v) {
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+/* Fits the direction model, falling back to the single centre (C1 = 0) where C0 or C1
+ * leave their bounds: there the two nearly cancel (C0 far out, C1 pulling it back), which
+ * fp16 cannot store and bounding each alone would break. Returns AOF_FIT_DIRECTION_CLAMPED
+ * when the single centre still had to be bounded. */
+AOF_FN aof_u32 aofFitDirection(aof_real* direction, int centreDrift, AOF_SAMPLE_ARGS) {
+  aofFitDirectionModel(direction, centreDrift, AOF_SAMPLE_PASS);
+  if (centreDrift && !(aofLength3(direction) <= AOF_C0_MAX_RADIUS && aofLength3(direction + 3) <= AOF_C1_MAX_LENGTH))
+    aofFitDirectionModel(direction, 0, AOF_SAMPLE_PASS);
+  int clamped = aofClampLength(direction, AOF_C0_MAX_RADIUS);
+  clamped |= aofClampLength(direction + 3, AOF_C1_MAX_LENGTH);
+  return clamped ? AOF_FIT_DIRECTION_CLAMPED : 0u;
+}
+
+/* Fits one stored texel: model = (a, b, c, C0x, C0y, C0z, C1x, C1y, C1z) with a, b, c for r
+ * in bounding radii, valid for r in [rMin, rMax]; C1 = 0 without centreDrift. */
+AOF_FN aof_u32 aofFitTexel(aof_real rMin, aof_real rMax, int centreDrift, aof_real* model, aof_real* omegaRms,
                            AOF_SAMPLE_ARGS) {
   aof_real theta[3];
   aof_u32 flags = aofFitOmega(rMax, rMin / rMax, theta, omegaRms, AOF_SAMPLE_PASS);
   model[0] = theta[0] / (rMax * rMax);
   model[1] = theta[1] / rMax;
   model[2] = theta[2];
-  flags |= aofFitC0(model + 3, AOF_SAMPLE_PASS);
+  flags |= aofFitDirection(model + 3, centreDrift, AOF_SAMPLE_PASS);
   return flags;
 }

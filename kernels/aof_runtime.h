@@ -83,12 +83,22 @@ AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real rc) {
   return q > AOF_Q_FLOOR ? AOF_R(1.0) / q : AOF_TWO_PI;
 }
 
-/* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0) are the filtered
+/* The direction model's weight on C1 at distance r: Upsilon~(w, r) = normalize(C0 + C1 g(r) - r w)
+ * with g(r) = 1 / (1 + r). METHOD.md's model is C1 = 0, one centre C0 for every distance;
+ * the centre of occlusion seen from a radial line moves as the line nears the surface, and
+ * a single C0 tilts contact shadows' caps away from the ground (docs/BAKE.md, "Direction
+ * model"). g falls off like 1/r, so C0 stays the far field's centre, and is finite at r = 0. */
+AOF_FN aof_real aofCentreDrift(aof_real r) {
+  return AOF_R(1.0) / (AOF_R(1.0) + r);
+}
+
+/* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1) are the filtered
  * cube-map values at x's direction (a sheet's: at its looked-up direction); x in the field
  * frame (bounding radii, relative to o); n a unit normal; N the sheet's unit plane normal,
  * or 0 for a field that is not a sheet's. Returns A in [0, 1]; 0 beyond rFar. */
 AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r0, aof_real C0x,
-                                  aof_real C0y, aof_real C0z, aof_real A0, aof_real p,
+                                  aof_real C0y, aof_real C0z, aof_real C1x, aof_real C1y,
+                                  aof_real C1z, aof_real A0, aof_real p,
                                   aof_real rNear, aof_real rFar, aof_real x, aof_real y,
                                   aof_real z, aof_real nx, aof_real ny, aof_real nz,
                                   aof_real Nx, aof_real Ny, aof_real Nz) {
@@ -104,12 +114,13 @@ AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r
   }
   aof_real rc = r > r0 ? r : r0;
   aof_real Omega = aofModelOmega(a, b, c, rc);
-  aof_real ux = C0x - rc * wx, uy = C0y - rc * wy, uz = C0z - rc * wz;
+  aof_real g = aofCentreDrift(rc);
+  aof_real ux = C0x + g * C1x - rc * wx, uy = C0y + g * C1y - rc * wy, uz = C0z + g * C1z - rc * wz;
   aof_real len = sqrt(ux * ux + uy * uy + uz * uz);
   aof_real cb;
   if (len > AOF_R(1.0e-6)) {
     cb = (nx * ux + ny * uy + nz * uz) / len;
-  } else { /* C0 on the receiver: occlusion comes from the centre's side */
+  } else { /* the model's centre on the receiver: occlusion comes from o's side */
     cb = -(nx * wx + ny * wy + nz * wz);
   }
   aof_real A = AOF_ACAP(Omega, cb);

@@ -98,13 +98,13 @@ typedef struct {
 
 /* The fitted radial model of one stored texel, plus fit diagnostics. */
 typedef struct {
-  float a, b, c, C0x, C0y, C0z;
+  float a, b, c, C0x, C0y, C0z, C1x, C1y, C1z;
   float omegaRms;   /* weighted RMS of Omega residuals */
   aof_u32 flags;    /* AOF_FIT_* bits */
 } AofTexelFit;
 
 #define AOF_FIT_EMPTY 1u          /* no sample saw the occluder */
 #define AOF_FIT_OMEGA_FALLBACK 2u /* no valid quadratic start: a constant model was the start */
-#define AOF_FIT_C0_CLAMPED 4u     /* C0 left the allowed ball and was projected back */
+#define AOF_FIT_DIRECTION_CLAMPED 4u /* C0 or C1 left its allowed ball and was projected back */
 
 #endif

@@ -209,8 +209,7 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
 // Where a preset's fixed triangle count is most of its error, the same preset simplified only
 // as far as its depth cube resolves meets a target the preset misses, at less cost than the
 // next preset. On the teapot's ground (the scene's receivers within 3 bounding radii): draft
-// 0.0085 (its 500 triangles change A by 0.0148), draft auto 0.0073, high 0.0050, the cap
-// model's own error 0.0029.
+// 0.0064, draft auto 0.0042 (1332 triangles), default 0.0040, the cap model's own error 0.0029.
 TEST(Batch, MaxErrorTakesTheAutoSimplifiedStepWhenItIsEnough) {
   test::TempDir dir;
   const Scene scene = parseScene(R"({"objects": [{"name": "teapot", "mesh": ")" + test::sharedMesh("teapot.obj") +
@@ -218,7 +217,7 @@ TEST(Batch, MaxErrorTakesTheAutoSimplifiedStepWhenItIsEnough) {
                                  dir.path("scene.json"));
   SceneBakeOptions options;
   options.cacheDirectory = dir.path("cache");
-  options.maxError = 0.0079;
+  options.maxError = 0.0055;
   const SceneBakeReport report = bakeScene(scene, options);
   ASSERT_EQ(report.items.size(), 1u);
   const SceneBakeItem& item = report.items[0];
@@ -227,7 +226,7 @@ TEST(Batch, MaxErrorTakesTheAutoSimplifiedStepWhenItIsEnough) {
               static_cast<unsigned long long>(item.bakedTriangles));
   EXPECT_EQ(item.preset, "draft auto");
   EXPECT_TRUE(item.targetMet);
-  EXPECT_LE(item.estimatedError, 0.0079);
+  EXPECT_LE(item.estimatedError, 0.0055);
   EXPECT_GT(item.estimate.field.count, 50u) << "receivers near enough to be occluded";
   EXPECT_LT(item.estimate.capModel.mae, item.estimatedError) << "the floor under the field's error";
   EXPECT_GT(item.bakedTriangles, 500u) << "more than draft's fixed 500";

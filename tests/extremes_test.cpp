@@ -335,7 +335,7 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
   auto openClModels = models;
   test::openCl().fitTexels(problem, openClModels);
   for (const auto& m : {models[0], openClModels[0]}) {
-    for (double v : {m.a, m.b, m.c, m.C0[0], m.C0[1], m.C0[2]}) ASSERT_TRUE(std::isfinite(v));
+    for (double v : {m.a, m.b, m.c, m.C0[0], m.C0[1], m.C0[2], m.C1[0], m.C1[1], m.C1[2]}) ASSERT_TRUE(std::isfinite(v));
     double fitError = 0, fitResidual = 0, truthResidual = 0;
     for (int k = 0; k < radial; ++k) {
       const double r = points[4 * k + 3], q = (m.a * r + m.b) * r + m.c;
@@ -344,8 +344,9 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
       fitResidual += weight * std::pow(1.0 / q - coverage[4 * k], 2) / radial;
       truthResidual += weight * std::pow(truth[k] - coverage[4 * k], 2) / radial;
       const glm::dvec3 x(points[4 * k], points[4 * k + 1], points[4 * k + 2]);
-      const glm::dvec3 towardsC0 = glm::normalize(glm::dvec3(m.C0[0], m.C0[1], m.C0[2]) - x);
-      EXPECT_GT(glm::dot(towardsC0, -w), 0.999) << k;
+      const glm::dvec3 centre = glm::dvec3(m.C0[0], m.C0[1], m.C0[2]) +
+                                mathd::aofCentreDrift(points[4 * k + 3]) * glm::dvec3(m.C1[0], m.C1[1], m.C1[2]);
+      EXPECT_GT(glm::dot(glm::normalize(centre - x), -w), 0.999) << k;
     }
     std::printf("noise %.2f: mean |Omega fit - truth| %.4f sr; weighted RMS residual fit %.4f, truth %.4f sr\n", sigma,
                 fitError, std::sqrt(fitResidual), std::sqrt(truthResidual));

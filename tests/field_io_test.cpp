@@ -57,21 +57,27 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
     const Field decoded = decodeField(readBytes(test::testData(name)), name);
     EXPECT_EQ(decoded.abcr0, goldenField().abcr0);
     EXPECT_EQ(decoded.C0, goldenField().C0);
+    EXPECT_EQ(decoded.C1, goldenField().C1);
     EXPECT_EQ(decoded.centre, goldenField().centre);
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
     EXPECT_FALSE(decoded.bake.distanceLevels);
   }
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 42u * 4u + 8u);
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 42u * 2u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 60u * 4u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 60u * 2u + 8u);
 }
 
-// Files of version 1 (before sheets, 128-byte header) still read, as fields that are not sheets.
-TEST(FieldFormat, Version1FilesStillRead) {
-  for (const char* name : {"golden_face1_fp32_v1.aof", "golden_face1_fp16_v1.aof"}) {
+// Files of version 1 (before sheets, 128-byte header) and 2 (before C1, two payload planes)
+// still read: as fields that are not sheets (1) and whose direction model has C1 = 0.
+TEST(FieldFormat, OlderVersionsStillRead) {
+  for (const char* name : {"golden_face1_fp32_v1.aof", "golden_face1_fp16_v1.aof", "golden_face1_fp32_v2.aof",
+                           "golden_face1_fp16_v2.aof"}) {
     const auto bytes = readBytes(test::testData(name));
-    ASSERT_EQ(bytes[8], 1) << name;
+    const std::uint32_t version = std::string(name).find("_v1") != std::string::npos ? 1u : 2u;
+    ASSERT_EQ(bytes[8], version) << name;
+    EXPECT_EQ(bytes.size(), (version == 1 ? 128u : 144u) + 42u * (std::string(name).find("fp32") != std::string::npos ? 4u : 2u) + 8u) << name;
     const Field decoded = decodeField(bytes, name);
-    EXPECT_EQ(decoded.fileVersion, 1u);
+    EXPECT_EQ(decoded.fileVersion, version);
+    EXPECT_EQ(decoded.C1, std::vector<float>(18, 0.0f)) << name;
     EXPECT_EQ(decoded.sheetNormal, glm::vec3(0.0f));
     EXPECT_EQ(decoded.centre, goldenField().centre);
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
@@ -127,6 +133,7 @@ TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {
   Field field = goldenField();
   for (std::size_t i = 0; i < field.abcr0.size(); ++i) field.abcr0[i] = 0.1f + 0.37f * static_cast<float>(i);
   for (std::size_t i = 0; i < field.C0.size(); ++i) field.C0[i] = -1.3f + 0.11f * static_cast<float>(i);
+  for (std::size_t i = 0; i < field.C1.size(); ++i) field.C1[i] = 1.7f - 0.13f * static_cast<float>(i);
   PayloadFormat format;
   const Field decoded = decodeField(encodeField(field, PayloadFormat::Float16), "f16.aof", &format);
   EXPECT_EQ(format, PayloadFormat::Float16);
@@ -134,6 +141,8 @@ TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {
     EXPECT_NEAR(decoded.abcr0[i], field.abcr0[i], std::ldexp(std::fabs(field.abcr0[i]), -11));
   for (std::size_t i = 0; i < field.C0.size(); ++i)
     EXPECT_NEAR(decoded.C0[i], field.C0[i], std::ldexp(std::fabs(field.C0[i]), -11));
+  for (std::size_t i = 0; i < field.C1.size(); ++i)
+    EXPECT_NEAR(decoded.C1[i], field.C1[i], std::ldexp(std::fabs(field.C1[i]), -11));
   field.abcr0[2] = 1e6f;  // beyond fp16's range
   EXPECT_THROW(encodeField(field, PayloadFormat::Float16), Error);
 }
@@ -158,8 +167,12 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   auto bytes = good;
   bytes[0] = 'X';
   expectRejected(bytes, "bad magic");
-  bytes = good, poke<std::uint32_t>(bytes, 8, 3);
-  expectRejected(bytes, "unsupported field format version 3");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 4);
+  expectRejected(bytes, "unsupported field format version 4 (this build reads 1 to 3)");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 0);
+  expectRejected(bytes, "unsupported field format version 0");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 2);  // a version 2 payload has two planes
+  expectRejected(bytes, "payload size 240 does not match face size 1 (168)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 1);  // a version 1 header is 128 bytes
   expectRejected(bytes, "header size 144 (expected 128 for version 1)");
   bytes = good, poke<std::uint32_t>(bytes, 12, 64);
@@ -204,6 +217,10 @@ TEST(FieldFormat, RejectsChecksumMismatchAndNonFinitePayload) {
   // finite but past what a fit writes: NaN at run time (found by an outside attack, issue 15)
   bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 24, 3e38f);
   expectRejected(bytes, "|C0| of texel 0 is");
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 42, INFINITY);  // plane 2, C1
+  expectRejected(bytes, "invalid payload value C1[0]");
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 45, 4.5f);
+  expectRejected(bytes, "|C1| of texel 1 is");
 }
 
 TEST(FieldFormat, WritesAtomically) {

@@ -14,6 +14,9 @@
 #include <cstdio>
 #include <functional>
 #include <random>
+#include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "test_support.h"
 
@@ -140,6 +143,55 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
         // (double) on all six; float stops where it can no longer resolve a decrease.
         EXPECT_LE(fitted, best * (std::string(name) == "double" ? 1.0001 : 1.001) + 1e-12) << curve.name << " " << name;
         EXPECT_LT(curveGap, 5e-4) << curve.name << " " << name;
+      }
+    }
+  }
+}
+
+// The direction model (docs/BAKE.md, "Direction model"): samples whose Upsilon points at a
+// centre that moves with distance, C0 + C1 / (1 + r), are followed by both precisions at every
+// distance of the radial range, between the samples too (one radial line does not fix C0 and
+// C1 themselves: each sample constrains only its direction); without the drift (a sheet's
+// fit) C1 stays exactly 0 and one centre is what is left, degrees off.
+TEST(Fit, DirectionModelRecoversACentreThatMovesWithDistance) {
+  const glm::dvec3 w = glm::normalize(glm::dvec3(0.2, -0.5, 0.8)), C0(0.1, 0.25, -0.2), C1(-0.6, 0.3, 0.45);
+  const int radial = 6;
+  std::vector<double> points, coverage;
+  for (int k = 0; k < radial; ++k) {
+    const double r = 0.62 + 0.02 * std::pow(7.38 / 0.02, k / double(radial - 1));  // the bake's spacing
+    const glm::dvec3 x = r * w, upsilon = glm::normalize(C0 + mathd::aofCentreDrift(r) * C1 - x);
+    const double Omega = 2 * kPi / (1.0 + 4.0 * (r - 0.6));
+    points.insert(points.end(), {x.x, x.y, x.z, r});
+    coverage.insert(coverage.end(), {Omega, Omega * upsilon.x, Omega * upsilon.y, Omega * upsilon.z});
+  }
+  for (const bool drift : {true, false}) {
+    FitProblem problem;
+    problem.radialCount = radial;
+    problem.centreDrift = drift;
+    problem.points = &points;
+    problem.coverage = &coverage;
+    problem.tasks.push_back({0, 1, 0.6, 8.0});
+    problem.fineIndex = {0};
+    problem.fineWeight = {1.0};
+    std::vector<TexelModel> reference, device;
+    fitTexelsReference(problem, reference);
+    test::openCl().fitTexels(problem, device);
+    for (const auto& [name, m] : {std::pair{"double", reference[0]}, std::pair{"OpenCL", device[0]}}) {
+      const glm::dvec3 fittedC0(m.C0[0], m.C0[1], m.C0[2]), fittedC1(m.C1[0], m.C1[1], m.C1[2]);
+      double worstDegrees = 0.0;
+      for (double r = 0.62; r < 8.0; r *= 1.05) {
+        const glm::dvec3 model = glm::normalize(fittedC0 + mathd::aofCentreDrift(r) * fittedC1 - r * w);
+        const glm::dvec3 truth = glm::normalize(C0 + mathd::aofCentreDrift(r) * C1 - r * w);
+        worstDegrees = std::max(worstDegrees, std::acos(std::min(1.0, glm::dot(model, truth))) * 180.0 / kPi);
+      }
+      std::printf("%s, %s: C0 (%.4f, %.4f, %.4f), C1 (%.4f, %.4f, %.4f), worst direction %.3g degrees\n",
+                  drift ? "drift" : "single centre", name, m.C0[0], m.C0[1], m.C0[2], m.C1[0], m.C1[1], m.C1[2],
+                  worstDegrees);
+      if (drift) {
+        EXPECT_LT(worstDegrees, 0.2) << name;  // measured 0.06 / 0.07 (double / float: the ridge)
+      } else {
+        EXPECT_EQ(fittedC1, glm::dvec3(0.0)) << name;
+        EXPECT_GT(worstDegrees, 2.0) << name << ": one centre cannot follow a moving one";
       }
     }
   }

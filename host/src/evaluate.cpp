@@ -10,7 +10,7 @@ namespace aof {
 
 FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {}
 
-void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values[7]) const {
+void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values[kTexelValues]) const {
   const int size = static_cast<int>(field_.faceSize);
   const bool columnInside = column >= 0 && column < size, rowInside = row >= 0 && row < size;
   std::uint32_t index;
@@ -24,19 +24,20 @@ void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values
     mathf::aofFaceDirection(face, u, v, &x, &y, &z);
     index = mathf::aofDirectionToTexel(x, y, z, field_.faceSize);
   } else {
-    float a[7], b[7], c[7];
+    float a[kTexelValues], b[kTexelValues], c[kTexelValues];
     const int clampedColumn = std::clamp(column, 0, size - 1), clampedRow = std::clamp(row, 0, size - 1);
     texel(face, clampedColumn, clampedRow, a);
     texel(face, column, clampedRow, b);
     texel(face, clampedColumn, row, c);
-    for (int k = 0; k < 7; ++k) values[k] = (a[k] + b[k] + c[k]) / 3.0f;
+    for (int k = 0; k < kTexelValues; ++k) values[k] = (a[k] + b[k] + c[k]) / 3.0f;
     return;
   }
   std::copy(&field_.abcr0[4 * index], &field_.abcr0[4 * index] + 4, values);
   std::copy(&field_.C0[3 * index], &field_.C0[3 * index] + 3, values + 4);
+  std::copy(&field_.C1[3 * index], &field_.C1[3 * index] + 3, values + 7);
 }
 
-void FieldEvaluator::sample(const glm::vec3& direction, float values[7]) const {
+void FieldEvaluator::sample(const glm::vec3& direction, float values[kTexelValues]) const {
   std::uint32_t face;
   float u, v;
   mathf::aofFaceCoords(direction.x, direction.y, direction.z, &face, &u, &v);
@@ -44,12 +45,12 @@ void FieldEvaluator::sample(const glm::vec3& direction, float values[7]) const {
   const float x = (u + 1.0f) * 0.5f * size - 0.5f, y = (v + 1.0f) * 0.5f * size - 0.5f;
   const float column = std::floor(x), row = std::floor(y);
   const float fx = x - column, fy = y - row;
-  float corner[4][7];
+  float corner[4][kTexelValues];
   texel(face, static_cast<int>(column), static_cast<int>(row), corner[0]);
   texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);
   texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[2]);
   texel(face, static_cast<int>(column) + 1, static_cast<int>(row) + 1, corner[3]);
-  for (int k = 0; k < 7; ++k) {
+  for (int k = 0; k < kTexelValues; ++k) {
     values[k] = (1.0f - fy) * ((1.0f - fx) * corner[0][k] + fx * corner[1][k]) +
                 fy * ((1.0f - fx) * corner[2][k] + fx * corner[3][k]);
   }
@@ -60,7 +61,7 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& n
   const glm::vec3 x(local);
   const float r = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
   if (!(r < field_.rFar)) return 0.0f;
-  float values[7];
+  float values[kTexelValues];
   const glm::vec3 w = r > 0.0f ? x / r : glm::vec3(0.0f, 0.0f, 1.0f);
   const glm::vec3& N = field_.sheetNormal;
   if (N == glm::vec3(0.0f)) {
@@ -71,7 +72,7 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& n
   }
   const glm::vec3 n(normal);
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
-                                  field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
+                                  values[7], values[8], values[9], field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
                                   N.y, N.z);
 }
 

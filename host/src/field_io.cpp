@@ -19,8 +19,11 @@ namespace {
 constexpr char kMagic[8] = {'A', 'O', 'F', 'I', 'E', 'L', 'D', '\x1a'};
 constexpr std::size_t kChecksumBytes = 8;
 
-std::uint64_t payloadBytesFor(std::uint32_t faceSize, PayloadFormat format) {
-  const std::uint64_t values = 7ull * 6ull * faceSize * faceSize;
+// Values per texel in a file of `version`: plane 2 (C1) came with version 3.
+std::uint64_t texelValuesFor(std::uint32_t version) { return version >= 3 ? kTexelValues : 7u; }
+
+std::uint64_t payloadBytesFor(std::uint32_t faceSize, PayloadFormat format, std::uint32_t version) {
+  const std::uint64_t values = texelValuesFor(version) * 6ull * faceSize * faceSize;
   return values * (format == PayloadFormat::Float16 ? 2u : 4u);
 }
 
@@ -56,6 +59,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   AOF_CHECK(field.faceSize >= 1 && field.faceSize <= kMaxFieldFaceSize);
   AOF_CHECK(field.abcr0.size() == 4ull * field.texelCount());
   AOF_CHECK(field.C0.size() == 3ull * field.texelCount());
+  AOF_CHECK(field.C1.size() == 3ull * field.texelCount());
   ByteWriter out;
   out.data.insert(out.data.end(), kMagic, kMagic + sizeof kMagic);
   out.put<std::uint32_t>(kFieldFormatVersion);
@@ -77,7 +81,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   out.put<float>(field.bake.filterWidth);
   out.put<std::uint32_t>(field.meshTriangles);
   out.put<std::uint64_t>(field.meshHash);
-  out.put<std::uint64_t>(payloadBytesFor(field.faceSize, format));
+  out.put<std::uint64_t>(payloadBytesFor(field.faceSize, format, kFieldFormatVersion));
   out.put<std::uint32_t>(field.bake.simplifyTriangles);
   out.put<std::uint32_t>(static_cast<std::uint32_t>(field.bake.simplifier));
   out.put<std::uint32_t>(field.bake.distanceLevels ? 1u : 0u);
@@ -97,6 +101,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   };
   for (std::size_t i = 0; i < field.abcr0.size(); ++i) putValue(field.abcr0[i], "a,b,c,r0", i);
   for (std::size_t i = 0; i < field.C0.size(); ++i) putValue(field.C0[i], "C0", i);
+  for (std::size_t i = 0; i < field.C1.size(); ++i) putValue(field.C1[i], "C1", i);
   out.put<std::uint64_t>(XXH3_64bits(out.data.data(), out.data.size()));
   return std::move(out.data);
 }
@@ -110,8 +115,8 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
     fail(ErrorKind::Input, name, ": not an aofield file (bad magic)");
   ByteReader in(bytes, sizeof kMagic);
   const auto version = in.get<std::uint32_t>();
-  if (version != kFieldFormatVersion && version != 1)
-    fail(ErrorKind::Input, name, ": unsupported field format version ", version, " (this build reads 1 and ",
+  if (version < 1 || version > kFieldFormatVersion)
+    fail(ErrorKind::Input, name, ": unsupported field format version ", version, " (this build reads 1 to ",
          kFieldFormatVersion, ")");
   const std::uint32_t expectedHeader = version == 1 ? 128u : kFieldHeaderBytes;
   const auto headerBytes = in.get<std::uint32_t>();
@@ -162,7 +167,7 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
       fail(ErrorKind::Input, name, ": invalid sheet normal (", field.sheetNormal.x, ", ", field.sheetNormal.y, ", ",
            field.sheetNormal.z, "): neither 0 nor unit");
   }
-  const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format);
+  const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format, version);
   if (payloadBytes != expectedPayload)
     fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",
          expectedPayload, ")");
@@ -189,6 +194,7 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   ByteReader payload(bytes, headerBytes);
   field.abcr0.resize(4 * texels);
   field.C0.resize(3 * texels);
+  field.C1.assign(3 * texels, 0.0f);
   auto getValue = [&]() -> float {
     return format == PayloadFormat::Float16 ? glm::unpackHalf1x16(payload.get<std::uint16_t>()) : payload.get<float>();
   };
@@ -202,16 +208,27 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
     if (!std::isfinite(field.C0[i]))
       fail(ErrorKind::Input, name, ": invalid payload value C0[", i, "] = ", field.C0[i]);
   }
-  // Fits keep |C0| <= 4 (AOF_C0_MAX_RADIUS); past that the run-time formula's normalise
-  // overflows in float (C0 = 3e38 gave NaN): a writer of this format could not have produced
-  // it. The margin covers fp16's rounding of 4.
-  for (std::size_t t = 0; t < texels; ++t) {
-    const double length = std::sqrt(double(field.C0[3 * t]) * field.C0[3 * t] +
-                                    double(field.C0[3 * t + 1]) * field.C0[3 * t + 1] +
-                                    double(field.C0[3 * t + 2]) * field.C0[3 * t + 2]);
-    if (!(length <= 4.01))
-      fail(ErrorKind::Input, name, ": invalid payload: |C0| of texel ", t, " is ", length, " (at most 4)");
+  if (version >= 3) {
+    for (std::size_t i = 0; i < field.C1.size(); ++i) {
+      field.C1[i] = getValue();
+      if (!std::isfinite(field.C1[i]))
+        fail(ErrorKind::Input, name, ": invalid payload value C1[", i, "] = ", field.C1[i]);
+    }
   }
+  // Fits keep |C0| <= 4 and |C1| <= 4 (AOF_C0_MAX_RADIUS, AOF_C1_MAX_LENGTH); past that the
+  // run-time formula's normalise overflows in float (C0 = 3e38 gave NaN): a writer of this
+  // format could not have produced it. The margin covers fp16's rounding of 4.
+  auto checkLengths = [&](const std::vector<float>& vectors, const char* what) {
+    for (std::size_t t = 0; t < texels; ++t) {
+      const double length = std::sqrt(double(vectors[3 * t]) * vectors[3 * t] +
+                                      double(vectors[3 * t + 1]) * vectors[3 * t + 1] +
+                                      double(vectors[3 * t + 2]) * vectors[3 * t + 2]);
+      if (!(length <= 4.01))
+        fail(ErrorKind::Input, name, ": invalid payload: |", what, "| of texel ", t, " is ", length, " (at most 4)");
+    }
+  };
+  checkLengths(field.C0, "C0");
+  checkLengths(field.C1, "C1");
   if (formatOut) *formatOut = format;
   return field;
 }
@@ -226,7 +243,8 @@ Field readField(const std::string& path, PayloadFormat* format) {
   const auto size = std::filesystem::file_size(path, error);
   if (error) fail(ErrorKind::Input, path, ": cannot read field file (", error.message(), ")");
   const std::uint64_t largest =
-      kFieldHeaderBytes + payloadBytesFor(kMaxFieldFaceSize, PayloadFormat::Float32) + kChecksumBytes;
+      kFieldHeaderBytes + payloadBytesFor(kMaxFieldFaceSize, PayloadFormat::Float32, kFieldFormatVersion) +
+      kChecksumBytes;
   if (size > largest) fail(ErrorKind::Input, path, ": ", size, " bytes is larger than any valid field file");
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes(size);

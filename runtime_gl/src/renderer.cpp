@@ -122,13 +122,14 @@ Geometry uploadGeometry(const std::vector<float>& interleaved) {
   return g;
 }
 
-GLuint cubeTexture(const Field& field, bool rgba, bool half) {
+// One of a field's payload planes (docs/FORMAT.md) as a cube map: abcr0 (RGBA), C0 or C1 (RGB).
+GLuint cubeTexture(const Field& field, const std::vector<float>& data, bool half) {
   GLuint texture;
   glGenTextures(1, &texture);
   glBindTexture(GL_TEXTURE_CUBE_MAP, texture);
+  const bool rgba = &data == &field.abcr0;
   const int channels = rgba ? 4 : 3;
   const GLint internal = rgba ? (half ? GL_RGBA16F : GL_RGBA32F) : (half ? GL_RGB16F : GL_RGB32F);
-  const std::vector<float>& data = rgba ? field.abcr0 : field.C0;
   const std::size_t faceValues = static_cast<std::size_t>(field.faceSize) * field.faceSize * channels;
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   for (int face = 0; face < 6; ++face)  // the file's texel order is GL's (docs/FORMAT.md)
@@ -181,7 +182,7 @@ struct SceneRenderer::Impl {
   std::vector<Geometry> objects;
   Geometry ground, cube;
   GLuint emptyVao = 0, acapTable = 0;
-  std::map<bool, std::vector<std::array<GLuint, 2>>> fieldTextures;  // by half-float flag, per object
+  std::map<bool, std::vector<std::array<GLuint, 3>>> fieldTextures;  // by half-float flag, per object
   GLuint gbufferFbo = 0, visibilityFbo = 0, colourFbo = 0;
   GLuint positionTexture = 0, normalTexture = 0, albedoTexture = 0, depthTexture = 0, visibilityTexture = 0,
          colourTexture = 0, selfTexture = 0;
@@ -272,14 +273,16 @@ struct SceneRenderer::Impl {
       fail(ErrorKind::Device, "OpenGL ", what, " incomplete (status 0x", std::hex, status, ")");
   }
 
-  const std::vector<std::array<GLuint, 2>>& textures(bool half) {
+  const std::vector<std::array<GLuint, 3>>& textures(bool half) {
     auto& list = fieldTextures[half];
     if (list.empty()) {
       for (const auto& field : scene.fields) {
-        if (field)
-          list.push_back({cubeTexture(field->field(), true, half), cubeTexture(field->field(), false, half)});
-        else
-          list.push_back({0, 0});
+        if (field) {
+          const Field& f = field->field();
+          list.push_back({cubeTexture(f, f.abcr0, half), cubeTexture(f, f.C0, half), cubeTexture(f, f.C1, half)});
+        } else {
+          list.push_back({0, 0, 0});
+        }
       }
     }
     return list;
@@ -354,6 +357,7 @@ struct SceneRenderer::Impl {
     glUniform1i(location(program, "abcr0Map"), 2);
     glUniform1i(location(program, "c0Map"), 3);
     glUniform1i(location(program, "acapTable"), 4);
+    glUniform1i(location(program, "c1Map"), 5);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, positionTexture);
     glActiveTexture(GL_TEXTURE1);
@@ -388,6 +392,8 @@ struct SceneRenderer::Impl {
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][0]);
       glActiveTexture(GL_TEXTURE3);
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][1]);
+      glActiveTexture(GL_TEXTURE5);
+      glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][2]);
       glDrawArrays(GL_TRIANGLES, 0, cube.vertices);
     }
     glDisable(GL_BLEND);

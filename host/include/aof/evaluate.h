@@ -15,15 +15,15 @@ class FieldEvaluator {
   // A at a receiver point and unit normal, both in the mesh's own coordinates.
   float occlusion(const glm::dvec3& pointMesh, const glm::dvec3& normal) const;
 
-  // The seven texel values (a, b, c, r0, C0) at a direction, bilinearly filtered with
+  // The texel values (a, b, c, r0, C0, C1) at a direction, bilinearly filtered with
   // seamless cube-map filtering as OpenGL defines it (GL 4.6, section 8.13.1): texels past
   // a face edge come from the adjacent face, a corner takes the mean of its three texels.
-  void sample(const glm::vec3& direction, float values[7]) const;
+  void sample(const glm::vec3& direction, float values[kTexelValues]) const;
 
   const Field& field() const { return field_; }
 
  private:
-  void texel(std::uint32_t face, int column, int row, float values[7]) const;
+  void texel(std::uint32_t face, int column, int row, float values[kTexelValues]) const;
   Field field_;
 };
 

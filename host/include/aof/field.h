@@ -30,6 +30,9 @@ struct BakeParameters {
   bool distanceLevels = true;
 };
 
+// Values per stored texel: a, b, c, r0 (plane 0), C0 (plane 1), C1 (plane 2).
+constexpr int kTexelValues = 10;
+
 struct Field {
   std::uint32_t faceSize = 0;   // stored cube map: 6 x faceSize^2 texels
   glm::dvec3 centre{0.0};       // o, in the mesh's own (world) units
@@ -48,6 +51,9 @@ struct Field {
   // Texel-major, texel = face * faceSize^2 + row * faceSize + column (GL order and orientation).
   std::vector<float> abcr0;  // a, b, c, r0 per texel (one RGBA cube map)
   std::vector<float> C0;     // C0x, C0y, C0z per texel (one RGB cube map)
+  // C1x, C1y, C1z per texel (one RGB cube map): the centre's drift, Upsilon~ =
+  // normalize(C0 + C1 / (1 + r) - r w) (aofCentreDrift; 0 in files of format versions 1, 2).
+  std::vector<float> C1;
 
   std::uint32_t texelCount() const { return 6u * faceSize * faceSize; }
 };
