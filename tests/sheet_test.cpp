@@ -150,20 +150,27 @@ TEST(Sheets, SquarePlateAgreesWithTheClosedForm) {
   EXPECT_LT(planeWorst, 0.002);
 }
 
-// A thin box (1e-3 of its width) is a sheet too: in its mid-plane beyond its rim A is ~0.
+// A thin box (1e-3 of its width) is a sheet too: in its mid-plane beyond its rim A is what
+// its rim face alone casts (up to 0.007 facing it 0.2 away: 2 wide, 0.002 high).
 TEST(Sheets, ThinBoxIsSeenEdgeOn) {
   const Mesh box = loadMesh("builtin:box:x=2,y=2,z=0.002");
   const FieldEvaluator field(bakeField(box, BakeSettings{}, test::openCl()));
   ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
-  double worst = 0.0;
+  const RayTracedOccluder truth(box);
+  double worst = 0.0, largestTruth = 0.0;
   for (const double rho : {1.2, 1.5, 2.0, 3.0})
-    for (const glm::dvec3 n : {glm::dvec3(-1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(-0.7, 0, 0.7)})
-      worst = std::max(worst, double(field.occlusion({rho, 0.0, 0.0}, glm::normalize(n))));
+    for (const glm::dvec3 n : {glm::dvec3(-1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(-0.7, 0, 0.7)}) {
+      const double traced = truth.ambientOcclusion({rho, 0.0, 0.0}, glm::normalize(n), 65536, 7);
+      largestTruth = std::max(largestTruth, traced);
+      worst = std::max(worst, std::fabs(field.occlusion({rho, 0.0, 0.0}, glm::normalize(n)) - traced));
+    }
   // Facing the box on its axis, 1 above: the square's view factor, 0.5 within 0.02.
   const double above = field.occlusion({0, 0, 1.0}, {0, 0, -1});
-  std::printf("thin box: in-plane max A %.4f; on its axis 1 above %.4f\n", worst, above);
-  // Measured: in-plane 0.0002, above 0.5532.
-  EXPECT_LT(worst, 0.002);
+  std::printf("thin box: in-plane max |A - ray traced| %.4f (largest true A %.4f); on its axis 1 above %.4f\n", worst,
+              largestTruth, above);
+  // Measured: in-plane 0.0019 at true A up to 0.0050 (a 24 depth cube gave A 0.0002 there:
+  // the rim face fell between its texel centres), above 0.5554. Issue 14 asks below 0.01.
+  EXPECT_LT(worst, 0.003);
   EXPECT_NEAR(above, 0.5541, 0.02);
 }
 

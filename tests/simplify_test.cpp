@@ -104,6 +104,7 @@ TEST_P(Simplify, ToWhatTheDepthCubeResolves) {
   BakeParameters sampling;
   sampling.simplifyTriangles = kSimplifyToResolution;
   sampling.simplifier = GetParam();
+  sampling.coverageFaceSize = 24;  // a bound the spot halves at least
   EXPECT_NEAR(resolvableDeviation(sampling), std::sqrt(2 * 0.02 + 0.02 * 0.02) / 24, 1e-7);
   const Mesh spot = loadMesh(test::sharedMesh("spot.obj"));
   const double radius = computeFieldFrame(spot).boundingRadius;

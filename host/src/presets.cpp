@@ -19,8 +19,8 @@ BakeSettings bakePreset(const std::string& name) {
     sampling.simplifyTriangles = 500;
     sampling.filterWidth = 0.5f;  // an 8 x 8 face's texels are wide enough to hide texel seams
   } else if (name == "high") {
-    sampling.supersampling = 2;  // the filter then integrates each texel's area: smooth at
-    sampling.filterWidth = 0.5f; // the default's roughness with less of its blur
+    settings.faceSize = 24;
+    sampling.supersampling = 2;  // the filter then integrates each texel's area
     sampling.radialSamples = 8;
   } else if (name != "default") {
     fail(ErrorKind::Usage, "unknown preset '", name, "' (draft, default or high)");
