@@ -59,7 +59,7 @@ int run(int argc, char** argv) {
     float values[kTexelValues];
     evaluator.sample(glm::vec3(x / r), values);
     const double r0 = values[3], rc = std::max(r, r0);
-    const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], rc);
+    const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], values[10], rc);
     const glm::dvec3 towardsCentre = glm::dvec3(values[4], values[5], values[6]) +
                                      mathd::aofCentreDrift(rc) * glm::dvec3(values[7], values[8], values[9]) -
                                      rc * (x / r);

@@ -13,9 +13,13 @@
 /* Levenberg-Marquardt iterations at most (each stops earlier once converged). */
 #define AOF_FIT_ITERATIONS 30
 /* C0 is a point near the occluder (bounding radius 1) and C1 / (1 + r) its drift with
- * distance; bound both so fp16 stays safe. */
-#define AOF_C0_MAX_RADIUS AOF_R(4.0)
-#define AOF_C1_MAX_LENGTH AOF_R(4.0)
+ * distance; bound both so that fp16 keeps them to 0.008 and their sum's normalise cannot
+ * overflow (16: 1% of the bunny's texels reach 4.5, where they nearly cancel). */
+#define AOF_C0_MAX_RADIUS AOF_R(16.0)
+#define AOF_C1_MAX_LENGTH AOF_R(16.0)
+/* The Omega model's d (its 1/r term, bounding radii): fits stay far below (the reader checks
+ * it, fp16 holds it). */
+#define AOF_D_MAX AOF_R(64.0)
 
 /* ---- Cube-map convention: exactly OpenGL's (GL 4.6 core, section 8.13, Table 8.19) ---- */
 
@@ -202,17 +206,44 @@ AOF_FN int aofAdaptDamping(int accepted, aof_real* mu) {
   return *mu <= AOF_R(1.0e8);
 }
 
-/* q(t) = a t^2 + b t + c with theta = (a, b, c); t is r / rMax. */
+/* q(t) = a t^2 + b t + c + d / t with theta = (a, b, c, d); t is r / rMax (0 only where d is:
+ * a sheet's hull distance). */
 AOF_FN aof_real aofQuadratic(const aof_real* theta, aof_real t) {
-  return (theta[0] * t + theta[1]) * t + theta[2];
+  return (theta[0] * t + theta[1]) * t + theta[2] + (theta[3] != AOF_R(0.0) ? theta[3] / t : AOF_R(0.0));
 }
 
-/* The smallest value of q on [tMin, 1], for finite theta. */
+/* Brackets searched for q's stationary points between tMin and 1 (log-spaced). */
+#define AOF_Q_BRACKETS 24
+
+/* The smallest value of q on [tMin, 1], for finite theta: the ends and every stationary
+ * point, where t^2 q'(t) = 2 a t^3 + b t^2 - d changes sign (bisected within each of
+ * AOF_Q_BRACKETS log-spaced brackets; with d = 0 the quadratic's vertex, exactly). */
 AOF_FN aof_real aofQuadraticMin(const aof_real* theta, aof_real tMin) {
   aof_real low = fmin(aofQuadratic(theta, tMin), aofQuadratic(theta, AOF_R(1.0)));
-  if (theta[0] > AOF_R(0.0)) {
-    aof_real tVertex = -theta[1] / (AOF_R(2.0) * theta[0]);
-    if (tVertex > tMin && tVertex < AOF_R(1.0)) low = fmin(low, aofQuadratic(theta, tVertex));
+  if (theta[3] == AOF_R(0.0)) {
+    if (theta[0] > AOF_R(0.0)) {
+      aof_real tVertex = -theta[1] / (AOF_R(2.0) * theta[0]);
+      if (tVertex > tMin && tVertex < AOF_R(1.0)) low = fmin(low, aofQuadratic(theta, tVertex));
+    }
+    return low;
+  }
+  aof_real ratio = pow(AOF_R(1.0) / tMin, AOF_R(1.0) / (aof_real)AOF_Q_BRACKETS);
+  aof_real t0 = tMin;
+  aof_real g0 = (AOF_R(2.0) * theta[0] * t0 + theta[1]) * t0 * t0 - theta[3];
+  for (int k = 0; k < AOF_Q_BRACKETS; ++k) {
+    aof_real t1 = k + 1 == AOF_Q_BRACKETS ? AOF_R(1.0) : t0 * ratio;
+    aof_real g1 = (AOF_R(2.0) * theta[0] * t1 + theta[1]) * t1 * t1 - theta[3];
+    if (g0 < AOF_R(0.0) && g1 >= AOF_R(0.0)) { /* q falls, then rises: a minimum inside */
+      aof_real lo = t0, hi = t1;
+      for (int i = 0; i < 30; ++i) {
+        aof_real mid = AOF_R(0.5) * (lo + hi);
+        aof_real g = (AOF_R(2.0) * theta[0] * mid + theta[1]) * mid * mid - theta[3];
+        if (g < AOF_R(0.0)) lo = mid; else hi = mid;
+      }
+      low = fmin(low, aofQuadratic(theta, AOF_R(0.5) * (lo + hi)));
+    }
+    t0 = t1;
+    g0 = g1;
   }
   return low;
 }
@@ -245,26 +276,29 @@ AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, AOF_SA
   return sum;
 }
 
-/* Fits theta = (a, b, c) in t = r / rScale. Linear start on 1/Omega (weights Omega^4 turn
- * its residuals into Omega residuals to first order), then Levenberg-Marquardt on
- * sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1]. Returns AOF_FIT_* flags. */
-AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_real* rms,
+/* Fits theta = (a, b, c, d) in t = r / rScale. Linear start of (a, b, c) on 1/Omega (weights
+ * Omega^4 turn its residuals into Omega residuals to first order), then Levenberg-Marquardt
+ * on sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1]: first with d = 0 (METHOD.md's
+ * 1 / (a r^2 + b r + c)), then, with extendedModel, with d free from there, so that the four
+ * terms start from the three's optimum (a linear start with d lands in poor minima). Returns
+ * AOF_FIT_* flags. */
+AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, int extendedModel, aof_real* theta, aof_real* rms,
                            AOF_SAMPLE_ARGS) {
   aof_real inverseScale = AOF_R(1.0) / rScale;
-  aof_real m[9] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0),
-                   AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
-  aof_real rhs[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+  aof_real m[16];
+  aof_real rhs[4] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+  for (int i = 0; i < 16; ++i) m[i] = AOF_R(0.0);
   aof_real weightSum = AOF_R(0.0), seenWeight = AOF_R(0.0), omegaSum = AOF_R(0.0);
   AOF_FOR_EACH_SAMPLE(s, w) {
     aof_real Omega = coverage[s];
     weightSum += w;
     if (Omega > AOF_R(0.0)) {
       aof_real t = points[s + 3u] * inverseScale;
-      aof_real phi[3] = {t * t, t, AOF_R(1.0)};
+      aof_real phi[4] = {t * t, t, AOF_R(1.0), AOF_R(0.0)};
       aof_real o2 = Omega * Omega;
       aof_real wl = w * aofOmegaSensitivity(Omega) * o2 * o2;
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) m[3 * i + j] += wl * phi[i] * phi[j];
+      for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 4; ++j) m[4 * i + j] += wl * phi[i] * phi[j];
         rhs[i] += wl * phi[i] / Omega;
       }
       seenWeight += w;
@@ -274,17 +308,16 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
   theta[0] = AOF_R(0.0);
   theta[1] = AOF_R(0.0);
   theta[2] = AOF_Q_EMPTY;
+  theta[3] = AOF_R(0.0);
   *rms = AOF_R(0.0);
   if (!(seenWeight > AOF_R(0.0))) {
     return AOF_FIT_EMPTY;
   }
   aof_u32 flags = 0u;
   /* Ridge: keeps the normal equations solvable when the radii are nearly equal. */
-  aof_real ridge = AOF_R(1.0e-7) * (m[0] + m[4] + m[8]);
-  m[0] += ridge;
-  m[4] += ridge;
-  m[8] += ridge;
-  if (aofSolveSpd(m, rhs, theta, 3) && !aofQuadraticValid(theta, tMin)) {
+  aof_real ridge = AOF_R(1.0e-7) * (m[0] + m[5] + m[10] + m[15]);
+  for (int i = 0; i < 4; ++i) m[5 * i] += ridge;
+  if (aofSolveSpd(m, rhs, theta, 4) && !aofQuadraticValid(theta, tMin)) {
     /* The linear fit dips below 1/(2 pi) somewhere (typically at the nearest samples, whose
      * Omega is close to 2 pi): lift it just enough to be valid, keeping its shape. */
     theta[2] += (AOF_Q_FLOOR - aofQuadraticMin(theta, tMin)) * AOF_R(1.0001) + AOF_R(1.0e-6);
@@ -295,55 +328,81 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real* theta, aof_
     aof_real meanOmega = omegaSum / weightSum;
     theta[0] = AOF_R(0.0);
     theta[1] = AOF_R(0.0);
+    theta[3] = AOF_R(0.0);
     theta[2] = meanOmega > AOF_R(1.0) / AOF_Q_EMPTY ? AOF_R(1.0) / meanOmega : AOF_Q_EMPTY;
     if (theta[2] < AOF_Q_FLOOR) theta[2] = AOF_Q_FLOOR;
   }
   aof_real objective = aofOmegaObjective(theta, rScale, AOF_SAMPLE_PASS);
+  /* The fourth term needs the radial range away from o (tMin 0 only for a flat occluder's
+   * field, whose extendedModel is off anyway). */
+  for (int fourTerms = 0; fourTerms <= (extendedModel && tMin > AOF_R(1.0e-4) ? 1 : 0); ++fourTerms) {
+  /* The four-term pass keeps Omega(rMin) where the three terms put it, c following the
+   * others (its Jacobian column 0, the rest's shifted by their value at tMin): the fit
+   * usually presses against Omega(rMin) <= 2 pi there (the nearest samples see nearly a
+   * hemisphere), where every free step would leave the valid set, and a switch on whether
+   * it does would make the field jump with rounding. */
+  int pinned = fourTerms;
+  aof_real tPin = pinned ? tMin : AOF_R(0.0);
+  aof_real qPin = aofQuadratic(theta, tMin);
   aof_real mu = AOF_R(1.0e-3);
   for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
-    aof_real jtj[9] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0),
-                       AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
-    aof_real jtr[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+    aof_real jtj[16];
+    aof_real jtr[4] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+    for (int i = 0; i < 16; ++i) jtj[i] = AOF_R(0.0);
     AOF_FOR_EACH_SAMPLE(s, w) {
       aof_real t = points[s + 3u] * inverseScale;
       aof_real q = aofQuadratic(theta, t);
       aof_real inverse = AOF_R(1.0) / q;
       aof_real residual = coverage[s] - inverse;
       aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
-      aof_real jac[3] = {-t * t * inv2, -t * inv2, -inv2};
-      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 3);
+      aof_real jac[4] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, pinned ? AOF_R(0.0) : -inv2,
+                         fourTerms ? -(AOF_R(1.0) / t - (pinned ? AOF_R(1.0) / tMin : AOF_R(0.0))) * inv2
+                                   : AOF_R(0.0)};
+      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 4);
     }
-    aof_real step[3];
+    aof_real step[4];
     int accepted = 0;
-    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 3)) {
-      aof_real candidate[3] = {theta[0] + step[0], theta[1] + step[1], theta[2] + step[2]};
-      if (aofQuadraticValid(candidate, tMin))
-        accepted = aofAcceptIfBetter(theta, candidate, 3, aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS), &objective);
+    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 4)) {
+      /* A step that leaves the valid set is halved back towards it. */
+      aof_real candidate[4];
+      for (int halving = 0; halving < 6; ++halving) {
+        for (int i = 0; i < 4; ++i) candidate[i] = theta[i] + step[i];
+        if (pinned)
+          candidate[2] = qPin - ((candidate[0] * tMin + candidate[1]) * tMin + candidate[3] / tMin);
+        if (aofQuadraticValid(candidate, tMin)) {
+          accepted = aofAcceptIfBetter(theta, candidate, 4, aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS),
+                                       &objective);
+          break;
+        }
+        for (int i = 0; i < 4; ++i) step[i] *= AOF_R(0.5);
+      }
     }
     if (!aofAdaptDamping(accepted, &mu)) break;
+  }
   }
   *rms = sqrt(objective / weightSum);
   return flags;
 }
 
-/* sum_i w_i (1 - Upsilon_i . Upsilon~(x_i))^2 over samples that see the occluder, with
+/* sum_i w_i |Upsilon_i - Upsilon~(x_i)|^2 = 2 sum_i w_i (1 - Upsilon_i . Upsilon~(x_i)) over
+ * samples that see the occluder (the squared angle to second order: a direction error moves
+ * A linearly; METHOD.md's (1 - cos)^2, quartic in it, left Gauss-Newton far from its optimum), with
  * Upsilon~(x) = normalize(C0 + C1 / (1 + r) - x) (aofDirectionModel in aof_runtime.h);
  * direction = (C0x, C0y, C0z, C1x, C1y, C1z). */
-AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int centreDrift, AOF_SAMPLE_ARGS) {
+AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int extendedModel, AOF_SAMPLE_ARGS) {
   aof_real sum = AOF_R(0.0);
   AOF_FOR_EACH_SAMPLE(s, w) {
     aof_real ux = coverage[s + 1u], uy = coverage[s + 2u], uz = coverage[s + 3u];
     aof_real ulen = sqrt(ux * ux + uy * uy + uz * uz);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
-      aof_real g = centreDrift ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
       aof_real dx = direction[0] + g * direction[3] - points[s];
       aof_real dy = direction[1] + g * direction[4] - points[s + 1u];
       aof_real dz = direction[2] + g * direction[5] - points[s + 2u];
       aof_real dlen = sqrt(dx * dx + dy * dy + dz * dz);
       aof_real cosine = dlen > AOF_R(0.0) ? (ux * dx + uy * dy + uz * dz) / (ulen * dlen)
                                           : AOF_R(0.0);
-      aof_real residual = AOF_R(1.0) - cosine;
-      sum += w * residual * residual;
+      sum += w * AOF_R(2.0) * (AOF_R(1.0) - cosine); /* |Upsilon~ - Upsilon|^2 */
     }
   }
   return sum;
@@ -362,9 +421,9 @@ AOF_FN int aofClampLength(aof_real* v, aof_real limit) {
  * C0 + g_i C1 (g_i = aofCentreDrift(r_i)) is closest to its line x_i + s Upsilon_i, with a
  * small ridge towards o and C1 = 0 for the rank-deficient cases (all lines parallel, all
  * samples at one distance), then Levenberg-Marquardt on the angular objective. Without
- * centreDrift, C1 stays 0 (METHOD.md's model: g = 0 decouples C1, which the ridge holds at
+ * extendedModel, C1 stays 0 (METHOD.md's model: g = 0 decouples C1, which the ridge holds at
  * 0). */
-AOF_FN void aofFitDirectionModel(aof_real* direction, int centreDrift, AOF_SAMPLE_ARGS) {
+AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, AOF_SAMPLE_ARGS) {
   aof_real m[36];
   aof_real rhs[6];
   for (int i = 0; i < 36; ++i) m[i] = AOF_R(0.0);
@@ -375,7 +434,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int centreDrift, AOF_SAMPL
     aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
       for (int i = 0; i < 3; ++i) u[i] /= ulen;
-      aof_real g = centreDrift ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
       aof_real px[3] = {points[s], points[s + 1u], points[s + 2u]};
       for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
@@ -401,7 +460,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int centreDrift, AOF_SAMPL
   if (!aofSolveSpd(m, rhs, direction, 6)) {
     for (int i = 0; i < 6; ++i) direction[i] = AOF_R(0.0);
   }
-  aof_real objective = aofDirectionObjective(direction, centreDrift, AOF_SAMPLE_PASS);
+  aof_real objective = aofDirectionObjective(direction, extendedModel, AOF_SAMPLE_PASS);
   aof_real mu = AOF_R(1.0e-3);
   for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
     aof_real jtj[36];
@@ -411,25 +470,25 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int centreDrift, AOF_SAMPL
     AOF_FOR_EACH_SAMPLE(s, w) {
       aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
       aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-      aof_real g = centreDrift ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
       aof_real d[3] = {direction[0] + g * direction[3] - points[s], direction[1] + g * direction[4] - points[s + 1u],
                        direction[2] + g * direction[5] - points[s + 2u]};
       aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0) && dlen > AOF_R(1.0e-6)) {
-        aof_real cosine = AOF_R(0.0);
         for (int i = 0; i < 3; ++i) {
           u[i] /= ulen;
           d[i] /= dlen;
-          cosine += u[i] * d[i];
         }
-        aof_real residual = AOF_R(1.0) - cosine;
-        /* d(residual)/dC0 = -(u - (u.d) d) / |C0 + g C1 - x|, and g times that for C1 */
-        aof_real jac[6];
-        for (int i = 0; i < 3; ++i) {
-          jac[i] = -(u[i] - cosine * d[i]) / dlen;
-          jac[i + 3] = g * jac[i];
+        /* Residual vector Upsilon_i - d, d = normalize(C0 + g C1 - x): d(d)/dC0 = (I - d d^T) / |C0 + g C1 - x|,
+         * g times that for C1. */
+        for (int k = 0; k < 3; ++k) {
+          aof_real jac[6];
+          for (int i = 0; i < 3; ++i) {
+            jac[i] = ((i == k ? AOF_R(1.0) : AOF_R(0.0)) - d[k] * d[i]) / dlen;
+            jac[i + 3] = g * jac[i];
+          }
+          aofAccumulateNormal(jtj, jtr, jac, w, u[k] - d[k], 6);
         }
-        aofAccumulateNormal(jtj, jtr, jac, w, -residual, 6); /* residual of the model, not the data */
       }
     }
     aof_real scale = (jtj[0] + jtj[7] + jtj[14]) / AOF_R(3.0) + AOF_R(1.0e-20);
@@ -438,7 +497,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int centreDrift, AOF_SAMPL
     if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-9) * scale, step, 6)) {
       aof_real candidate[6];
       for (int i = 0; i < 6; ++i) candidate[i] = direction[i] + step[i];
-      accepted = aofAcceptIfBetter(direction, candidate, 6, aofDirectionObjective(candidate, centreDrift, AOF_SAMPLE_PASS),
+      accepted = aofAcceptIfBetter(direction, candidate, 6, aofDirectionObjective(candidate, extendedModel, AOF_SAMPLE_PASS),
                                    &objective);
     }
     if (!aofAdaptDamping(accepted, &mu)) break;
@@ -454,24 +513,29 @@ AOF_FN aof_real aofLength3(const aof_real* v) {
  * leave their bounds: there the two nearly cancel (C0 far out, C1 pulling it back), which
  * fp16 cannot store and bounding each alone would break. Returns AOF_FIT_DIRECTION_CLAMPED
  * when the single centre still had to be bounded. */
-AOF_FN aof_u32 aofFitDirection(aof_real* direction, int centreDrift, AOF_SAMPLE_ARGS) {
-  aofFitDirectionModel(direction, centreDrift, AOF_SAMPLE_PASS);
-  if (centreDrift && !(aofLength3(direction) <= AOF_C0_MAX_RADIUS && aofLength3(direction + 3) <= AOF_C1_MAX_LENGTH))
+AOF_FN aof_u32 aofFitDirection(aof_real* direction, int extendedModel, AOF_SAMPLE_ARGS) {
+  aofFitDirectionModel(direction, extendedModel, AOF_SAMPLE_PASS);
+  if (extendedModel && !(aofLength3(direction) <= AOF_C0_MAX_RADIUS && aofLength3(direction + 3) <= AOF_C1_MAX_LENGTH))
     aofFitDirectionModel(direction, 0, AOF_SAMPLE_PASS);
   int clamped = aofClampLength(direction, AOF_C0_MAX_RADIUS);
   clamped |= aofClampLength(direction + 3, AOF_C1_MAX_LENGTH);
   return clamped ? AOF_FIT_DIRECTION_CLAMPED : 0u;
 }
 
-/* Fits one stored texel: model = (a, b, c, C0x, C0y, C0z, C1x, C1y, C1z) with a, b, c for r
- * in bounding radii, valid for r in [rMin, rMax]; C1 = 0 without centreDrift. */
-AOF_FN aof_u32 aofFitTexel(aof_real rMin, aof_real rMax, int centreDrift, aof_real* model, aof_real* omegaRms,
+/* Fits one stored texel: model = (a, b, c, C0x, C0y, C0z, C1x, C1y, C1z, d) with a, b, c, d
+ * for r in bounding radii, valid for r in [rMin, rMax]; without extendedModel (a sheet's
+ * field), METHOD.md's model: C1 = 0 and d = 0. A d beyond AOF_D_MAX (the four terms nearly
+ * cancelling, which fp16 cannot hold) falls back to the three. */
+AOF_FN aof_u32 aofFitTexel(aof_real rMin, aof_real rMax, int extendedModel, aof_real* model, aof_real* omegaRms,
                            AOF_SAMPLE_ARGS) {
-  aof_real theta[3];
-  aof_u32 flags = aofFitOmega(rMax, rMin / rMax, theta, omegaRms, AOF_SAMPLE_PASS);
+  aof_real theta[4];
+  aof_real tMin = rMin / rMax;
+  aof_u32 flags = aofFitOmega(rMax, tMin, extendedModel, theta, omegaRms, AOF_SAMPLE_PASS);
+  if (!(fabs(theta[3] * rMax) <= AOF_D_MAX)) flags = aofFitOmega(rMax, tMin, 0, theta, omegaRms, AOF_SAMPLE_PASS);
   model[0] = theta[0] / (rMax * rMax);
   model[1] = theta[1] / rMax;
   model[2] = theta[2];
-  flags |= aofFitDirection(model + 3, centreDrift, AOF_SAMPLE_PASS);
+  model[9] = theta[3] * rMax;
+  flags |= aofFitDirection(model + 3, extendedModel, AOF_SAMPLE_PASS);
   return flags;
 }

@@ -77,9 +77,12 @@ AOF_FN aof_real aofSheetLookupScale(aof_real s, aof_real lookup) {
   return below > AOF_R(1.0e-12) ? sqrt(fmax(AOF_R(1.0) - lookup * lookup, AOF_R(0.0)) / below) : AOF_R(1.0);
 }
 
-/* Omega of the radial model at rc, clamped to the valid range (0, 2 pi]. */
-AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real rc) {
-  aof_real q = (a * rc + b) * rc + c;
+/* Omega of the radial model at rc, Omega~ = 1 / (a r^2 + b r + c + d / r), clamped to the
+ * valid range (0, 2 pi]. METHOD.md's model is d = 0; the 1/r term lets Omega stay near a
+ * hemisphere longer before it falls, as it does off flat faces (docs/BAKE.md, "Radial
+ * model"). rc is the receiver's distance, never below r0, so it is 0 only where d is. */
+AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real d, aof_real rc) {
+  aof_real q = (a * rc + b) * rc + c + (rc > AOF_R(0.0) ? d / rc : AOF_R(0.0));
   return q > AOF_Q_FLOOR ? AOF_R(1.0) / q : AOF_TWO_PI;
 }
 
@@ -92,13 +95,13 @@ AOF_FN aof_real aofCentreDrift(aof_real r) {
   return AOF_R(1.0) / (AOF_R(1.0) + r);
 }
 
-/* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1) are the filtered
+/* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1, d) are the filtered
  * cube-map values at x's direction (a sheet's: at its looked-up direction); x in the field
  * frame (bounding radii, relative to o); n a unit normal; N the sheet's unit plane normal,
  * or 0 for a field that is not a sheet's. Returns A in [0, 1]; 0 beyond rFar. */
 AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r0, aof_real C0x,
                                   aof_real C0y, aof_real C0z, aof_real C1x, aof_real C1y,
-                                  aof_real C1z, aof_real A0, aof_real p,
+                                  aof_real C1z, aof_real d, aof_real A0, aof_real p,
                                   aof_real rNear, aof_real rFar, aof_real x, aof_real y,
                                   aof_real z, aof_real nx, aof_real ny, aof_real nz,
                                   aof_real Nx, aof_real Ny, aof_real Nz) {
@@ -113,7 +116,7 @@ AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r
     wz = z / r;
   }
   aof_real rc = r > r0 ? r : r0;
-  aof_real Omega = aofModelOmega(a, b, c, rc);
+  aof_real Omega = aofModelOmega(a, b, c, d, rc);
   aof_real g = aofCentreDrift(rc);
   aof_real ux = C0x + g * C1x - rc * wx, uy = C0y + g * C1y - rc * wy, uz = C0z + g * C1z - rc * wz;
   aof_real len = sqrt(ux * ux + uy * uy + uz * uz);

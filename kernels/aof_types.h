@@ -98,7 +98,7 @@ typedef struct {
 
 /* The fitted radial model of one stored texel, plus fit diagnostics. */
 typedef struct {
-  float a, b, c, C0x, C0y, C0z, C1x, C1y, C1z;
+  float a, b, c, C0x, C0y, C0z, C1x, C1y, C1z, d;
   float omegaRms;   /* weighted RMS of Omega residuals */
   aof_u32 flags;    /* AOF_FIT_* bits */
 } AofTexelFit;

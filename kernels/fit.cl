@@ -6,13 +6,13 @@ __kernel void aofFitTexels(__global const AofFitTask* tasks, uint taskCount,
                            __global const uint* fineIndex, __global const float* fineWeight,
                            uint radialCount, __global const AofSamplePoint* points,
                            __global const AofCoverage* coverage, __global AofTexelFit* fits,
-                           uint centreDrift) {
+                           uint extendedModel) {
   uint id = (uint)get_global_id(0);
   if (id >= taskCount) return;
   AofFitTask task = tasks[id];
-  float model[9];
+  float model[10];
   float omegaRms;
-  uint flags = aofFitTexel(task.rMin, task.rMax, (int)centreDrift, model, &omegaRms,
+  uint flags = aofFitTexel(task.rMin, task.rMax, (int)extendedModel, model, &omegaRms,
                            fineIndex + task.neighbourBegin, fineWeight + task.neighbourBegin,
                            task.neighbourEnd - task.neighbourBegin, radialCount,
                            (__global const float*)points, (__global const float*)coverage);
@@ -26,6 +26,7 @@ __kernel void aofFitTexels(__global const AofFitTask* tasks, uint taskCount,
   fit.C1x = model[6];
   fit.C1y = model[7];
   fit.C1z = model[8];
+  fit.d = model[9];
   fit.omegaRms = omegaRms;
   fit.flags = flags;
   fits[id] = fit;

@@ -25,6 +25,7 @@ Field uniformField(float c, float r0) {
     field.abcr0.insert(field.abcr0.end(), {0.0f, 0.0f, c, r0});
     field.C0.insert(field.C0.end(), {0.0f, 0.0f, 0.0f});
     field.C1.insert(field.C1.end(), {0.0f, 0.0f, 0.0f});
+    field.d.push_back(0.0f);
   }
   return field;
 }

@@ -335,10 +335,11 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
   auto openClModels = models;
   test::openCl().fitTexels(problem, openClModels);
   for (const auto& m : {models[0], openClModels[0]}) {
-    for (double v : {m.a, m.b, m.c, m.C0[0], m.C0[1], m.C0[2], m.C1[0], m.C1[1], m.C1[2]}) ASSERT_TRUE(std::isfinite(v));
+    for (double v : {m.a, m.b, m.c, m.d, m.C0[0], m.C0[1], m.C0[2], m.C1[0], m.C1[1], m.C1[2]})
+      ASSERT_TRUE(std::isfinite(v));
     double fitError = 0, fitResidual = 0, truthResidual = 0;
     for (int k = 0; k < radial; ++k) {
-      const double r = points[4 * k + 3], q = (m.a * r + m.b) * r + m.c;
+      const double r = points[4 * k + 3], q = (m.a * r + m.b) * r + m.c + m.d / r;
       fitError += std::fabs(1.0 / q - truth[k]) / radial;
       const double weight = mathd::aofOmegaSensitivity(coverage[4 * k]);
       fitResidual += weight * std::pow(1.0 / q - coverage[4 * k], 2) / radial;
@@ -357,8 +358,10 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
 }
 
 // fp16 storage: A from an fp16 field stays within a bound of the fp32 one over shell points.
-// Measured max 4.1e-3 (beetle; spot 1.8e-3), mean 9e-5; bound 5e-3, a fifth of the bake's
-// own error against ground truth. woody is a sheet: inside its lens A follows the edge
+// Measured max 7.2e-3 (beetle; spot 1.4e-3), mean 1.3e-4: the direction model's C0 and C1
+// may reach 16 and nearly cancel (fp16 keeps them to 0.008), where METHOD.md's C0 alone
+// stayed within 4 (4.1e-3 then); bound 9e-3, a third of the bake's own error against ground
+// truth on these shells. woody is a sheet: inside its lens A follows the edge
 // distance r0 - r, and fp16's r0 (1e-3 relative) moves it by up to 7.6e-3 right at the
 // outline (mean 9e-5); bound 1e-2 for it.
 TEST(Extremes, Fp16StorageErrorIsBounded) {
@@ -374,7 +377,7 @@ TEST(Extremes, Fp16StorageErrorIsBounded) {
       mean += difference / receivers.size();
     }
     std::printf("%s: |A fp16 - A fp32| max %.5f, mean %.6f\n", name, worst, mean);
-    EXPECT_LT(worst, std::string(name) == "woody.obj" ? 1e-2 : 5e-3) << name;
+    EXPECT_LT(worst, std::string(name) == "woody.obj" ? 1e-2 : 9e-3) << name;
   }
 }
 

@@ -58,12 +58,13 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
     EXPECT_EQ(decoded.abcr0, goldenField().abcr0);
     EXPECT_EQ(decoded.C0, goldenField().C0);
     EXPECT_EQ(decoded.C1, goldenField().C1);
+    EXPECT_EQ(decoded.d, goldenField().d);
     EXPECT_EQ(decoded.centre, goldenField().centre);
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
     EXPECT_FALSE(decoded.bake.distanceLevels);
   }
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 60u * 4u + 8u);
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 60u * 2u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 66u * 4u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 66u * 2u + 8u);
 }
 
 // Files of version 1 (before sheets, 128-byte header) and 2 (before C1, two payload planes)
@@ -78,6 +79,7 @@ TEST(FieldFormat, OlderVersionsStillRead) {
     const Field decoded = decodeField(bytes, name);
     EXPECT_EQ(decoded.fileVersion, version);
     EXPECT_EQ(decoded.C1, std::vector<float>(18, 0.0f)) << name;
+    EXPECT_EQ(decoded.d, std::vector<float>(6, 0.0f)) << name;
     EXPECT_EQ(decoded.sheetNormal, glm::vec3(0.0f));
     EXPECT_EQ(decoded.centre, goldenField().centre);
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
@@ -134,6 +136,7 @@ TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {
   for (std::size_t i = 0; i < field.abcr0.size(); ++i) field.abcr0[i] = 0.1f + 0.37f * static_cast<float>(i);
   for (std::size_t i = 0; i < field.C0.size(); ++i) field.C0[i] = -1.3f + 0.11f * static_cast<float>(i);
   for (std::size_t i = 0; i < field.C1.size(); ++i) field.C1[i] = 1.7f - 0.13f * static_cast<float>(i);
+  for (std::size_t i = 0; i < field.d.size(); ++i) field.d[i] = 9.3f - 3.1f * static_cast<float>(i);
   PayloadFormat format;
   const Field decoded = decodeField(encodeField(field, PayloadFormat::Float16), "f16.aof", &format);
   EXPECT_EQ(format, PayloadFormat::Float16);
@@ -143,6 +146,8 @@ TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {
     EXPECT_NEAR(decoded.C0[i], field.C0[i], std::ldexp(std::fabs(field.C0[i]), -11));
   for (std::size_t i = 0; i < field.C1.size(); ++i)
     EXPECT_NEAR(decoded.C1[i], field.C1[i], std::ldexp(std::fabs(field.C1[i]), -11));
+  for (std::size_t i = 0; i < field.d.size(); ++i)
+    EXPECT_NEAR(decoded.d[i], field.d[i], std::ldexp(std::fabs(field.d[i]), -11));
   field.abcr0[2] = 1e6f;  // beyond fp16's range
   EXPECT_THROW(encodeField(field, PayloadFormat::Float16), Error);
 }
@@ -172,7 +177,7 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   bytes = good, poke<std::uint32_t>(bytes, 8, 0);
   expectRejected(bytes, "unsupported field format version 0");
   bytes = good, poke<std::uint32_t>(bytes, 8, 2);  // a version 2 payload has two planes
-  expectRejected(bytes, "payload size 240 does not match face size 1 (168)");
+  expectRejected(bytes, "payload size 264 does not match face size 1 (168)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 1);  // a version 1 header is 128 bytes
   expectRejected(bytes, "header size 144 (expected 128 for version 1)");
   bytes = good, poke<std::uint32_t>(bytes, 12, 64);
@@ -219,8 +224,10 @@ TEST(FieldFormat, RejectsChecksumMismatchAndNonFinitePayload) {
   expectRejected(bytes, "|C0| of texel 0 is");
   bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 42, INFINITY);  // plane 2, C1
   expectRejected(bytes, "invalid payload value C1[0]");
-  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 45, 4.5f);
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 45, 16.5f);
   expectRejected(bytes, "|C1| of texel 1 is");
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 62, -65.0f);  // plane 3, d
+  expectRejected(bytes, "invalid payload value d[2] = -65 (|d| at most 64)");
 }
 
 TEST(FieldFormat, WritesAtomically) {

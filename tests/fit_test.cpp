@@ -25,29 +25,32 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-using Theta = std::array<double, 3>;
+// The Omega model's (a, b, c, d): 1 / (a r^2 + b r + c + d / r).
+constexpr int kUnknowns = 4;
+using Theta = std::array<double, kUnknowns>;
 
 // Nelder-Mead on f from `start`, restarted until it stops improving.
 Theta nelderMead(const std::function<double(const Theta&)>& f, Theta start, double step) {
   for (int restart = 0; restart < 30; ++restart) {
-    std::array<Theta, 4> simplex;
+    std::array<Theta, kUnknowns + 1> simplex;
     simplex[0] = start;
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < kUnknowns; ++i) {
       simplex[i + 1] = start;
       simplex[i + 1][i] += step * std::max(std::fabs(start[i]), 1e-3);
     }
-    std::array<double, 4> value;
-    for (int i = 0; i < 4; ++i) value[i] = f(simplex[i]);
-    for (int iteration = 0; iteration < 4000; ++iteration) {
-      std::array<int, 4> order{0, 1, 2, 3};
+    std::array<double, kUnknowns + 1> value;
+    for (int i = 0; i <= kUnknowns; ++i) value[i] = f(simplex[i]);
+    for (int iteration = 0; iteration < 6000; ++iteration) {
+      std::array<int, kUnknowns + 1> order;
+      for (int i = 0; i <= kUnknowns; ++i) order[i] = i;
       std::sort(order.begin(), order.end(), [&](int a, int b) { return value[a] < value[b]; });
-      const int best = order[0], worst = order[3], second = order[2];
-      Theta centroid{0, 0, 0};
-      for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) centroid[i] += simplex[order[k]][i] / 3.0;
+      const int best = order[0], worst = order[kUnknowns], second = order[kUnknowns - 1];
+      Theta centroid{};
+      for (int k = 0; k < kUnknowns; ++k)
+        for (int i = 0; i < kUnknowns; ++i) centroid[i] += simplex[order[k]][i] / kUnknowns;
       auto along = [&](double t) {
         Theta p;
-        for (int i = 0; i < 3; ++i) p[i] = centroid[i] + t * (simplex[worst][i] - centroid[i]);
+        for (int i = 0; i < kUnknowns; ++i) p[i] = centroid[i] + t * (simplex[worst][i] - centroid[i]);
         return p;
       };
       const Theta reflected = along(-1.0);
@@ -65,8 +68,8 @@ Theta nelderMead(const std::function<double(const Theta&)>& f, Theta start, doub
         if (fc < value[worst]) {
           simplex[worst] = contracted, value[worst] = fc;
         } else {
-          for (int k = 1; k < 4; ++k) {
-            for (int i = 0; i < 3; ++i) simplex[order[k]][i] = 0.5 * (simplex[order[k]][i] + simplex[best][i]);
+          for (int k = 1; k <= kUnknowns; ++k) {
+            for (int i = 0; i < kUnknowns; ++i) simplex[order[k]][i] = 0.5 * (simplex[order[k]][i] + simplex[best][i]);
             value[order[k]] = f(simplex[order[k]]);
           }
         }
@@ -103,8 +106,11 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
         points.insert(points.end(), {r, 0.0, 0.0, r});
         coverage.insert(coverage.end(), {Omega, -Omega, 0.0, 0.0});
       }
+      double qPin = 0.0;  // the three terms' q at rMin, which the four-term pass keeps
+      for (const bool fourTerms : {false, true}) {
       FitProblem problem;
       problem.radialCount = radial;
+      problem.extendedModel = fourTerms;
       problem.points = &points;
       problem.coverage = &coverage;
       problem.tasks.push_back({0, 1, curve.rMin, curve.rMax});
@@ -114,35 +120,46 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
       fitTexelsReference(problem, reference);
       device = reference;
       test::openCl().fitTexels(problem, device);
+      const double rMin = curve.rMin;
+      if (!fourTerms) qPin = (reference[0].a * rMin + reference[0].b) * rMin + reference[0].c;
+      // The model the fit searches: three terms (d = 0), or four with q(rMin) kept at qPin
+      // (c following the others).
+      auto constrained = [&](Theta t) {
+        if (!fourTerms) t[3] = 0.0;
+        else t[2] = qPin - ((t[0] * rMin + t[1]) * rMin + t[3] / rMin);
+        return t;
+      };
       // The objective the fit minimises, in r units, with its validity constraint as a wall.
-      auto objective = [&](const Theta& t) {
+      auto objective = [&](const Theta& searched) {
+        const Theta t = constrained(searched);
         double sum = 0.0;
         for (int k = 0; k < radial; ++k) {
-          const double r = points[4 * k + 3], q = (t[0] * r + t[1]) * r + t[2];
+          const double r = points[4 * k + 3], q = (t[0] * r + t[1]) * r + t[2] + t[3] / r;
           if (!(q >= 1.0 / (2 * kPi))) return 1e30;
           const double residual = coverage[4 * k] - 1.0 / q;
           sum += mathd::aofOmegaSensitivity(coverage[4 * k]) * residual * residual;
         }
         return sum;
       };
-      const Theta direct = nelderMead(objective, {reference[0].a, reference[0].b, reference[0].c}, 0.3);
-      const Theta fromScratch = nelderMead(objective, {1.0, 0.0, 0.5}, 0.5);
+      const Theta direct = nelderMead(objective, {reference[0].a, reference[0].b, reference[0].c, reference[0].d}, 0.3);
+      const Theta fromScratch = nelderMead(objective, {1.0, 0.0, 0.5, 0.0}, 0.5);
       const double best = std::min(objective(direct), objective(fromScratch));
       for (const auto& [name, m] : {std::pair{"double", reference[0]}, std::pair{"OpenCL", device[0]}}) {
-        const double fitted = objective({m.a, m.b, m.c});
-        const Theta& winner = objective(direct) <= objective(fromScratch) ? direct : fromScratch;
+        const double fitted = objective({m.a, m.b, m.c, m.d});
+        const Theta winner = constrained(objective(direct) <= objective(fromScratch) ? direct : fromScratch);
         double curveGap = 0.0;
         for (int k = 0; k < radial; ++k) {
           const double r = points[4 * k + 3];
-          curveGap = std::max(curveGap, std::fabs(1.0 / ((m.a * r + m.b) * r + m.c) -
-                                                  1.0 / ((winner[0] * r + winner[1]) * r + winner[2])));
+          curveGap = std::max(curveGap, std::fabs(1.0 / ((m.a * r + m.b) * r + m.c + m.d / r) -
+                                                  1.0 / ((winner[0] * r + winner[1]) * r + winner[2] + winner[3] / r)));
         }
-        std::printf("%-14s %s %-6s: objective %.6g (direct search %.6g), largest Omega gap %.2g sr\n", curve.name,
-                    noisy ? "noisy" : "exact", name, fitted, best, curveGap);
-        // Measured: the same objective to 6 digits and curves within 3.4e-5 sr (float) and 4e-6
-        // (double) on all six; float stops where it can no longer resolve a decrease.
+        std::printf("%-14s %s %-6s %s: objective %.6g (direct search %.6g), largest Omega gap %.2g sr\n", curve.name,
+                    noisy ? "noisy" : "exact", name, fourTerms ? "four terms" : "three terms", fitted, best, curveGap);
+        // Measured: the same objective to 6 digits and curves within 3.4e-5 sr (float) and 7e-6
+        // (double) on all twelve; float stops where it can no longer resolve a decrease.
         EXPECT_LE(fitted, best * (std::string(name) == "double" ? 1.0001 : 1.001) + 1e-12) << curve.name << " " << name;
         EXPECT_LT(curveGap, 5e-4) << curve.name << " " << name;
+      }
       }
     }
   }
@@ -167,7 +184,7 @@ TEST(Fit, DirectionModelRecoversACentreThatMovesWithDistance) {
   for (const bool drift : {true, false}) {
     FitProblem problem;
     problem.radialCount = radial;
-    problem.centreDrift = drift;
+    problem.extendedModel = drift;
     problem.points = &points;
     problem.coverage = &coverage;
     problem.tasks.push_back({0, 1, 0.6, 8.0});

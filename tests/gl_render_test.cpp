@@ -191,6 +191,7 @@ TEST_F(GlRender, LookUpTableEdgesAgreeWithTheClosedForm) {
       field.abcr0.insert(field.abcr0.end(), {0.0f, 0.0f, static_cast<float>(1.0 / Omega), 0.5f});
       field.C0.insert(field.C0.end(), {0.0f, 0.0f, 0.0f});
       field.C1.insert(field.C1.end(), {0.0f, 0.0f, 0.0f});
+      field.d.push_back(0.0f);
     }
     prepared.fields.emplace_back(field);
     prepared.fields.emplace_back(std::nullopt);

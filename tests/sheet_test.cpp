@@ -140,13 +140,11 @@ TEST(Sheets, SquarePlateAgreesWithTheClosedForm) {
         planeWorst = std::max(planeWorst, double(field.occlusion(x, glm::normalize(normal))));
   std::printf("square plate: axis max error %.4f (exact at h = 1: %.4f); in-plane max A %.4f\n", axisWorst,
               exact(1.0), planeWorst);
-  // Measured: axis 0.0316 (at h = 2: 0.271 for 0.2395; the cap model with the exact Omega is
-  // within 0.0014 there), in-plane 0.0002. The axis misses issue 14's 0.02: the square's edges
-  // line up with the depth cube's texel grid, so the far samples' coverage rounds the same
-  // way (+11% Omega at 8 radii) and the radial fit follows them (face 32 gives the same); a
-  // disc, not aligned, is within 0.0084. Pinned at 1.3x until the depth cube is decorrelated
-  // from the occluder's axes.
-  EXPECT_LT(axisWorst, 1.3 * 0.0316);
+  // Measured: axis 0.0078, in-plane 0.0002 (issue 14: 0.02 and 0.01). With a 24 depth cube
+  // the axis was 0.0316: the square's edges line up with the depth cube's texel grid, so the
+  // far samples' coverage rounded the same way (+11% Omega at 8 radii) and the radial fit
+  // followed them; the default's 48 depth cube resolves them.
+  EXPECT_LT(axisWorst, 0.02);
   EXPECT_LT(planeWorst, 0.002);
 }
 

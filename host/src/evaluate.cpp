@@ -35,6 +35,7 @@ void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values
   std::copy(&field_.abcr0[4 * index], &field_.abcr0[4 * index] + 4, values);
   std::copy(&field_.C0[3 * index], &field_.C0[3 * index] + 3, values + 4);
   std::copy(&field_.C1[3 * index], &field_.C1[3 * index] + 3, values + 7);
+  values[10] = field_.d[index];
 }
 
 void FieldEvaluator::sample(const glm::vec3& direction, float values[kTexelValues]) const {
@@ -72,7 +73,7 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& n
   }
   const glm::vec3 n(normal);
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
-                                  values[7], values[8], values[9], field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
+                                  values[7], values[8], values[9], values[10], field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
                                   N.y, N.z);
 }
 

@@ -19,7 +19,7 @@ namespace {
 constexpr char kMagic[8] = {'A', 'O', 'F', 'I', 'E', 'L', 'D', '\x1a'};
 constexpr std::size_t kChecksumBytes = 8;
 
-// Values per texel in a file of `version`: plane 2 (C1) came with version 3.
+// Values per texel in a file of `version`: planes 2 and 3 (C1, d) came with version 3.
 std::uint64_t texelValuesFor(std::uint32_t version) { return version >= 3 ? kTexelValues : 7u; }
 
 std::uint64_t payloadBytesFor(std::uint32_t faceSize, PayloadFormat format, std::uint32_t version) {
@@ -60,6 +60,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   AOF_CHECK(field.abcr0.size() == 4ull * field.texelCount());
   AOF_CHECK(field.C0.size() == 3ull * field.texelCount());
   AOF_CHECK(field.C1.size() == 3ull * field.texelCount());
+  AOF_CHECK(field.d.size() == field.texelCount());
   ByteWriter out;
   out.data.insert(out.data.end(), kMagic, kMagic + sizeof kMagic);
   out.put<std::uint32_t>(kFieldFormatVersion);
@@ -102,6 +103,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   for (std::size_t i = 0; i < field.abcr0.size(); ++i) putValue(field.abcr0[i], "a,b,c,r0", i);
   for (std::size_t i = 0; i < field.C0.size(); ++i) putValue(field.C0[i], "C0", i);
   for (std::size_t i = 0; i < field.C1.size(); ++i) putValue(field.C1[i], "C1", i);
+  for (std::size_t i = 0; i < field.d.size(); ++i) putValue(field.d[i], "d", i);
   out.put<std::uint64_t>(XXH3_64bits(out.data.data(), out.data.size()));
   return std::move(out.data);
 }
@@ -195,6 +197,7 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   field.abcr0.resize(4 * texels);
   field.C0.resize(3 * texels);
   field.C1.assign(3 * texels, 0.0f);
+  field.d.assign(texels, 0.0f);
   auto getValue = [&]() -> float {
     return format == PayloadFormat::Float16 ? glm::unpackHalf1x16(payload.get<std::uint16_t>()) : payload.get<float>();
   };
@@ -214,17 +217,24 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
       if (!std::isfinite(field.C1[i]))
         fail(ErrorKind::Input, name, ": invalid payload value C1[", i, "] = ", field.C1[i]);
     }
+    // Fits keep |d| <= 64 (AOF_D_MAX); beyond, its 1/r term swamps the rest near o.
+    for (std::size_t t = 0; t < texels; ++t) {
+      field.d[t] = getValue();
+      if (!(std::fabs(field.d[t]) <= 64.0f))
+        fail(ErrorKind::Input, name, ": invalid payload value d[", t, "] = ", field.d[t], " (|d| at most 64)");
+    }
   }
-  // Fits keep |C0| <= 4 and |C1| <= 4 (AOF_C0_MAX_RADIUS, AOF_C1_MAX_LENGTH); past that the
-  // run-time formula's normalise overflows in float (C0 = 3e38 gave NaN): a writer of this
-  // format could not have produced it. The margin covers fp16's rounding of 4.
+  // Fits keep |C0| <= 16 and |C1| <= 16 (AOF_C0_MAX_RADIUS, AOF_C1_MAX_LENGTH; 4 before
+  // version 3); far past that the run-time formula's normalise overflows in float (C0 = 3e38
+  // gave NaN): a writer of this format could not have produced it. The margin covers fp16's
+  // rounding of 16.
   auto checkLengths = [&](const std::vector<float>& vectors, const char* what) {
     for (std::size_t t = 0; t < texels; ++t) {
       const double length = std::sqrt(double(vectors[3 * t]) * vectors[3 * t] +
                                       double(vectors[3 * t + 1]) * vectors[3 * t + 1] +
                                       double(vectors[3 * t + 2]) * vectors[3 * t + 2]);
-      if (!(length <= 4.01))
-        fail(ErrorKind::Input, name, ": invalid payload: |", what, "| of texel ", t, " is ", length, " (at most 4)");
+      if (!(length <= 16.01))
+        fail(ErrorKind::Input, name, ": invalid payload: |", what, "| of texel ", t, " is ", length, " (at most 16)");
     }
   };
   checkLengths(field.C0, "C0");

@@ -296,7 +296,7 @@ class OpenClBackend final : public BakeBackend {
     fitKernel_.setArg(5, pointBuffer);
     fitKernel_.setArg(6, coverageBuffer);
     fitKernel_.setArg(7, fitBuffer);
-    fitKernel_.setArg(8, static_cast<cl_uint>(problem.centreDrift ? 1u : 0u));
+    fitKernel_.setArg(8, static_cast<cl_uint>(problem.extendedModel ? 1u : 0u));
     runtime().queue.enqueueNDRangeKernel(fitKernel_, cl::NullRange, cl::NDRange(roundUp(taskCount, AOF_LOCAL_SIZE)),
                                          cl::NDRange(AOF_LOCAL_SIZE));
     runtime().queue.enqueueReadBuffer(fitBuffer, CL_TRUE, 0, taskCount * sizeof(AofTexelFit), fits.data());
@@ -312,6 +312,7 @@ class OpenClBackend final : public BakeBackend {
       models[i].C1[0] = f.C1x;
       models[i].C1[1] = f.C1y;
       models[i].C1[2] = f.C1z;
+      models[i].d = f.d;
       models[i].omegaRms = f.omegaRms;
       models[i].flags = f.flags;
     }

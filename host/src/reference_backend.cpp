@@ -17,10 +17,10 @@ void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& mode
   models.resize(problem.tasks.size());
   for (std::size_t i = 0; i < problem.tasks.size(); ++i) {
     const auto& task = problem.tasks[i];
-    double model[9];
+    double model[10];
     TexelModel& out = models[i];
     out.flags =
-        mathd::aofFitTexel(task.rMin, task.rMax, problem.centreDrift ? 1 : 0, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
+        mathd::aofFitTexel(task.rMin, task.rMax, problem.extendedModel ? 1 : 0, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
                            problem.fineWeight.data() + task.neighbourBegin, task.neighbourEnd - task.neighbourBegin,
                            problem.radialCount, problem.points->data(), problem.coverage->data());
     out.a = model[0];
@@ -28,6 +28,7 @@ void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& mode
     out.c = model[2];
     std::copy(model + 3, model + 6, out.C0);
     std::copy(model + 6, model + 9, out.C1);
+    out.d = model[9];
   }
 }
 

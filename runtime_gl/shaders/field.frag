@@ -4,7 +4,7 @@ uniform sampler2D gPosition;
 uniform sampler2D gNormal;
 uniform samplerCube abcr0Map;  // a, b, c, r0
 uniform samplerCube c0Map;     // C0
-uniform samplerCube c1Map;     // C1
+uniform samplerCube c1dMap;    // C1, d
 uniform sampler2D acapTable;   // Acap over (Omega / 2 pi, (cos beta + 1) / 2)
 uniform mat4 worldToField;     // to the field frame, in bounding radii
 uniform mat3 normalToField;    // rotation part
@@ -47,9 +47,9 @@ void main() {
   }
   vec4 abcr0 = texture(abcr0Map, lookup);
   vec3 C0 = texture(c0Map, lookup).xyz;
-  vec3 C1 = texture(c1Map, lookup).xyz;
-  float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, C1.x, C1.y, C1.z, A0,
-                              insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
+  vec4 C1d = texture(c1dMap, lookup);
+  float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, C1d.x, C1d.y, C1d.z, C1d.w,
+                              A0, insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
                               sheetNormal.y, sheetNormal.z);
   visibility = vec4(1.0 - A);
 }

@@ -122,13 +122,13 @@ Geometry uploadGeometry(const std::vector<float>& interleaved) {
   return g;
 }
 
-// One of a field's payload planes (docs/FORMAT.md) as a cube map: abcr0 (RGBA), C0 or C1 (RGB).
-GLuint cubeTexture(const Field& field, const std::vector<float>& data, bool half) {
+// Texel values of a field as a cube map, `channels` (3: RGB, 4: RGBA) per texel in the
+// file's texel order (docs/FORMAT.md), which is GL's.
+GLuint cubeTexture(const Field& field, const std::vector<float>& data, int channels, bool half) {
   GLuint texture;
   glGenTextures(1, &texture);
   glBindTexture(GL_TEXTURE_CUBE_MAP, texture);
-  const bool rgba = &data == &field.abcr0;
-  const int channels = rgba ? 4 : 3;
+  const bool rgba = channels == 4;
   const GLint internal = rgba ? (half ? GL_RGBA16F : GL_RGBA32F) : (half ? GL_RGB16F : GL_RGB32F);
   const std::size_t faceValues = static_cast<std::size_t>(field.faceSize) * field.faceSize * channels;
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -279,7 +279,10 @@ struct SceneRenderer::Impl {
       for (const auto& field : scene.fields) {
         if (field) {
           const Field& f = field->field();
-          list.push_back({cubeTexture(f, f.abcr0, half), cubeTexture(f, f.C0, half), cubeTexture(f, f.C1, half)});
+          std::vector<float> C1d;  // payload planes 2 and 3 in one RGBA map: C1, d
+          C1d.reserve(4 * f.d.size());
+          for (std::size_t t = 0; t < f.d.size(); ++t) C1d.insert(C1d.end(), {f.C1[3 * t], f.C1[3 * t + 1], f.C1[3 * t + 2], f.d[t]});
+          list.push_back({cubeTexture(f, f.abcr0, 4, half), cubeTexture(f, f.C0, 3, half), cubeTexture(f, C1d, 4, half)});
         } else {
           list.push_back({0, 0, 0});
         }
@@ -357,7 +360,7 @@ struct SceneRenderer::Impl {
     glUniform1i(location(program, "abcr0Map"), 2);
     glUniform1i(location(program, "c0Map"), 3);
     glUniform1i(location(program, "acapTable"), 4);
-    glUniform1i(location(program, "c1Map"), 5);
+    glUniform1i(location(program, "c1dMap"), 5);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, positionTexture);
     glActiveTexture(GL_TEXTURE1);

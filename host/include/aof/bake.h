@@ -66,15 +66,16 @@ struct FitProblem {
   std::vector<std::uint32_t> fineIndex;  // batch-local fine texel per neighbour
   std::vector<double> fineWeight;
   std::uint32_t radialCount = 0;
-  // Whether the direction model has C1 (aofCentreDrift): not for sheets, whose remapped
-  // directions and lens the single centre already follows (docs/BAKE.md).
-  bool centreDrift = true;
+  // Whether the model has the terms beyond METHOD.md's, the Omega model's d and the
+  // direction model's C1 (aofModelOmega, aofCentreDrift): not for sheets, whose remapped
+  // directions and lens METHOD.md's model already follows (docs/BAKE.md).
+  bool extendedModel = true;
   const std::vector<double>* points = nullptr;    // 4 per sample: x, y, z, r
   const std::vector<double>* coverage = nullptr;  // 4 per sample: Omega, integral of w
 };
 
 struct TexelModel {
-  double a = 0, b = 0, c = 0;
+  double a = 0, b = 0, c = 0, d = 0;
   double C0[3] = {0, 0, 0};
   double C1[3] = {0, 0, 0};
   double omegaRms = 0;

@@ -15,7 +15,7 @@ class FieldEvaluator {
   // A at a receiver point and unit normal, both in the mesh's own coordinates.
   float occlusion(const glm::dvec3& pointMesh, const glm::dvec3& normal) const;
 
-  // The texel values (a, b, c, r0, C0, C1) at a direction, bilinearly filtered with
+  // The texel values (a, b, c, r0, C0, C1, d) at a direction, bilinearly filtered with
   // seamless cube-map filtering as OpenGL defines it (GL 4.6, section 8.13.1): texels past
   // a face edge come from the adjacent face, a corner takes the mean of its three texels.
   void sample(const glm::vec3& direction, float values[kTexelValues]) const;

@@ -30,8 +30,8 @@ struct BakeParameters {
   bool distanceLevels = true;
 };
 
-// Values per stored texel: a, b, c, r0 (plane 0), C0 (plane 1), C1 (plane 2).
-constexpr int kTexelValues = 10;
+// Values per stored texel: a, b, c, r0 (plane 0), C0 (plane 1), C1 (plane 2), d (plane 3).
+constexpr int kTexelValues = 11;
 
 struct Field {
   std::uint32_t faceSize = 0;   // stored cube map: 6 x faceSize^2 texels
@@ -54,6 +54,9 @@ struct Field {
   // C1x, C1y, C1z per texel (one RGB cube map): the centre's drift, Upsilon~ =
   // normalize(C0 + C1 / (1 + r) - r w) (aofCentreDrift; 0 in files of format versions 1, 2).
   std::vector<float> C1;
+  // d per texel: the Omega model's 1/r term, Omega~ = 1 / (a r^2 + b r + c + d / r)
+  // (aofModelOmega; 0 in files of format versions 1, 2).
+  std::vector<float> d;
 
   std::uint32_t texelCount() const { return 6u * faceSize * faceSize; }
 };
