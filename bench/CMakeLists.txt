@@ -17,6 +17,10 @@ target_link_libraries(pocl_barrier_repro PRIVATE OpenCL::Headers OpenCL::Headers
 add_executable(error_parts error_parts.cpp)
 target_link_libraries(error_parts PRIVATE aof)
 
+# Structured error on the ground around an occluder: streaks along circles, against ray tracing.
+add_executable(ground_streaks ground_streaks.cpp)
+target_link_libraries(ground_streaks PRIVATE aof)
+
 # Self-occlusion per shading vertex: the kernel against the Embree peer and ground truth.
 add_executable(self_occlusion_bench self_occlusion_bench.cpp)
 target_link_libraries(self_occlusion_bench PRIVATE aof)

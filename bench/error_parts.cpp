@@ -3,7 +3,7 @@
 // the radial model alone does to the cap model with exact inputs:
 //   Omega part: Acap(field Omega, n . exact Upsilon) - Acap(exact Omega, n . exact Upsilon)
 //   direction part: Acap(exact Omega, n . field Upsilon) - Acap(exact Omega, n . exact Upsilon)
-//   (field Upsilon = normalize(C0 + C1 / (1 + r) - r w), aof_runtime.h)
+//   (field Upsilon = normalize(C0 + C1 g(r) - r w), aofCentreDrift in aof_runtime.h)
 // Means per bin of r - r0 (bounding radii). Usage:
 //   error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096] [SEED=1]
 #include <aof/error.h>
@@ -61,7 +61,7 @@ int run(int argc, char** argv) {
     const double r0 = values[3], rc = std::max(r, r0);
     const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], values[10], rc);
     const glm::dvec3 towardsCentre = glm::dvec3(values[4], values[5], values[6]) +
-                                     mathd::aofCentreDrift(rc) * glm::dvec3(values[7], values[8], values[9]) -
+                                     mathd::aofCentreDrift(rc, r0) * glm::dvec3(values[7], values[8], values[9]) -
                                      rc * (x / r);
     const double modelCosine = glm::dot(normal, glm::normalize(towardsCentre));
     const SolidAngle exact = occluder.solidAngle(position, 4 * rays, receiverSeed(1, i) ^ 0x5851F42D4C957F2Dull);

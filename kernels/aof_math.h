@@ -20,6 +20,11 @@
 /* The Omega model's d (its 1/r term, bounding radii): fits stay far below (the reader checks
  * it, fp16 holds it). */
 #define AOF_D_MAX AOF_R(64.0)
+/* The most the four terms may cancel (aofQuadraticCancellation) before the fit keeps three,
+ * a bound on fp16's error in Omega of 128 x 2^-11 = 6% at the worst texel's worst distance
+ * (beetle's fits cancelled 2000-fold without it, and its fp16 field was off by 0.012 in A;
+ * 0.004 with it, as with three terms; 32 and 64 cost accuracy on homer and fandisk). */
+#define AOF_Q_CANCELLATION AOF_R(128.0)
 
 /* ---- Cube-map convention: exactly OpenGL's (GL 4.6 core, section 8.13, Table 8.19) ---- */
 
@@ -387,15 +392,15 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, int extendedModel, ao
 /* sum_i w_i |Upsilon_i - Upsilon~(x_i)|^2 = 2 sum_i w_i (1 - Upsilon_i . Upsilon~(x_i)) over
  * samples that see the occluder (the squared angle to second order: a direction error moves
  * A linearly; METHOD.md's (1 - cos)^2, quartic in it, left Gauss-Newton far from its optimum), with
- * Upsilon~(x) = normalize(C0 + C1 / (1 + r) - x) (aofDirectionModel in aof_runtime.h);
+ * Upsilon~(x) = normalize(C0 + C1 g(|x|) - x) (aofCentreDrift in aof_runtime.h);
  * direction = (C0x, C0y, C0z, C1x, C1y, C1z). */
-AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int extendedModel, AOF_SAMPLE_ARGS) {
+AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int extendedModel, aof_real r0, AOF_SAMPLE_ARGS) {
   aof_real sum = AOF_R(0.0);
   AOF_FOR_EACH_SAMPLE(s, w) {
     aof_real ux = coverage[s + 1u], uy = coverage[s + 2u], uz = coverage[s + 3u];
     aof_real ulen = sqrt(ux * ux + uy * uy + uz * uz);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0) : AOF_R(0.0);
       aof_real dx = direction[0] + g * direction[3] - points[s];
       aof_real dy = direction[1] + g * direction[4] - points[s + 1u];
       aof_real dz = direction[2] + g * direction[5] - points[s + 2u];
@@ -418,12 +423,12 @@ AOF_FN int aofClampLength(aof_real* v, aof_real limit) {
 }
 
 /* Fits the direction model (C0, C1): a linear start where each sample's model centre
- * C0 + g_i C1 (g_i = aofCentreDrift(r_i)) is closest to its line x_i + s Upsilon_i, with a
+ * C0 + g_i C1 (g_i = aofCentreDrift(r_i, r0)) is closest to its line x_i + s Upsilon_i, with a
  * small ridge towards o and C1 = 0 for the rank-deficient cases (all lines parallel, all
  * samples at one distance), then Levenberg-Marquardt on the angular objective. Without
  * extendedModel, C1 stays 0 (METHOD.md's model: g = 0 decouples C1, which the ridge holds at
  * 0). */
-AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, AOF_SAMPLE_ARGS) {
+AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_real r0, AOF_SAMPLE_ARGS) {
   aof_real m[36];
   aof_real rhs[6];
   for (int i = 0; i < 36; ++i) m[i] = AOF_R(0.0);
@@ -434,7 +439,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, AOF_SAM
     aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
       for (int i = 0; i < 3; ++i) u[i] /= ulen;
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0) : AOF_R(0.0);
       aof_real px[3] = {points[s], points[s + 1u], points[s + 2u]};
       for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
@@ -460,7 +465,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, AOF_SAM
   if (!aofSolveSpd(m, rhs, direction, 6)) {
     for (int i = 0; i < 6; ++i) direction[i] = AOF_R(0.0);
   }
-  aof_real objective = aofDirectionObjective(direction, extendedModel, AOF_SAMPLE_PASS);
+  aof_real objective = aofDirectionObjective(direction, extendedModel, r0, AOF_SAMPLE_PASS);
   aof_real mu = AOF_R(1.0e-3);
   for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
     aof_real jtj[36];
@@ -470,7 +475,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, AOF_SAM
     AOF_FOR_EACH_SAMPLE(s, w) {
       aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
       aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u]) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0) : AOF_R(0.0);
       aof_real d[3] = {direction[0] + g * direction[3] - points[s], direction[1] + g * direction[4] - points[s + 1u],
                        direction[2] + g * direction[5] - points[s + 2u]};
       aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -497,7 +502,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, AOF_SAM
     if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-9) * scale, step, 6)) {
       aof_real candidate[6];
       for (int i = 0; i < 6; ++i) candidate[i] = direction[i] + step[i];
-      accepted = aofAcceptIfBetter(direction, candidate, 6, aofDirectionObjective(candidate, extendedModel, AOF_SAMPLE_PASS),
+      accepted = aofAcceptIfBetter(direction, candidate, 6, aofDirectionObjective(candidate, extendedModel, r0, AOF_SAMPLE_PASS),
                                    &objective);
     }
     if (!aofAdaptDamping(accepted, &mu)) break;
@@ -513,29 +518,44 @@ AOF_FN aof_real aofLength3(const aof_real* v) {
  * leave their bounds: there the two nearly cancel (C0 far out, C1 pulling it back), which
  * fp16 cannot store and bounding each alone would break. Returns AOF_FIT_DIRECTION_CLAMPED
  * when the single centre still had to be bounded. */
-AOF_FN aof_u32 aofFitDirection(aof_real* direction, int extendedModel, AOF_SAMPLE_ARGS) {
-  aofFitDirectionModel(direction, extendedModel, AOF_SAMPLE_PASS);
+AOF_FN aof_u32 aofFitDirection(aof_real* direction, int extendedModel, aof_real r0, AOF_SAMPLE_ARGS) {
+  aofFitDirectionModel(direction, extendedModel, r0, AOF_SAMPLE_PASS);
   if (extendedModel && !(aofLength3(direction) <= AOF_C0_MAX_RADIUS && aofLength3(direction + 3) <= AOF_C1_MAX_LENGTH))
-    aofFitDirectionModel(direction, 0, AOF_SAMPLE_PASS);
+    aofFitDirectionModel(direction, 0, r0, AOF_SAMPLE_PASS);
   int clamped = aofClampLength(direction, AOF_C0_MAX_RADIUS);
   clamped |= aofClampLength(direction + 3, AOF_C1_MAX_LENGTH);
   return clamped ? AOF_FIT_DIRECTION_CLAMPED : 0u;
+}
+
+/* How far q's terms cancel on [tMin, 1]: the largest (|a| t^2 + |b| t + |c| + |d| / t) / q at
+ * the ends and the middle (in log t). fp16 stores each term to 2^-11 of itself, so q, and
+ * Omega, to this many times that. */
+AOF_FN aof_real aofQuadraticCancellation(const aof_real* theta, aof_real tMin) {
+  aof_real worst = AOF_R(1.0);
+  for (int k = 0; k < 3; ++k) {
+    aof_real t = k == 0 ? tMin : (k == 1 ? sqrt(tMin) : AOF_R(1.0));
+    aof_real terms = (fabs(theta[0]) * t + fabs(theta[1])) * t + fabs(theta[2]) + fabs(theta[3]) / t;
+    aof_real q = aofQuadratic(theta, t);
+    worst = fmax(worst, q > AOF_R(0.0) ? terms / q : AOF_R(1.0e30));
+  }
+  return worst;
 }
 
 /* Fits one stored texel: model = (a, b, c, C0x, C0y, C0z, C1x, C1y, C1z, d) with a, b, c, d
  * for r in bounding radii, valid for r in [rMin, rMax]; without extendedModel (a sheet's
  * field), METHOD.md's model: C1 = 0 and d = 0. A d beyond AOF_D_MAX (the four terms nearly
  * cancelling, which fp16 cannot hold) falls back to the three. */
-AOF_FN aof_u32 aofFitTexel(aof_real rMin, aof_real rMax, int extendedModel, aof_real* model, aof_real* omegaRms,
+AOF_FN aof_u32 aofFitTexel(aof_real rMin, aof_real rMax, aof_real r0, int extendedModel, aof_real* model, aof_real* omegaRms,
                            AOF_SAMPLE_ARGS) {
   aof_real theta[4];
   aof_real tMin = rMin / rMax;
   aof_u32 flags = aofFitOmega(rMax, tMin, extendedModel, theta, omegaRms, AOF_SAMPLE_PASS);
-  if (!(fabs(theta[3] * rMax) <= AOF_D_MAX)) flags = aofFitOmega(rMax, tMin, 0, theta, omegaRms, AOF_SAMPLE_PASS);
+  if (!(fabs(theta[3] * rMax) <= AOF_D_MAX) || aofQuadraticCancellation(theta, tMin) > AOF_Q_CANCELLATION)
+    flags = aofFitOmega(rMax, tMin, 0, theta, omegaRms, AOF_SAMPLE_PASS);
   model[0] = theta[0] / (rMax * rMax);
   model[1] = theta[1] / rMax;
   model[2] = theta[2];
   model[9] = theta[3] * rMax;
-  flags |= aofFitDirection(model + 3, extendedModel, AOF_SAMPLE_PASS);
+  flags |= aofFitDirection(model + 3, extendedModel, r0, AOF_SAMPLE_PASS);
   return flags;
 }

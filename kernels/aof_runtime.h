@@ -86,13 +86,15 @@ AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real d, ao
   return q > AOF_Q_FLOOR ? AOF_R(1.0) / q : AOF_TWO_PI;
 }
 
-/* The direction model's weight on C1 at distance r: Upsilon~(w, r) = normalize(C0 + C1 g(r) - r w)
- * with g(r) = 1 / (1 + r). METHOD.md's model is C1 = 0, one centre C0 for every distance;
- * the centre of occlusion seen from a radial line moves as the line nears the surface, and
- * a single C0 tilts contact shadows' caps away from the ground (docs/BAKE.md, "Direction
- * model"). g falls off like 1/r, so C0 stays the far field's centre, and is finite at r = 0. */
-AOF_FN aof_real aofCentreDrift(aof_real r) {
-  return AOF_R(1.0) / (AOF_R(1.0) + r);
+/* The direction model's weight on C1 at distance r along a direction whose hull distance is
+ * r0: Upsilon~(w, r) = normalize(C0 + C1 g(r) - r w), g(r) = 1 / (1 + r) - 1 / (1 + r0).
+ * METHOD.md's model is C1 = 0, one centre C0 for every distance; the centre of occlusion seen
+ * from a radial line moves as the line nears the surface, and a single C0 tilts contact
+ * shadows' caps away from the ground (docs/BAKE.md, "Direction model"). g is 0 at the hull,
+ * so C0 is the centre seen from there, a point near the occluder that fp16 keeps well even
+ * where the far field's centre C0 - C1 / (1 + r0) is far away; g is finite for r0 = 0. */
+AOF_FN aof_real aofCentreDrift(aof_real r, aof_real r0) {
+  return AOF_R(1.0) / (AOF_R(1.0) + r) - AOF_R(1.0) / (AOF_R(1.0) + r0);
 }
 
 /* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1, d) are the filtered
@@ -117,7 +119,7 @@ AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r
   }
   aof_real rc = r > r0 ? r : r0;
   aof_real Omega = aofModelOmega(a, b, c, d, rc);
-  aof_real g = aofCentreDrift(rc);
+  aof_real g = aofCentreDrift(rc, r0);
   aof_real ux = C0x + g * C1x - rc * wx, uy = C0y + g * C1y - rc * wy, uz = C0z + g * C1z - rc * wz;
   aof_real len = sqrt(ux * ux + uy * uy + uz * uz);
   aof_real cb;

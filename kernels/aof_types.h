@@ -94,6 +94,7 @@ typedef struct {
 typedef struct {
   aof_u32 neighbourBegin, neighbourEnd;
   float rMin, rMax; /* radial range the model must be valid on */
+  float r0;         /* the stored texel's hull distance (aofCentreDrift) */
 } AofFitTask;
 
 /* The fitted radial model of one stored texel, plus fit diagnostics. */

@@ -12,7 +12,7 @@ __kernel void aofFitTexels(__global const AofFitTask* tasks, uint taskCount,
   AofFitTask task = tasks[id];
   float model[10];
   float omegaRms;
-  uint flags = aofFitTexel(task.rMin, task.rMax, (int)extendedModel, model, &omegaRms,
+  uint flags = aofFitTexel(task.rMin, task.rMax, task.r0, (int)extendedModel, model, &omegaRms,
                            fineIndex + task.neighbourBegin, fineWeight + task.neighbourBegin,
                            task.neighbourEnd - task.neighbourBegin, radialCount,
                            (__global const float*)points, (__global const float*)coverage);

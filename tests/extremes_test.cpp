@@ -323,13 +323,7 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
     points.insert(points.end(), {r * w.x, r * w.y, r * w.z, r});
     coverage.insert(coverage.end(), {Omega, -Omega * w.x, -Omega * w.y, -Omega * w.z});  // all towards o
   }
-  FitProblem problem;
-  problem.radialCount = radial;
-  problem.points = &points;
-  problem.coverage = &coverage;
-  problem.tasks.push_back({0, 1, 1.0, 8.0});
-  problem.fineIndex = {0};
-  problem.fineWeight = {1.0};
+  const FitProblem problem = test::oneTexelFit(points, coverage, 1.0, 8.0);
   std::vector<TexelModel> models;
   fitTexelsReference(problem, models);
   auto openClModels = models;
@@ -346,7 +340,7 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
       truthResidual += weight * std::pow(truth[k] - coverage[4 * k], 2) / radial;
       const glm::dvec3 x(points[4 * k], points[4 * k + 1], points[4 * k + 2]);
       const glm::dvec3 centre = glm::dvec3(m.C0[0], m.C0[1], m.C0[2]) +
-                                mathd::aofCentreDrift(points[4 * k + 3]) * glm::dvec3(m.C1[0], m.C1[1], m.C1[2]);
+                                mathd::aofCentreDrift(points[4 * k + 3], 1.0) * glm::dvec3(m.C1[0], m.C1[1], m.C1[2]);
       EXPECT_GT(glm::dot(glm::normalize(centre - x), -w), 0.999) << k;
     }
     std::printf("noise %.2f: mean |Omega fit - truth| %.4f sr; weighted RMS residual fit %.4f, truth %.4f sr\n", sigma,
@@ -358,12 +352,12 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
 }
 
 // fp16 storage: A from an fp16 field stays within a bound of the fp32 one over shell points.
-// Measured max 7.2e-3 (beetle; spot 1.4e-3), mean 1.3e-4: the direction model's C0 and C1
-// may reach 16 and nearly cancel (fp16 keeps them to 0.008), where METHOD.md's C0 alone
-// stayed within 4 (4.1e-3 then); bound 9e-3, a third of the bake's own error against ground
-// truth on these shells. woody is a sheet: inside its lens A follows the edge
-// distance r0 - r, and fp16's r0 (1e-3 relative) moves it by up to 7.6e-3 right at the
-// outline (mean 9e-5); bound 1e-2 for it.
+// Measured max 4.0e-3 (beetle; spot 1.3e-3), mean 9e-5: fits whose radial terms would cancel
+// more than fp16 holds keep three terms (AOF_Q_CANCELLATION; without it beetle's max was
+// 1.2e-2); bound 5e-3, a fifth of the bake's own error against ground truth. woody is a sheet:
+// inside its lens A follows the edge distance r0 - r, and fp16's r0 (1e-3 relative) moves it
+// by up to 1.25e-2 right at the outline (mean 1e-4; 7.6e-3 with draft's earlier 16 depth
+// cube); bound 1.5e-2 for it.
 TEST(Extremes, Fp16StorageErrorIsBounded) {
   for (const char* name : {"spot.obj", "woody.obj", "beetle.obj"}) {
     const Mesh mesh = loadMesh(test::sharedMesh(name));
@@ -377,7 +371,7 @@ TEST(Extremes, Fp16StorageErrorIsBounded) {
       mean += difference / receivers.size();
     }
     std::printf("%s: |A fp16 - A fp32| max %.5f, mean %.6f\n", name, worst, mean);
-    EXPECT_LT(worst, std::string(name) == "woody.obj" ? 1e-2 : 9e-3) << name;
+    EXPECT_LT(worst, std::string(name) == "woody.obj" ? 1.5e-2 : 5e-3) << name;
   }
 }
 

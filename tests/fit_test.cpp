@@ -108,14 +108,7 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
       }
       double qPin = 0.0;  // the three terms' q at rMin, which the four-term pass keeps
       for (const bool fourTerms : {false, true}) {
-      FitProblem problem;
-      problem.radialCount = radial;
-      problem.extendedModel = fourTerms;
-      problem.points = &points;
-      problem.coverage = &coverage;
-      problem.tasks.push_back({0, 1, curve.rMin, curve.rMax});
-      problem.fineIndex = {0};
-      problem.fineWeight = {1.0};
+      const FitProblem problem = test::oneTexelFit(points, coverage, curve.rMin, curve.rMax, fourTerms);
       std::vector<TexelModel> reference, device;
       fitTexelsReference(problem, reference);
       device = reference;
@@ -166,8 +159,8 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
 }
 
 // The direction model (docs/BAKE.md, "Direction model"): samples whose Upsilon points at a
-// centre that moves with distance, C0 + C1 / (1 + r), are followed by both precisions at every
-// distance of the radial range, between the samples too (one radial line does not fix C0 and
+// centre that moves with distance, C0 + C1 (1 / (1 + r) - 1 / (1 + r0)), are followed by both
+// precisions at every distance of the radial range, between the samples too (one radial line does not fix C0 and
 // C1 themselves: each sample constrains only its direction); without the drift (a sheet's
 // fit) C1 stays exactly 0 and one centre is what is left, degrees off.
 TEST(Fit, DirectionModelRecoversACentreThatMovesWithDistance) {
@@ -176,20 +169,13 @@ TEST(Fit, DirectionModelRecoversACentreThatMovesWithDistance) {
   std::vector<double> points, coverage;
   for (int k = 0; k < radial; ++k) {
     const double r = 0.62 + 0.02 * std::pow(7.38 / 0.02, k / double(radial - 1));  // the bake's spacing
-    const glm::dvec3 x = r * w, upsilon = glm::normalize(C0 + mathd::aofCentreDrift(r) * C1 - x);
+    const glm::dvec3 x = r * w, upsilon = glm::normalize(C0 + mathd::aofCentreDrift(r, 0.6) * C1 - x);
     const double Omega = 2 * kPi / (1.0 + 4.0 * (r - 0.6));
     points.insert(points.end(), {x.x, x.y, x.z, r});
     coverage.insert(coverage.end(), {Omega, Omega * upsilon.x, Omega * upsilon.y, Omega * upsilon.z});
   }
   for (const bool drift : {true, false}) {
-    FitProblem problem;
-    problem.radialCount = radial;
-    problem.extendedModel = drift;
-    problem.points = &points;
-    problem.coverage = &coverage;
-    problem.tasks.push_back({0, 1, 0.6, 8.0});
-    problem.fineIndex = {0};
-    problem.fineWeight = {1.0};
+    const FitProblem problem = test::oneTexelFit(points, coverage, 0.6, 8.0, drift);
     std::vector<TexelModel> reference, device;
     fitTexelsReference(problem, reference);
     test::openCl().fitTexels(problem, device);
@@ -197,8 +183,8 @@ TEST(Fit, DirectionModelRecoversACentreThatMovesWithDistance) {
       const glm::dvec3 fittedC0(m.C0[0], m.C0[1], m.C0[2]), fittedC1(m.C1[0], m.C1[1], m.C1[2]);
       double worstDegrees = 0.0;
       for (double r = 0.62; r < 8.0; r *= 1.05) {
-        const glm::dvec3 model = glm::normalize(fittedC0 + mathd::aofCentreDrift(r) * fittedC1 - r * w);
-        const glm::dvec3 truth = glm::normalize(C0 + mathd::aofCentreDrift(r) * C1 - r * w);
+        const glm::dvec3 model = glm::normalize(fittedC0 + mathd::aofCentreDrift(r, 0.6) * fittedC1 - r * w);
+        const glm::dvec3 truth = glm::normalize(C0 + mathd::aofCentreDrift(r, 0.6) * C1 - r * w);
         worstDegrees = std::max(worstDegrees, std::acos(std::min(1.0, glm::dot(model, truth))) * 180.0 / kPi);
       }
       std::printf("%s, %s: C0 (%.4f, %.4f, %.4f), C1 (%.4f, %.4f, %.4f), worst direction %.3g degrees\n",

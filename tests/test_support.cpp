@@ -44,6 +44,19 @@ BakeBackend& openCl() {
   return *backend;
 }
 
+FitProblem oneTexelFit(const std::vector<double>& points, const std::vector<double>& coverage, double rMin,
+                       double rMax, bool extendedModel) {
+  FitProblem problem;
+  problem.radialCount = static_cast<std::uint32_t>(points.size() / 4);
+  problem.extendedModel = extendedModel;
+  problem.points = &points;
+  problem.coverage = &coverage;
+  problem.tasks.push_back({0, 1, rMin, rMax, rMin});
+  problem.fineIndex = {0};
+  problem.fineWeight = {1.0};
+  return problem;
+}
+
 std::string sharedMesh(const std::string& name) {
   const std::string path = std::string(AOF_SHARED_MESHES) + "/" + name;
   if (!std::filesystem::exists(path)) ADD_FAILURE() << "test mesh missing: " << path;

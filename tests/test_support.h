@@ -2,9 +2,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include <aof/bake.h>
 
 namespace aof {
-class BakeBackend;
 struct Mesh;
 }
 
@@ -12,6 +14,12 @@ namespace aof::test {
 
 // The OpenCL backend (AOF_DEVICE or the default device), made once per test process.
 BakeBackend& openCl();
+
+// The fit of one stored texel from one fine texel's radial samples (4 doubles each in
+// `points` and `coverage`, as FitProblem holds them), valid on [rMin, rMax], its hull
+// distance r0 = rMin.
+FitProblem oneTexelFit(const std::vector<double>& points, const std::vector<double>& coverage, double rMin,
+                       double rMax, bool extendedModel = true);
 
 // An open hemispherical bowl of radius 1 around the origin, opening up (+z), one sheet of
 // `rings` x `segments` quads (a fan at the bottom), its faces' normals towards the outside.

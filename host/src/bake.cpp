@@ -232,6 +232,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
       task.neighbourEnd = static_cast<std::uint32_t>(problem.fineIndex.size());
       task.rMin = rMin;
       task.rMax = settings.rFar;
+      task.r0 = r0[t];
       problem.tasks.push_back(task);
     }
     std::vector<TexelModel> batchModels;

@@ -279,7 +279,8 @@ class OpenClBackend final : public BakeBackend {
     std::vector<AofFitTask> tasks(taskCount);
     for (std::size_t i = 0; i < taskCount; ++i) {
       const auto& t = problem.tasks[i];
-      tasks[i] = {t.neighbourBegin, t.neighbourEnd, static_cast<float>(t.rMin), static_cast<float>(t.rMax)};
+      tasks[i] = {t.neighbourBegin, t.neighbourEnd, static_cast<float>(t.rMin), static_cast<float>(t.rMax),
+                  static_cast<float>(t.r0)};
     }
     const std::vector<float> weights(problem.fineWeight.begin(), problem.fineWeight.end());
     std::vector<AofTexelFit> fits(taskCount);

@@ -15,7 +15,7 @@ BakeSettings bakePreset(const std::string& name) {
   if (name == "draft") {
     settings.faceSize = 8;
     sampling.radialSamples = 6;
-    sampling.coverageFaceSize = 16;
+    sampling.coverageFaceSize = 24;  // 16 left the drafts rough (sphere roughness 0.067 against 0.033)
     sampling.simplifyTriangles = 500;
     sampling.filterWidth = 0.5f;  // an 8 x 8 face's texels are wide enough to hide texel seams
   } else if (name == "high") {

@@ -20,7 +20,7 @@ void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& mode
     double model[10];
     TexelModel& out = models[i];
     out.flags =
-        mathd::aofFitTexel(task.rMin, task.rMax, problem.extendedModel ? 1 : 0, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
+        mathd::aofFitTexel(task.rMin, task.rMax, task.r0, problem.extendedModel ? 1 : 0, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
                            problem.fineWeight.data() + task.neighbourBegin, task.neighbourEnd - task.neighbourBegin,
                            problem.radialCount, problem.points->data(), problem.coverage->data());
     out.a = model[0];

@@ -61,6 +61,7 @@ struct FitProblem {
   struct Task {
     std::uint32_t neighbourBegin, neighbourEnd;
     double rMin, rMax;
+    double r0;  // the stored texel's hull distance (the direction model's aofCentreDrift)
   };
   std::vector<Task> tasks;
   std::vector<std::uint32_t> fineIndex;  // batch-local fine texel per neighbour

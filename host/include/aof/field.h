@@ -52,7 +52,8 @@ struct Field {
   std::vector<float> abcr0;  // a, b, c, r0 per texel (one RGBA cube map)
   std::vector<float> C0;     // C0x, C0y, C0z per texel (one RGB cube map)
   // C1x, C1y, C1z per texel (one RGB cube map): the centre's drift, Upsilon~ =
-  // normalize(C0 + C1 / (1 + r) - r w) (aofCentreDrift; 0 in files of format versions 1, 2).
+  // normalize(C0 + C1 (1 / (1 + r) - 1 / (1 + r0)) - r w) (aofCentreDrift; 0 in files of
+  // format versions 1, 2).
   std::vector<float> C1;
   // d per texel: the Omega model's 1/r term, Omega~ = 1 / (a r^2 + b r + c + d / r)
   // (aofModelOmega; 0 in files of format versions 1, 2).
