@@ -173,8 +173,9 @@ TEST(Sheets, ThinBoxIsSeenEdgeOn) {
 }
 
 // A slab 0.2 thick on a 2 x 2 square (a table top) is a sheet: receivers near its mid-plane
-// beyond the rim, random normals, against 1024-ray truth. Measured: MAE 0.0144 at mean AO
-// 0.037 (as a solid, 0.0395 on a similar set: docs/BAKE.md, "Slabs").
+// beyond the rim, random normals, against 1024-ray truth. Measured: MAE 0.0170 at mean AO
+// 0.037 (0.0144 with the 24 depth cube and filter 0.65 of before; as a solid, 0.0395 on a
+// similar set: docs/BAKE.md, "Slabs").
 TEST(Sheets, ThickSlabNearItsPlane) {
   const Mesh slab = loadMesh("builtin:box:x=2,y=2,z=0.2");
   const FieldEvaluator field(bakeField(slab, BakeSettings{}, test::openCl()));
@@ -198,7 +199,7 @@ TEST(Sheets, ThickSlabNearItsPlane) {
   std::printf("slab 0.2 thick: MAE %.4f near its plane (mean AO %.3f, %d receivers)\n", sum / count, ao / count,
               count);
   EXPECT_GT(count, 200);
-  EXPECT_LT(sum / count, 1.3 * 0.0144);
+  EXPECT_LT(sum / count, 1.3 * 0.0170);
 }
 
 // Coplanar neighbours (issue 14 item 3): a rug lying on the floor and a label on a panel's
