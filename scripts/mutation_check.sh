@@ -24,7 +24,9 @@ fi
 # name, file, exact text (occurs once), replacement: tab-separated (the texts hold '|')
 mutations=$(cat <<'LIST'
 A0 taken as a closed occluder's	host/src/bake.cpp	const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);	const double A0 = 1.0;
-C0 fit skipped (C0 = o)	kernels/aof_math.h	flags |= aofFitC0(model + 3, AOF_SAMPLE_PASS);	model[3] = model[4] = model[5] = AOF_R(0.0);
+C0 fit skipped (C0 = o)	kernels/aof_math.h	flags |= aofFitDirection(model + 3, extendedModel, r0, AOF_SAMPLE_PASS);	model[3] = model[4] = model[5] = model[6] = model[7] = model[8] = AOF_R(0.0);
+direction drift ignored at run time	kernels/aof_runtime.h	aof_real g = aofCentreDrift(rc, r0);	aof_real g = AOF_R(0.0);
+radial d / r term ignored at run time	kernels/aof_runtime.h	aof_real q = (a * rc + b) * rc + c + (rc > AOF_R(0.0) ? d / rc : AOF_R(0.0));	aof_real q = (a * rc + b) * rc + c;
 low-pass filter twice as wide	host/src/low_pass_filter.cpp	const double sigma = settings.sampling.filterWidth * texelAngle;	const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
 Omega fit unweighted by sensitivity	kernels/aof_math.h	aof_real slope = fmax(AOF_R(1.0) - Omega / AOF_TWO_PI, AOF_R(1.0) / AOF_PI);	aof_real slope = AOF_R(1.0);
 radial samples forget the hull	host/src/radial_samples.cpp	radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);	radii[k] = nearest * std::pow(farthest / nearest, fraction);
