@@ -56,8 +56,7 @@ int run(int argc, char** argv) {
     const glm::dvec3 position = receivers[i].position, normal = receivers[i].normal;
     const glm::dvec3 x = (position - field.centre) / field.boundingRadius;
     const double r = glm::length(x);
-    float values[kTexelValues];
-    evaluator.sample(glm::vec3(x / r), values);
+    const auto values = evaluator.sample(glm::vec3(x / r));
     const double r0 = values[3], rc = std::max(r, r0);
     const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], values[10], rc);
     const glm::dvec3 towardsCentre = glm::dvec3(values[4], values[5], values[6]) +

@@ -81,9 +81,8 @@ TEST(Evaluate, BilinearFilteringFollowsGlTexelLayout) {
     field.abcr0[4 * t + 1] = -0.2f + 0.05f * v;
   }
   const FieldEvaluator evaluator(field);
-  float values[7];
   // +Z face: sc = x, tc = -y. Direction (0.3, -0.2, 1): u = 0.3, v = 0.2.
-  evaluator.sample({0.3f, -0.2f, 1.0f}, values);
+  const auto values = evaluator.sample({0.3f, -0.2f, 1.0f});
   EXPECT_NEAR(values[0], 0.3f + 0.1f * 0.3f, 1e-6);
   EXPECT_NEAR(values[1], -0.2f + 0.05f * 0.2f, 1e-6);
 }
@@ -97,11 +96,7 @@ TEST(Evaluate, SeamlessAcrossCubeEdgesAndCorners) {
     field.abcr0[4 * t + 0] = 0.5f + 0.3f * x + 0.2f * y - 0.1f * z;  // smooth over the sphere
   }
   const FieldEvaluator evaluator(field);
-  auto valueAt = [&](glm::vec3 d) {
-    float values[7];
-    evaluator.sample(d, values);
-    return values[0];
-  };
+  auto valueAt = [&](glm::vec3 d) { return evaluator.sample(d)[0]; };
   const float eps = 1e-4f;
   // The +X / +Z edge, the +X / +Y edge, and the +X +Y +Z corner.
   EXPECT_NEAR(valueAt({1.0f, 0.3f, 1.0f - eps}), valueAt({1.0f - eps, 0.3f, 1.0f}), 1e-3);

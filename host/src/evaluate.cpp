@@ -38,7 +38,8 @@ void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values
   values[10] = field_.d[index];
 }
 
-void FieldEvaluator::sample(const glm::vec3& direction, float values[kTexelValues]) const {
+std::array<float, kTexelValues> FieldEvaluator::sample(const glm::vec3& direction) const {
+  std::array<float, kTexelValues> values;
   std::uint32_t face;
   float u, v;
   mathf::aofFaceCoords(direction.x, direction.y, direction.z, &face, &u, &v);
@@ -55,6 +56,7 @@ void FieldEvaluator::sample(const glm::vec3& direction, float values[kTexelValue
     values[k] = (1.0f - fy) * ((1.0f - fx) * corner[0][k] + fx * corner[1][k]) +
                 fy * ((1.0f - fx) * corner[2][k] + fx * corner[3][k]);
   }
+  return values;
 }
 
 float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& normal) const {
@@ -62,14 +64,14 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& n
   const glm::vec3 x(local);
   const float r = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
   if (!(r < field_.rFar)) return 0.0f;
-  float values[kTexelValues];
   const glm::vec3 w = r > 0.0f ? x / r : glm::vec3(0.0f, 0.0f, 1.0f);
   const glm::vec3& N = field_.sheetNormal;
+  std::array<float, kTexelValues> values;
   if (N == glm::vec3(0.0f)) {
-    sample(w, values);
+    values = sample(w);
   } else {  // a sheet's look-up is remapped
     const float s = glm::dot(w, N), lookup = mathf::aofSheetLookupSine(s);
-    sample(mathf::aofSheetLookupScale(s, lookup) * (w - s * N) + lookup * N, values);
+    values = sample(mathf::aofSheetLookupScale(s, lookup) * (w - s * N) + lookup * N);
   }
   const glm::vec3 n(normal);
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],

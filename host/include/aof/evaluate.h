@@ -2,6 +2,8 @@
 // tests and the GL runtime are checked against. Float arithmetic, like the shader.
 #pragma once
 
+#include <array>
+
 #include <glm/vec3.hpp>
 
 #include <aof/field.h>
@@ -18,7 +20,7 @@ class FieldEvaluator {
   // The texel values (a, b, c, r0, C0, C1, d) at a direction, bilinearly filtered with
   // seamless cube-map filtering as OpenGL defines it (GL 4.6, section 8.13.1): texels past
   // a face edge come from the adjacent face, a corner takes the mean of its three texels.
-  void sample(const glm::vec3& direction, float values[kTexelValues]) const;
+  std::array<float, kTexelValues> sample(const glm::vec3& direction) const;
 
   const Field& field() const { return field_; }
 
