@@ -12,9 +12,9 @@
 #define AOF_Q_EMPTY AOF_R(1.0e4)
 /* Levenberg-Marquardt iterations at most (each stops earlier once converged). */
 #define AOF_FIT_ITERATIONS 30
-/* C0 is a point near the occluder (bounding radius 1) and C1 / (1 + r) its drift with
- * distance; bound both so that fp16 keeps them to 0.008 and their sum's normalise cannot
- * overflow (16: 1% of the bunny's texels reach 4.5, where they nearly cancel). */
+/* C0 is the centre seen from the hull, a point near the occluder (bounding radius 1), and C1
+ * its drift with distance (aofCentreDrift); bound both so that fp16 keeps them to 0.008 and
+ * the direction's normalise cannot overflow (the drift reaches 15 on the bunny's texels). */
 #define AOF_C0_MAX_RADIUS AOF_R(16.0)
 #define AOF_C1_MAX_LENGTH AOF_R(16.0)
 /* The Omega model's d (its 1/r term, bounding radii): fits stay far below (the reader checks
