@@ -220,6 +220,11 @@ AOF_FN aof_real aofQuadratic(const aof_real* theta, aof_real t) {
 /* Brackets searched for q's stationary points between tMin and 1 (log-spaced). */
 #define AOF_Q_BRACKETS 24
 
+/* t^2 q'(t) = 2 a t^3 + b t^2 - d: q's slope, with t^2's sign. */
+AOF_FN aof_real aofQuadraticSlope(const aof_real* theta, aof_real t) {
+  return (AOF_R(2.0) * theta[0] * t + theta[1]) * t * t - theta[3];
+}
+
 /* The smallest value of q on [tMin, 1], for finite theta: the ends and every stationary
  * point, where t^2 q'(t) = 2 a t^3 + b t^2 - d changes sign (bisected within each of
  * AOF_Q_BRACKETS log-spaced brackets; with d = 0 the quadratic's vertex, exactly). */
@@ -234,16 +239,15 @@ AOF_FN aof_real aofQuadraticMin(const aof_real* theta, aof_real tMin) {
   }
   aof_real ratio = pow(AOF_R(1.0) / tMin, AOF_R(1.0) / (aof_real)AOF_Q_BRACKETS);
   aof_real t0 = tMin;
-  aof_real g0 = (AOF_R(2.0) * theta[0] * t0 + theta[1]) * t0 * t0 - theta[3];
+  aof_real g0 = aofQuadraticSlope(theta, t0);
   for (int k = 0; k < AOF_Q_BRACKETS; ++k) {
     aof_real t1 = k + 1 == AOF_Q_BRACKETS ? AOF_R(1.0) : t0 * ratio;
-    aof_real g1 = (AOF_R(2.0) * theta[0] * t1 + theta[1]) * t1 * t1 - theta[3];
+    aof_real g1 = aofQuadraticSlope(theta, t1);
     if (g0 < AOF_R(0.0) && g1 >= AOF_R(0.0)) { /* q falls, then rises: a minimum inside */
       aof_real lo = t0, hi = t1;
       for (int i = 0; i < 30; ++i) {
         aof_real mid = AOF_R(0.5) * (lo + hi);
-        aof_real g = (AOF_R(2.0) * theta[0] * mid + theta[1]) * mid * mid - theta[3];
-        if (g < AOF_R(0.0)) lo = mid; else hi = mid;
+        if (aofQuadraticSlope(theta, mid) < AOF_R(0.0)) lo = mid; else hi = mid;
       }
       low = fmin(low, aofQuadratic(theta, AOF_R(0.5) * (lo + hi)));
     }
@@ -281,12 +285,72 @@ AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, AOF_SA
   return sum;
 }
 
+/* Levenberg-Marquardt on sum w s(Omega) (Omega - 1/q)^2 from theta (valid, its objective in
+ * *objective), keeping q >= 1/(2 pi) on [tMin, 1]. Three terms (d held at 0), or, with
+ * fourTerms, four with q(tMin) kept where theta has it, c following the others (its Jacobian
+ * column 0, the rest's shifted by their value at tMin): the fit usually presses against
+ * Omega(rMin) <= 2 pi there (the nearest samples see nearly a hemisphere), where every free
+ * step would leave the valid set, and a switch on whether it does would make the field jump
+ * with rounding. A step that leaves the valid set is halved back towards it. */
+AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, int fourTerms, aof_real* theta, aof_real* objective,
+                           AOF_SAMPLE_ARGS) {
+  aof_real inverseScale = AOF_R(1.0) / rScale;
+  aof_real tPin = fourTerms ? tMin : AOF_R(0.0);
+  aof_real qPin = aofQuadratic(theta, tMin);
+  aof_real mu = AOF_R(1.0e-3);
+  for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
+    aof_real jtj[16];
+    aof_real jtr[4] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+    for (int i = 0; i < 16; ++i) jtj[i] = AOF_R(0.0);
+    AOF_FOR_EACH_SAMPLE(s, w) {
+      aof_real t = points[s + 3u] * inverseScale;
+      aof_real q = aofQuadratic(theta, t);
+      aof_real inverse = AOF_R(1.0) / q;
+      aof_real residual = coverage[s] - inverse;
+      aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
+      aof_real jac[4] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, fourTerms ? AOF_R(0.0) : -inv2,
+                         fourTerms ? -(AOF_R(1.0) / t - AOF_R(1.0) / tMin) * inv2 : AOF_R(0.0)};
+      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 4);
+    }
+    aof_real step[4];
+    int accepted = 0;
+    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 4)) {
+      aof_real candidate[4];
+      for (int halving = 0; halving < 6; ++halving) {
+        for (int i = 0; i < 4; ++i) candidate[i] = theta[i] + step[i];
+        if (fourTerms) candidate[2] = qPin - ((candidate[0] * tMin + candidate[1]) * tMin + candidate[3] / tMin);
+        if (aofQuadraticValid(candidate, tMin)) {
+          accepted = aofAcceptIfBetter(theta, candidate, 4, aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS),
+                                       objective);
+          break;
+        }
+        for (int i = 0; i < 4; ++i) step[i] *= AOF_R(0.5);
+      }
+    }
+    if (!aofAdaptDamping(accepted, &mu)) break;
+  }
+}
+
+/* How far q's terms cancel on [tMin, 1]: the largest (|a| t^2 + |b| t + |c| + |d| / t) / q at
+ * the ends and the middle (in log t). fp16 stores each term to 2^-11 of itself, so q, and
+ * Omega, to this many times that. */
+AOF_FN aof_real aofQuadraticCancellation(const aof_real* theta, aof_real tMin) {
+  aof_real worst = AOF_R(1.0);
+  for (int k = 0; k < 3; ++k) {
+    aof_real t = k == 0 ? tMin : (k == 1 ? sqrt(tMin) : AOF_R(1.0));
+    aof_real terms = (fabs(theta[0]) * t + fabs(theta[1])) * t + fabs(theta[2]) + fabs(theta[3]) / t;
+    aof_real q = aofQuadratic(theta, t);
+    worst = fmax(worst, q > AOF_R(0.0) ? terms / q : AOF_R(1.0e30));
+  }
+  return worst;
+}
+
 /* Fits theta = (a, b, c, d) in t = r / rScale. Linear start of (a, b, c) on 1/Omega (weights
  * Omega^4 turn its residuals into Omega residuals to first order), then Levenberg-Marquardt
- * on sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1]: first with d = 0 (METHOD.md's
- * 1 / (a r^2 + b r + c)), then, with extendedModel, with d free from there, so that the four
- * terms start from the three's optimum (a linear start with d lands in poor minima). Returns
- * AOF_FIT_* flags. */
+ * on sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1] (aofRefineOmega): first with
+ * d = 0 (METHOD.md's 1 / (a r^2 + b r + c)), then, with extendedModel, with d free from there,
+ * so that the four terms start from the three's optimum (a linear start with d lands in poor
+ * minima). Returns AOF_FIT_* flags. */
 AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, int extendedModel, aof_real* theta, aof_real* rms,
                            AOF_SAMPLE_ARGS) {
   aof_real inverseScale = AOF_R(1.0) / rScale;
@@ -338,52 +402,18 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, int extendedModel, ao
     if (theta[2] < AOF_Q_FLOOR) theta[2] = AOF_Q_FLOOR;
   }
   aof_real objective = aofOmegaObjective(theta, rScale, AOF_SAMPLE_PASS);
+  aofRefineOmega(rScale, tMin, 0, theta, &objective, AOF_SAMPLE_PASS);
   /* The fourth term needs the radial range away from o (tMin 0 only for a flat occluder's
-   * field, whose extendedModel is off anyway). */
-  for (int fourTerms = 0; fourTerms <= (extendedModel && tMin > AOF_R(1.0e-4) ? 1 : 0); ++fourTerms) {
-  /* The four-term pass keeps Omega(rMin) where the three terms put it, c following the
-   * others (its Jacobian column 0, the rest's shifted by their value at tMin): the fit
-   * usually presses against Omega(rMin) <= 2 pi there (the nearest samples see nearly a
-   * hemisphere), where every free step would leave the valid set, and a switch on whether
-   * it does would make the field jump with rounding. */
-  int pinned = fourTerms;
-  aof_real tPin = pinned ? tMin : AOF_R(0.0);
-  aof_real qPin = aofQuadratic(theta, tMin);
-  aof_real mu = AOF_R(1.0e-3);
-  for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
-    aof_real jtj[16];
-    aof_real jtr[4] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
-    for (int i = 0; i < 16; ++i) jtj[i] = AOF_R(0.0);
-    AOF_FOR_EACH_SAMPLE(s, w) {
-      aof_real t = points[s + 3u] * inverseScale;
-      aof_real q = aofQuadratic(theta, t);
-      aof_real inverse = AOF_R(1.0) / q;
-      aof_real residual = coverage[s] - inverse;
-      aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
-      aof_real jac[4] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, pinned ? AOF_R(0.0) : -inv2,
-                         fourTerms ? -(AOF_R(1.0) / t - (pinned ? AOF_R(1.0) / tMin : AOF_R(0.0))) * inv2
-                                   : AOF_R(0.0)};
-      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 4);
+   * field, whose extendedModel is off anyway). Its fit is kept unless its d is beyond
+   * AOF_D_MAX or its terms cancel beyond AOF_Q_CANCELLATION (which fp16 cannot hold). */
+  if (extendedModel && tMin > AOF_R(1.0e-4)) {
+    aof_real threeTerms[4] = {theta[0], theta[1], theta[2], theta[3]};
+    aof_real threeTermObjective = objective;
+    aofRefineOmega(rScale, tMin, 1, theta, &objective, AOF_SAMPLE_PASS);
+    if (!(fabs(theta[3] * rScale) <= AOF_D_MAX) || aofQuadraticCancellation(theta, tMin) > AOF_Q_CANCELLATION) {
+      for (int i = 0; i < 4; ++i) theta[i] = threeTerms[i];
+      objective = threeTermObjective;
     }
-    aof_real step[4];
-    int accepted = 0;
-    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 4)) {
-      /* A step that leaves the valid set is halved back towards it. */
-      aof_real candidate[4];
-      for (int halving = 0; halving < 6; ++halving) {
-        for (int i = 0; i < 4; ++i) candidate[i] = theta[i] + step[i];
-        if (pinned)
-          candidate[2] = qPin - ((candidate[0] * tMin + candidate[1]) * tMin + candidate[3] / tMin);
-        if (aofQuadraticValid(candidate, tMin)) {
-          accepted = aofAcceptIfBetter(theta, candidate, 4, aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS),
-                                       &objective);
-          break;
-        }
-        for (int i = 0; i < 4; ++i) step[i] *= AOF_R(0.5);
-      }
-    }
-    if (!aofAdaptDamping(accepted, &mu)) break;
-  }
   }
   *rms = sqrt(objective / weightSum);
   return flags;
@@ -413,9 +443,14 @@ AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int extendedMod
   return sum;
 }
 
+/* The length of the 3-vector at v. */
+AOF_FN aof_real aofLength3(const aof_real* v) {
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
 /* Scales the 3-vector at v down to length at most `limit`; returns 1 when it had to. */
 AOF_FN int aofClampLength(aof_real* v, aof_real limit) {
-  aof_real len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  aof_real len = aofLength3(v);
   if (len <= limit) return 0;
   aof_real shrink = len < AOF_R(1.0e30) ? limit / len : AOF_R(0.0);
   for (int i = 0; i < 3; ++i) v[i] = shrink > AOF_R(0.0) ? v[i] * shrink : AOF_R(0.0); /* NaN, inf: to 0 */
@@ -509,11 +544,6 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_rea
   }
 }
 
-/* The length of the 3-vector at v. */
-AOF_FN aof_real aofLength3(const aof_real* v) {
-  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-}
-
 /* Fits the direction model, falling back to the single centre (C1 = 0) where C0 or C1
  * leave their bounds: there the two nearly cancel (C0 far out, C1 pulling it back), which
  * fp16 cannot store and bounding each alone would break. Returns AOF_FIT_DIRECTION_CLAMPED
@@ -527,31 +557,14 @@ AOF_FN aof_u32 aofFitDirection(aof_real* direction, int extendedModel, aof_real 
   return clamped ? AOF_FIT_DIRECTION_CLAMPED : 0u;
 }
 
-/* How far q's terms cancel on [tMin, 1]: the largest (|a| t^2 + |b| t + |c| + |d| / t) / q at
- * the ends and the middle (in log t). fp16 stores each term to 2^-11 of itself, so q, and
- * Omega, to this many times that. */
-AOF_FN aof_real aofQuadraticCancellation(const aof_real* theta, aof_real tMin) {
-  aof_real worst = AOF_R(1.0);
-  for (int k = 0; k < 3; ++k) {
-    aof_real t = k == 0 ? tMin : (k == 1 ? sqrt(tMin) : AOF_R(1.0));
-    aof_real terms = (fabs(theta[0]) * t + fabs(theta[1])) * t + fabs(theta[2]) + fabs(theta[3]) / t;
-    aof_real q = aofQuadratic(theta, t);
-    worst = fmax(worst, q > AOF_R(0.0) ? terms / q : AOF_R(1.0e30));
-  }
-  return worst;
-}
-
 /* Fits one stored texel: model = (a, b, c, C0x, C0y, C0z, C1x, C1y, C1z, d) with a, b, c, d
  * for r in bounding radii, valid for r in [rMin, rMax]; without extendedModel (a sheet's
- * field), METHOD.md's model: C1 = 0 and d = 0. A d beyond AOF_D_MAX (the four terms nearly
- * cancelling, which fp16 cannot hold) falls back to the three. */
+ * field), METHOD.md's model: C1 = 0 and d = 0. */
 AOF_FN aof_u32 aofFitTexel(aof_real rMin, aof_real rMax, aof_real r0, int extendedModel, aof_real* model, aof_real* omegaRms,
                            AOF_SAMPLE_ARGS) {
   aof_real theta[4];
   aof_real tMin = rMin / rMax;
   aof_u32 flags = aofFitOmega(rMax, tMin, extendedModel, theta, omegaRms, AOF_SAMPLE_PASS);
-  if (!(fabs(theta[3] * rMax) <= AOF_D_MAX) || aofQuadraticCancellation(theta, tMin) > AOF_Q_CANCELLATION)
-    flags = aofFitOmega(rMax, tMin, 0, theta, omegaRms, AOF_SAMPLE_PASS);
   model[0] = theta[0] / (rMax * rMax);
   model[1] = theta[1] / rMax;
   model[2] = theta[2];

@@ -206,17 +206,16 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
     if (!std::isfinite(field.abcr0[i]) || (i % 4 == 3 && field.abcr0[i] < 0.0f))
       fail(ErrorKind::Input, name, ": invalid payload value a,b,c,r0[", i, "] = ", field.abcr0[i]);
   }
-  for (std::size_t i = 0; i < field.C0.size(); ++i) {
-    field.C0[i] = getValue();
-    if (!std::isfinite(field.C0[i]))
-      fail(ErrorKind::Input, name, ": invalid payload value C0[", i, "] = ", field.C0[i]);
-  }
-  if (version >= 3) {
-    for (std::size_t i = 0; i < field.C1.size(); ++i) {
-      field.C1[i] = getValue();
-      if (!std::isfinite(field.C1[i]))
-        fail(ErrorKind::Input, name, ": invalid payload value C1[", i, "] = ", field.C1[i]);
+  auto readFinite = [&](std::vector<float>& plane, const char* what) {
+    for (std::size_t i = 0; i < plane.size(); ++i) {
+      plane[i] = getValue();
+      if (!std::isfinite(plane[i]))
+        fail(ErrorKind::Input, name, ": invalid payload value ", what, "[", i, "] = ", plane[i]);
     }
+  };
+  readFinite(field.C0, "C0");
+  if (version >= 3) {
+    readFinite(field.C1, "C1");
     // Fits keep |d| <= 64 (AOF_D_MAX); beyond, its 1/r term swamps the rest near o.
     for (std::size_t t = 0; t < texels; ++t) {
       field.d[t] = getValue();

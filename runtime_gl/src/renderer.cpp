@@ -281,8 +281,10 @@ struct SceneRenderer::Impl {
           const Field& f = field->field();
           std::vector<float> C1d;  // payload planes 2 and 3 in one RGBA map: C1, d
           C1d.reserve(4 * f.d.size());
-          for (std::size_t t = 0; t < f.d.size(); ++t) C1d.insert(C1d.end(), {f.C1[3 * t], f.C1[3 * t + 1], f.C1[3 * t + 2], f.d[t]});
-          list.push_back({cubeTexture(f, f.abcr0, 4, half), cubeTexture(f, f.C0, 3, half), cubeTexture(f, C1d, 4, half)});
+          for (std::size_t t = 0; t < f.d.size(); ++t)
+            C1d.insert(C1d.end(), {f.C1[3 * t], f.C1[3 * t + 1], f.C1[3 * t + 2], f.d[t]});
+          list.push_back(
+              {cubeTexture(f, f.abcr0, 4, half), cubeTexture(f, f.C0, 3, half), cubeTexture(f, C1d, 4, half)});
         } else {
           list.push_back({0, 0, 0});
         }
