@@ -62,50 +62,61 @@ add_custom_command(
 
 # ---- The library core ----
 add_library(aof STATIC
-  host/src/atomic_file.cpp
-  host/src/bake.cpp
-  host/src/low_pass_filter.cpp
-  host/src/batch.cpp
-  host/src/field_cache.cpp
-  host/src/presets.cpp
-  host/src/cube_map.cpp
-  host/src/embree_backend.cpp
-  host/src/eval.cpp
-  host/src/evaluate.cpp
-  host/src/field_frame.cpp
-  host/src/field_io.cpp
-  host/src/ground_truth.cpp
-  host/src/log.cpp
-  host/src/mesh_bounds.cpp
-  host/src/mesh_hash.cpp
-  host/src/mesh_io.cpp
-  host/src/mesh_topology.cpp
-  host/src/mesh_text.cpp
-  host/src/obj_reader.cpp
-  host/src/off_reader.cpp
-  host/src/ply_reader.cpp
-  host/src/stl_reader.cpp
-  host/src/opencl_backend.cpp
-  host/src/opencl_device.cpp
-  host/src/occluder_clusters.cpp
-  host/src/point_sets.cpp
-  host/src/points_csv.cpp
-  host/src/primitives.cpp
-  host/src/radial_samples.cpp
-  host/src/reference_backend.cpp
-  host/src/scene.cpp
-  host/src/scene_receivers.cpp
-  host/src/gltf_scene.cpp
-  host/src/simplify.cpp
-  host/src/scene_ground_truth.cpp
-  host/src/self_io.cpp
-  host/src/self_occlusion.cpp
-  host/src/shading_vertices.cpp
-  host/src/triangle_bvh.cpp
+  # mesh input and the meshes the bake sees
+  host/src/mesh/mesh_io.cpp
+  host/src/mesh/mesh_text.cpp
+  host/src/mesh/obj_reader.cpp
+  host/src/mesh/off_reader.cpp
+  host/src/mesh/ply_reader.cpp
+  host/src/mesh/stl_reader.cpp
+  host/src/mesh/mesh_bounds.cpp
+  host/src/mesh/mesh_hash.cpp
+  host/src/mesh/mesh_topology.cpp
+  host/src/mesh/primitives.cpp
+  host/src/mesh/shading_vertices.cpp
+  host/src/mesh/simplify.cpp
+  host/src/mesh/triangle_bvh.cpp
+  # METHOD.md step 1: the field frame, and the cube map's texels
+  host/src/frame/field_frame.cpp
+  host/src/frame/cube_map.cpp
+  # steps 2-4: sample points, depth cubes, the fit; the backends that compute them
+  host/src/bake/presets.cpp
+  host/src/bake/radial_samples.cpp
+  host/src/bake/low_pass_filter.cpp
+  host/src/bake/occluder_clusters.cpp
+  host/src/bake/bake.cpp
+  host/src/bake/self_occlusion.cpp
+  host/src/bake/opencl/opencl_device.cpp
+  host/src/bake/opencl/opencl_backend.cpp
+  host/src/bake/cpu/reference_backend.cpp
+  host/src/bake/cpu/embree_backend.cpp
+  # the baked field: its files, the cache, the run-time evaluation
+  host/src/field/field_io.cpp
+  host/src/field/self_io.cpp
+  host/src/field/field_cache.cpp
+  host/src/field/evaluate.cpp
+  # scenes: the file formats and what a scene needs baked
+  host/src/scene/scene.cpp
+  host/src/scene/gltf_scene.cpp
+  host/src/scene/batch.cpp
+  # checking a field against ray-traced truth
+  host/src/verify/ground_truth.cpp
+  host/src/verify/scene_ground_truth.cpp
+  host/src/verify/point_sets.cpp
+  host/src/verify/points_csv.cpp
+  host/src/verify/scene_receivers.cpp
+  host/src/verify/eval.cpp
+  host/src/util/atomic_file.cpp
+  host/src/util/log.cpp
   ${AOF_KERNEL_SOURCE})
 target_include_directories(aof PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/host/include>
                                       $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/kernels>
-                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                               PRIVATE host/src)
+# The library's internal headers (host/src: "bake/radial_samples.h", "util/parallel.h"), for
+# the project's own runtime, command line, tests and benches; not installed.
+add_library(aof_internals INTERFACE)
+target_include_directories(aof_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/host/src)
 target_compile_definitions(aof PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(aof
   PUBLIC glm::glm
@@ -162,7 +173,7 @@ add_library(aof_gl STATIC
   runtime_gl/src/render_truth.cpp
   ${AOF_SHADER_SOURCES} ${AOF_RUNTIME_HEADER_SOURCE} ${AOF_GBUFFER_ENCODING_SOURCE})
 target_include_directories(aof_gl PUBLIC runtime_gl/include)
-target_link_libraries(aof_gl PUBLIC aof PRIVATE PkgConfig::EPOXY PNG::PNG)
+target_link_libraries(aof_gl PUBLIC aof PRIVATE aof_internals PkgConfig::EPOXY PNG::PNG)
 
 # ---- The command line: a library of subcommands (tests link it), and a thin main ----
 add_library(aof_commands STATIC
@@ -176,7 +187,7 @@ add_library(aof_commands STATIC
   host/cli/cmd_render.cpp
   host/cli/json_forms.cpp
   host/cli/progress_display.cpp)
-target_link_libraries(aof_commands PUBLIC aof aof_gl PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(aof_commands PUBLIC aof aof_gl aof_internals PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(aof_cli host/cli/main.cpp)
 set_target_properties(aof_cli PROPERTIES OUTPUT_NAME aof)
@@ -185,7 +196,7 @@ target_link_libraries(aof_cli PRIVATE aof_commands)
 # ---- Fuzz targets: a library the tests replay the corpus through, and libFuzzer mains ----
 add_library(aof_fuzz_targets STATIC fuzz/fuzz_targets.cpp)
 target_include_directories(aof_fuzz_targets PUBLIC fuzz)
-target_link_libraries(aof_fuzz_targets PUBLIC aof)
+target_link_libraries(aof_fuzz_targets PUBLIC aof aof_internals)
 if(AOF_FUZZ)
   foreach(target field_reader self_reader scene_parser gltf_scene points_csv mesh_loader)
     add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)

@@ -12,8 +12,8 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
 #include <aof/mesh.h>
-#include <aof/radial_samples.h>
-#include <aof/simplify.h>
+#include "bake/radial_samples.h"
+#include "mesh/simplify.h"
 
 #include <glm/geometric.hpp>
 

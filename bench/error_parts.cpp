@@ -11,9 +11,9 @@
 #include <aof/evaluate.h>
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
-#include <aof/kernel_math.h>
+#include "bake/kernel_math.h"
 #include <aof/mesh.h>
-#include <aof/parallel.h>
+#include "util/parallel.h"
 #include <aof/point_sets.h>
 
 #include <algorithm>

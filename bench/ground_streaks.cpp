@@ -15,7 +15,7 @@
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
 #include <aof/mesh.h>
-#include <aof/parallel.h>
+#include "util/parallel.h"
 
 #include <algorithm>
 #include <array>

@@ -1,5 +1,5 @@
 // Why the coverage kernel's work-group layout is built without optimisation on CPU devices
-// (host/src/opencl_device.cpp): a 30-line kernel that PoCL 3.1 (LLVM 15, Debian 12) runs
+// (host/src/bake/opencl/opencl_device.cpp): a 30-line kernel that PoCL 3.1 (LLVM 15, Debian 12) runs
 // wrongly when it optimises. Lane 0 sets 4 bits of a local word through a helper with an
 // integer min/max and a branch, reads the word back, the lanes meet at a barrier, lane 0
 // sets 2 more bits through the same helper; the word must end with 6 bits set and the first

@@ -13,9 +13,9 @@
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
 #include <aof/mesh.h>
-#include <aof/parallel.h>
+#include "util/parallel.h"
 #include <aof/self_occlusion.h>
-#include <aof/shading_vertices.h>
+#include "mesh/shading_vertices.h"
 
 #include <algorithm>
 #include <chrono>

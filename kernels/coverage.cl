@@ -26,7 +26,7 @@
  *    what the near ones cover saturates early; past AOF_SORTED_CLUSTERS, their groups of
  *    AOF_CLUSTER_GROUP (consecutive in a Morton order, so near each other) are taken nearest
  *    first and tested before their clusters.
- *  - A hemisphere mode (self-occlusion, host/src/self_occlusion.cpp): per point a normal n;
+ *  - A hemisphere mode (self-occlusion, host/src/bake/self_occlusion.cpp): per point a normal n;
  *    the cube's lower half starts covered and only directions with n.d > 0 are reduced, and
  *    clusters and triangles on or below the plane through p are dropped (they reach no such
  *    direction).

@@ -23,26 +23,26 @@ fi
 
 # name, file, exact text (occurs once), replacement: tab-separated (the texts hold '|')
 mutations=$(cat <<'LIST'
-A0 taken as a closed occluder's	host/src/bake.cpp	const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);	const double A0 = 1.0;
+A0 taken as a closed occluder's	host/src/bake/bake.cpp	const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);	const double A0 = 1.0;
 C0 fit skipped (C0 = o)	kernels/aof_math.h	flags |= aofFitDirection(model + 3, extendedModel, r0, AOF_SAMPLE_PASS);	model[3] = model[4] = model[5] = model[6] = model[7] = model[8] = AOF_R(0.0);
 direction drift ignored at run time	kernels/aof_runtime.h	aof_real g = aofCentreDrift(rc, r0);	aof_real g = AOF_R(0.0);
 radial d / r term ignored at run time	kernels/aof_runtime.h	aof_real q = (a * rc + b) * rc + c + (rc > AOF_R(0.0) ? d / rc : AOF_R(0.0));	aof_real q = (a * rc + b) * rc + c;
-low-pass filter twice as wide	host/src/low_pass_filter.cpp	const double sigma = settings.sampling.filterWidth * texelAngle;	const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
+low-pass filter twice as wide	host/src/bake/low_pass_filter.cpp	const double sigma = settings.sampling.filterWidth * texelAngle;	const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
 Omega fit unweighted by sensitivity	kernels/aof_math.h	aof_real slope = fmax(AOF_R(1.0) - Omega / AOF_TWO_PI, AOF_R(1.0) / AOF_PI);	aof_real slope = AOF_R(1.0);
-radial samples forget the hull	host/src/radial_samples.cpp	radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);	radii[k] = nearest * std::pow(farthest / nearest, fraction);
+radial samples forget the hull	host/src/bake/radial_samples.cpp	radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);	radii[k] = nearest * std::pow(farthest / nearest, fraction);
 coverage boxes half a texel short	kernels/coverage.cl	#define AOF_BOX_SLACK 1.0e-3f	#define AOF_BOX_SLACK -0.5f
-bounding radius in normalised units	host/src/field_frame.cpp	frame.boundingRadius = radius * boxScale;	frame.boundingRadius = radius;
-sheet lens dropped	host/src/field_frame.cpp	return lens ? std::max(hullDistance, outlineDistance / inPlaneLength) : hullDistance;	return hullDistance;
+bounding radius in normalised units	host/src/frame/field_frame.cpp	frame.boundingRadius = radius * boxScale;	frame.boundingRadius = radius;
+sheet lens dropped	host/src/frame/field_frame.cpp	return lens ? std::max(hullDistance, outlineDistance / inPlaneLength) : hullDistance;	return hullDistance;
 Acap without the cosine	kernels/aof_runtime.h	return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);	return cb > AOF_R(0.0) ? s2 : AOF_R(0.0);
 fade linear instead of smooth	kernels/aof_runtime.h	return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);	return AOF_R(1.0) - t;
 inside blend ignores p	kernels/aof_runtime.h	aof_real t = pow(r / r0, p);	aof_real t = r / r0;
-bilinear look-up takes the wrong neighbour	host/src/evaluate.cpp	texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);	texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[1]);
+bilinear look-up takes the wrong neighbour	host/src/field/evaluate.cpp	texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);	texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[1]);
 GL shader halves A	runtime_gl/shaders/field.frag	visibility = vec4(1.0 - A);	visibility = vec4(1.0 - 0.5 * A);
-writer stores rFar as rNear	host/src/field_io.cpp	out.put<float>(field.rNear);	out.put<float>(field.rFar);
-reader skips the checksum	host/src/field_io.cpp	if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)	if (false)
+writer stores rFar as rNear	host/src/field/field_io.cpp	out.put<float>(field.rNear);	out.put<float>(field.rFar);
+reader skips the checksum	host/src/field/field_io.cpp	if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)	if (false)
 self-occlusion counts the whole sphere	kernels/coverage.cl	    aofReduceRow(hemisphere != 0u ? mask[r] & aofHemisphereRow(normal, r, cubeSize) : mask[r],	    aofReduceRow(mask[r],
 self-occlusion back faces take the front's value	runtime_gl/shaders/gbuffer.frag	clamp(gl_FrontFacing ? selfOcclusion.x : selfOcclusion.y, 0.0, 1.0)	clamp(selfOcclusion.x, 0.0, 1.0)
-self-occlusion reference forgets the receiver	host/src/scene_ground_truth.cpp	return anyHit(pointWorld, direction, receiver) || (own && hits(static_cast<std::size_t>(receiver), above, direction));	return anyHit(pointWorld, direction, receiver);
+self-occlusion reference forgets the receiver	host/src/verify/scene_ground_truth.cpp	return anyHit(pointWorld, direction, receiver) || (own && hits(static_cast<std::size_t>(receiver), above, direction));	return anyHit(pointWorld, direction, receiver);
 edge-on triangles not dropped	kernels/coverage.cl	#define AOF_EDGE_ON 1.0e-5f	#define AOF_EDGE_ON 0.0f
 LIST
 )

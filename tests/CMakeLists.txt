@@ -33,7 +33,7 @@ add_executable(aof_tests
 find_package(PNG REQUIRED)
 # libdraco carries a copy of tinygltf (for its own glTF tools): Debian's libtinygltf must come
 # first among the libraries the tests need (see the top-level CMakeLists.txt).
-target_link_libraries(aof_tests PRIVATE aof aof_gl aof_commands aof_fuzz_targets GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG
+target_link_libraries(aof_tests PRIVATE aof aof_internals aof_gl aof_commands aof_fuzz_targets GTest::gtest_main nlohmann_json::nlohmann_json PNG::PNG
                                         TinyGLTF::TinyGLTF draco::draco)
 target_compile_definitions(aof_tests PRIVATE
   AOF_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
@@ -45,7 +45,7 @@ add_dependencies(aof_tests aof_cli)
 
 # Writes the golden files (scripts/accept_goldens.sh); the tests above only compare with them.
 add_executable(aof_accept_goldens accept_goldens.cpp goldens.cpp test_support.cpp)
-target_link_libraries(aof_accept_goldens PRIVATE aof aof_gl GTest::gtest)
+target_link_libraries(aof_accept_goldens PRIVATE aof aof_internals aof_gl GTest::gtest)
 get_target_property(aofTestDefinitions aof_tests COMPILE_DEFINITIONS)
 target_compile_definitions(aof_accept_goldens PRIVATE ${aofTestDefinitions})
 

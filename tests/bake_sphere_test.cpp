@@ -3,7 +3,7 @@
 #include <aof/bake.h>
 #include <aof/evaluate.h>
 #include <aof/field_io.h>
-#include <aof/kernel_math.h>
+#include "bake/kernel_math.h"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
-#include <aof/kernel_math.h>
+#include "bake/kernel_math.h"
 #include <aof/point_sets.h>
 #include <aof/presets.h>
 

@@ -5,7 +5,7 @@
 #include <aof/eval.h>
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
-#include <aof/kernel_math.h>
+#include "bake/kernel_math.h"
 #include <aof/point_sets.h>
 
 #include <gtest/gtest.h>

@@ -7,11 +7,11 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
-#include <aof/parallel.h>
+#include "util/parallel.h"
 #include <aof/scene.h>
 #include <aof/self_io.h>
 #include <aof/self_occlusion.h>
-#include <aof/shading_vertices.h>
+#include "mesh/shading_vertices.h"
 #include <aof_gl/renderer.h>
 
 #include <gtest/gtest.h>

@@ -4,7 +4,7 @@
 #include <aof/eval.h>
 #include <aof/field_frame.h>
 #include <aof/point_sets.h>
-#include <aof/simplify.h>
+#include "mesh/simplify.h"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>

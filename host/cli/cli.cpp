@@ -1,6 +1,6 @@
-#include <aof/cli.h>
+#include "cli.h"
 #include <aof/error.h>
-#include <aof/log.h>
+#include "util/log.h"
 
 #include <CLI/CLI.hpp>
 
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include <aof/presets.h>
-#include <aof/simplify.h>
+#include "mesh/simplify.h"
 
 #include "commands.h"
 #include <iostream>

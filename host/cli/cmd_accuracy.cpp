@@ -2,9 +2,9 @@
 #include <aof/error.h>
 #include <aof/eval.h>
 #include <aof/field_io.h>
-#include <aof/kernel_math.h>
-#include <aof/log.h>
-#include <aof/parallel.h>
+#include "bake/kernel_math.h"
+#include "util/log.h"
+#include "util/parallel.h"
 #include <aof/point_sets.h>
 #include <aof/scene.h>
 #include <aof_gl/render_truth.h>

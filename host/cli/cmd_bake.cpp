@@ -3,10 +3,10 @@
 #include <aof/field_cache.h>
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
-#include <aof/log.h>
+#include "util/log.h"
 #include <aof/opencl_device.h>
 #include <aof/self_io.h>
-#include <aof/simplify.h>
+#include "mesh/simplify.h"
 
 #include <chrono>
 #include <iostream>

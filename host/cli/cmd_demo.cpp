@@ -3,7 +3,7 @@
 #include <aof/error.h>
 #include <aof/field_io.h>
 #include <aof/self_io.h>
-#include <aof/log.h>
+#include "util/log.h"
 #include <aof/scene.h>
 #include <aof_gl/renderer.h>
 

@@ -1,8 +1,8 @@
 #include <aof/field_io.h>
 #include <aof/error.h>
 #include <aof/field_cache.h>
-#include <aof/log.h>
-#include <aof/parallel.h>
+#include "util/log.h"
+#include "util/parallel.h"
 #include <aof/scene.h>
 #include <aof_gl/render_truth.h>
 #include <aof_gl/renderer.h>

@@ -1,6 +1,6 @@
 #include "json_forms.h"
 
-#include <aof/simplify.h>
+#include "mesh/simplify.h"
 
 namespace aof {
 

@@ -1,3 +1,3 @@
-#include <aof/cli.h>
+#include "cli.h"
 
 int main(int argc, char** argv) { return aof::runCli(argc, argv); }

@@ -1,6 +1,6 @@
 #include "progress_display.h"
 
-#include <aof/log.h>
+#include "util/log.h"
 
 #include <cstdio>
 

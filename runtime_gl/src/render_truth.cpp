@@ -1,4 +1,4 @@
-#include <aof/parallel.h>
+#include "util/parallel.h"
 #include <aof_gl/render_truth.h>
 
 #include <algorithm>

@@ -1,8 +1,8 @@
 #include <epoxy/gl.h>
 
 #include <aof/error.h>
-#include <aof/kernel_math.h>
-#include <aof/shading_vertices.h>
+#include "bake/kernel_math.h"
+#include "mesh/shading_vertices.h"
 #include <aof_gl/headless_context.h>
 #include <aof_gl/renderer.h>
 

@@ -1,0 +1,82 @@
+#include <aof/evaluate.h>
+#include "bake/kernel_math.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace aof {
+
+FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {}
+
+void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values[kTexelValues]) const {
+  const int size = static_cast<int>(field_.faceSize);
+  const bool columnInside = column >= 0 && column < size, rowInside = row >= 0 && row < size;
+  std::uint32_t index;
+  if (columnInside && rowInside) {
+    index = face * field_.faceSize * field_.faceSize + static_cast<std::uint32_t>(row * size + column);
+  } else if (columnInside || rowInside) {
+    // Past one edge: the texel centre extended over the face's plane lands in the adjacent
+    // face's edge texel at the same position along the edge.
+    const float u = (2.0f * column + 1.0f) / size - 1.0f, v = (2.0f * row + 1.0f) / size - 1.0f;
+    float x, y, z;
+    mathf::aofFaceDirection(face, u, v, &x, &y, &z);
+    index = mathf::aofDirectionToTexel(x, y, z, field_.faceSize);
+  } else {
+    float a[kTexelValues], b[kTexelValues], c[kTexelValues];
+    const int clampedColumn = std::clamp(column, 0, size - 1), clampedRow = std::clamp(row, 0, size - 1);
+    texel(face, clampedColumn, clampedRow, a);
+    texel(face, column, clampedRow, b);
+    texel(face, clampedColumn, row, c);
+    for (int k = 0; k < kTexelValues; ++k) values[k] = (a[k] + b[k] + c[k]) / 3.0f;
+    return;
+  }
+  std::copy(&field_.abcr0[4 * index], &field_.abcr0[4 * index] + 4, values);
+  std::copy(&field_.C0[3 * index], &field_.C0[3 * index] + 3, values + 4);
+  std::copy(&field_.C1[3 * index], &field_.C1[3 * index] + 3, values + 7);
+  values[10] = field_.d[index];
+}
+
+std::array<float, kTexelValues> FieldEvaluator::sample(const glm::vec3& direction) const {
+  std::array<float, kTexelValues> values;
+  std::uint32_t face;
+  float u, v;
+  mathf::aofFaceCoords(direction.x, direction.y, direction.z, &face, &u, &v);
+  const float size = static_cast<float>(field_.faceSize);
+  const float x = (u + 1.0f) * 0.5f * size - 0.5f, y = (v + 1.0f) * 0.5f * size - 0.5f;
+  const float column = std::floor(x), row = std::floor(y);
+  const float fx = x - column, fy = y - row;
+  float corner[4][kTexelValues];
+  texel(face, static_cast<int>(column), static_cast<int>(row), corner[0]);
+  texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);
+  texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[2]);
+  texel(face, static_cast<int>(column) + 1, static_cast<int>(row) + 1, corner[3]);
+  for (int k = 0; k < kTexelValues; ++k) {
+    values[k] = (1.0f - fy) * ((1.0f - fx) * corner[0][k] + fx * corner[1][k]) +
+                fy * ((1.0f - fx) * corner[2][k] + fx * corner[3][k]);
+  }
+  return values;
+}
+
+float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& normal) const {
+  const glm::dvec3 local = (pointMesh - field_.centre) / field_.boundingRadius;
+  const glm::vec3 x(local);
+  const float r = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
+  if (!(r < field_.rFar)) return 0.0f;
+  const glm::vec3 w = r > 0.0f ? x / r : glm::vec3(0.0f, 0.0f, 1.0f);
+  const glm::vec3& N = field_.sheetNormal;
+  std::array<float, kTexelValues> values;
+  if (N == glm::vec3(0.0f)) {
+    values = sample(w);
+  } else {  // a sheet's look-up is remapped
+    const float s = glm::dot(w, N), lookup = mathf::aofSheetLookupSine(s);
+    values = sample(mathf::aofSheetLookupScale(s, lookup) * (w - s * N) + lookup * N);
+  }
+  const glm::vec3 n(normal);
+  return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
+                                  values[7], values[8], values[9], values[10], field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
+                                  N.y, N.z);
+}
+
+}  // namespace aof

@@ -1,0 +1,178 @@
+#include <aof/error.h>
+#include <aof/field_cache.h>
+#include <aof/field_io.h>
+#include "util/log.h"
+#include <aof/opencl_device.h>
+#include "mesh/shading_vertices.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <system_error>
+
+#include <xxhash.h>
+
+namespace aof {
+
+namespace detail {
+extern const char* const kKernelSource;  // generated from kernels/ at build time
+}
+
+namespace {
+
+class Hasher {
+ public:
+  Hasher() : state_(XXH3_createState()) { XXH3_128bits_reset(state_); }
+  ~Hasher() { XXH3_freeState(state_); }
+  Hasher(const Hasher&) = delete;
+  Hasher& operator=(const Hasher&) = delete;
+  void bytes(const void* data, std::size_t size) { XXH3_128bits_update(state_, data, size); }
+  template <typename T>
+  void value(const T& v) {
+    bytes(&v, sizeof v);
+  }
+  void text(const std::string& s) {
+    value(s.size());
+    bytes(s.data(), s.size());
+  }
+  std::string hex() const {
+    const XXH128_hash_t h = XXH3_128bits_digest(state_);
+    char out[33];
+    std::snprintf(out, sizeof out, "%016llx%016llx", static_cast<unsigned long long>(h.high64),
+                  static_cast<unsigned long long>(h.low64));
+    return out;
+  }
+
+ private:
+  XXH3_state_t* state_;
+};
+
+// What every key holds of the mesh: its content, positions and triangles as read.
+void hashMesh(Hasher& h, const Mesh& mesh) {
+  h.value(mesh.positions.size());
+  h.bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::dvec3));
+  h.value(mesh.triangles.size());
+  h.bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+}
+
+// ... and of what computes: the kernel sources, their build options and the device class.
+void hashDevice(Hasher& h, const std::string& deviceClass) {
+  h.text(detail::kKernelSource);
+  h.text(openClBuildOptions());
+  h.text(deviceClass);
+}
+
+}  // namespace
+
+std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::string& sampler,
+                    const std::string& deviceClass) {
+  Hasher h;
+  h.text("aofield bake key 1");
+  h.value(kFieldFormatVersion);
+  hashMesh(h, mesh);
+  // Field by field: no padding bytes in the key.
+  const BakeParameters& p = settings.sampling;
+  h.value(settings.faceSize);
+  h.value(settings.rFar);
+  h.value(settings.rNear);
+  h.value(settings.p);
+  h.value(p.supersampling);
+  h.value(p.radialSamples);
+  h.value(p.coverageFaceSize);
+  h.value(p.nearestDistance);
+  h.value(p.filterWidth);
+  h.value(p.simplifyTriangles);
+  h.value(static_cast<std::uint32_t>(p.simplifier));
+  h.value(static_cast<std::uint32_t>(p.distanceLevels));
+  h.text(sampler);
+  hashDevice(h, deviceClass);
+  return h.hex();
+}
+
+std::string selfOcclusionKey(const Mesh& mesh, const SelfOcclusionSettings& settings, const std::string& deviceClass) {
+  Hasher h;
+  h.text("aofield self-occlusion key 1");
+  h.value(kSelfFormatVersion);
+  hashMesh(h, mesh);
+  h.value(settings.coverageFaceSize);
+  h.value(settings.offset);
+  hashDevice(h, deviceClass);
+  return h.hex();
+}
+
+FieldCache::FieldCache(std::string directory) : directory_(std::move(directory)) {
+  std::error_code error;
+  std::filesystem::create_directories(directory_, error);
+  if (error || !std::filesystem::is_directory(directory_))
+    fail(ErrorKind::Output, directory_, ": cannot create the field cache folder (", error.message(), ")");
+}
+
+std::string FieldCache::defaultDirectory() {
+  if (const char* dir = std::getenv("AOF_CACHE_DIR"); dir && *dir) return dir;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/aofield";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/aofield";
+  return ".aof-cache";
+}
+
+std::string FieldCache::path(const std::string& key) const { return directory_ + "/" + key + ".aof"; }
+
+std::optional<Field> FieldCache::load(const std::string& key) const {
+  const std::string file = path(key);
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) return std::nullopt;
+  try {
+    return readField(file);
+  } catch (const Error& e) {
+    logWarning(std::string("corrupt cache entry, rebaking: ") + e.what());
+    std::filesystem::remove(file, error);
+    return std::nullopt;
+  }
+}
+
+std::optional<Field> FieldCache::load(const std::string& key, const Mesh& mesh, const BakeSettings& settings) const {
+  std::optional<Field> field = load(key);
+  if (!field) return field;
+  const BakeParameters& stored = field->bake;
+  const BakeParameters& wanted = settings.sampling;
+  const char* mismatch = field->meshHash != meshHash(mesh)              ? "another mesh"
+                         : field->faceSize != settings.faceSize         ? "another face size"
+                         : field->rFar != settings.rFar || field->rNear != settings.rNear || field->p != settings.p
+                             ? "other radii"
+                         : stored.supersampling != wanted.supersampling || stored.radialSamples != wanted.radialSamples ||
+                                 stored.coverageFaceSize != wanted.coverageFaceSize ||
+                                 stored.filterWidth != wanted.filterWidth ||
+                                 stored.nearestDistance != wanted.nearestDistance
+                             ? "other sampling settings"
+                             : nullptr;
+  if (!mismatch) return field;
+  logWarning("cache entry " + path(key) + " holds a field of " + mismatch + " than its key says: removed, rebaking");
+  std::error_code error;
+  std::filesystem::remove(path(key), error);
+  return std::nullopt;
+}
+
+void FieldCache::store(const std::string& key, const Field& field) const {
+  writeField(path(key), field, PayloadFormat::Float32);
+}
+
+std::optional<SelfOcclusion> FieldCache::loadSelf(const std::string& key, const Mesh& mesh) const {
+  const std::string file = directory_ + "/" + key + ".aofself";
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) return std::nullopt;
+  try {
+    SelfOcclusion self = readSelfOcclusion(file);
+    if (self.meshHash == meshHash(mesh) && self.occlusion.size() == shadingVertices(mesh).positions.size())
+      return self;
+    logWarning("cache entry " + file + " holds the self-occlusion of another mesh than its key says: removed, rebaking");
+  } catch (const Error& e) {
+    logWarning(std::string("corrupt cache entry, rebaking: ") + e.what());
+  }
+  std::filesystem::remove(file, error);
+  return std::nullopt;
+}
+
+void FieldCache::storeSelf(const std::string& key, const SelfOcclusion& file) const {
+  writeSelfOcclusion(directory_ + "/" + key + ".aofself", file);
+}
+
+}  // namespace aof
