@@ -96,9 +96,12 @@ add_library(aof STATIC
   host/src/field/field_cache.cpp
   host/src/field/evaluate.cpp
   # scenes: the file formats and what a scene needs baked
-  host/src/scene/scene.cpp
+  host/src/scene/scene_json.cpp
   host/src/scene/gltf_scene.cpp
+  host/src/scene/scene_meshes.cpp
+  host/src/scene/scene_plan.cpp
   host/src/scene/batch.cpp
+  host/src/scene/prepared_scene.cpp
   # checking a field against ray-traced truth
   host/src/verify/ground_truth.cpp
   host/src/verify/scene_ground_truth.cpp

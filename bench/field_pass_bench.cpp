@@ -3,6 +3,7 @@
 // pass (which does depend on triangles) and of the field pass (which should not).
 //   field_pass_bench [frames]
 #include <aof/scene.h>
+#include <aof/prepared_scene.h>
 #include <aof_gl/renderer.h>
 
 #include <algorithm>

@@ -9,6 +9,9 @@
 #include <aof/field_frame.h>
 #include <aof/presets.h>
 #include <aof/scene_receivers.h>
+#include <aof/scene_plan.h>
+#include <aof/scene_ground_truth.h>
+#include <aof/prepared_scene.h>
 
 #include <gtest/gtest.h>
 
@@ -196,7 +199,7 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
     const PreparedScene prepared = prepareScene(scene, "", {}, &cache, target);
     const std::string expected = target < 0.1 ? "high" : "draft";
     for (std::size_t k = 0; k < 4; ++k) {
-      ASSERT_TRUE(prepared.fields[k].has_value()) << k;
+      ASSERT_TRUE(prepared.fields[k] != nullptr) << k;
       EXPECT_EQ(prepared.fields[k]->field().faceSize, bakePreset(expected).faceSize) << expected;
       EXPECT_EQ(prepared.fields[k]->field().bake.radialSamples, bakePreset(expected).sampling.radialSamples) << expected;
     }
@@ -251,9 +254,11 @@ TEST(Batch, EstimateReceiversAreTheScenesNearTheOccluder) {
       {"name": "near", "mesh": "builtin:box", "translation": [1.2, 0.5, 0], "scale": 0.5, "casts": false},
       {"name": "far", "mesh": "builtin:box", "translation": [9, 0.5, 0], "scale": 0.5, "casts": false}]})",
                            dir.path("scene.json"));
-  const SceneMeshes meshes = loadSceneMeshes(scene);
-  const SceneReach reach = measureSceneReach(scene, meshes);
-  const std::vector<std::size_t> instances = fieldInstances(scene, meshes, reach, 0);
+  const ScenePlan plan = planScene(scene, "opencl");
+  const SceneMeshes& meshes = plan.meshes;
+  const SceneReach& reach = plan.reach;
+  ASSERT_EQ(plan.fields.size(), 1u);
+  const std::vector<std::size_t>& instances = plan.fields[0].objects;
   ASSERT_EQ(instances, std::vector<std::size_t>{0});
   const std::vector<ReceiverPoint> receivers = sceneReceiversNear(scene, meshes, reach, instances, 300, 7);
   std::size_t ground = 0, onNear = 0;
@@ -315,7 +320,7 @@ TEST(Batch, FieldRangeShrinksToWhatTheReceiversNeed) {
 
   const FieldCache cache(options.cacheDirectory);
   const PreparedScene prepared = prepareScene(scene, "", {}, &cache);
-  ASSERT_TRUE(prepared.fields[0].has_value());
+  ASSERT_TRUE(prepared.fields[0] != nullptr);
   EXPECT_FLOAT_EQ(prepared.fields[0]->field().rFar, baked.rFar);
   EXPECT_EQ(cacheFiles(options.cacheDirectory), files) << "the render baked nothing";
 

@@ -12,6 +12,7 @@
 #include <random>
 
 #include <aof/bake.h>
+#include <aof/prepared_scene.h>
 
 #include "test_scenes.h"
 #include "test_support.h"
@@ -70,7 +71,9 @@ TEST_F(GlRender, AgreesWithTheCpuEvaluator) {
     PreparedScene reference = *prepared_;
     if (c.half)
       for (auto& field : reference.fields)
-        if (field) field.emplace(decodeField(encodeField(field->field(), PayloadFormat::Float16), "fp16"));
+        if (field)
+          field = std::make_shared<const FieldEvaluator>(
+              decodeField(encodeField(field->field(), PayloadFormat::Float16), "fp16"));
     gl::SceneRenderer renderer(reference);
     gl::RenderOptions options;
     options.capIntegral = c.cap;
@@ -152,7 +155,7 @@ TEST_F(GlRender, RandomFieldsNeverGiveNanPixels) {
     object.translation = {unit(random), 0.6 + 0.3 * k, unit(random)};
     object.scale = k == 3 ? 1e-3 : 0.4;
     prepared.scene.objects.push_back(object);
-    prepared.fields.emplace_back(bakeField(soup, settings, *backend));
+    prepared.fields.push_back(std::make_shared<const FieldEvaluator>(bakeField(soup, settings, *backend)));
     prepared.meshes.add(std::move(soup));
   }
   const gl::RenderOutput out = gl::SceneRenderer(prepared).render({});
@@ -193,8 +196,8 @@ TEST_F(GlRender, LookUpTableEdgesAgreeWithTheClosedForm) {
       field.C1.insert(field.C1.end(), {0.0f, 0.0f, 0.0f});
       field.d.push_back(0.0f);
     }
-    prepared.fields.emplace_back(field);
-    prepared.fields.emplace_back(std::nullopt);
+    prepared.fields.push_back(std::make_shared<const FieldEvaluator>(field));
+    prepared.fields.push_back(nullptr);
     gl::SceneRenderer renderer(prepared);
     gl::RenderOptions options;
     options.capIntegral = gl::CapIntegral::LookupTable;

@@ -1,6 +1,7 @@
 #include "goldens.h"
 
 #include <aof/scene.h>
+#include <aof/prepared_scene.h>
 
 #include <cstdlib>
 

@@ -1,6 +1,7 @@
 // Scene files: the repository's scenes parse, bad scenes give one-line errors naming the key.
 #include <aof/error.h>
 #include <aof/scene.h>
+#include <aof/prepared_scene.h>
 
 #include <gtest/gtest.h>
 
@@ -95,8 +96,8 @@ TEST(Scene, RestOnPlacesObjectsOnTheGroundAndOnEachOther) {
   EXPECT_DOUBLE_EQ(prepared.scene.objects[1].translation.y, 2.5);  // height 2 on top at 1.5
 }
 
-// Instances of one mesh share one field and one self-occlusion, baked once per scene, and one
-// copy of the mesh (issue 15 item 8: 1024 instances baked 1024 fields; 256 instances of the
+// Instances of one mesh share one field and one self-occlusion, baked once per scene and held
+// once (a copy per object held 2.85 GB for 4096 instances, issue 17), and one copy of the mesh (issue 15 item 8: 1024 instances baked 1024 fields; 256 instances of the
 // bunny held 641 MB of mesh copies); the renderer and the ray tracer share the mesh's buffers
 // and Embree scene too.
 TEST(Scene, InstancesOfOneMeshShareOneBake) {
@@ -112,7 +113,7 @@ TEST(Scene, InstancesOfOneMeshShareOneBake) {
   EXPECT_EQ(bakesFinished, 1u) << "one field for 40 instances";
   for (std::size_t k = 1; k < prepared.fields.size(); ++k) {
     ASSERT_TRUE(prepared.fields[k]);
-    EXPECT_EQ(prepared.fields[k]->field().abcr0, prepared.fields[0]->field().abcr0);
+    EXPECT_EQ(prepared.fields[k], prepared.fields[0]) << "one field in memory, shared (not a copy per instance)";
     EXPECT_EQ(prepared.selfOcclusion[k], prepared.selfOcclusion[0]) << "one self-occlusion, shared";
     EXPECT_EQ(&prepared.meshes[k], &prepared.meshes[0]) << "one mesh in memory, shared";
     EXPECT_EQ(prepared.meshes.hash(k), meshHash(prepared.meshes[0]));

@@ -11,6 +11,8 @@
 #include <aof/scene.h>
 #include <aof/self_io.h>
 #include <aof/self_occlusion.h>
+#include <aof/scene_ground_truth.h>
+#include <aof/prepared_scene.h>
 #include "mesh/shading_vertices.h"
 #include <aof_gl/renderer.h>
 

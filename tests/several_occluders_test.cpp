@@ -6,6 +6,8 @@
 // [-A_1 A_2, min(A_1, A_2) - A_1 A_2] (docs/ACCURACY.md, "Several occluders").
 #include <aof/ground_truth.h>
 #include <aof/scene.h>
+#include <aof/scene_ground_truth.h>
+#include <aof/prepared_scene.h>
 
 #include <gtest/gtest.h>
 

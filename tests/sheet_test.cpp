@@ -6,6 +6,8 @@
 #include <aof/ground_truth.h>
 #include <aof/mesh.h>
 #include <aof/scene.h>
+#include <aof/scene_ground_truth.h>
+#include <aof/prepared_scene.h>
 
 #include <gtest/gtest.h>
 

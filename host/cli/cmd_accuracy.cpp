@@ -7,6 +7,7 @@
 #include "util/parallel.h"
 #include <aof/point_sets.h>
 #include <aof/scene.h>
+#include <aof/prepared_scene.h>
 #include <aof_gl/render_truth.h>
 #include <aof_gl/renderer.h>
 

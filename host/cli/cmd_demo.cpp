@@ -5,6 +5,7 @@
 #include <aof/self_io.h>
 #include "util/log.h"
 #include <aof/scene.h>
+#include <aof/prepared_scene.h>
 #include <aof_gl/renderer.h>
 
 #include <cstdio>

@@ -4,6 +4,7 @@
 #include "util/log.h"
 #include "util/parallel.h"
 #include <aof/scene.h>
+#include <aof/prepared_scene.h>
 #include <aof_gl/render_truth.h>
 #include <aof_gl/renderer.h>
 
@@ -118,7 +119,7 @@ void runRender(const RenderCommand& command) {
   }
   if (!command.aoOutput.empty()) gl::writePfm(command.aoOutput, out.width, out.height, occlusion);
   std::size_t casters = 0;
-  for (const auto& field : prepared.fields) casters += field.has_value();
+  for (const auto& field : prepared.fields) casters += field != nullptr;
   logInfo("rendered " + command.scene + ": " + std::to_string(out.width) + "x" + std::to_string(out.height) + ", " +
           std::to_string(casters) + " occluders -> " + command.output + " (" + out.renderer + ")");
   if (command.stats) {

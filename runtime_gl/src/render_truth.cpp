@@ -1,4 +1,6 @@
 #include "util/parallel.h"
+#include <aof/scene_ground_truth.h>
+#include <aof/prepared_scene.h>
 #include <aof_gl/render_truth.h>
 
 #include <algorithm>

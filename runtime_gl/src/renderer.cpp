@@ -1,6 +1,7 @@
 #include <epoxy/gl.h>
 
 #include <aof/error.h>
+#include <aof/prepared_scene.h>
 #include "bake/kernel_math.h"
 #include "mesh/shading_vertices.h"
 #include <aof_gl/headless_context.h>
@@ -276,8 +277,13 @@ struct SceneRenderer::Impl {
   const std::vector<std::array<GLuint, 3>>& textures(bool half) {
     auto& list = fieldTextures[half];
     if (list.empty()) {
+      // Instances share their field's evaluator: one set of textures for all of them.
+      std::map<const FieldEvaluator*, std::size_t> uploaded;
       for (const auto& field : scene.fields) {
-        if (field) {
+        if (field && uploaded.count(field.get())) {
+          list.push_back(list[uploaded[field.get()]]);
+        } else if (field) {
+          uploaded.emplace(field.get(), list.size());
           const Field& f = field->field();
           std::vector<float> C1d;  // payload planes 2 and 3 in one RGBA map: C1, d
           C1d.reserve(4 * f.d.size());

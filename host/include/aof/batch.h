@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include <aof/eval.h>
 #include <aof/field_frame.h>
 #include <aof/scene.h>
+#include <aof/self_occlusion.h>
 #include <aof/scene_receivers.h>
 
 namespace aof {
@@ -79,11 +81,18 @@ SceneBakeReport bakeScene(const Scene& scene, const SceneBakeOptions& options, c
 // The field a scene bake with these options settled on for a mesh with these settings (the
 // preset --max-error chose, from the cache), when the cache holds it; nothing is baked.
 class FieldCache;
-// `receivers`: the scene's near the field's instances (sceneReceiversNear over
-// fieldInstances), as the bake estimated on.
+// `receivers`: the scene's near the field's instances (sceneReceiversNear over the plan's
+// PlannedField::objects), as the bake estimated on.
 std::optional<Field> findSettledField(const Mesh& mesh, const BakeSettings& settings, const SceneBakeOptions& options,
                                       const FieldCache& cache, const std::string& deviceClassName,
                                       const std::vector<ReceiverPoint>& receivers);
+
+// A mesh's self-occlusion (default settings) through `cache` (may be null): its entry when
+// it holds one and not `force`, else baked on `backend()` and stored; *baked says which.
+std::shared_ptr<const SelfOcclusion> settleSelfOcclusion(const Mesh& mesh, const FieldCache* cache,
+                                                         const std::string& deviceClassName,
+                                                         const std::function<BakeBackend&()>& backend, bool force,
+                                                         bool* baked);
 
 // How many points sceneReceiversNear draws per instance and receiver for --max-error.
 constexpr std::size_t kEstimateReceivers = 400;

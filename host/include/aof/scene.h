@@ -12,11 +12,7 @@
 #include <glm/vec3.hpp>
 
 #include <aof/bake.h>
-#include <aof/evaluate.h>
-#include <aof/field.h>
-#include <aof/field_frame.h>
 #include <aof/mesh.h>
-#include <aof/self_occlusion.h>
 
 namespace aof {
 
@@ -101,79 +97,8 @@ class SceneMeshes {
   std::vector<std::uint64_t> hashes_;
 };
 
-// A scene with its meshes read and the casters' fields loaded or baked.
-struct PreparedScene {
-  Scene scene;
-  SceneMeshes meshes;                                 // per object
-  std::vector<std::optional<FieldEvaluator>> fields;  // per object: set for casters
-  // Per object: per shading vertex (shading_vertices.h) of its mesh, for casters when the
-  // scene has self-occlusion; instances share one.
-  std::vector<std::shared_ptr<const SelfOcclusion>> selfOcclusion;
-};
 // Reads every object's mesh and applies `restOn` (the scene's placements change): one mesh
 // per object, each file read once.
 SceneMeshes loadSceneMeshes(Scene& scene);
-
-// What the reach tests need of a placed scene, computed once: each caster's field frame
-// (centre, bounding radius, hull; once per distinct mesh, empty for objects that cast nothing)
-// and each object's world bounding sphere (of its mesh's bounding box).
-struct SceneReach {
-  std::vector<FieldFrame> frames;
-  std::vector<glm::dvec3> boundCentres;
-  std::vector<double> boundRadii;
-};
-// `meshes` as loadSceneMeshes gives them.
-SceneReach measureSceneReach(const Scene& scene, const SceneMeshes& meshes);
-
-// Shrinks each caster's r_near and r_far (keeping their ratio) to what the scene needs: when
-// every receiver within its r_far lies closer than r_near, r_near becomes the farthest such
-// distance (rounded up to a quarter bounding radius; the largest over instances that share a
-// field). Shading is unchanged, since no receiver reaches the fade, while the radial samples
-// and the proxy volume cover only distances that occur. With an accuracy target (maxError >
-// 0, AO units), r_near is also at most 1 / sqrt(maxError) bounding radii, beyond which the
-// occluder's A is at most maxError. Bakes and renders apply it alike, so their cache keys
-// agree.
-void fitFieldRanges(Scene& scene, const SceneMeshes& meshes, const SceneReach& reach, double maxError = 0.0);
-
-// Why object k needs no field (nullopt: it needs one): it casts nothing, it names a baked
-// field, or no receiver lies within its r_far (the field would add exactly 0 everywhere).
-std::optional<std::string> fieldNotNeeded(const Scene& scene, const SceneReach& reach, std::size_t k);
-
-// Fields only for the casters that can reach a receiver (fieldNotNeeded), with the field
-// ranges fitFieldRanges gives. With a cache, fields come from it when it holds them and are
-// stored when baked; with maxError > 0, the field `aof bake --max-error` chose.
-class FieldCache;
-PreparedScene prepareScene(const Scene& scene, const std::string& device, const BakeProgress& progress = {},
-                           const FieldCache* cache = nullptr, double maxError = 0.0);
-
-// Ray-traced ground truth for a scene's receivers: rays from a receiver hit any casting
-// object other than the receiver itself (the true union, not the product of fields).
-class SceneGroundTruth {
- public:
-  explicit SceneGroundTruth(const PreparedScene& prepared);
-  ~SceneGroundTruth();
-  double occlusion(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
-                   std::uint64_t seed) const;
-  // Everything, the receiver itself included (what a render with self-occlusion shows): rays
-  // meet the receiver's own mesh from the offset a self-occlusion bake uses above the point.
-  double completeOcclusion(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
-                           std::uint64_t seed) const;
-  // The method with exact inputs: 1 - prod_k (1 - Acap(Omega_k, n . Upsilon_k)) over the
-  // other casters, each Omega_k, Upsilon_k ray traced over the whole sphere.
-  double exactCapModel(const glm::dvec3& pointWorld, const glm::dvec3& normalWorld, int receiver, int rays,
-                       std::uint64_t seed) const;
-
- private:
-  bool anyHit(const glm::dvec3& pointWorld, const glm::dvec3& direction, int receiver) const;
-  bool hits(std::size_t occluder, const glm::dvec3& pointWorld, const glm::dvec3& direction) const;
-  const PreparedScene& prepared_;
-  // Per object, null if not casting; instances of one mesh share one.
-  std::vector<std::shared_ptr<const class RayTracedOccluder>> occluders_;
-};
-
-// The CPU evaluation of the scene's occlusion at a world-space receiver: 1 - prod (1 - A_k)
-// over casting objects k other than `receiver` (an object index, or -1 for the ground).
-float sceneOcclusion(const PreparedScene& prepared, const glm::dvec3& pointWorld, const glm::dvec3& normalWorld,
-                     int receiver);
 
 }  // namespace aof

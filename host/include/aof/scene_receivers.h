@@ -13,6 +13,7 @@
 #include <aof/mesh.h>
 #include <aof/points_csv.h>
 #include <aof/scene.h>
+#include <aof/scene_plan.h>
 
 namespace aof {
 
@@ -21,12 +22,7 @@ namespace aof {
 // a user looks at lie well inside.
 constexpr double kReceiverReachRadii = 3.0;
 
-// The objects that share object k's field as a scene bake groups them (the same mesh content
-// and bake settings, each needing a field: fieldNotNeeded), k among them, in scene order.
-std::vector<std::size_t> fieldInstances(const Scene& scene, const SceneMeshes& meshes, const SceneReach& reach,
-                                        std::size_t k);
-
-// Points where the scene receives occlusion from `instances` (objects sharing one field):
+// Points where the scene receives occlusion from `instances` (objects sharing one field: a PlannedField's):
 // per instance, `count` points uniform over the ground square's part within
 // kReceiverReachRadii bounding radii of its field centre (facing up), and `count` points
 // uniform over each other receiving object's surface of which those within that reach are

@@ -8,6 +8,7 @@
 #include <aof/field_frame.h>
 #include "util/log.h"
 #include <aof/opencl_device.h>
+#include <aof/scene_plan.h>
 
 #include <glm/geometric.hpp>
 
@@ -182,66 +183,73 @@ namespace {
 
 // Each distinct casting mesh's self-occlusion into the cache (what prepareScene reads), this
 // shard's share of them in mesh-hash order, on the first device.
-void bakeSceneSelfOcclusion(const Scene& scene, const SceneMeshes& meshes, const SceneBakeOptions& options,
-                            const FieldCache& cache, const std::string& device, const std::string& deviceClassName,
-                            SceneBakeReport& report) {
-  if (!scene.selfOcclusion) return;
-  std::map<std::uint64_t, std::size_t> distinct;  // mesh hash -> object
-  for (std::size_t k = 0; k < scene.objects.size(); ++k)
-    if (scene.objects[k].casts) distinct.emplace(meshes.hash(k), k);
-  const SelfOcclusionSettings settings;
+void bakeSceneSelfOcclusion(const ScenePlan& plan, const SceneBakeOptions& options, const FieldCache& cache,
+                            const std::string& device, const std::string& deviceClassName, SceneBakeReport& report) {
   std::unique_ptr<BakeBackend> backend;
-  std::size_t index = 0;
-  for (const auto& [hash, k] : distinct) {
-    if (index++ % options.shardCount != options.shardIndex) continue;
-    const std::string key = selfOcclusionKey(meshes[k], settings, deviceClassName);
-    if (!options.force && cache.loadSelf(key, meshes[k])) {
+  for (std::size_t index = 0; index < plan.selfMeshes.size(); ++index) {
+    if (index % options.shardCount != options.shardIndex) continue;
+    bool baked = false;
+    const auto self = settleSelfOcclusion(plan.meshes[plan.selfMeshes[index]], &cache, deviceClassName,
+                                          [&]() -> BakeBackend& {
+                                            if (!backend) backend = makeBakeBackend(options.sampler, device);
+                                            return *backend;
+                                          },
+                                          options.force, &baked);
+    if (!baked) {
       ++report.selfCached;
       continue;
     }
-    if (!backend) backend = makeBakeBackend(options.sampler, device);
-    const SelfOcclusion self = bakeSelfOcclusion(meshes[k], settings, *backend);
-    cache.storeSelf(key, self);
     ++report.selfBaked;
-    report.selfSeconds += self.seconds;
+    report.selfSeconds += self->seconds;
   }
 }
 
 }  // namespace
 
+std::shared_ptr<const SelfOcclusion> settleSelfOcclusion(const Mesh& mesh, const FieldCache* cache,
+                                                         const std::string& deviceClassName,
+                                                         const std::function<BakeBackend&()>& backend, bool force,
+                                                         bool* baked) {
+  const SelfOcclusionSettings settings;
+  std::string key;
+  if (cache) {
+    key = selfOcclusionKey(mesh, settings, deviceClassName);
+    if (!force)
+      if (auto cached = cache->loadSelf(key, mesh)) {
+        *baked = false;
+        return std::make_shared<const SelfOcclusion>(std::move(*cached));
+      }
+  }
+  auto self = std::make_shared<const SelfOcclusion>(bakeSelfOcclusion(mesh, settings, backend()));
+  if (cache) cache->storeSelf(key, *self);
+  *baked = true;
+  return self;
+}
+
 SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, const SceneBakeProgress& done) {
   const auto start = Clock::now();
-  Scene scene = input;
-  const SceneMeshes meshes = loadSceneMeshes(scene);
-  const SceneReach reach = measureSceneReach(scene, meshes);
-  fitFieldRanges(scene, meshes, reach, options.maxError);
+  const ScenePlan plan = planScene(input, options.sampler, options.maxError);
+  const Scene& scene = plan.scene;
+  const SceneMeshes& meshes = plan.meshes;
   const FieldCache cache(options.cacheDirectory);
   const std::vector<std::string> devices = options.devices.empty() ? std::vector<std::string>{""} : options.devices;
   std::vector<std::string> classes;
   for (const auto& spec : devices) classes.push_back(deviceClass(spec, options.sampler));
 
-  // The fields needed, one per distinct mesh content and settings.
+  // The fields needed, one per distinct mesh content and settings (planScene).
   SceneBakeReport report;
-  std::map<std::string, std::size_t> byContent;
-  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
-    if (const auto reason = fieldNotNeeded(scene, reach, k)) {
-      report.skipped.push_back({k, scene.objects[k].name, *reason});
-      continue;
-    }
-    const std::string content = bakeKey(meshes[k], scene.objects[k].bake, options.sampler, "");
-    auto [slot, fresh] = byContent.emplace(content, report.items.size());
-    if (fresh) {
-      SceneBakeItem item;
-      item.contentKey = content;
-      item.mesh = scene.objects[k].mesh;
-      item.triangles = meshes[k].triangles.size();
-      item.settings = scene.objects[k].bake;
-      report.items.push_back(item);
-    }
-    report.items[slot->second].objects.push_back(k);
+  for (const PlannedSkip& skip : plan.skipped)
+    report.skipped.push_back({skip.object, scene.objects[skip.object].name, skip.reason});
+  for (const PlannedField& planned : plan.fields) {
+    SceneBakeItem item;
+    const std::size_t first = planned.objects.front();
+    item.contentKey = planned.contentKey;
+    item.mesh = scene.objects[first].mesh;
+    item.triangles = meshes[first].triangles.size();
+    item.settings = scene.objects[first].bake;
+    item.objects = planned.objects;
+    report.items.push_back(item);
   }
-  std::sort(report.items.begin(), report.items.end(),
-            [](const SceneBakeItem& a, const SceneBakeItem& b) { return a.contentKey < b.contentKey; });
 
   // With a target, each field's estimate is measured on the scene's receivers near its instances.
   // (traced once per field, whatever the steps and device classes tried).
@@ -251,7 +259,7 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
       if (i % options.shardCount == options.shardIndex)
         estimators[i] = std::make_unique<FieldErrorEstimator>(
             meshes[report.items[i].objects.front()],
-            sceneReceiversNear(scene, meshes, reach, report.items[i].objects, kEstimateReceivers, 7));
+            sceneReceiversNear(scene, meshes, plan.reach, report.items[i].objects, kEstimateReceivers, 7));
 
   // This shard's part; what the cache holds (for any device class present) is done.
   std::vector<std::size_t> work;
@@ -313,7 +321,7 @@ SceneBakeReport bakeScene(const Scene& input, const SceneBakeOptions& options, c
   worker(0);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  bakeSceneSelfOcclusion(scene, meshes, options, cache, devices.front(), classes.front(), report);
+  bakeSceneSelfOcclusion(plan, options, cache, devices.front(), classes.front(), report);
   report.seconds = secondsSince(start);
   return report;
 }

@@ -1,6 +1,8 @@
 #include <aof/ground_truth.h>
 #include "bake/kernel_math.h"
 #include <aof/scene.h>
+#include <aof/scene_ground_truth.h>
+#include <aof/prepared_scene.h>
 
 #include <cmath>
 #include <map>

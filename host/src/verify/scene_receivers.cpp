@@ -3,6 +3,7 @@
 #include <aof/evaluate.h>
 #include <aof/field_cache.h>
 #include <aof/ground_truth.h>
+#include <aof/scene_plan.h>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -12,16 +13,6 @@
 #include <random>
 
 namespace aof {
-
-std::vector<std::size_t> fieldInstances(const Scene& scene, const SceneMeshes& meshes, const SceneReach& reach,
-                                        std::size_t k) {
-  const std::string key = bakeKey(meshes[k], scene.objects[k].bake, "", "");
-  std::vector<std::size_t> instances;
-  for (std::size_t j = 0; j < scene.objects.size(); ++j)
-    if (j == k || (!fieldNotNeeded(scene, reach, j) && bakeKey(meshes[j], scene.objects[j].bake, "", "") == key))
-      instances.push_back(j);
-  return instances;
-}
 
 namespace {
 

@@ -10,6 +10,7 @@
 #include <aof/bake.h>
 #include <aof/eval.h>
 #include <aof/scene.h>
+#include <aof/prepared_scene.h>
 #include <aof_gl/renderer.h>
 
 namespace aof::gl {

@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include <aof/scene.h>
+#include <aof/prepared_scene.h>
 #include <aof_gl/gbuffer_encoding.h>
 
 namespace aof::gl {
