@@ -80,6 +80,7 @@ add_library(aof STATIC
   host/src/frame/field_frame.cpp
   host/src/frame/cube_map.cpp
   # steps 2-4: sample points, depth cubes, the fit; the backends that compute them
+  host/src/bake/bake_settings_table.cpp
   host/src/bake/presets.cpp
   host/src/bake/radial_samples.cpp
   host/src/bake/low_pass_filter.cpp

@@ -253,7 +253,7 @@ def main():
                     "supersampling": report["settings"]["supersampling"],
                     "radial_samples": report["settings"]["radialSamples"],
                     "depth_cube": report["settings"]["depthCube"],
-                    "simplify": report["settings"]["simplifyTriangles"],
+                    "simplify": report["settings"]["simplify"],
                     "simplifier": report["settings"]["simplifier"],
                     "fp16": int(report["settings"]["fp16"]),
                     "mesh_triangles": report["meshTriangles"],

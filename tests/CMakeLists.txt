@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(aof_tests
   acap_test.cpp
   bake_sphere_test.cpp
+  bake_settings_test.cpp
   bake_test.cpp
   cli_test.cpp
   cube_map_test.cpp

@@ -94,7 +94,7 @@ TEST(Cli, PresetsAndExplicitOverrides) {
   EXPECT_EQ(report["settings"]["faceSize"], 6);  // explicit
   EXPECT_EQ(report["settings"]["depthCube"], preset.sampling.coverageFaceSize);
   EXPECT_EQ(report["settings"]["radialSamples"], preset.sampling.radialSamples);
-  EXPECT_EQ(report["settings"]["simplifyTriangles"], preset.sampling.simplifyTriangles);
+  EXPECT_EQ(report["settings"]["simplify"], preset.sampling.simplifyTriangles);
   EXPECT_EQ(report["bakedTriangles"], preset.sampling.simplifyTriangles);  // torus: 1152 -> 500 or fewer
   EXPECT_GT(report["meshTriangles"].get<int>(), 1000);
   const auto info = nlohmann::json::parse(runAof("info --json " + dir.path("t.aof")).out);
@@ -181,8 +181,15 @@ TEST(Cli, ErrorsAreOneLineWithAnExitCodePerCategory) {
   test::writeText(dir.path("bad.obj"), "v 0 0 0\nf 1 2 3\n");
   expectOneLineError(runAof("bake " + dir.path("bad.obj") + " -o " + dir.path("x.aof")), 2,
                      "bad.obj:2: vertex index 3 out of range");
-  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --face-size 0"), 1, "face size = 0");
-  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --r-far nan"), 1, "r_far");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --face-size 0"), 1,
+                     "--face-size 0: is outside [1, 256]");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --r-far nan"), 1, "--r-far nan: is outside");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --radial-samples 4.5"), 1,
+                     "--radial-samples 4.5: is not a whole number");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --lod maybe"), 1,
+                     "--lod maybe: expected on or off");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --r-near 7 --r-far 5"), 1,
+                     "rNear = 7 is beyond rFar = 5");
   expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --device no-such-device"), 3,
                      "no OpenCL device matches");
   expectOneLineError(

@@ -81,7 +81,7 @@ TEST(Scene, BadScenesNameTheKey) {
   expectSceneError(R"({"frobnicate": 1, "objects": [)" + object + "]}", "frobnicate: unknown key");
   // counts with a fraction were truncated without a word (issue 15)
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "bake": {"faceSize": 8.5}}]})",
-                   "objects[0].bake.faceSize: expected a whole number");
+                   "objects[0].bake.faceSize: value 8.5 is not a whole number");
   expectSceneError(R"({"image": {"width": 320.5}, "objects": [)" + object + "]}", "image.width: expected a whole number");
   expectSceneError(R"({"objects": [{"mesh": "builtin:box", "scale": 1, "scale": 5}]})", "key 'scale' given twice");
 }

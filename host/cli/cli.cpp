@@ -4,12 +4,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 #include <functional>
 #include <utility>
 #include <vector>
 
 #include <aof/presets.h>
+#include "bake/bake_settings_table.h"
 #include "mesh/simplify.h"
 
 #include "commands.h"
@@ -32,41 +36,14 @@ class BakeOptions {
     presetOption_ = command.add_option("--preset", preset_, "Settings to start from: draft, default or high (docs/BENCHMARKS.md)")
         ->check(CLI::IsMember(bakePresetNames()))
         ->capture_default_str();
-    setting(command.add_option("--face-size", s.faceSize, "Stored cube-map face size"), &BakeSettings::faceSize);
-    sampling(command.add_option("--supersampling", s.sampling.supersampling, "Fine texels per stored texel, per axis"),
-             &BakeParameters::supersampling);
-    sampling(command.add_option("--radial-samples", s.sampling.radialSamples, "Sample points per fine texel"),
-             &BakeParameters::radialSamples);
-    sampling(command.add_option("--depth-cube", s.sampling.coverageFaceSize, "Depth-cube face size at each sample point"),
-             &BakeParameters::coverageFaceSize);
-    setting(command.add_option("--r-far", s.rFar, "Field's outer radius, bounding radii"), &BakeSettings::rFar);
-    setting(command.add_option("--r-near", s.rNear, "Fade start, bounding radii"), &BakeSettings::rNear);
-    sampling(command.add_option("--nearest", s.sampling.nearestDistance,
-                                "First sample's distance outside the hull, bounding radii"),
-             &BakeParameters::nearestDistance);
-    sampling(command.add_option("--filter-width", s.sampling.filterWidth, "Low-pass Gaussian sigma, stored texels"),
-             &BakeParameters::filterWidth);
-    setting(command.add_option("--inside-exponent", s.p, "Inside-hull blend exponent p"), &BakeSettings::p);
-    command.add_option("--batch-points", s.maxBatchPoints, "Sample points per batch (bounds memory)")
-        ->capture_default_str();
-    sampling(command
-                 .add_option("--simplify", s.sampling.simplifyTriangles,
-                             "Decimate the occluder first: to at most this many triangles (0: no), or 'auto': until "
-                             "the surface would move more than the depth cube resolves")
-                 ->transform(CLI::Transformer(std::map<std::string, std::string>{
-                     {"auto", std::to_string(kSimplifyToResolution)}})),
-             &BakeParameters::simplifyTriangles);
-    command
-        .add_option("--simplifier", simplifier_,
-                    "Decimater for --simplify: meshoptimizer (fast) or openmesh (OpenMesh's Decimater)")
-        ->check(CLI::IsMember({"meshoptimizer", "openmesh"}))
-        ->capture_default_str();
-    sampling(command
-                 .add_option("--lod", s.sampling.distanceLevels,
-                             "Level of detail by distance: far sample points see the occluder simplified as far "
-                             "as their depth cubes cannot resolve (on or off)")
-                 ->transform(CLI::Transformer(std::map<std::string, std::string>{{"on", "1"}, {"off", "0"}})),
-             &BakeParameters::distanceLevels);
+    // Every bake setting of the table, as --key-in-kebab-case (bake_settings_table.h).
+    const BakeSettings defaults = bakePreset("default");
+    std::size_t index = 0;
+    forEachBakeSetting(defaults, [&](const BakeSettingInfo& info, const auto& member) {
+      Given& given = given_[index++];  // CLI11 keeps the text's address: a fixed array
+      given.text = settingText(info, settingNumber(member));
+      given.option = command.add_option(settingFlag(info), given.text, info.help)->default_str(given.text);
+    });
     command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
     command.add_flag("--json", bake.json, "Print the bake's statistics as JSON on stdout");
     command.add_flag("--simplification-error", bake.measureSimplification,
@@ -100,37 +77,69 @@ class BakeOptions {
         ->capture_default_str();
   }
 
-  // After parsing: the preset's values for every setting not given explicitly.
+  // After parsing: the preset's values, then every setting given on the command line.
   void resolve() {
-    const BakeSettings preset = bakePreset(preset_);
-    for (const auto& [option, copy] : fromPreset_) {
-      if (option->count() == 0) copy(preset, bake_.settings);
-      else bake_.settingsGiven = true;
-    }
-    bake_.settingsGiven = bake_.settingsGiven || presetOption_->count() > 0;
-    bake_.settings.sampling.simplifier =
-        simplifier_ == "openmesh" ? Simplifier::OpenMesh : Simplifier::MeshOptimizer;
+    bake_.settings = bakePreset(preset_);
+    bake_.settingsGiven = presetOption_->count() > 0;
+    std::size_t index = 0;
+    forEachBakeSetting(bake_.settings, [&](const BakeSettingInfo& info, auto& member) {
+      const Given& given = given_[index++];
+      if (given.option->count() == 0) return;
+      bake_.settingsGiven = true;
+      setSettingNumber(member, parseSetting(info, given.text));
+    });
     bake_.preset = preset_;
   }
 
  private:
-  template <typename T>
-  void setting(CLI::Option* option, T BakeSettings::*member) {
-    option->capture_default_str();
-    fromPreset_.emplace_back(option, [member](const BakeSettings& from, BakeSettings& to) { to.*member = from.*member; });
+  struct Given {
+    CLI::Option* option = nullptr;
+    std::string text;
+  };
+
+  // A setting's value as the command line writes it.
+  static std::string settingText(const BakeSettingInfo& info, double value) {
+    switch (info.kind) {
+      case SettingKind::Switch: return value != 0 ? "on" : "off";
+      case SettingKind::Decimater: return decimaterName(value);
+      case SettingKind::Triangles:
+        if (value == kSimplifyToResolution) return "auto";
+        [[fallthrough]];
+      default: {
+        std::ostringstream text;
+        text << value;
+        return text.str();
+      }
+    }
   }
-  template <typename T>
-  void sampling(CLI::Option* option, T BakeParameters::*member) {
-    option->capture_default_str();
-    fromPreset_.emplace_back(option, [member](const BakeSettings& from, BakeSettings& to) {
-      to.sampling.*member = from.sampling.*member;
-    });
+
+  // The value given for a setting; throws aof::Error (Usage) naming the flag when it is none.
+  static double parseSetting(const BakeSettingInfo& info, const std::string& text) {
+    auto bad = [&](const std::string& what) -> double {
+      fail(ErrorKind::Usage, settingFlag(info), " ", text, ": ", what);
+    };
+    if (info.kind == SettingKind::Switch) {
+      if (text == "on" || text == "true" || text == "1") return 1.0;
+      if (text == "off" || text == "false" || text == "0") return 0.0;
+      return bad("expected on or off");
+    }
+    if (info.kind == SettingKind::Decimater) {
+      const double value = decimaterValue(text);
+      return value < 0 ? bad("expected meshoptimizer or openmesh") : value;
+    }
+    if (info.kind == SettingKind::Triangles && text == "auto") return kSimplifyToResolution;
+    char* end = nullptr;
+    errno = 0;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || errno == ERANGE) return bad("expected a number");
+    if (const std::string problem = settingValueProblem(info, value); !problem.empty()) return bad(problem);
+    return value;
   }
 
   BakeCommand& bake_;
   CLI::Option* presetOption_ = nullptr;
-  std::string preset_ = "default", simplifier_ = "meshoptimizer";
-  std::vector<std::pair<CLI::Option*, std::function<void(const BakeSettings&, BakeSettings&)>>> fromPreset_;
+  std::string preset_ = "default";
+  std::array<Given, kBakeSettingCount> given_{};
 };
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "commands.h"
 #include "json_forms.h"
+#include "bake/bake_settings_table.h"
 
 namespace aof {
 namespace {
@@ -86,14 +87,7 @@ void runInfo(const std::string& fieldPath, bool json) {
                                                                               field.sheetNormal.z})},
       {"r0Range", {r0Min, r0Max}},
       {"emptyTexels", empty},
-      {"bake",
-       {{"supersampling", field.bake.supersampling},
-        {"radialSamples", field.bake.radialSamples},
-        {"depthCubeFaceSize", field.bake.coverageFaceSize},
-        {"nearestDistance", field.bake.nearestDistance},
-        {"filterWidth", field.bake.filterWidth},
-        {"simplifyTriangles", simplifyTargetJson(field.bake.simplifyTriangles)},
-        {"distanceLevels", field.bake.distanceLevels}}},
+      {"bake", bakeSettingsJson(bakeSettingsOf(field), true)},
       {"mesh", {{"triangles", field.meshTriangles}, {"hash", hash}}},
   };
   // The self-occlusion file beside the field, when there is one (aof bake writes it).

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <aof/bake.h>
 #include <aof/eval.h>
 
 namespace aof {
@@ -12,7 +13,9 @@ namespace aof {
 // {points, meanReferenceAo, mae, rmse, p95, max}
 nlohmann::ordered_json statsJson(const ErrorStats& stats);
 
-// A simplifyTriangles setting: the triangle count, or "auto" (kSimplifyToResolution).
-nlohmann::json simplifyTargetJson(std::uint32_t target);
+// Every bake setting by its key (bake_settings_table.h): numbers; simplify a count or "auto";
+// lod true or false; simplifier its name. Without batchPoints when onlyKey (what a field
+// depends on: a field file records no more).
+nlohmann::ordered_json bakeSettingsJson(const BakeSettings& settings, bool onlyKey = false);
 
 }  // namespace aof

@@ -3,6 +3,7 @@
 #include <aof/field_frame.h>
 #include "bake/kernel_math.h"
 #include "util/parallel.h"
+#include "bake/bake_settings_table.h"
 #include "bake/radial_samples.h"
 #include "mesh/simplify.h"
 
@@ -81,26 +82,16 @@ OccluderGeometry fieldOccluder(const Mesh& mesh, const FieldFrame& frame) {
 }
 
 void BakeSettings::validate() const {
-  auto check = [](bool ok, const char* what, double value, const char* range) {
-    if (!ok) fail(ErrorKind::Usage, what, " = ", value, " is outside ", range);
-  };
-  check(faceSize >= 1 && faceSize <= 256, "face size", faceSize, "[1, 256]");
-  check(sampling.supersampling >= 1 && sampling.supersampling <= 8, "supersampling", sampling.supersampling, "[1, 8]");
-  check(faceSize * sampling.supersampling <= 1024, "face size x supersampling", faceSize * sampling.supersampling,
-        "[1, 1024]");
-  check(sampling.radialSamples >= 3 && sampling.radialSamples <= 64, "radial samples", sampling.radialSamples,
-        "[3, 64]");
-  check(sampling.coverageFaceSize >= 4 && sampling.coverageFaceSize <= AOF_MAX_COVERAGE_FACE, "depth-cube face size",
-        sampling.coverageFaceSize, "[4, 64]");
-  check(std::isfinite(rFar) && rFar >= 1.5f && rFar <= 1000.0f, "r_far", rFar, "[1.5, 1000] bounding radii");
-  check(std::isfinite(rNear) && rNear >= 1.0f && rNear <= rFar, "r_near", rNear, "[1, r_far] bounding radii");
-  check(
-      std::isfinite(sampling.nearestDistance) && sampling.nearestDistance >= 1e-4f && sampling.nearestDistance <= 0.5f,
-      "nearest sample distance", sampling.nearestDistance, "[1e-4, 0.5] bounding radii");
-  check(std::isfinite(sampling.filterWidth) && sampling.filterWidth >= 0.0f && sampling.filterWidth <= 4.0f,
-        "filter width", sampling.filterWidth, "[0, 4] texels");
-  check(std::isfinite(p) && p > 0.0f && p <= 100.0f, "inside exponent p", p, "(0, 100]");
-  check(maxBatchPoints >= 1024, "batch size", static_cast<double>(maxBatchPoints), "[1024, ...)");
+  forEachBakeSetting(*this, [](const BakeSettingInfo& info, const auto& member) {
+    const double value = settingNumber(member);
+    if (const std::string problem = settingValueProblem(info, value); !problem.empty())
+      fail(ErrorKind::Usage, info.key, " = ", value, " ", problem);
+  });
+  // What the table's ranges alone do not say.
+  if (faceSize * sampling.supersampling > 1024)
+    fail(ErrorKind::Usage, "faceSize x supersampling = ", faceSize * sampling.supersampling, " is outside [1, 1024]");
+  if (rNear > rFar) fail(ErrorKind::Usage, "rNear = ", rNear, " is beyond rFar = ", rFar);
+  static_assert(AOF_MAX_COVERAGE_FACE == 64, "the depthCube range in bake_settings_table.h");
 }
 
 std::unique_ptr<BakeBackend> makeBakeBackend(const std::string& sampler, const std::string& deviceSpec) {

@@ -3,12 +3,14 @@
 #include <aof/field_io.h>
 #include "util/log.h"
 #include <aof/opencl_device.h>
+#include "bake/bake_settings_table.h"
 #include "mesh/shading_vertices.h"
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
+#include <type_traits>
 
 #include <xxhash.h>
 
@@ -70,20 +72,15 @@ std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::s
   h.text("aofield bake key 1");
   h.value(kFieldFormatVersion);
   hashMesh(h, mesh);
-  // Field by field: no padding bytes in the key.
-  const BakeParameters& p = settings.sampling;
-  h.value(settings.faceSize);
-  h.value(settings.rFar);
-  h.value(settings.rNear);
-  h.value(settings.p);
-  h.value(p.supersampling);
-  h.value(p.radialSamples);
-  h.value(p.coverageFaceSize);
-  h.value(p.nearestDistance);
-  h.value(p.filterWidth);
-  h.value(p.simplifyTriangles);
-  h.value(static_cast<std::uint32_t>(p.simplifier));
-  h.value(static_cast<std::uint32_t>(p.distanceLevels));
+  // Setting by setting (bake_settings_table.h), each as the type it has: no padding bytes.
+  forEachBakeSetting(settings, [&](const BakeSettingInfo& info, const auto& member) {
+    if (!info.inKey) return;
+    using Member = std::decay_t<decltype(member)>;
+    if constexpr (std::is_same_v<Member, bool> || std::is_enum_v<Member>)
+      h.value(static_cast<std::uint32_t>(member));
+    else
+      h.value(member);
+  });
   h.text(sampler);
   hashDevice(h, deviceClass);
   return h.hex();
@@ -132,19 +129,14 @@ std::optional<Field> FieldCache::load(const std::string& key) const {
 std::optional<Field> FieldCache::load(const std::string& key, const Mesh& mesh, const BakeSettings& settings) const {
   std::optional<Field> field = load(key);
   if (!field) return field;
-  const BakeParameters& stored = field->bake;
-  const BakeParameters& wanted = settings.sampling;
-  const char* mismatch = field->meshHash != meshHash(mesh)              ? "another mesh"
-                         : field->faceSize != settings.faceSize         ? "another face size"
-                         : field->rFar != settings.rFar || field->rNear != settings.rNear || field->p != settings.p
-                             ? "other radii"
-                         : stored.supersampling != wanted.supersampling || stored.radialSamples != wanted.radialSamples ||
-                                 stored.coverageFaceSize != wanted.coverageFaceSize ||
-                                 stored.filterWidth != wanted.filterWidth ||
-                                 stored.nearestDistance != wanted.nearestDistance
-                             ? "other sampling settings"
-                             : nullptr;
-  if (!mismatch) return field;
+  BakeSettings stored = bakeSettingsOf(*field);
+  // The file records whether levels of detail were made, not whether they were asked for.
+  stored.sampling.distanceLevels = settings.sampling.distanceLevels;
+  const char* setting = firstDifferentSetting(stored, settings);
+  const std::string mismatch = field->meshHash != meshHash(mesh) ? "another mesh"
+                               : setting ? std::string("another ") + setting
+                                         : std::string();
+  if (mismatch.empty()) return field;
   logWarning("cache entry " + path(key) + " holds a field of " + mismatch + " than its key says: removed, rebaking");
   std::error_code error;
   std::filesystem::remove(path(key), error);

@@ -4,6 +4,7 @@
 #include <aof/presets.h>
 #include <aof/scene.h>
 
+#include "bake/bake_settings_table.h"
 #include "mesh/simplify.h"
 #include "scene/scene_options.h"
 
@@ -89,20 +90,25 @@ class Reader {
   const Json& node() const { return node_; }
   const std::string& path() const { return path_; }
 
- private:
-  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   static std::string format(double x) {
     std::ostringstream s;
     s << x;
     return s.str();
   }
+
+ private:
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   const Json& node_;
   std::string path_, file_;
 };
 
+// A `bake` object: a preset, then any setting of the table (bake_settings_table.h) by its key.
 BakeSettings readBakeSettings(const Reader& r) {
-  r.onlyKeys({"preset", "faceSize", "supersampling", "radialSamples", "depthCube", "simplify", "lod", "filterWidth",
-              "rFar", "rNear"});
+  for (const auto& item : r.node().items()) {
+    bool known = item.key() == "preset";
+    for (const BakeSettingInfo& info : kBakeSettings) known = known || item.key() == info.key;
+    if (!known) r.error(item.key(), "unknown key");
+  }
   BakeSettings s;
   if (r.has("preset")) {
     const std::string name = r.text("preset");
@@ -111,24 +117,37 @@ BakeSettings readBakeSettings(const Reader& r) {
       r.error("preset", "unknown preset '" + name + "' (draft, default or high)");
     s = bakePreset(name);
   }
-  s.faceSize = static_cast<std::uint32_t>(r.integer("faceSize", s.faceSize, 1, 256));
-  s.sampling.supersampling = static_cast<std::uint32_t>(r.integer("supersampling", s.sampling.supersampling, 1, 8));
-  s.sampling.radialSamples = static_cast<std::uint32_t>(r.integer("radialSamples", s.sampling.radialSamples, 3, 64));
-  s.sampling.coverageFaceSize = static_cast<std::uint32_t>(r.integer("depthCube", s.sampling.coverageFaceSize, 4, 64));
-  if (r.has("simplify") && r.node()["simplify"].is_string()) {
-    if (r.node()["simplify"].get<std::string>() != "auto") r.error("simplify", "expected a triangle count or \"auto\"");
-    s.sampling.simplifyTriangles = kSimplifyToResolution;
-  } else {
-    s.sampling.simplifyTriangles =
-        static_cast<std::uint32_t>(r.integer("simplify", s.sampling.simplifyTriangles, 0, 1e9));
-  }
-  if (r.has("lod")) {
-    if (!r.node()["lod"].is_boolean()) r.error("lod", "expected true or false");
-    s.sampling.distanceLevels = r.node()["lod"].get<bool>();
-  }
-  s.sampling.filterWidth = static_cast<float>(r.number("filterWidth", s.sampling.filterWidth, 0, 4));
-  s.rFar = static_cast<float>(r.number("rFar", s.rFar, 1.5, 1000));
-  s.rNear = static_cast<float>(r.number("rNear", std::min<double>(s.rNear, 0.75 * s.rFar), 1, s.rFar));
+  const bool rNearGiven = r.has("rNear");
+  forEachBakeSetting(s, [&](const BakeSettingInfo& info, auto& member) {
+    if (!r.has(info.key)) return;
+    const Json& value = r.node()[info.key];
+    double number = 0.0;
+    switch (info.kind) {
+      case SettingKind::Switch:
+        number = r.boolean(info.key, false) ? 1.0 : 0.0;
+        break;
+      case SettingKind::Decimater:
+        number = decimaterValue(r.text(info.key));
+        if (number < 0) r.error(info.key, "expected \"meshoptimizer\" or \"openmesh\"");
+        break;
+      case SettingKind::Triangles:
+        if (value.is_string()) {
+          if (value.get<std::string>() != "auto") r.error(info.key, "expected a triangle count or \"auto\"");
+          number = kSimplifyToResolution;
+          break;
+        }
+        [[fallthrough]];
+      default:
+        if (!value.is_number()) r.error(info.key, "expected a number");
+        number = value.get<double>();
+        if (const std::string problem = settingValueProblem(info, number); !problem.empty())
+          r.error(info.key, "value " + Reader::format(number) + " " + problem);
+    }
+    setSettingNumber(member, number);
+  });
+  // An r_far below the preset's r_near takes r_near along (to 3/4 of it) unless both are given.
+  if (!rNearGiven) s.rNear = std::min(s.rNear, 0.75f * s.rFar);
+  if (s.rNear > s.rFar) r.error("rNear", "value " + Reader::format(s.rNear) + " is beyond rFar " + Reader::format(s.rFar));
   return s;
 }
 

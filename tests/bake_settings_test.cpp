@@ -1,0 +1,121 @@
+// The settings table (host/src/bake/bake_settings_table.h) is the one list every surface is
+// generated from: each setting reaches the same member from the command line and from a scene
+// file, is reported under its key, changes the cache key when the field depends on it, and is
+// range-checked with its key in the message.
+#include <aof/error.h>
+#include <aof/field_cache.h>
+#include <aof/presets.h>
+#include <aof/scene.h>
+
+#include "bake/bake_settings_table.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <set>
+#include <string>
+
+namespace aof {
+namespace {
+
+// A value for every setting, none of them the default preset's, that bake a small field fast.
+const std::map<std::string, std::string>& otherValues() {
+  static const std::map<std::string, std::string> values{
+      {"faceSize", "4"},      {"rFar", "3"},        {"rNear", "2"},           {"insideExponent", "3"},
+      {"supersampling", "2"}, {"radialSamples", "3"}, {"depthCube", "8"},      {"nearest", "0.05"},
+      {"filterWidth", "0.3"}, {"simplify", "200"},  {"simplifier", "openmesh"}, {"lod", "off"},
+      {"batchPoints", "4096"}};
+  return values;
+}
+
+std::string asJsonValue(const BakeSettingInfo& info, const std::string& text) {
+  if (info.kind == SettingKind::Switch) return text == "on" ? "true" : "false";
+  if (info.kind == SettingKind::Decimater) return "\"" + text + "\"";
+  return text;
+}
+
+TEST(BakeSettings, EveryKeyMeansTheSameOnTheCommandLineAndInAScene) {
+  ASSERT_EQ(otherValues().size(), kBakeSettingCount) << "a value for every setting of the table";
+  std::string flags, keys;
+  for (const BakeSettingInfo& info : kBakeSettings) {
+    const std::string& value = otherValues().at(info.key);
+    flags += " " + settingFlag(info) + " " + value;
+    keys += std::string(keys.empty() ? "" : ", ") + "\"" + info.key + "\": " + asJsonValue(info, value);
+  }
+  test::TempDir dir;
+  const auto bake = test::runAof("bake builtin:box -o " + dir.path("box.aof") + flags + " --no-self --json -q");
+  ASSERT_EQ(bake.exitCode, 0) << bake.err;
+  const nlohmann::json reported = nlohmann::json::parse(bake.out)["settings"];
+  const Scene scene = parseScene(R"({"objects": [{"mesh": "builtin:box", "bake": {)" + keys + "}}]}", "s.json");
+  const BakeSettings& fromScene = scene.objects[0].bake;
+  const BakeSettings defaults = bakePreset("default");
+  std::size_t index = 0;
+  forEachBakeSetting(fromScene, [&](const BakeSettingInfo& info, const auto& member) {
+    SCOPED_TRACE(info.key);
+    const double value = settingNumber(member);
+    ASSERT_TRUE(reported.contains(info.key)) << "the report uses the table's key";
+    const nlohmann::json& cli = reported[info.key];
+    if (info.kind == SettingKind::Switch) EXPECT_EQ(cli.get<bool>(), value != 0);
+    else if (info.kind == SettingKind::Decimater) EXPECT_EQ(cli.get<std::string>(), decimaterName(value));
+    else EXPECT_DOUBLE_EQ(cli.get<double>(), static_cast<double>(static_cast<float>(value)));
+    double defaultValue = 0;
+    std::size_t k = 0;
+    forEachBakeSetting(defaults, [&](const BakeSettingInfo&, const auto& d) {
+      if (k++ == index) defaultValue = settingNumber(d);
+    });
+    EXPECT_NE(value, defaultValue) << "the scene key reached its member";
+    ++index;
+  });
+  // The field file records what the bake used (lod: whether levels were made; batchPoints: not at all).
+  const auto info = test::runAof("info --json " + dir.path("box.aof"));
+  const nlohmann::json recorded = nlohmann::json::parse(info.out)["bake"];
+  for (const BakeSettingInfo& setting : kBakeSettings)
+    EXPECT_EQ(recorded.contains(setting.key), setting.inKey) << setting.key;
+  EXPECT_EQ(recorded["depthCube"], 8);
+  EXPECT_EQ(recorded["simplifier"], "openmesh");
+}
+
+TEST(BakeSettings, TheCacheKeyHasEverySettingTheFieldDependsOn) {
+  const Mesh mesh = loadMesh("builtin:box");
+  const BakeSettings base = bakePreset("default");
+  const std::string baseKey = bakeKey(mesh, base, "opencl", "");
+  std::set<std::string> keys{baseKey};
+  for (std::size_t changed = 0; changed < kBakeSettingCount; ++changed) {
+    BakeSettings settings = base;
+    std::size_t index = 0;
+    forEachBakeSetting(settings, [&](const BakeSettingInfo& info, auto& member) {
+      if (index++ != changed) return;
+      // another valid value: the other choice, or one step inside the range
+      const double value = settingNumber(member);
+      const double other = info.kind == SettingKind::Switch || info.kind == SettingKind::Decimater
+                               ? (value == info.low ? info.high : info.low)
+                               : (value + 1 <= info.high ? value + 1 : value - 1);
+      setSettingNumber(member, other);
+    });
+    ASSERT_EQ(firstDifferentSetting(base, settings) != nullptr, kBakeSettings[changed].inKey) << kBakeSettings[changed].key;
+    const std::string key = bakeKey(mesh, settings, "opencl", "");
+    EXPECT_EQ(key != baseKey, kBakeSettings[changed].inKey) << kBakeSettings[changed].key;
+    if (kBakeSettings[changed].inKey) EXPECT_TRUE(keys.insert(key).second) << kBakeSettings[changed].key;
+  }
+}
+
+TEST(BakeSettings, OutOfRangeValuesNameTheirKey) {
+  for (const BakeSettingInfo& info : kBakeSettings) {
+    if (info.kind == SettingKind::Switch || info.kind == SettingKind::Decimater) continue;
+    BakeSettings settings = bakePreset("default");
+    std::size_t index = 0, at = &info - kBakeSettings;
+    forEachBakeSetting(settings, [&](const BakeSettingInfo&, auto& member) {
+      if (index++ == at) setSettingNumber(member, info.high * 2 + 1);
+    });
+    try {
+      settings.validate();
+      ADD_FAILURE() << info.key << " accepted " << info.high * 2 + 1;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(std::string(info.key) + " = ", 0), 0u) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace aof
