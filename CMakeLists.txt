@@ -95,7 +95,7 @@ add_library(aof STATIC
   host/src/field/field_io.cpp
   host/src/field/self_io.cpp
   host/src/field/field_cache.cpp
-  host/src/field/evaluate.cpp
+  host/src/field/field_evaluator.cpp
   # scenes: the file formats and what a scene needs baked
   host/src/scene/scene_json.cpp
   host/src/scene/gltf_scene.cpp
@@ -106,10 +106,10 @@ add_library(aof STATIC
   # checking a field against ray-traced truth
   host/src/verify/ground_truth.cpp
   host/src/verify/scene_ground_truth.cpp
-  host/src/verify/point_sets.cpp
+  host/src/verify/receiver_sets.cpp
   host/src/verify/points_csv.cpp
   host/src/verify/scene_receivers.cpp
-  host/src/verify/eval.cpp
+  host/src/verify/accuracy.cpp
   host/src/util/atomic_file.cpp
   host/src/util/log.cpp
   ${AOF_KERNEL_SOURCE})

@@ -7,14 +7,14 @@
 // Means per bin of r - r0 (bounding radii). Usage:
 //   error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096] [SEED=1]
 #include <aof/error.h>
-#include <aof/eval.h>
-#include <aof/evaluate.h>
+#include <aof/accuracy.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
 #include "bake/kernel_math.h"
 #include <aof/mesh.h>
 #include "util/parallel.h"
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 
 #include <algorithm>
 #include <array>
@@ -44,13 +44,13 @@ int run(int argc, char** argv) {
   const Mesh mesh = loadMesh(argv[1]);
   const Field field = readField(argv[2]);
   if (field.meshHash != meshHash(mesh)) fail(ErrorKind::Input, argv[2], ": baked from another mesh than ", argv[1]);
-  const PointSet set = parsePointSet(argc > 3 ? argv[3] : "contact");
+  const ReceiverSet set = parseReceiverSet(argc > 3 ? argv[3] : "contact");
   const std::size_t count = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 1000;
   const int rays = argc > 5 ? std::atoi(argv[5]) : 4096;
   const std::uint64_t seed = argc > 6 ? std::strtoull(argv[6], nullptr, 10) : 1;
   const FieldEvaluator evaluator(field);
   const RayTracedOccluder occluder(mesh);
-  const auto receivers = makePointSet(mesh, set, count, seed);
+  const auto receivers = makeReceiverSet(mesh, set, count, seed);
   std::vector<Parts> parts(receivers.size());
   parallelFor(receivers.size(), [&](std::size_t i) {
     const glm::dvec3 position = receivers[i].position, normal = receivers[i].normal;

@@ -9,8 +9,8 @@
 // difference of two independent ray sets divided by sqrt 2, the floor the truth's noise
 // leaves. Usage: ground_streaks MESH FIELD [RAYS=4096]
 #include <aof/error.h>
-#include <aof/eval.h>
-#include <aof/evaluate.h>
+#include <aof/accuracy.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>

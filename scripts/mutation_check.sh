@@ -36,7 +36,7 @@ sheet lens dropped	host/src/frame/field_frame.cpp	return lens ? std::max(hullDis
 Acap without the cosine	kernels/aof_runtime.h	return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);	return cb > AOF_R(0.0) ? s2 : AOF_R(0.0);
 fade linear instead of smooth	kernels/aof_runtime.h	return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);	return AOF_R(1.0) - t;
 inside blend ignores p	kernels/aof_runtime.h	aof_real t = pow(r / r0, p);	aof_real t = r / r0;
-bilinear look-up takes the wrong neighbour	host/src/field/evaluate.cpp	texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);	texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[1]);
+bilinear look-up takes the wrong neighbour	host/src/field/field_evaluator.cpp	texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);	texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[1]);
 GL shader halves A	runtime_gl/shaders/field.frag	visibility = vec4(1.0 - A);	visibility = vec4(1.0 - 0.5 * A);
 writer stores rFar as rNear	host/src/field/field_io.cpp	out.put<float>(field.rNear);	out.put<float>(field.rFar);
 reader skips the checksum	host/src/field/field_io.cpp	if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)	if (false)

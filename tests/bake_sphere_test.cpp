@@ -1,7 +1,7 @@
 // A sphere occluder has exact answers: Omega = 2 pi (1 - sqrt(1 - R^2/d^2)) and Upsilon
 // pointing at its centre, so the cap model is exact and every error is the bake's.
 #include <aof/bake.h>
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_io.h>
 #include "bake/kernel_math.h"
 

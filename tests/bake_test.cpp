@@ -2,10 +2,10 @@
 // field; the result does not depend on batching; the same input gives the same bytes.
 #include <aof/bake.h>
 #include <aof/error.h>
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 
 #include <gtest/gtest.h>
 
@@ -111,7 +111,7 @@ TEST(Bake, InvariantToScaleAndOffset) {
   BakeSettings settings = quickSettings();
   settings.faceSize = 8;
   const FieldEvaluator reference(bakeField(mesh, settings, *backend));
-  const std::vector<ReceiverPoint> receivers = makePointSet(mesh, PointSet::Shell, 300, 2);
+  const std::vector<ReceiverPoint> receivers = makeReceiverSet(mesh, ReceiverSet::Shell, 300, 2);
   for (const double scale : {1e-4, 1e4}) {
     const glm::dvec3 offset(1e6, -2e6, 5e5);
     Mesh moved = mesh;

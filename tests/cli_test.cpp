@@ -3,7 +3,7 @@
 #include <aof/presets.h>
 #include <gtest/gtest.h>
 #include <aof/field_io.h>
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 #include <sys/wait.h>
 #include <csignal>
 

@@ -1,5 +1,5 @@
 // The CPU evaluator of the run-time formula, on synthetic fields with known answers.
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include "bake/kernel_math.h"
 
 #include <gtest/gtest.h>

@@ -4,12 +4,12 @@
 // independent of the code under test: the sphere's closed form, or Embree ground truth.
 #include <aof/bake.h>
 #include <aof/error.h>
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
 #include "bake/kernel_math.h"
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 #include <aof/presets.h>
 
 #include <gtest/gtest.h>
@@ -163,7 +163,7 @@ struct NearError {
 NearError nearError(const Mesh& mesh, const FieldEvaluator& field, std::size_t count = 300) {
   const RayTracedOccluder occluder(mesh);
   NearError e;
-  for (const auto& p : makePointSet(mesh, PointSet::Shell, count, 3)) {
+  for (const auto& p : makeReceiverSet(mesh, ReceiverSet::Shell, count, 3)) {
     const double A = field.occlusion(p.position, p.normal);
     EXPECT_TRUE(std::isfinite(A) && A >= 0.0 && A <= 1.0) << mesh.source;
     const double truth = occluder.ambientOcclusion(p.position, p.normal, 256, 1);
@@ -364,7 +364,7 @@ TEST(Extremes, Fp16StorageErrorIsBounded) {
     const Field full = bakeField(mesh, draft(), test::openCl());
     const FieldEvaluator fp32(full), fp16(decodeField(encodeField(full, PayloadFormat::Float16), "fp16"));
     double worst = 0, mean = 0;
-    const auto receivers = makePointSet(mesh, PointSet::Shell, 500, 4);
+    const auto receivers = makeReceiverSet(mesh, ReceiverSet::Shell, 500, 4);
     for (const auto& p : receivers) {
       const double difference = std::fabs(fp32.occlusion(p.position, p.normal) - fp16.occlusion(p.position, p.normal));
       worst = std::max(worst, difference);

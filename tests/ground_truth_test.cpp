@@ -2,11 +2,11 @@
 // Upsilon, and evaluation is deterministic.
 #include <aof/bake.h>
 #include <aof/error.h>
-#include <aof/eval.h>
+#include <aof/accuracy.h>
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
 #include "bake/kernel_math.h"
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 
 #include <gtest/gtest.h>
 
@@ -85,19 +85,19 @@ TEST(GroundTruth, PointSetsLieWhereTheySay) {
   const FieldFrame frame = computeFieldFrame(mesh);
   double lowest = INFINITY;
   for (const auto& p : mesh.positions) lowest = std::min(lowest, p.y);
-  for (const auto& p : makePointSet(mesh, PointSet::Ground, 200, 3)) {
+  for (const auto& p : makeReceiverSet(mesh, ReceiverSet::Ground, 200, 3)) {
     EXPECT_LT(p.position.y, lowest);
     EXPECT_EQ(p.normal, glm::dvec3(0, 1, 0));
   }
-  for (const auto& p : makePointSet(mesh, PointSet::Shell, 200, 3)) {
+  for (const auto& p : makeReceiverSet(mesh, ReceiverSet::Shell, 200, 3)) {
     const glm::dvec3 x = frame.toField(p.position);
     EXPECT_GE(glm::length(x), frame.r0(glm::normalize(x)) + 0.0199);
     EXPECT_NEAR(glm::length(p.normal), 1.0, 1e-12);
   }
-  EXPECT_EQ(makePointSet(mesh, PointSet::Shell, 50, 9)[17].text, makePointSet(mesh, PointSet::Shell, 50, 9)[17].text);
+  EXPECT_EQ(makeReceiverSet(mesh, ReceiverSet::Shell, 50, 9)[17].text, makeReceiverSet(mesh, ReceiverSet::Shell, 50, 9)[17].text);
   const double R = frame.boundingRadius;
   double farthest = 0.0;
-  for (const auto& p : makePointSet(mesh, PointSet::Contact, 500, 3)) {
+  for (const auto& p : makeReceiverSet(mesh, ReceiverSet::Contact, 500, 3)) {
     EXPECT_NEAR(p.position.y, lowest - 0.01 * R, 1e-12 * R);
     const double across = glm::length(glm::dvec2(p.position.x - frame.centre.x, p.position.z - frame.centre.z));
     EXPECT_LE(across, 1.2 * R);
@@ -105,15 +105,15 @@ TEST(GroundTruth, PointSetsLieWhereTheySay) {
     EXPECT_EQ(p.normal, glm::dvec3(0, 1, 0));
   }
   EXPECT_GT(farthest, 1.1 * R);  // the whole disc, not a part of it
-  for (const auto& p : makePointSet(mesh, PointSet::Outer, 500, 3)) {
+  for (const auto& p : makeReceiverSet(mesh, ReceiverSet::Outer, 500, 3)) {
     const double distance = glm::length(p.position - frame.centre);
     EXPECT_GE(distance, 1.05 * R * (1 - 1e-12));
     EXPECT_LE(distance, 1.6 * R * (1 + 1e-12));
     EXPECT_NEAR(glm::length(p.normal), 1.0, 1e-12);
   }
-  EXPECT_EQ(parsePointSet("contact"), PointSet::Contact);
-  EXPECT_EQ(parsePointSet("outer"), PointSet::Outer);
-  EXPECT_THROW(parsePointSet("inner"), Error);
+  EXPECT_EQ(parseReceiverSet("contact"), ReceiverSet::Contact);
+  EXPECT_EQ(parseReceiverSet("outer"), ReceiverSet::Outer);
+  EXPECT_THROW(parseReceiverSet("inner"), Error);
 }
 
 TEST(GroundTruth, ErrorStatsOfSignedDifferences) {
@@ -171,7 +171,7 @@ TEST(GroundTruth, EvalIsStableAcrossRunsAndTheSphereCapModelErrorIsNoise) {
   auto backend = makeOpenClBackend("");
   const FieldEvaluator field(bakeField(sphere, settings, *backend));
   const RayTracedOccluder occluder(sphere);
-  const auto points = makePointSet(sphere, PointSet::Shell, 300, 4);
+  const auto points = makeReceiverSet(sphere, ReceiverSet::Shell, 300, 4);
   const EvalReport first = evaluateAgainstGroundTruth(occluder, field, points, 256, 1);
   const EvalReport second = evaluateAgainstGroundTruth(occluder, field, points, 256, 1);
   for (std::size_t i = 0; i < points.size(); ++i) {

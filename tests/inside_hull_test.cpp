@@ -3,7 +3,7 @@
 // field blends towards the constant A0 (METHOD.md, "Inside the convex hull"), and the test
 // shows that a wrong A0 would not pass.
 #include <aof/bake.h>
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
 

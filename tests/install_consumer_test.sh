@@ -9,7 +9,7 @@ build=$2
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/aof-install.XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
 cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
-for f in bin/aof include/aof/evaluate.h include/aof_runtime.h share/aofield/glsl/field.frag \
+for f in bin/aof include/aof/field_evaluator.h include/aof_runtime.h share/aofield/glsl/field.frag \
          share/aofield/glsl/aof_runtime.h share/aofield/glsl/gbuffer_encoding.h lib/cmake/aofield/aofieldConfig.cmake share/doc/aofield/FORMAT.md; do
   [ -e "$scratch/prefix/$f" ] || { echo "not installed: $f"; exit 1; }
 done

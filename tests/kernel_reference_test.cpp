@@ -1,7 +1,7 @@
 // The OpenCL kernels against the plain C++ double-precision reference path, on real meshes.
 #include <aof/bake.h>
 #include <aof/cube_map.h>
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
 
 #include <gtest/gtest.h>

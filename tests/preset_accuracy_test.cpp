@@ -5,10 +5,10 @@
 // inputs bounds what any field can do, and each field's error is pinned at 1.3x what this
 // measured. Changing a preset (issue 13) means re-measuring these: the printed figures.
 #include <aof/bake.h>
-#include <aof/eval.h>
-#include <aof/evaluate.h>
+#include <aof/accuracy.h>
+#include <aof/field_evaluator.h>
 #include <aof/ground_truth.h>
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 #include <aof/presets.h>
 
 #include <gtest/gtest.h>
@@ -82,19 +82,19 @@ double pinned(const Pin* pins, std::size_t count, const std::string& mesh, const
 
 TEST(PresetAccuracy, EveryPresetOnClosedOpenFlatAndFacetedMeshes) {
   const char* meshes[] = {"spot.obj", "teapot.obj", "woody.obj", "fandisk.obj"};
-  const PointSet sets[] = {PointSet::Contact, PointSet::Outer};
+  const ReceiverSet sets[] = {ReceiverSet::Contact, ReceiverSet::Outer};
   for (const char* name : meshes) {
     const Mesh mesh = loadMesh(test::sharedMesh(name));
     const RayTracedOccluder truth(mesh);
-    for (const PointSet set : sets) {
-      const std::vector<ReceiverPoint> receivers = makePointSet(mesh, set, 600, 13);
+    for (const ReceiverSet set : sets) {
+      const std::vector<ReceiverPoint> receivers = makeReceiverSet(mesh, set, 600, 13);
       const EvalReport traced = traceGroundTruth(truth, receivers, 1024, 5);
       std::map<std::string, double> fieldError;
       for (const char* preset : {"draft", "default", "high"}) {
         const FieldEvaluator field(bakeField(mesh, bakePreset(preset), test::openCl()));
         EvalReport report = traced;
         evaluateField(report, field, receivers);
-        const char* setName = set == PointSet::Contact ? "contact" : "outer";
+        const char* setName = set == ReceiverSet::Contact ? "contact" : "outer";
         std::printf("PIN %s %s %s: near %zu, mean A %.3f, cap model %.4f, field %.4f, bias %+.4f, noise %.4f\n", name,
                     setName, preset, report.fieldNear.count, report.fieldNear.meanReference, report.capModelNear.mae,
                     report.fieldNear.mae, report.fieldNear.bias, report.groundTruthNoiseNear);

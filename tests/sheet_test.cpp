@@ -1,7 +1,7 @@
 // Sheets (flat occluders, issue 14): a disc's field against the closed form on its axis and
 // a quadrature elsewhere, receivers in its plane, both sides, any normal.
 #include <aof/bake.h>
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
 #include <aof/mesh.h>

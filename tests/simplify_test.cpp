@@ -1,9 +1,9 @@
 // Occluder simplification: the target is met, topology and frame are kept, non-manifold
 // faces survive.
 #include <aof/batch.h>
-#include <aof/eval.h>
+#include <aof/accuracy.h>
 #include <aof/field_frame.h>
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 #include "mesh/simplify.h"
 
 #include <glm/geometric.hpp>

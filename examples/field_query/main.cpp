@@ -1,7 +1,7 @@
 // field_query FIELD.aof X Y Z NX NY NZ: the occlusion the field's occluder casts at a receiver
 // point with a unit normal (the mesh's own coordinates), through the installed library.
 #include <aof/error.h>
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_io.h>
 
 #include <cstdio>

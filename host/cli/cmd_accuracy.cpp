@@ -1,11 +1,11 @@
 // Ground truth and error: `aof reference`, `aof points`, `aof eval`.
 #include <aof/error.h>
-#include <aof/eval.h>
+#include <aof/accuracy.h>
 #include <aof/field_io.h>
 #include "bake/kernel_math.h"
 #include "util/log.h"
 #include "util/parallel.h"
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 #include <aof/scene.h>
 #include <aof/prepared_scene.h>
 #include <aof_gl/render_truth.h>
@@ -66,7 +66,7 @@ void runPoints(const PointsCommand& command) {
     fail(ErrorKind::Usage, "--count ", command.count, " outside [1, 1e7]");
   checkOutputPaths({command.output}, {command.mesh});
   const Mesh mesh = loadMesh(command.mesh);
-  writePointsCsv(command.output, makePointSet(mesh, parsePointSet(command.set), command.count, command.seed));
+  writePointsCsv(command.output, makeReceiverSet(mesh, parseReceiverSet(command.set), command.count, command.seed));
 }
 
 namespace {
@@ -133,7 +133,7 @@ void runEval(const EvalCommand& command) {
   if (field.meshHash != meshHash(mesh))
     fail(ErrorKind::Input, command.field, ": baked from another mesh than ", command.mesh);
   const auto points = command.points.empty()
-                          ? makePointSet(mesh, parsePointSet(command.set), command.count, command.seed)
+                          ? makeReceiverSet(mesh, parseReceiverSet(command.set), command.count, command.seed)
                           : readPointsCsv(command.points);
   const RayTracedOccluder occluder(mesh);
   const EvalReport report =

@@ -1,4 +1,4 @@
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_io.h>
 #include <aof/points_csv.h>
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <aof/bake.h>
-#include <aof/eval.h>
+#include <aof/accuracy.h>
 
 namespace aof {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include <aof/bake.h>
-#include <aof/eval.h>
+#include <aof/accuracy.h>
 #include <aof/field_frame.h>
 #include <aof/scene.h>
 #include <aof/self_occlusion.h>

@@ -9,7 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include <aof/bake.h>
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/scene.h>
 #include <aof/self_occlusion.h>
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <aof/eval.h>
+#include <aof/accuracy.h>
 #include <aof/field.h>
 #include <aof/mesh.h>
 #include <aof/points_csv.h>

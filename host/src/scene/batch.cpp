@@ -1,7 +1,7 @@
 #include <aof/batch.h>
 #include <aof/error.h>
-#include <aof/eval.h>
-#include <aof/point_sets.h>
+#include <aof/accuracy.h>
+#include <aof/receiver_sets.h>
 #include <aof/presets.h>
 #include "mesh/simplify.h"
 #include <aof/field_cache.h>
@@ -135,7 +135,7 @@ std::optional<Field> findSettledField(const Mesh& mesh, const BakeSettings& sett
 }
 
 ErrorStats estimateSimplificationError(const Mesh& full, const Mesh& simplified) {
-  return measureSimplificationEffect(full, simplified, makePointSet(full, PointSet::Shell, 200, 7), 256, 7).near;
+  return measureSimplificationEffect(full, simplified, makeReceiverSet(full, ReceiverSet::Shell, 200, 7), 256, 7).near;
 }
 
 ErrorStats estimateLevelError(const Mesh& full, const FieldFrame& frame, const Mesh& level, double minDistance,

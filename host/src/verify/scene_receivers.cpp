@@ -1,6 +1,6 @@
 #include <aof/scene_receivers.h>
 
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_cache.h>
 #include <aof/ground_truth.h>
 #include <aof/scene_plan.h>

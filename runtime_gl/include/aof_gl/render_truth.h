@@ -1,6 +1,6 @@
 // Ray-traced ground truth at a render's receiver pixels: what `aof render --mode
 // reference,error` and `aof eval --scene` compare the image with, in one place. Every path
-// seeds pixel i's rays with receiverSeed(seed, i) (aof/eval.h).
+// seeds pixel i's rays with receiverSeed(seed, i) (aof/accuracy.h).
 #pragma once
 
 #include <cstddef>
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include <aof/bake.h>
-#include <aof/eval.h>
+#include <aof/accuracy.h>
 #include <aof/scene.h>
 #include <aof/prepared_scene.h>
 #include <aof_gl/renderer.h>

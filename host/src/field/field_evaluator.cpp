@@ -1,4 +1,4 @@
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include "bake/kernel_math.h"
 
 #include <algorithm>

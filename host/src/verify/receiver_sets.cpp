@@ -1,7 +1,7 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
-#include <aof/point_sets.h>
+#include <aof/receiver_sets.h>
 
 #include <cmath>
 #include <random>
@@ -28,15 +28,15 @@ ReceiverPoint makePoint(const glm::dvec3& position, const glm::dvec3& normal) {
 
 }  // namespace
 
-PointSet parsePointSet(const std::string& name) {
-  if (name == "ground") return PointSet::Ground;
-  if (name == "shell") return PointSet::Shell;
-  if (name == "contact") return PointSet::Contact;
-  if (name == "outer") return PointSet::Outer;
+ReceiverSet parseReceiverSet(const std::string& name) {
+  if (name == "ground") return ReceiverSet::Ground;
+  if (name == "shell") return ReceiverSet::Shell;
+  if (name == "contact") return ReceiverSet::Contact;
+  if (name == "outer") return ReceiverSet::Outer;
   fail(ErrorKind::Usage, "unknown point set '", name, "' (ground, shell, contact, outer)");
 }
 
-std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::size_t count, std::uint64_t seed) {
+std::vector<ReceiverPoint> makeReceiverSet(const Mesh& mesh, ReceiverSet set, std::size_t count, std::uint64_t seed) {
   const FieldFrame frame = computeFieldFrame(mesh);
   const double R = frame.boundingRadius;
   std::mt19937_64 random(seed);
@@ -52,14 +52,14 @@ std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::siz
   points.reserve(count);
   double lowest = INFINITY;
   for (const auto& p : mesh.positions) lowest = std::min(lowest, p.y);
-  if (set == PointSet::Ground) {
+  if (set == ReceiverSet::Ground) {
     const double height = lowest - 0.02 * R;
     for (std::size_t i = 0; i < count; ++i) {
       const double x = frame.centre.x + R * (3.0 * uniform(random) - 1.5),
                    z = frame.centre.z + R * (3.0 * uniform(random) - 1.5);
       points.push_back(makePoint({x, height, z}, {0.0, 1.0, 0.0}));
     }
-  } else if (set == PointSet::Contact) {
+  } else if (set == ReceiverSet::Contact) {
     const double height = lowest - 0.01 * R;
     for (std::size_t i = 0; i < count; ++i) {
       const double radius = 1.2 * R * std::sqrt(uniform(random)), angle = 6.283185307179586 * uniform(random);
@@ -67,7 +67,7 @@ std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::siz
           makePoint({frame.centre.x + radius * std::cos(angle), height, frame.centre.z + radius * std::sin(angle)},
                     {0.0, 1.0, 0.0}));
     }
-  } else if (set == PointSet::Outer) {
+  } else if (set == ReceiverSet::Outer) {
     for (std::size_t i = 0; i < count; ++i) {
       const glm::dvec3 w = unit();
       const double distance = R * (1.05 + 0.55 * uniform(random));

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include <aof/evaluate.h>
+#include <aof/field_evaluator.h>
 #include <aof/ground_truth.h>
 #include <aof/points_csv.h>
 

@@ -10,7 +10,7 @@
 
 namespace aof {
 
-enum class PointSet {
+enum class ReceiverSet {
   Ground,  // a plane just below the object (y = lowest y - 0.02 bounding radii), facing up
   Shell,   // outside the convex hull, 0.02 to 2 bounding radii from it, random normals
   // Where the cap model is good and a user looks (issue 13):
@@ -21,8 +21,8 @@ enum class PointSet {
 };
 
 // "ground", "shell", "contact" or "outer"; Usage error otherwise.
-PointSet parsePointSet(const std::string& name);
-std::vector<ReceiverPoint> makePointSet(const Mesh& mesh, PointSet set, std::size_t count, std::uint64_t seed);
+ReceiverSet parseReceiverSet(const std::string& name);
+std::vector<ReceiverPoint> makeReceiverSet(const Mesh& mesh, ReceiverSet set, std::size_t count, std::uint64_t seed);
 
 // Writes points as CSV (x,y,z,nx,ny,nz), atomically.
 void writePointsCsv(const std::string& path, const std::vector<ReceiverPoint>& points);

@@ -1,4 +1,4 @@
-#include <aof/eval.h>
+#include <aof/accuracy.h>
 #include <aof/error.h>
 #include "bake/kernel_math.h"
 
