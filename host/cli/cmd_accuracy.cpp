@@ -4,7 +4,6 @@
 #include <aof/field_io.h>
 #include "bake/kernel_math.h"
 #include "util/log.h"
-#include "util/parallel.h"
 #include <aof/receiver_sets.h>
 #include <aof/scene.h>
 #include <aof/prepared_scene.h>
@@ -43,11 +42,7 @@ void runReference(const ReferenceCommand& command) {
   const Mesh mesh = loadMesh(command.mesh);
   const RayTracedOccluder occluder(mesh);
   const auto points = readPointsCsv(command.points);
-  std::vector<double> ao(points.size());
-  parallelFor(points.size(), [&](std::size_t i) {
-    ao[i] =
-        occluder.ambientOcclusion(points[i].position, points[i].normal, command.rays, receiverSeed(command.seed, i));
-  });
+  const std::vector<double> ao = groundTruthAt(occluder, points, command.rays, command.seed);
   std::string output = std::string(kPointsCsvHeader) + ",ao\n";
   char value[32];
   for (std::size_t i = 0; i < points.size(); ++i) {

@@ -1,7 +1,6 @@
 #include <aof/batch.h>
 #include <aof/error.h>
 #include <aof/field_cache.h>
-#include <aof/field_frame.h>
 #include <aof/field_io.h>
 #include "util/log.h"
 #include <aof/opencl_device.h>
@@ -278,11 +277,10 @@ void runBake(const BakeCommand& command) {
   // Each level of detail's own effect on A where its samples are (--simplification-error).
   std::vector<ErrorStats> levelErrors(stats.levels.size());
   if (command.measureSimplification) {
-    const FieldFrame frame = computeFieldFrame(mesh);
+    levelErrors = estimateLevelErrors(mesh, stats);
     for (std::size_t l = 1; l < stats.levels.size(); ++l) {
       const auto& level = stats.levels[l];
-      const double until = l + 1 < stats.levels.size() ? stats.levels[l + 1].minDistance : 2.0 * level.minDistance;
-      levelErrors[l] = estimateLevelError(mesh, frame, *level.mesh, level.minDistance, until);
+      const double until = levelReach(stats, l);
       char line[320];
       std::snprintf(line, sizeof line,
                     "level of detail %zu (%llu triangles, deviation %.3g, from %.3g to %.3g bounding radii out): A "

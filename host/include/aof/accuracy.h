@@ -43,6 +43,11 @@ inline std::uint64_t receiverSeed(std::uint64_t seed, std::size_t i) { return se
 // The seed of a receiver's second, independent ground-truth estimate (the noise estimate).
 inline std::uint64_t checkSeed(std::uint64_t pointSeed) { return pointSeed ^ 0xD1B54A32D192ED03ull; }
 
+// Ray-traced A at every receiver, `rays` each, receiver i seeded receiverSeed(seed, i), on
+// every core.
+std::vector<double> groundTruthAt(const RayTracedOccluder& occluder, const std::vector<ReceiverPoint>& receivers,
+                                  int rays, std::uint64_t seed);
+
 // The field-independent half of evaluateAgainstGroundTruth: ground truth, its noise check
 // and the cap model at `receivers`, every field value 0.
 EvalReport traceGroundTruth(const RayTracedOccluder& occluder, const std::vector<ReceiverPoint>& receivers, int rays,

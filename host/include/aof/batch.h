@@ -108,6 +108,12 @@ ErrorStats estimateSimplificationError(const Mesh& full, const Mesh& simplified)
 ErrorStats estimateLevelError(const Mesh& full, const FieldFrame& frame, const Mesh& level, double minDistance,
                               double maxDistance);
 
+// Each level of detail's estimateLevelError between its minDistance and levelReach (level 0,
+// the occluder itself, unmeasured), for a bake's statistics.
+std::vector<ErrorStats> estimateLevelErrors(const Mesh& full, const BakeStats& stats);
+// Where level l's samples end: the next level's minDistance, or twice its own for the last.
+double levelReach(const BakeStats& stats, std::size_t level);
+
 // --shard-index / --shard-count when given, else SLURM_ARRAY_TASK_ID (minus
 // SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT, else Kubernetes' JOB_COMPLETION_INDEX (with
 // --shard-count). Throws aof::Error (Usage) for an index outside [0, count).

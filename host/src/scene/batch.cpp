@@ -156,6 +156,19 @@ ErrorStats estimateLevelError(const Mesh& full, const FieldFrame& frame, const M
   return measureSimplificationEffect(full, level, receivers, 256, 7).near;
 }
 
+double levelReach(const BakeStats& stats, std::size_t level) {
+  return level + 1 < stats.levels.size() ? stats.levels[level + 1].minDistance : 2.0 * stats.levels[level].minDistance;
+}
+
+std::vector<ErrorStats> estimateLevelErrors(const Mesh& full, const BakeStats& stats) {
+  std::vector<ErrorStats> errors(stats.levels.size());
+  if (stats.levels.size() < 2) return errors;
+  const FieldFrame frame = computeFieldFrame(full);
+  for (std::size_t l = 1; l < stats.levels.size(); ++l)
+    errors[l] = estimateLevelError(full, frame, *stats.levels[l].mesh, stats.levels[l].minDistance, levelReach(stats, l));
+  return errors;
+}
+
 void resolveShard(std::optional<std::uint32_t> index, std::optional<std::uint32_t> count, SceneBakeOptions& options) {
   bool present = false;
   if (!index) {

@@ -32,6 +32,15 @@ ErrorStats errorStats(const std::vector<double>& differences, const std::vector<
   return s;
 }
 
+std::vector<double> groundTruthAt(const RayTracedOccluder& occluder, const std::vector<ReceiverPoint>& receivers,
+                                  int rays, std::uint64_t seed) {
+  std::vector<double> ao(receivers.size());
+  parallelFor(receivers.size(), [&](std::size_t i) {
+    ao[i] = occluder.ambientOcclusion(receivers[i].position, receivers[i].normal, rays, receiverSeed(seed, i));
+  });
+  return ao;
+}
+
 EvalReport traceGroundTruth(const RayTracedOccluder& occluder, const std::vector<ReceiverPoint>& receivers, int rays,
                             std::uint64_t seed) {
   EvalReport report;
