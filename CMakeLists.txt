@@ -96,19 +96,19 @@ add_library(aof STATIC
   host/src/field/self_io.cpp
   host/src/field/field_cache.cpp
   host/src/field/field_evaluator.cpp
-  # scenes: the file formats and what a scene needs baked
+  # scenes: the file formats, what a scene needs baked, and its truth
   host/src/scene/scene_json.cpp
   host/src/scene/gltf_scene.cpp
   host/src/scene/scene_meshes.cpp
   host/src/scene/scene_plan.cpp
   host/src/scene/batch.cpp
   host/src/scene/prepared_scene.cpp
+  host/src/scene/scene_receivers.cpp
+  host/src/scene/scene_ground_truth.cpp
   # checking a field against ray-traced truth
   host/src/verify/ground_truth.cpp
-  host/src/verify/scene_ground_truth.cpp
   host/src/verify/receiver_sets.cpp
   host/src/verify/points_csv.cpp
-  host/src/verify/scene_receivers.cpp
   host/src/verify/accuracy.cpp
   host/src/util/atomic_file.cpp
   host/src/util/log.cpp

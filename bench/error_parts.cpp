@@ -11,7 +11,7 @@
 #include <aof/field_evaluator.h>
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include <aof/mesh.h>
 #include "util/parallel.h"
 #include <aof/receiver_sets.h>

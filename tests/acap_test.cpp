@@ -1,6 +1,6 @@
 // Acap, the cap model's closed form, against direct numerical integration of the
 // cosine-weighted cap (METHOD.md claims agreement to 1e-3 over the whole range).
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 #include <aof/bake.h>
 #include <aof/field_evaluator.h>
 #include <aof/field_io.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <gtest/gtest.h>
 

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "test_support.h"
+#include "util/atomic_file.h"
 
 namespace aof {
 namespace {

@@ -1,7 +1,7 @@
 // The cube-map convention must be exactly OpenGL's, so that a samplerCube lookup at w
 // returns the texel the bake computed for w.
 #include <aof/cube_map.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <gtest/gtest.h>
 

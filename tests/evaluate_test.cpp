@@ -1,6 +1,6 @@
 // The CPU evaluator of the run-time formula, on synthetic fields with known answers.
 #include <aof/field_evaluator.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <gtest/gtest.h>
 

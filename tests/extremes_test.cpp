@@ -8,7 +8,7 @@
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include <aof/receiver_sets.h>
 #include <aof/presets.h>
 

@@ -4,7 +4,7 @@
 // model meets in practice. Least squares has one answer: both must reach the same objective
 // and the same Omega curve.
 #include <aof/bake.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 #include <aof/accuracy.h>
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include <aof/receiver_sets.h>
 
 #include <gtest/gtest.h>

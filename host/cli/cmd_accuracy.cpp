@@ -2,7 +2,7 @@
 #include <aof/error.h>
 #include <aof/accuracy.h>
 #include <aof/field_io.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include "util/log.h"
 #include <aof/receiver_sets.h>
 #include <aof/scene.h>
@@ -21,6 +21,7 @@
 #include "commands.h"
 #include "progress_display.h"
 #include "json_forms.h"
+#include "util/atomic_file.h"
 
 namespace aof {
 namespace {

@@ -17,6 +17,7 @@
 #include "commands.h"
 #include "json_forms.h"
 #include "progress_display.h"
+#include "util/atomic_file.h"
 
 namespace aof {
 namespace {

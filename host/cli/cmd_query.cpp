@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "util/atomic_file.h"
 
 namespace aof {
 

@@ -18,6 +18,7 @@
 
 #include "commands.h"
 #include "progress_display.h"
+#include "util/atomic_file.h"
 
 namespace aof {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <aof/error.h>
 #include <aof/prepared_scene.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include "mesh/shading_vertices.h"
 #include <aof_gl/headless_context.h>
 #include <aof_gl/renderer.h>

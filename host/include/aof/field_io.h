@@ -27,13 +27,4 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
 void writeField(const std::string& path, const Field& field, PayloadFormat format);
 Field readField(const std::string& path, PayloadFormat* format = nullptr);
 
-// Writes `bytes` to `path` through a temporary file and rename (throws Output errors).
-void writeFileAtomically(const std::string& path, const std::string& bytes);
-
-// Before any work: each output must be writable as a regular file (absent, or a regular file
-// or a symlink to one, which is then written through), and neither an input nor another
-// output. Throws aof::Error: Output for a device, FIFO or folder in the way, Usage for an
-// output that names an input ("-o mesh.obj would overwrite the input mesh.obj").
-void checkOutputPaths(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
-
 }  // namespace aof

@@ -1,7 +1,7 @@
 #include <aof/bake.h>
 #include <aof/error.h>
 #include <aof/field_frame.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include "util/parallel.h"
 #include "bake/bake_settings_table.h"
 #include "bake/radial_samples.h"

@@ -3,7 +3,7 @@
 #include "bake/low_pass_filter.h"
 
 #include <aof/error.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <algorithm>
 #include <cmath>

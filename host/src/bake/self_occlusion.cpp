@@ -1,6 +1,6 @@
 #include <aof/cube_map.h>
 #include <aof/error.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include <aof/self_occlusion.h>
 #include "mesh/shading_vertices.h"
 

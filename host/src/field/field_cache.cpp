@@ -4,6 +4,7 @@
 #include "util/log.h"
 #include <aof/opencl_device.h>
 #include "bake/bake_settings_table.h"
+#include "util/atomic_file.h"
 #include "mesh/shading_vertices.h"
 
 #include <cstdio>
@@ -104,12 +105,7 @@ FieldCache::FieldCache(std::string directory) : directory_(std::move(directory))
     fail(ErrorKind::Output, directory_, ": cannot create the field cache folder (", error.message(), ")");
 }
 
-std::string FieldCache::defaultDirectory() {
-  if (const char* dir = std::getenv("AOF_CACHE_DIR"); dir && *dir) return dir;
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/aofield";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/aofield";
-  return ".aof-cache";
-}
+std::string FieldCache::defaultDirectory() { return defaultCacheDirectory(); }
 
 std::string FieldCache::path(const std::string& key) const { return directory_ + "/" + key + ".aof"; }
 

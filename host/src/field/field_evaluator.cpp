@@ -1,5 +1,5 @@
 #include <aof/field_evaluator.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <algorithm>
 #include <cmath>

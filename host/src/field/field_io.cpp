@@ -1,5 +1,6 @@
 #include <aof/error.h>
 #include <aof/field_io.h>
+#include "util/atomic_file.h"
 
 #include <cmath>
 #include <cstring>

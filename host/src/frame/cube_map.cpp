@@ -1,6 +1,6 @@
 #include <aof/cube_map.h>
 
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <cmath>
 

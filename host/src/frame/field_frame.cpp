@@ -1,6 +1,6 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>

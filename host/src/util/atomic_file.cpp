@@ -1,5 +1,5 @@
 #include <aof/error.h>
-#include <aof/field_io.h>
+#include "util/atomic_file.h"
 
 #include <cerrno>
 #include <csignal>
@@ -147,6 +147,13 @@ void writeFileAtomically(const std::string& path, const std::string& bytes) {
     std::remove(temporary.c_str());
     fail(ErrorKind::Output, path, ": cannot rename into place: ", std::strerror(saved));
   }
+}
+
+std::string defaultCacheDirectory() {
+  if (const char* dir = std::getenv("AOF_CACHE_DIR"); dir && *dir) return dir;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/aofield";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/aofield";
+  return ".aof-cache";
 }
 
 }  // namespace aof

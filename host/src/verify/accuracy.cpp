@@ -1,6 +1,6 @@
 #include <aof/accuracy.h>
 #include <aof/error.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include "util/parallel.h"
 #include <algorithm>

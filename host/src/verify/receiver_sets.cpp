@@ -2,6 +2,7 @@
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
 #include <aof/receiver_sets.h>
+#include "util/atomic_file.h"
 
 #include <cmath>
 #include <random>

@@ -5,7 +5,7 @@
 #include "mesh/triangle_bvh.h"
 
 #include <aof/bake.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 
 #include <algorithm>
 #include <memory>

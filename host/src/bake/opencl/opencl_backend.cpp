@@ -4,7 +4,7 @@
 
 #include <aof/bake.h>
 #include <aof/error.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include "util/log.h"
 #include <aof/opencl_device.h>
 

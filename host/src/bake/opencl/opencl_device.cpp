@@ -1,11 +1,10 @@
 #include "bake/opencl/opencl.h"
 
 #include <aof/error.h>
-#include <aof/field_cache.h>
-#include <aof/field_io.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include "util/log.h"
 #include <aof/opencl_device.h>
+#include "util/atomic_file.h"
 #include <unistd.h>
 
 #include <algorithm>
@@ -196,7 +195,7 @@ std::string kernelCacheFile(const cl::Device& device, const std::string& source,
     if (std::string(dir) == "off") return "";
     directory = dir;
   } else {
-    directory = FieldCache::defaultDirectory() + "/kernels";
+    directory = defaultCacheDirectory() + "/kernels";
   }
   XXH3_state_t* state = XXH3_createState();
   XXH3_128bits_reset(state);

@@ -1,5 +1,5 @@
 #include <aof/ground_truth.h>
-#include "bake/kernel_math.h"
+#include "util/kernel_math.h"
 #include <aof/scene.h>
 #include <aof/scene_ground_truth.h>
 #include <aof/prepared_scene.h>
