@@ -17,6 +17,7 @@ add_executable(aof_tests
   golden_image_test.cpp
   ground_truth_test.cpp
   kernel_reference_test.cpp
+  layout_test.cpp
   mesh_io_test.cpp
   scene_test.cpp
   simplify_test.cpp
