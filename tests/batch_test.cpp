@@ -264,7 +264,7 @@ TEST(Batch, EstimateReceiversAreTheScenesNearTheOccluder) {
   std::size_t ground = 0, onNear = 0;
   for (const ReceiverPoint& r : receivers) {
     const glm::dvec3 world = scene.objects[0].toWorld(r.position);
-    EXPECT_LT(glm::length(world - glm::dvec3(0, 1, 0)), 3.0 * 0.5 * reach.frames[0].boundingRadius + 1e-9);
+    EXPECT_LT(glm::length(world - glm::dvec3(0, 1, 0)), 3.0 * 0.5 * reach.frames[0]->boundingRadius + 1e-9);
     if (std::fabs(world.y) < 1e-9) {
       ++ground;
       EXPECT_NEAR(r.normal.y, 1.0, 1e-12) << "the sphere is not rotated";

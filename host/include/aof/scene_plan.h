@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,10 +18,11 @@
 namespace aof {
 
 // What the reach tests need of a placed scene, computed once: each caster's field frame
-// (centre, bounding radius, hull; once per distinct mesh, empty for objects that cast nothing)
-// and each object's world bounding sphere (of its mesh's bounding box).
+// (centre, bounding radius, hull; one per distinct mesh, shared by its instances; null for
+// objects that cast nothing) and each object's world bounding sphere (of its mesh's bounding
+// box).
 struct SceneReach {
-  std::vector<FieldFrame> frames;
+  std::vector<std::shared_ptr<const FieldFrame>> frames;
   std::vector<glm::dvec3> boundCentres;
   std::vector<double> boundRadii;
 };

@@ -50,7 +50,7 @@ struct ReceiverSpan {
 
 // The receivers occluder k could shade: the ground first, then the other receiving objects.
 std::vector<ReceiverSpan> receiverSpans(const Scene& scene, const SceneReach& reach, std::size_t k) {
-  const glm::dvec3 centre = scene.objects[k].toWorld(reach.frames[k].centre);
+  const glm::dvec3 centre = scene.objects[k].toWorld(reach.frames[k]->centre);
   std::vector<ReceiverSpan> spans;
   if (scene.hasGround) {
     const double h = 0.5 * scene.groundSize;
@@ -70,7 +70,7 @@ std::vector<ReceiverSpan> receiverSpans(const Scene& scene, const SceneReach& re
 // How far occluder k's field reaches, world units.
 double fieldReach(const Scene& scene, const SceneReach& reach, std::size_t k) {
   const SceneObject& occluder = scene.objects[k];
-  return reach.frames[k].boundingRadius * occluder.scale * occluder.bake.rFar;
+  return reach.frames[k]->boundingRadius * occluder.scale * occluder.bake.rFar;
 }
 
 }  // namespace
@@ -85,7 +85,7 @@ SceneReach measureSceneReach(const Scene& scene, const SceneMeshes& meshes) {
     const SceneObject& object = scene.objects[k];
     if (object.casts) {
       const auto [at, fresh] = computed.emplace(object.mesh, k);
-      reach.frames[k] = fresh ? computeFieldFrame(meshes[k]) : reach.frames[at->second];
+      reach.frames[k] = fresh ? std::make_shared<const FieldFrame>(computeFieldFrame(meshes[k])) : reach.frames[at->second];
     }
     // The bounding sphere of the mesh's bounding box, placed.
     const MeshBounds box = meshBounds(meshes[k]);
@@ -129,7 +129,7 @@ void fitFieldRanges(Scene& scene, const SceneMeshes& meshes, const SceneReach& r
     double far = -1.0;
     for (const ReceiverSpan& span : receiverSpans(scene, reach, k))
       if (span.nearest < limit) far = std::max(far, std::min(limit, span.farthest));
-    if (far >= 0) farthest[k] = far / (reach.frames[k].boundingRadius * occluder.scale);
+    if (far >= 0) farthest[k] = far / (reach.frames[k]->boundingRadius * occluder.scale);
   }
   std::map<std::string, double> shared;
   for (std::size_t k = 0; k < scene.objects.size(); ++k)

@@ -34,8 +34,8 @@ std::vector<ReceiverPoint> sceneReceiversNear(const Scene& scene, const SceneMes
   std::vector<ReceiverPoint> receivers;
   for (const std::size_t k : instances) {
     const SceneObject& occluder = scene.objects[k];
-    const glm::dvec3 centre = occluder.toWorld(reach.frames[k].centre);
-    const double reachDistance = kReceiverReachRadii * reach.frames[k].boundingRadius * occluder.scale;
+    const glm::dvec3 centre = occluder.toWorld(reach.frames[k]->centre);
+    const double reachDistance = kReceiverReachRadii * reach.frames[k]->boundingRadius * occluder.scale;
     if (scene.hasGround) {
       // the disc of the ground plane within reach, uniform by area, clipped to the square
       const double height = centre.y - scene.groundHeight;
