@@ -50,6 +50,31 @@ ErrorSummary compareWithAnalytic(const FieldEvaluator& evaluator, double sphereR
   return summary;
 }
 
+// Issue 13's sphere bar: receivers between 1.1 and 2 radii from the centre (uniform in
+// distance), random directions and normals, against the exact AO.
+ErrorSummary barSet(const FieldEvaluator& evaluator, double sphereRadius, const glm::dvec3& centre) {
+  std::mt19937 random(4321);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> distance(1.1, 2.0);
+  auto randomUnit = [&] { return glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random))); };
+  ErrorSummary summary;
+  for (int i = 0; i < 4000; ++i) {
+    const double d = distance(random);
+    const glm::dvec3 w = randomUnit(), n = randomUnit();
+    const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
+    const double expected =
+        mathd::aofAcap(Omega, glm::dot(n, -w)) * mathd::aofFade(d, evaluator.field().rNear, evaluator.field().rFar);
+    const double error = std::fabs(evaluator.occlusion(centre + d * sphereRadius * w, n) - expected);
+    summary.maxError = std::max(summary.maxError, error);
+    summary.meanError += error;
+    summary.meanAo += expected;
+    ++summary.points;
+  }
+  summary.meanError /= summary.points;
+  summary.meanAo /= summary.points;
+  return summary;
+}
+
 TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   Mesh sphere = loadMesh("builtin:sphere");
   const glm::dvec3 centre(3.0, -2.0, 5.0);
@@ -72,7 +97,13 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   // texel quantisation and the low-pass filter add the rest. The Omega fit weighs samples by
   // how much they move A (aofOmegaSensitivity), so the nearest samples, Omega close to 2 pi,
   // count less: that lowered the mean and raised the maximum (at 1.02 radii, tilted).
-  // Measured on PoCL: max 0.0219, mean 0.00324 (mean AO 0.139; unweighted fit: 0.0187, 0.00345).
+  // Measured on PoCL: max 0.0242, mean 0.00265 (mean AO 0.139), most of the maximum at 1.02 radii.
+  const ErrorSummary bar = barSet(FieldEvaluator(field), radius, centre);
+  std::printf("sphere, issue 13's bar set (1.1-2 radii, %zu receivers, mean AO %.4f): max error %.4f, mean %.5f\n",
+              bar.points, bar.meanAo, bar.maxError, bar.meanError);
+  // Measured on PoCL: max 0.0073, mean 0.00141 (mean AO 0.137); the bar: 0.01 and 0.002.
+  EXPECT_LT(bar.maxError, 0.01);
+  EXPECT_LT(bar.meanError, 0.002);
   EXPECT_LT(fp32.maxError, 0.025);
   EXPECT_LT(fp32.meanError, 0.004);
   EXPECT_LT(std::fabs(fp16.meanError - fp32.meanError), 0.002);
