@@ -44,7 +44,7 @@ self-occlusion counts the whole sphere	kernels/coverage.cl	    aofReduceRow(hemi
 self-occlusion back faces take the front's value	runtime_gl/shaders/gbuffer.frag	clamp(gl_FrontFacing ? selfOcclusion.x : selfOcclusion.y, 0.0, 1.0)	clamp(selfOcclusion.x, 0.0, 1.0)
 self-occlusion reference forgets the receiver	host/src/scene/scene_ground_truth.cpp	return anyHit(pointWorld, direction, receiver) || (own && hits(static_cast<std::size_t>(receiver), above, direction));	return anyHit(pointWorld, direction, receiver);
 edge-on triangles not dropped	kernels/coverage.cl	#define AOF_EDGE_ON 1.0e-5f	#define AOF_EDGE_ON 0.0f
-filter width left out of the cache key	host/src/bake/bake_settings_table.h	X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, "Low-pass Gaussian sigma, stored texels")	X(filterWidth, sampling.filterWidth, Real, 0, 4, false, false, "Low-pass Gaussian sigma, stored texels")
+filter width left out of the cache key	host/src/bake/bake_settings_table.h	X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, 88,	X(filterWidth, sampling.filterWidth, Real, 0, 4, false, false, 88,
 instances lose their shared field	host/src/scene/prepared_scene.cpp	    for (const std::size_t k : planned.objects) prepared.fields[k] = field;	    prepared.fields[planned.objects.front()] = field;
 LIST
 )

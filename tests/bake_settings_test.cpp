@@ -4,6 +4,8 @@
 // range-checked with its key in the message.
 #include <aof/error.h>
 #include <aof/field_cache.h>
+#include <aof/field_io.h>
+#include <aof/opencl_device.h>
 #include <aof/presets.h>
 #include <aof/scene.h>
 
@@ -13,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <set>
 #include <string>
 
@@ -96,7 +99,76 @@ TEST(BakeSettings, TheCacheKeyHasEverySettingTheFieldDependsOn) {
     ASSERT_EQ(firstDifferentSetting(base, settings) != nullptr, kBakeSettings[changed].inKey) << kBakeSettings[changed].key;
     const std::string key = bakeKey(mesh, settings, "opencl", "");
     EXPECT_EQ(key != baseKey, kBakeSettings[changed].inKey) << kBakeSettings[changed].key;
-    if (kBakeSettings[changed].inKey) EXPECT_TRUE(keys.insert(key).second) << kBakeSettings[changed].key;
+    if (kBakeSettings[changed].inKey) {
+      EXPECT_TRUE(keys.insert(key).second) << kBakeSettings[changed].key;
+    }
+  }
+}
+
+// Every setting the header stores (its offset from the table) comes back from a written file,
+// each at its own offset (no two overlap), inside the header, clear of its other fields.
+TEST(BakeSettings, TheFieldHeaderStoresWhatTheTableSays) {
+  std::set<unsigned> bytes;
+  for (const BakeSettingInfo& info : kBakeSettings) {
+    if (info.headerOffset == 0) continue;
+    EXPECT_EQ(info.headerOffset % 4, 0u) << info.key;
+    EXPECT_GE(info.headerOffset, 16u) << info.key << " on the magic or version";
+    EXPECT_LE(info.headerOffset + 4, 124u) << info.key << " beyond version 1's 128-byte header or on the sheet normal";
+    for (unsigned b = info.headerOffset; b < info.headerOffset + 4; ++b) EXPECT_TRUE(bytes.insert(b).second) << info.key;
+  }
+  for (const unsigned fixed : {20u, 24u, 48u, 64u, 92u, 96u, 104u})  // format, centre, radius, A0, mesh, payload
+    EXPECT_FALSE(bytes.count(fixed)) << "offset " << fixed << " holds a field of its own";
+  // A field whose settings are all unlike the default's reads back with them.
+  BakeSettings settings = bakePreset("draft");
+  settings.rFar = 5.5f, settings.rNear = 2.25f, settings.p = 3.5f, settings.sampling.supersampling = 3;
+  settings.sampling.nearestDistance = 0.03f, settings.sampling.filterWidth = 0.75f;
+  settings.sampling.simplifier = Simplifier::OpenMesh, settings.sampling.distanceLevels = false;
+  Field field;
+  field.faceSize = 2;
+  field.rFar = settings.rFar, field.rNear = settings.rNear, field.p = settings.p;
+  field.bake = settings.sampling;
+  field.abcr0.assign(4 * field.texelCount(), 1.0f);
+  field.C0.assign(3 * field.texelCount(), 0.0f);
+  field.C1.assign(3 * field.texelCount(), 0.0f);
+  field.d.assign(field.texelCount(), 0.0f);
+  settings.faceSize = 2;
+  const Field read = decodeField(encodeField(field, PayloadFormat::Float32), "settings.aof");
+  EXPECT_EQ(firstDifferentSetting(bakeSettingsOf(read), settings), nullptr)
+      << firstDifferentSetting(bakeSettingsOf(read), settings);
+}
+
+// What the key must hold, judged by the bakes themselves: a setting whose change changes the
+// field changes the key (so a cache never serves a field of other settings), and one the key
+// leaves out (batchPoints) leaves the field byte for byte as it was.
+TEST(BakeSettings, ASettingThatChangesTheFieldChangesTheKey) {
+  const Mesh mesh = loadMesh("builtin:torus");  // 1152 triangles: simplified, with levels of detail
+  BakeSettings base = bakePreset("draft");
+  base.faceSize = 4, base.sampling.radialSamples = 3, base.sampling.coverageFaceSize = 8;
+  base.sampling.simplifyTriangles = 500;
+  const std::map<std::string, double> variants{
+      {"faceSize", 5},          {"rFar", 7},          {"rNear", 5},      {"insideExponent", 3},  {"supersampling", 2},
+      {"radialSamples", 4},     {"depthCube", 12},    {"nearest", 0.05}, {"filterWidth", 0.3},  {"simplify", 400},
+      {"simplifier", static_cast<double>(Simplifier::OpenMesh)}, {"lod", 0}, {"batchPoints", 2048}};
+  ASSERT_EQ(variants.size(), kBakeSettingCount);
+  auto backend = makeReferenceBackend();
+  const std::vector<std::uint8_t> baseBytes = encodeField(bakeField(mesh, base, *backend), PayloadFormat::Float32);
+  const std::string baseKey = bakeKey(mesh, base, "reference", "");
+  for (std::size_t changed = 0; changed < kBakeSettingCount; ++changed) {
+    const BakeSettingInfo& info = kBakeSettings[changed];
+    SCOPED_TRACE(info.key);
+    BakeSettings settings = base;
+    std::size_t index = 0;
+    forEachBakeSetting(settings, [&](const BakeSettingInfo&, auto& member) {
+      if (index++ == changed) setSettingNumber(member, variants.at(info.key));
+    });
+    const bool fieldChanged =
+        encodeField(bakeField(mesh, settings, *backend), PayloadFormat::Float32) != baseBytes;
+    const bool keyChanged = bakeKey(mesh, settings, "reference", "") != baseKey;
+    if (fieldChanged) {
+      EXPECT_TRUE(keyChanged) << "the field changed, its cache key did not";
+    }
+    EXPECT_EQ(fieldChanged, info.inKey) << "the table says the field " << (info.inKey ? "depends" : "does not depend")
+                                        << " on it";
   }
 }
 

@@ -126,7 +126,7 @@ TEST(FieldFormat, DistanceLevelsFlagAtOffset120) {
     decodeField(bad, "bad.aof");
     ADD_FAILURE() << "a level-of-detail setting of 2 was accepted";
   } catch (const Error& error) {
-    EXPECT_NE(std::string(error.what()).find("bad.aof: unknown level-of-detail setting 2"), std::string::npos)
+    EXPECT_NE(std::string(error.what()).find("bad.aof: unknown lod 2 (0 or 1)"), std::string::npos)
         << error.what();
   }
 }

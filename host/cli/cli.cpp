@@ -30,7 +30,6 @@ namespace {
 class BakeOptions {
  public:
   BakeOptions(CLI::App& command, BakeCommand& bake) : bake_(bake) {
-    auto& s = bake.settings;
     command.add_option("mesh", bake.mesh, "Occluder mesh (OBJ, PLY, STL, OFF), builtin:sphere|torus|box, or a scene (JSON, glTF .gltf/.glb: bakes the fields it needs)")->required();
     command.add_option("-o,--output", bake.output, "Field file to write (.aof); not with a scene");
     presetOption_ = command.add_option("--preset", preset_, "Settings to start from: draft, default or high (docs/BENCHMARKS.md)")

@@ -27,34 +27,37 @@ struct BakeSettingInfo {
   double low, high;  // the range, inclusive (lowOpen: low excluded)
   bool lowOpen;
   bool inKey;        // the field depends on it: part of the cache key (batchPoints only bounds memory)
+  // Where the field file's header stores it (docs/FORMAT.md; 0: not stored): the member's own
+  // type there, a switch or the decimater as a u32.
+  unsigned headerOffset;
   const char* help;
 };
 
-// key, BakeSettings member, kind, low, high, low open, in the cache key, help. The cache key
-// hashes the settings in this order.
+// key, BakeSettings member, kind, low, high, low open, in the cache key, header offset, help.
+// The cache key hashes the settings in this order.
 #define AOF_BAKE_SETTINGS(X)                                                                                      \
-  X(faceSize, faceSize, Count, 1, 256, false, true, "Stored cube-map face size")                                  \
-  X(rFar, rFar, Real, 1.5, 1000, false, true, "Field's outer radius r_far, bounding radii")                       \
-  X(rNear, rNear, Real, 1, 1000, false, true, "Fade start r_near, bounding radii (at most rFar)")                  \
-  X(insideExponent, p, Real, 0, 100, true, true, "Inside-hull blend exponent p (METHOD.md)")                      \
-  X(supersampling, sampling.supersampling, Count, 1, 8, false, true, "Fine texels per stored texel, per axis")    \
-  X(radialSamples, sampling.radialSamples, Count, 3, 64, false, true, "Sample points per fine texel")             \
-  X(depthCube, sampling.coverageFaceSize, Count, 4, 64, false, true, "Depth-cube face size at each sample point") \
-  X(nearest, sampling.nearestDistance, Real, 1e-4, 0.5, false, true,                                              \
+  X(faceSize, faceSize, Count, 1, 256, false, true, 16, "Stored cube-map face size")                                  \
+  X(rFar, rFar, Real, 1.5, 1000, false, true, 60, "Field's outer radius r_far, bounding radii")                       \
+  X(rNear, rNear, Real, 1, 1000, false, true, 56, "Fade start r_near, bounding radii (at most rFar)")                  \
+  X(insideExponent, p, Real, 0, 100, true, true, 68, "Inside-hull blend exponent p (METHOD.md)")                      \
+  X(supersampling, sampling.supersampling, Count, 1, 8, false, true, 72, "Fine texels per stored texel, per axis")    \
+  X(radialSamples, sampling.radialSamples, Count, 3, 64, false, true, 76, "Sample points per fine texel")             \
+  X(depthCube, sampling.coverageFaceSize, Count, 4, 64, false, true, 80, "Depth-cube face size at each sample point") \
+  X(nearest, sampling.nearestDistance, Real, 1e-4, 0.5, false, true, 84,                                              \
     "First sample's distance outside the hull, bounding radii")                                                   \
-  X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, "Low-pass Gaussian sigma, stored texels")         \
-  X(simplify, sampling.simplifyTriangles, Triangles, 0, 1e9, false, true,                                         \
+  X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, 88, "Low-pass Gaussian sigma, stored texels")         \
+  X(simplify, sampling.simplifyTriangles, Triangles, 0, 1e9, false, true, 112,                                         \
     "Decimate the occluder first: to at most this many triangles (0: no), or 'auto': until the surface would "    \
     "move more than the depth cube resolves")                                                                     \
-  X(simplifier, sampling.simplifier, Decimater, 0, 1, false, true,                                                \
+  X(simplifier, sampling.simplifier, Decimater, 0, 1, false, true, 116,                                                \
     "Decimater for simplify: meshoptimizer (fast) or openmesh (OpenMesh's Decimater)")                            \
-  X(lod, sampling.distanceLevels, Switch, 0, 1, false, true,                                                      \
+  X(lod, sampling.distanceLevels, Switch, 0, 1, false, true, 120,                                                      \
     "Level of detail by distance: far sample points see the occluder simplified as far as their depth cubes "     \
     "cannot resolve (on or off)")                                                                                 \
-  X(batchPoints, maxBatchPoints, Count, 1024, 1e12, false, false, "Sample points per batch (bounds memory)")
+  X(batchPoints, maxBatchPoints, Count, 1024, 1e12, false, false, 0, "Sample points per batch (bounds memory)")
 
-#define AOF_SETTING_INFO(key, member, kind, low, high, lowOpen, inKey, help) \
-  BakeSettingInfo{#key, SettingKind::kind, low, high, lowOpen, inKey, help},
+#define AOF_SETTING_INFO(key, member, kind, low, high, lowOpen, inKey, headerOffset, help) \
+  BakeSettingInfo{#key, SettingKind::kind, low, high, lowOpen, inKey, headerOffset, help},
 inline constexpr BakeSettingInfo kBakeSettings[] = {AOF_BAKE_SETTINGS(AOF_SETTING_INFO)};
 #undef AOF_SETTING_INFO
 inline constexpr std::size_t kBakeSettingCount = sizeof kBakeSettings / sizeof kBakeSettings[0];
@@ -64,7 +67,8 @@ inline constexpr std::size_t kBakeSettingCount = sizeof kBakeSettings / sizeof k
 template <typename Settings, typename Visit>
 void forEachBakeSetting(Settings& settings, Visit&& visit) {
   std::size_t index = 0;
-#define AOF_VISIT_SETTING(key, member, kind, low, high, lowOpen, inKey, help) visit(kBakeSettings[index++], settings.member);
+#define AOF_VISIT_SETTING(key, member, kind, low, high, lowOpen, inKey, headerOffset, help) \
+  visit(kBakeSettings[index++], settings.member);
   AOF_BAKE_SETTINGS(AOF_VISIT_SETTING)
 #undef AOF_VISIT_SETTING
 }

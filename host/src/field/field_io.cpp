@@ -1,5 +1,6 @@
 #include <aof/error.h>
 #include <aof/field_io.h>
+#include "bake/bake_settings_table.h"
 #include "util/atomic_file.h"
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <type_traits>
 
 #include <xxhash.h>
 #include <glm/geometric.hpp>
@@ -35,6 +37,10 @@ class ByteWriter {
     const auto* bytes = reinterpret_cast<const std::uint8_t*>(&value);
     data.insert(data.end(), bytes, bytes + sizeof(T));
   }
+  template <typename T>
+  void putAt(std::size_t offset, const T& value) {
+    std::memcpy(data.data() + offset, &value, sizeof(T));
+  }
   std::vector<std::uint8_t> data;
 };
 
@@ -46,6 +52,12 @@ class ByteReader {
     T value;
     std::memcpy(&value, bytes_.data() + at_, sizeof(T));
     at_ += sizeof(T);
+    return value;
+  }
+  template <typename T>
+  T getAt(std::size_t offset) const {
+    T value;
+    std::memcpy(&value, bytes_.data() + offset, sizeof(T));
     return value;
   }
 
@@ -63,34 +75,32 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   AOF_CHECK(field.C1.size() == 3ull * field.texelCount());
   AOF_CHECK(field.d.size() == field.texelCount());
   ByteWriter out;
-  out.data.insert(out.data.end(), kMagic, kMagic + sizeof kMagic);
-  out.put<std::uint32_t>(kFieldFormatVersion);
-  out.put<std::uint32_t>(kFieldHeaderBytes);
-  out.put<std::uint32_t>(field.faceSize);
-  out.put<std::uint32_t>(static_cast<std::uint32_t>(format));
-  out.put<double>(field.centre.x);
-  out.put<double>(field.centre.y);
-  out.put<double>(field.centre.z);
-  out.put<double>(field.boundingRadius);
-  out.put<float>(field.rNear);
-  out.put<float>(field.rFar);
-  out.put<float>(field.A0);
-  out.put<float>(field.p);
-  out.put<std::uint32_t>(field.bake.supersampling);
-  out.put<std::uint32_t>(field.bake.radialSamples);
-  out.put<std::uint32_t>(field.bake.coverageFaceSize);
-  out.put<float>(field.bake.nearestDistance);
-  out.put<float>(field.bake.filterWidth);
-  out.put<std::uint32_t>(field.meshTriangles);
-  out.put<std::uint64_t>(field.meshHash);
-  out.put<std::uint64_t>(payloadBytesFor(field.faceSize, format, kFieldFormatVersion));
-  out.put<std::uint32_t>(field.bake.simplifyTriangles);
-  out.put<std::uint32_t>(static_cast<std::uint32_t>(field.bake.simplifier));
-  out.put<std::uint32_t>(field.bake.distanceLevels ? 1u : 0u);
-  out.put<float>(field.sheetNormal.x);
-  out.put<float>(field.sheetNormal.y);
-  out.put<float>(field.sheetNormal.z);
-  out.data.resize(kFieldHeaderBytes, 0);  // reserved, zero
+  out.data.assign(kFieldHeaderBytes, 0);  // reserved bytes stay zero
+  out.putAt(0, kMagic);
+  out.putAt<std::uint32_t>(8, kFieldFormatVersion);
+  out.putAt<std::uint32_t>(12, kFieldHeaderBytes);
+  out.putAt<std::uint32_t>(20, static_cast<std::uint32_t>(format));
+  out.putAt<double>(24, field.centre.x);
+  out.putAt<double>(32, field.centre.y);
+  out.putAt<double>(40, field.centre.z);
+  out.putAt<double>(48, field.boundingRadius);
+  out.putAt<float>(64, field.A0);
+  out.putAt<std::uint32_t>(92, field.meshTriangles);
+  out.putAt<std::uint64_t>(96, field.meshHash);
+  out.putAt<std::uint64_t>(104, payloadBytesFor(field.faceSize, format, kFieldFormatVersion));
+  out.putAt<float>(124, field.sheetNormal.x);
+  out.putAt<float>(128, field.sheetNormal.y);
+  out.putAt<float>(132, field.sheetNormal.z);
+  // The bake's settings where the settings table puts them (bake_settings_table.h).
+  const BakeSettings settings = bakeSettingsOf(field);
+  forEachBakeSetting(settings, [&](const BakeSettingInfo& info, const auto& member) {
+    if (info.headerOffset == 0) return;
+    using Member = std::decay_t<decltype(member)>;
+    if constexpr (std::is_same_v<Member, bool> || std::is_enum_v<Member>)
+      out.putAt<std::uint32_t>(info.headerOffset, static_cast<std::uint32_t>(member));
+    else
+      out.putAt<Member>(info.headerOffset, member);
+  });
   auto putValue = [&](float value, const char* what, std::size_t index) {
     if (format == PayloadFormat::Float16) {
       const std::uint16_t half = glm::packHalf1x16(value);
@@ -131,40 +141,43 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
          headerBytes + kChecksumBytes, ")");
   Field field;
   field.fileVersion = version;
-  field.faceSize = in.get<std::uint32_t>();
+  // The bake's settings where the settings table puts them (bake_settings_table.h).
+  BakeSettings settings;
+  forEachBakeSetting(settings, [&](const BakeSettingInfo& info, auto& member) {
+    if (info.headerOffset == 0) return;
+    using Member = std::decay_t<decltype(member)>;
+    if constexpr (std::is_same_v<Member, bool> || std::is_enum_v<Member>) {
+      const auto value = in.getAt<std::uint32_t>(info.headerOffset);
+      if (value > 1)
+        fail(ErrorKind::Input, name, ": unknown ", info.key, " ", value,
+             info.kind == SettingKind::Decimater ? " (0 OpenMesh, 1 meshoptimizer)" : " (0 or 1)");
+      member = static_cast<Member>(value);
+    } else {
+      member = in.getAt<Member>(info.headerOffset);
+    }
+  });
+  field.faceSize = settings.faceSize;
+  field.rNear = settings.rNear;
+  field.rFar = settings.rFar;
+  field.p = settings.p;
+  field.bake = settings.sampling;  // lod: 0 in files from before levels of detail
   if (field.faceSize < 1 || field.faceSize > kMaxFieldFaceSize)
     fail(ErrorKind::Input, name, ": face size ", field.faceSize, " outside [1, ", kMaxFieldFaceSize, "]");
-  const auto formatCode = in.get<std::uint32_t>();
+  const auto formatCode = in.getAt<std::uint32_t>(20);
   if (formatCode > 1) fail(ErrorKind::Input, name, ": unknown payload format ", formatCode);
   const auto format = static_cast<PayloadFormat>(formatCode);
-  field.centre.x = in.get<double>();
-  field.centre.y = in.get<double>();
-  field.centre.z = in.get<double>();
-  field.boundingRadius = in.get<double>();
-  field.rNear = in.get<float>();
-  field.rFar = in.get<float>();
-  field.A0 = in.get<float>();
-  field.p = in.get<float>();
-  field.bake.supersampling = in.get<std::uint32_t>();
-  field.bake.radialSamples = in.get<std::uint32_t>();
-  field.bake.coverageFaceSize = in.get<std::uint32_t>();
-  field.bake.nearestDistance = in.get<float>();
-  field.bake.filterWidth = in.get<float>();
-  field.meshTriangles = in.get<std::uint32_t>();
-  field.meshHash = in.get<std::uint64_t>();
-  const auto payloadBytes = in.get<std::uint64_t>();
-  field.bake.simplifyTriangles = in.get<std::uint32_t>();
-  const auto simplifier = in.get<std::uint32_t>();
-  if (simplifier > static_cast<std::uint32_t>(Simplifier::MeshOptimizer))
-    fail(ErrorKind::Input, name, ": unknown simplifier ", simplifier, " (0 OpenMesh, 1 meshoptimizer)");
-  field.bake.simplifier = static_cast<Simplifier>(simplifier);
-  const auto distanceLevels = in.get<std::uint32_t>();  // files from before levels of detail hold 0 here
-  if (distanceLevels > 1) fail(ErrorKind::Input, name, ": unknown level-of-detail setting ", distanceLevels, " (0 or 1)");
-  field.bake.distanceLevels = distanceLevels == 1;
+  field.centre.x = in.getAt<double>(24);
+  field.centre.y = in.getAt<double>(32);
+  field.centre.z = in.getAt<double>(40);
+  field.boundingRadius = in.getAt<double>(48);
+  field.A0 = in.getAt<float>(64);
+  field.meshTriangles = in.getAt<std::uint32_t>(92);
+  field.meshHash = in.getAt<std::uint64_t>(96);
+  const auto payloadBytes = in.getAt<std::uint64_t>(104);
   if (version >= 2) {
-    field.sheetNormal.x = in.get<float>();
-    field.sheetNormal.y = in.get<float>();
-    field.sheetNormal.z = in.get<float>();
+    field.sheetNormal.x = in.getAt<float>(124);
+    field.sheetNormal.y = in.getAt<float>(128);
+    field.sheetNormal.z = in.getAt<float>(132);
     const float length = glm::length(field.sheetNormal);
     if (!(field.sheetNormal == glm::vec3(0.0f) || std::fabs(length - 1.0f) < 1e-4f))
       fail(ErrorKind::Input, name, ": invalid sheet normal (", field.sheetNormal.x, ", ", field.sheetNormal.y, ", ",
