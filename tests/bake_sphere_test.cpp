@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -24,44 +25,18 @@ struct ErrorSummary {
   std::size_t points = 0;
 };
 
-// Receivers at several distances d (in sphere radii) with random directions and normals.
-ErrorSummary compareWithAnalytic(const FieldEvaluator& evaluator, double sphereRadius, const glm::dvec3& centre) {
-  std::mt19937 random(1234);
+// Receivers at the given distances d (in sphere radii, one receiver each) with random
+// directions and normals, against the exact AO.
+ErrorSummary compareWithAnalytic(const FieldEvaluator& evaluator, double sphereRadius, const glm::dvec3& centre,
+                                 const std::vector<double>& distances, unsigned seed) {
+  std::mt19937 random(seed);
   std::normal_distribution<double> gaussian;
   auto randomUnit = [&] { return glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random))); };
   ErrorSummary summary;
-  for (double d : {1.02, 1.1, 1.3, 1.6, 2.0, 3.0, 4.5, 7.0}) {
-    for (int i = 0; i < 400; ++i) {
-      const glm::dvec3 w = randomUnit(), n = randomUnit();
-      const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
-      // The field's lengths are in bounding radii; the icosphere's bounding radius is R.
-      const double expected =
-          mathd::aofAcap(Omega, glm::dot(n, -w)) * mathd::aofFade(d, evaluator.field().rNear, evaluator.field().rFar);
-      const double got = evaluator.occlusion(centre + d * sphereRadius * w, n);
-      const double error = std::fabs(got - expected);
-      summary.maxError = std::max(summary.maxError, error);
-      summary.meanError += error;
-      summary.meanAo += expected;
-      ++summary.points;
-    }
-  }
-  summary.meanError /= summary.points;
-  summary.meanAo /= summary.points;
-  return summary;
-}
-
-// Issue 13's sphere bar: receivers between 1.1 and 2 radii from the centre (uniform in
-// distance), random directions and normals, against the exact AO.
-ErrorSummary barSet(const FieldEvaluator& evaluator, double sphereRadius, const glm::dvec3& centre) {
-  std::mt19937 random(4321);
-  std::normal_distribution<double> gaussian;
-  std::uniform_real_distribution<double> distance(1.1, 2.0);
-  auto randomUnit = [&] { return glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random))); };
-  ErrorSummary summary;
-  for (int i = 0; i < 4000; ++i) {
-    const double d = distance(random);
+  for (const double d : distances) {
     const glm::dvec3 w = randomUnit(), n = randomUnit();
     const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
+    // The field's lengths are in bounding radii; the icosphere's bounding radius is R.
     const double expected =
         mathd::aofAcap(Omega, glm::dot(n, -w)) * mathd::aofFade(d, evaluator.field().rNear, evaluator.field().rFar);
     const double error = std::fabs(evaluator.occlusion(centre + d * sphereRadius * w, n) - expected);
@@ -73,6 +48,22 @@ ErrorSummary barSet(const FieldEvaluator& evaluator, double sphereRadius, const 
   summary.meanError /= summary.points;
   summary.meanAo /= summary.points;
   return summary;
+}
+
+// 400 receivers at each of several distances, from 1.02 to 7 radii.
+ErrorSummary compareWithAnalytic(const FieldEvaluator& evaluator, double sphereRadius, const glm::dvec3& centre) {
+  std::vector<double> distances;
+  for (const double d : {1.02, 1.1, 1.3, 1.6, 2.0, 3.0, 4.5, 7.0}) distances.insert(distances.end(), 400, d);
+  return compareWithAnalytic(evaluator, sphereRadius, centre, distances, 1234);
+}
+
+// Issue 13's sphere bar: 4000 receivers between 1.1 and 2 radii (uniform in distance).
+ErrorSummary barSet(const FieldEvaluator& evaluator, double sphereRadius, const glm::dvec3& centre) {
+  std::mt19937 random(4321);
+  std::uniform_real_distribution<double> distance(1.1, 2.0);
+  std::vector<double> distances(4000);
+  for (double& d : distances) d = distance(random);
+  return compareWithAnalytic(evaluator, sphereRadius, centre, distances, 4322);
 }
 
 TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
@@ -101,7 +92,7 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   const ErrorSummary bar = barSet(FieldEvaluator(field), radius, centre);
   std::printf("sphere, issue 13's bar set (1.1-2 radii, %zu receivers, mean AO %.4f): max error %.4f, mean %.5f\n",
               bar.points, bar.meanAo, bar.maxError, bar.meanError);
-  // Measured on PoCL: max 0.0073, mean 0.00141 (mean AO 0.137); the bar: 0.01 and 0.002.
+  // Measured on PoCL: max 0.0069, mean 0.00140 (mean AO 0.138); the bar: 0.01 and 0.002.
   EXPECT_LT(bar.maxError, 0.01);
   EXPECT_LT(bar.meanError, 0.002);
   EXPECT_LT(fp32.maxError, 0.025);
