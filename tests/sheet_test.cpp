@@ -236,8 +236,8 @@ TEST(Sheets, CoplanarNeighboursGetNoHalo) {
     const SceneGroundTruth truth(prepared);
     const double sizeU = glm::length(c.halfU), sizeV = glm::length(c.halfV);
     const glm::dvec3 u = c.halfU / sizeU, v = c.halfV / sizeV;
-    double worst = 0.0, worstTruth = 0.0;
-    int receivers = 0;
+    double worst = 0.0, worstTruth = 0.0, worstHalo = 0.0;  // halo: A where the truth is ~0 (< 0.002)
+    int receivers = 0, nearZero = 0;
     std::string perMargin;
     for (const double margin : {0.02, 0.05, 0.1, 0.3, 0.7, 1.5}) {
       double marginWorst = 0.0;
@@ -249,7 +249,9 @@ TEST(Sheets, CoplanarNeighboursGetNoHalo) {
         const double reach = scale + margin * std::max(sizeU, sizeV);
         const glm::dvec3 x = c.centre + reach * (du * u + dv * v);
         const double exact = truth.occlusion(x, c.normal, c.receiver, 4096, 17 + receivers);
-        marginWorst = std::max(marginWorst, std::fabs(sceneOcclusion(prepared, x, c.normal, c.receiver) - exact));
+        const double field = sceneOcclusion(prepared, x, c.normal, c.receiver);
+        marginWorst = std::max(marginWorst, std::fabs(field - exact));
+        if (exact < 0.002) worstHalo = std::max(worstHalo, field), ++nearZero;
         worstTruth = std::max(worstTruth, exact);
         ++receivers;
       }
@@ -259,7 +261,11 @@ TEST(Sheets, CoplanarNeighboursGetNoHalo) {
     std::printf("%s: max |A - ray traced| around it %.5f over %d receivers, largest true A %.5f (by distance from "
                 "the rim, sheet sizes:%s)\n",
                 prepared.scene.objects.back().name.c_str(), worst, receivers, worstTruth, perMargin.c_str());
+    std::printf("  where the truth is below 0.002 (%d receivers): A at most %.5f\n", nearZero, worstHalo);
     EXPECT_LT(worst, c.bound) << prepared.scene.objects.back().name;
+    // Issue 14 item 3: no false halo, A at most 0.01 where the truth is 0.
+    EXPECT_GT(nearZero, 100) << prepared.scene.objects.back().name;
+    EXPECT_LT(worstHalo, 0.01) << prepared.scene.objects.back().name;
   }
 }
 
