@@ -5,6 +5,9 @@
 # 2 cores), so not part of .ci/run; run it before closing a change to the tests. Exit status
 # 1 when a mutation survives. Usage: scripts/mutation_check.sh [NAME_SUBSTRING]
 set -euo pipefail
+# One compound command: bash parses it whole before running it, so editing this file (its list)
+# while a check runs does not change the running check.
+{
 cd "$(dirname "$0")/.."
 source=$(pwd)
 only=${1:-}
@@ -83,3 +86,5 @@ done <<< "$mutations"
 rm -f /tmp/aof-mutation-ctest.$$
 echo "caught $caught, survived $survived"
 [ "$survived" -eq 0 ]
+exit
+}
