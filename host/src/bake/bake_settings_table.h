@@ -1,8 +1,7 @@
 // Internal: every bake setting declared once. The command line's flags, the scene and glTF
 // keys, BakeSettings::validate, the cache key (bakeKey), the field cache's check of an entry,
-// and the JSON reports are all generated from this table, so that a setting has one name and
-// one range everywhere. The field file's header is the format's own (docs/FORMAT.md): it stores
-// what a field needs to be read and checked, in a layout fixed per version.
+// the field file header's settings (at the offsets docs/FORMAT.md fixes) and the JSON reports
+// are all generated from this table, so that a setting has one name and one range everywhere.
 #pragma once
 
 #include <cstddef>
