@@ -172,6 +172,31 @@ TEST(BakeSettings, ASettingThatChangesTheFieldChangesTheKey) {
   }
 }
 
+// The presets are the table's columns; BakeSettings{} (what scenes and the library start
+// from) is the default column, every member of it, and each preset is valid.
+TEST(BakeSettings, PresetsAreTheTablesColumns) {
+  const BakeSettings initialised, defaultPreset = bakePreset("default");
+  std::vector<double> struct_, named;
+  forEachBakeSetting(initialised, [&](const BakeSettingInfo&, const auto& member) {
+    struct_.push_back(settingNumber(member));
+  });
+  forEachBakeSetting(defaultPreset, [&](const BakeSettingInfo&, const auto& member) {
+    named.push_back(settingNumber(member));
+  });
+  for (std::size_t k = 0; k < kBakeSettingCount; ++k)
+    EXPECT_EQ(struct_[k], named[k]) << kBakeSettings[k].key << ": the struct's initialiser and the table's default differ";
+  for (const std::string& name : bakePresetNames()) EXPECT_NO_THROW(bakePreset(name).validate()) << name;
+  const BakeSettings draft = bakePreset("draft"), high = bakePreset("high");
+  EXPECT_EQ(draft.faceSize, 8u);
+  EXPECT_EQ(draft.sampling.coverageFaceSize, 24u);
+  EXPECT_EQ(draft.sampling.simplifyTriangles, 500u);
+  EXPECT_EQ(high.faceSize, 24u);
+  EXPECT_EQ(high.sampling.supersampling, 2u);
+  EXPECT_EQ(high.sampling.radialSamples, 8u);
+  EXPECT_EQ(high.sampling.simplifier, Simplifier::MeshOptimizer);
+  EXPECT_TRUE(high.sampling.distanceLevels);
+}
+
 TEST(BakeSettings, OutOfRangeValuesNameTheirKey) {
   for (const BakeSettingInfo& info : kBakeSettings) {
     if (info.kind == SettingKind::Switch || info.kind == SettingKind::Decimater) continue;

@@ -29,34 +29,44 @@ struct BakeSettingInfo {
   // Where the field file's header stores it (docs/FORMAT.md; 0: not stored): the member's own
   // type there, a switch or the decimater as a u32.
   unsigned headerOffset;
+  double presets[3];  // the draft, default and high presets' values (presets.h)
   const char* help;
 };
 
-// key, BakeSettings member, kind, low, high, low open, in the cache key, header offset, help.
-// The cache key hashes the settings in this order.
-#define AOF_BAKE_SETTINGS(X)                                                                                      \
-  X(faceSize, faceSize, Count, 1, 256, false, true, 16, "Stored cube-map face size")                                  \
-  X(rFar, rFar, Real, 1.5, 1000, false, true, 60, "Field's outer radius r_far, bounding radii")                       \
-  X(rNear, rNear, Real, 1, 1000, false, true, 56, "Fade start r_near, bounding radii (at most rFar)")                  \
-  X(insideExponent, p, Real, 0, 100, true, true, 68, "Inside-hull blend exponent p (METHOD.md)")                      \
-  X(supersampling, sampling.supersampling, Count, 1, 8, false, true, 72, "Fine texels per stored texel, per axis")    \
-  X(radialSamples, sampling.radialSamples, Count, 3, 64, false, true, 76, "Sample points per fine texel")             \
-  X(depthCube, sampling.coverageFaceSize, Count, 4, 64, false, true, 80, "Depth-cube face size at each sample point") \
-  X(nearest, sampling.nearestDistance, Real, 1e-4, 0.5, false, true, 84,                                              \
-    "First sample's distance outside the hull, bounding radii")                                                   \
-  X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, 88, "Low-pass Gaussian sigma, stored texels")         \
-  X(simplify, sampling.simplifyTriangles, Triangles, 0, 1e9, false, true, 112,                                         \
-    "Decimate the occluder first: to at most this many triangles (0: no), or 'auto': until the surface would "    \
-    "move more than the depth cube resolves")                                                                     \
-  X(simplifier, sampling.simplifier, Decimater, 0, 1, false, true, 116,                                                \
-    "Decimater for simplify: meshoptimizer (fast) or openmesh (OpenMesh's Decimater)")                            \
-  X(lod, sampling.distanceLevels, Switch, 0, 1, false, true, 120,                                                      \
-    "Level of detail by distance: far sample points see the occluder simplified as far as their depth cubes "     \
-    "cannot resolve (on or off)")                                                                                 \
-  X(batchPoints, maxBatchPoints, Count, 1024, 1e12, false, false, 0, "Sample points per batch (bounds memory)")
+// key, BakeSettings member, kind, low, high, low open, in the cache key, header offset, the
+// draft, default and high presets' values (why: docs/BENCHMARKS.md, the sweep's front), help.
+// The cache key hashes the settings in this order. A switch's and the decimater's values are
+// numbers here: lod 1 is on, simplifier 1 is meshoptimizer (Simplifier), simplify 0xFFFFFFFF
+// is auto.
+#define AOF_BAKE_SETTINGS(X)                                                                              \
+  X(faceSize, faceSize, Count, 1, 256, false, true, 16, 8, 16, 24, "Stored cube-map face size")          \
+  X(rFar, rFar, Real, 1.5, 1000, false, true, 60, 8, 8, 8, "Field's outer radius r_far, bounding radii") \
+  X(rNear, rNear, Real, 1, 1000, false, true, 56, 6, 6, 6, "Fade start r_near, bounding radii (at most rFar)") \
+  X(insideExponent, p, Real, 0, 100, true, true, 68, 2, 2, 2, "Inside-hull blend exponent p (METHOD.md)")  \
+  /* high: the filter then integrates each texel's area */                                              \
+  X(supersampling, sampling.supersampling, Count, 1, 8, false, true, 72, 1, 1, 2,                         \
+    "Fine texels per stored texel, per axis")                                                             \
+  X(radialSamples, sampling.radialSamples, Count, 3, 64, false, true, 76, 6, 6, 8, "Sample points per fine texel") \
+  /* draft: 16 left the drafts rough (sphere roughness 0.067 against 0.033) */                          \
+  X(depthCube, sampling.coverageFaceSize, Count, 4, 64, false, true, 80, 24, 48, 48,                      \
+    "Depth-cube face size at each sample point")                                                          \
+  X(nearest, sampling.nearestDistance, Real, 1e-4, 0.5, false, true, 84, 0.02, 0.02, 0.02,                \
+    "First sample's distance outside the hull, bounding radii")                                           \
+  X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, 88, 0.5, 0.5, 0.5,                        \
+    "Low-pass Gaussian sigma, stored texels")                                                             \
+  X(simplify, sampling.simplifyTriangles, Triangles, 0, 1e9, false, true, 112, 500, 1000, 1000,           \
+    "Decimate the occluder first: to at most this many triangles (0: no), or 'auto': until the surface "  \
+    "would move more than the depth cube resolves")                                                       \
+  X(simplifier, sampling.simplifier, Decimater, 0, 1, false, true, 116, 1, 1, 1,                          \
+    "Decimater for simplify: meshoptimizer (fast) or openmesh (OpenMesh's Decimater)")                    \
+  X(lod, sampling.distanceLevels, Switch, 0, 1, false, true, 120, 1, 1, 1,                                \
+    "Level of detail by distance: far sample points see the occluder simplified as far as their depth "   \
+    "cubes cannot resolve (on or off)")                                                                   \
+  X(batchPoints, maxBatchPoints, Count, 1024, 1e12, false, false, 0, 262144, 262144, 262144,              \
+    "Sample points per batch (bounds memory)")
 
-#define AOF_SETTING_INFO(key, member, kind, low, high, lowOpen, inKey, headerOffset, help) \
-  BakeSettingInfo{#key, SettingKind::kind, low, high, lowOpen, inKey, headerOffset, help},
+#define AOF_SETTING_INFO(key, member, kind, low, high, lowOpen, inKey, headerOffset, draft, normal, fine, help) \
+  BakeSettingInfo{#key, SettingKind::kind, low, high, lowOpen, inKey, headerOffset, {draft, normal, fine}, help},
 inline constexpr BakeSettingInfo kBakeSettings[] = {AOF_BAKE_SETTINGS(AOF_SETTING_INFO)};
 #undef AOF_SETTING_INFO
 inline constexpr std::size_t kBakeSettingCount = sizeof kBakeSettings / sizeof kBakeSettings[0];
@@ -66,7 +76,7 @@ inline constexpr std::size_t kBakeSettingCount = sizeof kBakeSettings / sizeof k
 template <typename Settings, typename Visit>
 void forEachBakeSetting(Settings& settings, Visit&& visit) {
   std::size_t index = 0;
-#define AOF_VISIT_SETTING(key, member, kind, low, high, lowOpen, inKey, headerOffset, help) \
+#define AOF_VISIT_SETTING(key, member, kind, low, high, lowOpen, inKey, headerOffset, draft, normal, fine, help) \
   visit(kBakeSettings[index++], settings.member);
   AOF_BAKE_SETTINGS(AOF_VISIT_SETTING)
 #undef AOF_VISIT_SETTING
