@@ -41,7 +41,9 @@ class BakeOptions {
     forEachBakeSetting(defaults, [&](const BakeSettingInfo& info, const auto& member) {
       Given& given = given_[index++];  // CLI11 keeps the text's address: a fixed array
       given.text = settingText(info, settingNumber(member));
-      given.option = command.add_option(settingFlag(info), given.text, info.help)->default_str(given.text);
+      given.option = command.add_option(settingFlag(info), given.text, info.help)
+                         ->default_str(given.text)
+                         ->type_name(typeName(info.kind));
     });
     command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
     command.add_flag("--json", bake.json, "Print the bake's statistics as JSON on stdout");
@@ -95,6 +97,18 @@ class BakeOptions {
     CLI::Option* option = nullptr;
     std::string text;
   };
+
+  // What --help shows a setting's value as.
+  static const char* typeName(SettingKind kind) {
+    switch (kind) {
+      case SettingKind::Count: return "UINT";
+      case SettingKind::Real: return "FLOAT";
+      case SettingKind::Triangles: return "UINT|auto";
+      case SettingKind::Switch: return "{on,off}";
+      case SettingKind::Decimater: return "{meshoptimizer,openmesh}";
+    }
+    return "TEXT";
+  }
 
   // A setting's value as the command line writes it.
   static std::string settingText(const BakeSettingInfo& info, double value) {
