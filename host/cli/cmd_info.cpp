@@ -29,7 +29,7 @@ nlohmann::ordered_json selfInfo(const std::string& path) {
           {"sides", self.backOcclusion.empty() ? 1 : 2},
           {"meanA", self.occlusion.empty() ? 0.0 : mean / self.occlusion.size()},
           {"maxA", largest},
-          {"depthCubeFaceSize", self.coverageFaceSize},
+          {"depthCube", self.coverageFaceSize},
           {"offset", self.offset},
           {"mesh", {{"triangles", self.meshTriangles}, {"hash", hash}}}};
 }
@@ -38,7 +38,7 @@ void printSelfInfo(const nlohmann::ordered_json& self, const char* indent) {
   std::printf("%s%llu shading vertices, %s, A mean %.4f, max %.4f (depth cube %u, offset %.3g bounding radii)\n",
               indent, static_cast<unsigned long long>(self["shadingVertices"].get<std::uint64_t>()),
               self["sides"].get<int>() == 2 ? "both sides (an open surface)" : "front side (a closed surface)",
-              self["meanA"].get<double>(), self["maxA"].get<double>(), self["depthCubeFaceSize"].get<unsigned>(),
+              self["meanA"].get<double>(), self["maxA"].get<double>(), self["depthCube"].get<unsigned>(),
               self["offset"].get<double>());
 }
 

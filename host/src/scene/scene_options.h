@@ -1,4 +1,4 @@
-// What a glTF scene takes from the scene-file format (scene.cpp): its extras are read with
+// What a glTF scene takes from the scene-file format (scene_json.cpp): its extras are read with
 // the same keys, limits and messages as a scene file's.
 #pragma once
 
