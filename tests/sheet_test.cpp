@@ -1,5 +1,6 @@
 // Sheets (flat occluders, issue 14): a disc's field against the closed form on its axis and
 // a quadrature elsewhere, receivers in its plane, both sides, any normal.
+#include <aof/accuracy.h>
 #include <aof/bake.h>
 #include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
@@ -15,6 +16,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -267,6 +269,64 @@ TEST(Sheets, CoplanarNeighboursGetNoHalo) {
     EXPECT_GT(nearZero, 100) << prepared.scene.objects.back().name;
     EXPECT_LT(worstHalo, 0.01) << prepared.scene.objects.back().name;
   }
+}
+
+// Two parallel 2 x 2 plates 0.5 apart (issue 14 item 2): not a sheet (the hull is a 2 x 2 x 0.5
+// box), so the field is a solid's. Receivers in each plate's plane beyond its rim (0.05 to 1
+// from it, any normal) and around the pair (0.05 to 1 beyond the hull), against 4096-ray
+// truth, beside the cap model's own error there. Pins what the field does today; issue 14's
+// targets (max 0.02, in-plane 0.01) are not met: along a ray from the centre that crosses a
+// plate's plane, Omega has a kink the radial model cannot follow. Measured: in the planes,
+// near MAE 0.0477 (cap model 0.0042), max 0.253; around, 0.0169 (0.0050).
+TEST(Sheets, ParallelPlatesPinned) {
+  Mesh plates;
+  plates.source = "plates";
+  for (const double z : {0.0, 0.5}) {
+    const auto base = static_cast<std::uint32_t>(plates.positions.size());
+    plates.positions.insert(plates.positions.end(), {{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}});
+    plates.triangles.push_back({base, base + 1, base + 2});
+    plates.triangles.push_back({base, base + 2, base + 3});
+  }
+  const FieldEvaluator field(bakeField(plates, BakeSettings{}, test::openCl()));
+  ASSERT_EQ(field.field().sheetNormal, glm::vec3(0.0f)) << "two plates 0.5 apart are not a sheet";
+  const RayTracedOccluder occluder(plates);
+  std::mt19937 random(14);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  auto randomUnit = [&] { return glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random))); };
+  std::vector<ReceiverPoint> inPlane, around;
+  while (inPlane.size() < 400) {
+    const double angle = 2 * kPi * uniform(random), beyond = 0.05 + 0.95 * uniform(random);
+    const glm::dvec2 d(std::cos(angle), std::sin(angle));
+    const double rim = 1.0 / std::max(std::fabs(d.x), std::fabs(d.y));  // the square's edge along d
+    ReceiverPoint r;
+    r.position = glm::dvec3((rim + beyond) * d, inPlane.size() % 2 == 0 ? 0.0 : 0.5);
+    r.normal = randomUnit();
+    inPlane.push_back(r);
+  }
+  while (around.size() < 400) {
+    const glm::dvec3 x = glm::dvec3(0, 0, 0.25) + 2.5 * glm::dvec3(2 * uniform(random) - 1, 2 * uniform(random) - 1,
+                                                                   2 * uniform(random) - 1);
+    const glm::dvec3 outside = glm::max(glm::abs(x - glm::dvec3(0, 0, 0.25)) - glm::dvec3(1, 1, 0.25), 0.0);
+    const double distance = glm::length(outside);
+    if (distance < 0.05 || distance > 1.0) continue;
+    ReceiverPoint r;
+    r.position = x;
+    r.normal = randomUnit();
+    around.push_back(r);
+  }
+  const EvalReport planes = evaluateAgainstGroundTruth(occluder, field, inPlane, 4096, 3);
+  const EvalReport shell = evaluateAgainstGroundTruth(occluder, field, around, 4096, 4);
+  std::printf("parallel plates: in their planes near MAE %.4f (cap model %.4f), max %.3f, mean AO %.3f, %zu "
+              "receivers; around near MAE %.4f (cap model %.4f), max %.3f, mean AO %.3f, %zu receivers\n",
+              planes.fieldNear.mae, planes.capModelNear.mae, planes.fieldNear.max, planes.fieldNear.meanReference,
+              planes.fieldNear.count, shell.fieldNear.mae, shell.capModelNear.mae, shell.fieldNear.max,
+              shell.fieldNear.meanReference, shell.fieldNear.count);
+  EXPECT_GT(planes.fieldNear.count, 100u);
+  EXPECT_GT(shell.fieldNear.count, 100u);
+  EXPECT_LT(planes.capModelNear.mae, 0.01) << "the cap model itself is good here: the error is the field's";
+  EXPECT_LT(planes.fieldNear.mae, 1.3 * 0.0477);
+  EXPECT_LT(shell.fieldNear.mae, 1.3 * 0.0169);
 }
 
 }  // namespace
