@@ -30,10 +30,6 @@ class ContentKeys {
   std::map<std::pair<const Mesh*, std::string>, std::string> keys_;
 };
 
-}  // namespace
-
-namespace {
-
 // Distance from a point to the ground square (|x|, |z| <= size / 2 at y = height).
 double distanceToGround(const Scene& scene, const glm::dvec3& p) {
   const double h = 0.5 * scene.groundSize;
