@@ -14,6 +14,9 @@
 #include <aof/cube_map.h>
 #include <aof/field_frame.h>
 #include <aof/mesh.h>
+#include <aof/presets.h>
+
+#include "bake/radial_samples.h"
 
 #include <benchmark/benchmark.h>
 #include <glm/geometric.hpp>
@@ -59,18 +62,19 @@ aof::BakeBackend& backend() {
   return *instance;
 }
 
-// 4096 sample points as the default bake places them: random directions, distances from the
-// hull spaced geometrically from 0.02 to r_far.
+// 4096 sample points as the default bake places them (radialSampleRadii): random directions,
+// each at one of the default preset's radial samples in turn.
 std::vector<double> samplePoints(const aof::FieldFrame& frame) {
+  const aof::BakeSettings settings = aof::bakePreset("default");
   std::mt19937 random(7);
   std::normal_distribution<double> gaussian;
-  std::vector<double> points;
-  for (int i = 0; i < 4096; ++i) {
+  std::vector<double> points, radii(settings.sampling.radialSamples);
+  for (std::size_t i = 0; i < 4096; ++i) {
     const glm::dvec3 w = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
-    const double r0 = frame.r0(w);
-    const double distance = 0.02 * std::pow((8.0 - r0) / 0.02, (i % 6) / 5.0);
-    const glm::dvec3 x = (r0 + distance) * w;
-    points.insert(points.end(), {x.x, x.y, x.z, r0 + distance});
+    aof::radialSampleRadii(frame.r0(w), settings, radii.data());
+    const double r = radii[i % radii.size()];
+    const glm::dvec3 x = r * w;
+    points.insert(points.end(), {x.x, x.y, x.z, r});
   }
   return points;
 }
