@@ -175,16 +175,9 @@ TEST(BakeSettings, ASettingThatChangesTheFieldChangesTheKey) {
 // The presets are the table's columns; BakeSettings{} (what scenes and the library start
 // from) is the default column, every member of it, and each preset is valid.
 TEST(BakeSettings, PresetsAreTheTablesColumns) {
-  const BakeSettings initialised, defaultPreset = bakePreset("default");
-  std::vector<double> struct_, named;
-  forEachBakeSetting(initialised, [&](const BakeSettingInfo&, const auto& member) {
-    struct_.push_back(settingNumber(member));
-  });
-  forEachBakeSetting(defaultPreset, [&](const BakeSettingInfo&, const auto& member) {
-    named.push_back(settingNumber(member));
-  });
+  const std::vector<double> initialised = settingNumbers(BakeSettings{}), named = settingNumbers(bakePreset("default"));
   for (std::size_t k = 0; k < kBakeSettingCount; ++k)
-    EXPECT_EQ(struct_[k], named[k]) << kBakeSettings[k].key << ": the struct's initialiser and the table's default differ";
+    EXPECT_EQ(initialised[k], named[k]) << kBakeSettings[k].key << ": the struct's initialiser and the table's default differ";
   for (const std::string& name : bakePresetNames()) EXPECT_NO_THROW(bakePreset(name).validate()) << name;
   const BakeSettings draft = bakePreset("draft"), high = bakePreset("high");
   EXPECT_EQ(draft.faceSize, 8u);

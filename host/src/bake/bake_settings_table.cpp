@@ -58,16 +58,18 @@ BakeSettings bakeSettingsOf(const Field& field) {
   return settings;
 }
 
-const char* firstDifferentSetting(const BakeSettings& a, const BakeSettings& b) {
+std::vector<double> settingNumbers(const BakeSettings& settings) {
   std::vector<double> values;
-  forEachBakeSetting(a, [&](const BakeSettingInfo&, const auto& member) { values.push_back(settingNumber(member)); });
-  const char* different = nullptr;
-  std::size_t index = 0;
-  forEachBakeSetting(b, [&](const BakeSettingInfo& info, const auto& member) {
-    if (!different && info.inKey && values[index] != settingNumber(member)) different = info.key;
-    ++index;
-  });
-  return different;
+  values.reserve(kBakeSettingCount);
+  forEachBakeSetting(settings, [&](const BakeSettingInfo&, const auto& member) { values.push_back(settingNumber(member)); });
+  return values;
+}
+
+const char* firstDifferentSetting(const BakeSettings& a, const BakeSettings& b) {
+  const std::vector<double> first = settingNumbers(a), second = settingNumbers(b);
+  for (std::size_t k = 0; k < kBakeSettingCount; ++k)
+    if (kBakeSettings[k].inKey && first[k] != second[k]) return kBakeSettings[k].key;
+  return nullptr;
 }
 
 }  // namespace aof

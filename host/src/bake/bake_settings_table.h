@@ -7,6 +7,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <aof/bake.h>
 
@@ -98,6 +101,22 @@ inline void setSettingNumber(bool& member, double value) { member = value != 0.0
 inline void setSettingNumber(Simplifier& member, double value) {
   member = static_cast<Simplifier>(static_cast<std::uint32_t>(value));
 }
+
+// A setting as the cache key hashes it and the field header stores it: its own type, a
+// switch or the decimater as a u32 (no padding, no enum layout).
+template <typename T>
+auto storedSetting(const T& member) {
+  if constexpr (std::is_same_v<T, bool> || std::is_enum_v<T>)
+    return static_cast<std::uint32_t>(member);
+  else
+    return member;
+}
+// The type storedSetting gives a member of type T.
+template <typename T>
+using StoredSetting = decltype(storedSetting(std::declval<const T&>()));
+
+// Every setting's value as a number, in table order.
+std::vector<double> settingNumbers(const BakeSettings& settings);
 
 // Whether `value` is one the setting takes: in range, whole for counts, "auto" or a count for
 // simplify, either choice for a switch or the decimater. Empty when it is; else why not

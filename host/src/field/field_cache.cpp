@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
-#include <type_traits>
 
 #include <xxhash.h>
 
@@ -73,14 +72,9 @@ std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::s
   h.text("aofield bake key 1");
   h.value(kFieldFormatVersion);
   hashMesh(h, mesh);
-  // Setting by setting (bake_settings_table.h), each as the type it has: no padding bytes.
+  // Setting by setting (bake_settings_table.h), as the header stores each: no padding bytes.
   forEachBakeSetting(settings, [&](const BakeSettingInfo& info, const auto& member) {
-    if (!info.inKey) return;
-    using Member = std::decay_t<decltype(member)>;
-    if constexpr (std::is_same_v<Member, bool> || std::is_enum_v<Member>)
-      h.value(static_cast<std::uint32_t>(member));
-    else
-      h.value(member);
+    if (info.inKey) h.value(storedSetting(member));
   });
   h.text(sampler);
   hashDevice(h, deviceClass);

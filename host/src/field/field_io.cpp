@@ -94,12 +94,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   // The bake's settings where the settings table puts them (bake_settings_table.h).
   const BakeSettings settings = bakeSettingsOf(field);
   forEachBakeSetting(settings, [&](const BakeSettingInfo& info, const auto& member) {
-    if (info.headerOffset == 0) return;
-    using Member = std::decay_t<decltype(member)>;
-    if constexpr (std::is_same_v<Member, bool> || std::is_enum_v<Member>)
-      out.putAt<std::uint32_t>(info.headerOffset, static_cast<std::uint32_t>(member));
-    else
-      out.putAt<Member>(info.headerOffset, member);
+    if (info.headerOffset != 0) out.putAt(info.headerOffset, storedSetting(member));
   });
   auto putValue = [&](float value, const char* what, std::size_t index) {
     if (format == PayloadFormat::Float16) {
@@ -146,15 +141,12 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   forEachBakeSetting(settings, [&](const BakeSettingInfo& info, auto& member) {
     if (info.headerOffset == 0) return;
     using Member = std::decay_t<decltype(member)>;
-    if constexpr (std::is_same_v<Member, bool> || std::is_enum_v<Member>) {
-      const auto value = in.getAt<std::uint32_t>(info.headerOffset);
+    const auto value = in.getAt<StoredSetting<Member>>(info.headerOffset);
+    if constexpr (std::is_same_v<Member, bool> || std::is_enum_v<Member>)
       if (value > 1)
         fail(ErrorKind::Input, name, ": unknown ", info.key, " ", value,
              info.kind == SettingKind::Decimater ? " (0 OpenMesh, 1 meshoptimizer)" : " (0 or 1)");
-      member = static_cast<Member>(value);
-    } else {
-      member = in.getAt<Member>(info.headerOffset);
-    }
+    member = static_cast<Member>(value);
   });
   field.faceSize = settings.faceSize;
   field.rNear = settings.rNear;

@@ -1,11 +1,14 @@
 #include <aof/field_cache.h>
 #include <aof/scene_plan.h>
 
+#include "bake/bake_settings_table.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -19,15 +22,14 @@ class ContentKeys {
  public:
   explicit ContentKeys(std::string sampler) : sampler_(std::move(sampler)) {}
   const std::string& operator()(const Mesh& mesh, const BakeSettings& settings) {
-    static const Mesh kNoMesh;
-    auto [at, fresh] = keys_.try_emplace({&mesh, bakeKey(kNoMesh, settings, sampler_, "")});
+    auto [at, fresh] = keys_.try_emplace({&mesh, settingNumbers(settings)});
     if (fresh) at->second = bakeKey(mesh, settings, sampler_, "");
     return at->second;
   }
 
  private:
   std::string sampler_;
-  std::map<std::pair<const Mesh*, std::string>, std::string> keys_;
+  std::map<std::pair<const Mesh*, std::vector<double>>, std::string> keys_;
 };
 
 // Distance from a point to the ground square (|x|, |z| <= size / 2 at y = height).
