@@ -15,6 +15,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -80,7 +81,8 @@ class Reader {
     if (c.x < 0 || c.y < 0 || c.z < 0) error(key, "colours are not negative");
     return glm::vec3(c);
   }
-  void onlyKeys(std::initializer_list<const char*> allowed) const {
+  void onlyKeys(std::initializer_list<const char*> allowed) const { onlyKeys(std::vector<const char*>(allowed)); }
+  void onlyKeys(const std::vector<const char*>& allowed) const {
     for (const auto& item : node_.items()) {
       bool known = false;
       for (const char* key : allowed) known = known || item.key() == key;
@@ -104,11 +106,9 @@ class Reader {
 
 // A `bake` object: a preset, then any setting of the table (bake_settings_table.h) by its key.
 BakeSettings readBakeSettings(const Reader& r) {
-  for (const auto& item : r.node().items()) {
-    bool known = item.key() == "preset";
-    for (const BakeSettingInfo& info : kBakeSettings) known = known || item.key() == info.key;
-    if (!known) r.error(item.key(), "unknown key");
-  }
+  std::vector<const char*> keys{"preset"};
+  for (const BakeSettingInfo& info : kBakeSettings) keys.push_back(info.key);
+  r.onlyKeys(keys);
   BakeSettings s;
   if (r.has("preset")) {
     const std::string name = r.text("preset");
