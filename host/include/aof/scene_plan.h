@@ -60,9 +60,9 @@ struct ScenePlan {
   SceneReach reach;
   std::vector<PlannedField> fields;  // in content-key order
   std::vector<PlannedSkip> skipped;  // the objects no field is baked for, in scene order
-  // With the scene's self-occlusion: one casting object per distinct mesh, in mesh-hash
-  // order; every caster with that mesh shares its self-occlusion.
-  std::vector<std::size_t> selfMeshes;
+  // With the scene's self-occlusion: per distinct casting mesh (in mesh-hash order) its
+  // casters, in scene order; they share one self-occlusion.
+  std::vector<std::vector<std::size_t>> selfMeshes;
 };
 
 // Reads the meshes (loadSceneMeshes), measures the reach, fits the ranges (fitFieldRanges

@@ -202,7 +202,7 @@ void bakeSceneSelfOcclusion(const ScenePlan& plan, const SceneBakeOptions& optio
   for (std::size_t index = 0; index < plan.selfMeshes.size(); ++index) {
     if (index % options.shardCount != options.shardIndex) continue;
     bool baked = false;
-    const auto self = settleSelfOcclusion(plan.meshes[plan.selfMeshes[index]], &cache, deviceClassName,
+    const auto self = settleSelfOcclusion(plan.meshes[plan.selfMeshes[index].front()], &cache, deviceClassName,
                                           [&]() -> BakeBackend& {
                                             if (!backend) backend = makeBakeBackend(options.sampler, device);
                                             return *backend;

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <vector>
 
 namespace aof {
 namespace {
@@ -65,15 +66,16 @@ Field plannedField(const ScenePlan& plan, const PlannedField& planned, const Fie
   return field;
 }
 
-// A caster's self-occlusion for every caster of its mesh: the file beside a baked field one
-// of them names, else the cache's entry, else baked (and stored).
-std::shared_ptr<const SelfOcclusion> plannedSelfOcclusion(const PreparedScene& prepared, std::size_t first,
+// The self-occlusion shared by `casters` (one mesh): the file beside a baked field one of
+// them names, else the cache's entry, else baked (and stored).
+std::shared_ptr<const SelfOcclusion> plannedSelfOcclusion(const PreparedScene& prepared,
+                                                          const std::vector<std::size_t>& casters,
                                                           const FieldCache* cache, LazyBackend& backend) {
-  const Mesh& mesh = prepared.meshes[first];
-  for (std::size_t k = 0; k < prepared.scene.objects.size(); ++k) {
-    const SceneObject& object = prepared.scene.objects[k];
-    if (!object.casts || object.fieldPath.empty() || prepared.meshes.hash(k) != prepared.meshes.hash(first)) continue;
-    const std::string besideField = selfOcclusionPathFor(object.fieldPath);
+  const Mesh& mesh = prepared.meshes[casters.front()];
+  for (const std::size_t k : casters) {
+    const std::string& fieldPath = prepared.scene.objects[k].fieldPath;
+    if (fieldPath.empty()) continue;
+    const std::string besideField = selfOcclusionPathFor(fieldPath);
     if (!std::filesystem::exists(besideField)) continue;
     SelfOcclusion read = readSelfOcclusion(besideField);
     checkSelfOcclusionMatches(read, mesh, shadingVertices(mesh).positions.size(), besideField);
@@ -113,11 +115,9 @@ PreparedScene prepareScene(const Scene& scene, const std::string& device, const 
   prepared.scene = std::move(plan.scene);
   prepared.meshes = std::move(plan.meshes);
   prepared.selfOcclusion.assign(count, nullptr);
-  for (const std::size_t first : plan.selfMeshes) {
-    const auto self = plannedSelfOcclusion(prepared, first, cache, backend);
-    for (std::size_t k = 0; k < count; ++k)
-      if (prepared.scene.objects[k].casts && prepared.meshes.hash(k) == prepared.meshes.hash(first))
-        prepared.selfOcclusion[k] = self;
+  for (const std::vector<std::size_t>& casters : plan.selfMeshes) {
+    const auto self = plannedSelfOcclusion(prepared, casters, cache, backend);
+    for (const std::size_t k : casters) prepared.selfOcclusion[k] = self;
   }
   return prepared;
 }

@@ -169,10 +169,10 @@ ScenePlan planScene(const Scene& input, const std::string& sampler, double maxEr
   std::sort(plan.fields.begin(), plan.fields.end(),
             [](const PlannedField& a, const PlannedField& b) { return a.contentKey < b.contentKey; });
   if (plan.scene.selfOcclusion) {
-    std::map<std::uint64_t, std::size_t> distinct;  // mesh hash -> its first caster
+    std::map<std::uint64_t, std::vector<std::size_t>> casters;  // by mesh hash
     for (std::size_t k = 0; k < plan.scene.objects.size(); ++k)
-      if (plan.scene.objects[k].casts) distinct.emplace(plan.meshes.hash(k), k);
-    for (const auto& [hash, k] : distinct) plan.selfMeshes.push_back(k);
+      if (plan.scene.objects[k].casts) casters[plan.meshes.hash(k)].push_back(k);
+    for (auto& [hash, objects] : casters) plan.selfMeshes.push_back(std::move(objects));
   }
   return plan;
 }
