@@ -26,7 +26,7 @@ namespace {
 const std::map<std::string, std::string>& otherValues() {
   static const std::map<std::string, std::string> values{
       {"faceSize", "4"},      {"rFar", "3"},        {"rNear", "2"},           {"insideExponent", "3"},
-      {"supersampling", "2"}, {"radialSamples", "3"}, {"depthCube", "8"},      {"nearest", "0.05"},
+      {"supersampling", "3"}, {"radialSamples", "3"}, {"depthCube", "8"},      {"nearest", "0.05"},
       {"filterWidth", "0.3"}, {"simplify", "200"},  {"simplifier", "openmesh"}, {"lod", "off"},
       {"batchPoints", "4096"}};
   return values;

@@ -5,6 +5,7 @@
 #include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
 #include <aof/field_io.h>
+#include <aof/presets.h>
 #include <aof/receiver_sets.h>
 
 #include <gtest/gtest.h>
@@ -17,9 +18,14 @@
 namespace aof {
 namespace {
 
+// Coarse and fast; one fine texel per stored texel with the wide filter that needs (the
+// default's supersampling 2 with a quarter-texel filter rests each fit on its own four fine
+// texels, which an 8-texel depth cube leaves too noisy to compare fields with).
 BakeSettings quickSettings() {
   BakeSettings settings;
   settings.faceSize = 4;
+  settings.sampling.supersampling = 1;
+  settings.sampling.filterWidth = 0.5f;
   settings.sampling.radialSamples = 3;
   settings.sampling.coverageFaceSize = 8;
   return settings;
@@ -100,44 +106,46 @@ namespace {
 
 // The same mesh at scales 1e-4 .. 1e4 and 1e6 from the origin gives the same occlusion at
 // correspondingly transformed receivers: lengths are stored in bounding radii, the frame in
-// double. Measured max difference 2.8e-4 (at scale 1e-4, mean A 0.16; 1.1e-3 with 8 radial
-// samples and a 32-texel depth cube); bound 3e-3: the float
-// kernels see the same field-frame triangles up to rounding of the transform, which can move
-// a texel-centre decision at a few sample points (one depth-cube texel is 0.0015-0.006 sr),
-// and without supersampling each stored texel's fit rests on fewer samples.
+// double. Measured max difference 3.5e-4 with the quick settings (scale 1e-4, mean A 0.16) and
+// 4e-5 with the default preset; bound 3e-3: the float kernels see the same field-frame
+// triangles up to rounding of the transform, which can move a texel-centre decision at a few
+// sample points (one depth-cube texel is 0.0015-0.006 sr of the quick settings' 8-texel cube).
 TEST(Bake, InvariantToScaleAndOffset) {
   const Mesh mesh = loadMesh(test::sharedMesh("suzanne.obj"));
   auto backend = makeOpenClBackend("");
-  BakeSettings settings = quickSettings();
-  settings.faceSize = 8;
-  const FieldEvaluator reference(bakeField(mesh, settings, *backend));
-  const std::vector<ReceiverPoint> receivers = makeReceiverSet(mesh, ReceiverSet::Shell, 300, 2);
-  for (const double scale : {1e-4, 1e4}) {
-    const glm::dvec3 offset(1e6, -2e6, 5e5);
-    Mesh moved = mesh;
-    for (auto& p : moved.positions) p = scale * p + offset;
-    // from a file written with 17 significant digits, as a user's mesh arrives (issue 14: the
-    // file path once lost precision that the in-memory one kept)
-    test::TempDir dir;
-    std::string obj;
-    char line[128];
-    for (const auto& p : moved.positions) {
-      std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x, p.y, p.z);
-      obj += line;
+  BakeSettings quick = quickSettings();
+  quick.faceSize = 8;
+  for (const BakeSettings& settings : {quick, bakePreset("default")}) {
+    SCOPED_TRACE(settings.sampling.supersampling == 1 ? "quick settings" : "default preset");
+    const FieldEvaluator reference(bakeField(mesh, settings, *backend));
+    const std::vector<ReceiverPoint> receivers = makeReceiverSet(mesh, ReceiverSet::Shell, 300, 2);
+    for (const double scale : {1e-4, 1e4}) {
+      const glm::dvec3 offset(1e6, -2e6, 5e5);
+      Mesh moved = mesh;
+      for (auto& p : moved.positions) p = scale * p + offset;
+      // from a file written with 17 significant digits, as a user's mesh arrives (issue 14: the
+      // file path once lost precision that the in-memory one kept)
+      test::TempDir dir;
+      std::string obj;
+      char line[128];
+      for (const auto& p : moved.positions) {
+        std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x, p.y, p.z);
+        obj += line;
+      }
+      for (const auto& t : moved.triangles)
+        obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+      test::writeText(dir.path("moved.obj"), obj);
+      moved = loadMesh(dir.path("moved.obj"));
+      const FieldEvaluator field(bakeField(moved, settings, *backend));
+      double worst = 0, meanAo = 0;
+      for (const auto& r : receivers) {
+        const double expected = reference.occlusion(r.position, r.normal);
+        worst = std::max(worst, std::fabs(field.occlusion(scale * r.position + offset, r.normal) - expected));
+        meanAo += expected / receivers.size();
+      }
+      std::printf("scale %g, offset 1e6, from OBJ: max |A - A at scale 1| %.5f (mean A %.4f)\n", scale, worst, meanAo);
+      EXPECT_LT(worst, 3e-3) << "scale " << scale;
     }
-    for (const auto& t : moved.triangles)
-      obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
-    test::writeText(dir.path("moved.obj"), obj);
-    moved = loadMesh(dir.path("moved.obj"));
-    const FieldEvaluator field(bakeField(moved, settings, *backend));
-    double worst = 0, meanAo = 0;
-    for (const auto& r : receivers) {
-      const double expected = reference.occlusion(r.position, r.normal);
-      worst = std::max(worst, std::fabs(field.occlusion(scale * r.position + offset, r.normal) - expected));
-      meanAo += expected / receivers.size();
-    }
-    std::printf("scale %g, offset 1e6, from OBJ: max |A - A at scale 1| %.5f (mean A %.4f)\n", scale, worst, meanAo);
-    EXPECT_LT(worst, 3e-3) << "scale " << scale;
   }
 }
 
