@@ -50,8 +50,11 @@ def main():
     default, embree = find(rows, bunny, "preset default"), find(rows, bunny, "embree full mesh")
     lines = []
     if default:
-        lines.append(["default preset, stanford-bunny.obj, process wall, warm", "<= 0.35 s", "%.3f s" % default["warm_s"],
-                      "met" if default["warm_s"] <= 0.35 else "not met"])
+        # Issue 13: the default may spend time on accuracy, but be no slower than the 1.0-1.4 s of
+        # its day. Issue 12's 0.35 s holds at issue 12's settings, given explicitly:
+        # bench/bake_wall.sh (docs/benchmarks/bake_wall.txt), not this preset.
+        lines.append(["default preset, stanford-bunny.obj, process wall, warm", "<= 1.0 s", "%.3f s" % default["warm_s"],
+                      "met" if default["warm_s"] <= 1.0 else "not met"])
     if default and embree:
         ratio = embree["coverage_s"] / default["coverage_s"]
         lines.append(["coverage: Embree peer on the full mesh / OpenCL, bunny, default settings", ">= 3x",
