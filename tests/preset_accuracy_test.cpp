@@ -31,31 +31,32 @@ struct Pin {
 };
 
 // The field's MAE near the occluder per mesh, set and preset, measured at this commit (the
-// test prints them; 1024-ray truth, 600 receivers per set): each is pinned at 1.3x.
+// test prints them; 1024-ray truth, 600 receivers per set; default and high re-measured when
+// issue 13 moved them to supersampling 2 with filters 0.25 and 0.35): each is pinned at 1.3x.
 const Pin kFieldPins[] = {
     {"spot.obj", "contact", "draft", 0.0120},
-    {"spot.obj", "contact", "default", 0.0118},
-    {"spot.obj", "contact", "high", 0.0115},
+    {"spot.obj", "contact", "default", 0.0116},
+    {"spot.obj", "contact", "high", 0.0113},
     {"spot.obj", "outer", "draft", 0.0059},
-    {"spot.obj", "outer", "default", 0.0054},
-    {"spot.obj", "outer", "high", 0.0051},
+    {"spot.obj", "outer", "default", 0.0050},
+    {"spot.obj", "outer", "high", 0.0050},
     {"teapot.obj", "contact", "draft", 0.0104},
-    {"teapot.obj", "contact", "default", 0.0045},
-    {"teapot.obj", "contact", "high", 0.0043},
+    {"teapot.obj", "contact", "default", 0.0042},
+    {"teapot.obj", "contact", "high", 0.0041},
     {"teapot.obj", "outer", "draft", 0.0048},
     {"teapot.obj", "outer", "default", 0.0029},
     {"teapot.obj", "outer", "high", 0.0028},
     {"woody.obj", "contact", "draft", 0.0104},
-    {"woody.obj", "contact", "default", 0.0089},
-    {"woody.obj", "contact", "high", 0.0077},
+    {"woody.obj", "contact", "default", 0.0086},
+    {"woody.obj", "contact", "high", 0.0073},
     {"woody.obj", "outer", "draft", 0.0096},
-    {"woody.obj", "outer", "default", 0.0085},
-    {"woody.obj", "outer", "high", 0.0074},
+    {"woody.obj", "outer", "default", 0.0080},
+    {"woody.obj", "outer", "high", 0.0072},
     {"fandisk.obj", "contact", "draft", 0.0092},
-    {"fandisk.obj", "contact", "default", 0.0086},
-    {"fandisk.obj", "contact", "high", 0.0077},
+    {"fandisk.obj", "contact", "default", 0.0077},
+    {"fandisk.obj", "contact", "high", 0.0074},
     {"fandisk.obj", "outer", "draft", 0.0042},
-    {"fandisk.obj", "outer", "default", 0.0041},
+    {"fandisk.obj", "outer", "default", 0.0042},
     {"fandisk.obj", "outer", "high", 0.0040},
 };
 // The cap model with exact inputs on the same receivers: the floor no field can go far below.
