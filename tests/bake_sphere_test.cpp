@@ -92,13 +92,51 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   const ErrorSummary bar = barSet(FieldEvaluator(field), radius, centre);
   std::printf("sphere, issue 13's bar set (1.1-2 radii, %zu receivers, mean AO %.4f): max error %.4f, mean %.5f\n",
               bar.points, bar.meanAo, bar.maxError, bar.meanError);
-  // Measured on PoCL: max 0.0069, mean 0.00140 (mean AO 0.138); the bar: 0.01 and 0.002.
+  // Measured on PoCL: max 0.0071, mean 0.00141 (mean AO 0.138); the bar: 0.01 and 0.002.
   EXPECT_LT(bar.maxError, 0.01);
   EXPECT_LT(bar.meanError, 0.002);
   EXPECT_LT(fp32.maxError, 0.025);
   EXPECT_LT(fp32.meanError, 0.004);
   EXPECT_LT(std::fabs(fp16.meanError - fp32.meanError), 0.002);
   EXPECT_LT(fp16.maxError, fp32.maxError + 0.01);
+}
+
+// The sweep's roughness probe (bench/sweep.py, roughness_probe): texel-scale blotches, which
+// errors averaged over scattered receivers miss. The unit sphere's default field on a 161 x 161
+// grid of the plane 1.3 below its centre, facing up; roughness is 1000 x the RMS of the
+// discrete Laplacian of (field - exact) where the exact AO is at least 0.02. The sweep keeps
+// settings above 0.05 off its front. Measured on PoCL: 0.0414 (one fine texel with this
+// filter, whose direction fits the texel's own radial line leaves free: 0.241; the previous
+// default, one fine texel with filter 0.5: 0.043).
+TEST(BakeSphere, DefaultFieldIsSmoothOnTheGround) {
+  const Mesh sphere = loadMesh("builtin:sphere");
+  auto backend = makeOpenClBackend("");
+  const FieldEvaluator field(bakeField(sphere, BakeSettings{}, *backend));
+  constexpr int n = 161;
+  std::vector<double> error(n * n), exact(n * n);
+  const glm::dvec3 up(0.0, 1.0, 0.0);
+  for (int row = 0; row < n; ++row)
+    for (int column = 0; column < n; ++column) {
+      const glm::dvec3 p(-2.0 + 4.0 * column / (n - 1), -1.3, -2.0 + 4.0 * row / (n - 1));
+      const double d = glm::length(p);
+      const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
+      exact[row * n + column] = mathd::aofAcap(Omega, glm::dot(up, -p / d));
+      error[row * n + column] = field.occlusion(p, up) - exact[row * n + column];
+    }
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (int row = 1; row + 1 < n; ++row)
+    for (int column = 1; column + 1 < n; ++column) {
+      const int i = row * n + column;
+      if (exact[i] < 0.02) continue;
+      const double laplacian = 4.0 * error[i] - error[i - 1] - error[i + 1] - error[i - n] - error[i + n];
+      sum += laplacian * laplacian;
+      ++count;
+    }
+  ASSERT_GT(count, 10000u);
+  const double roughness = 1000.0 * std::sqrt(sum / count);
+  std::printf("sphere default field, roughness on the ground 1.3 below: %.4f over %zu grid points\n", roughness, count);
+  EXPECT_LT(roughness, 0.05);
 }
 
 }  // namespace

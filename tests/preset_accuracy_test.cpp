@@ -117,4 +117,30 @@ TEST(PresetAccuracy, EveryPresetOnClosedOpenFlatAndFacetedMeshes) {
   }
 }
 
+// Issue 13's footprint finding (docs/ACCURACY.md, "The filter's footprint"): fitted over its
+// neighbours' samples (one fine texel per stored texel, filter 0.5: the default before), a
+// texel's direction tilts the cap away from the ground and contact shadows come out too light;
+// the default's own four fine texels (supersampling 2, filter 0.25) pin the fit without them.
+// homer's contact set, where the difference is largest. Measured on PoCL (600 receivers,
+// 1024-ray truth; the cap model 0.0050): the previous default MAE 0.0094, bias -0.0066; the
+// default 0.0073, -0.0042.
+TEST(PresetAccuracy, OwnFineTexelsKeepContactShadowsDark) {
+  const Mesh mesh = loadMesh(test::sharedMesh("homer.obj"));
+  const RayTracedOccluder truth(mesh);
+  const std::vector<ReceiverPoint> receivers = makeReceiverSet(mesh, ReceiverSet::Contact, 600, 13);
+  const EvalReport traced = traceGroundTruth(truth, receivers, 1024, 5);
+  BakeSettings neighbours = bakePreset("default");
+  neighbours.sampling.supersampling = 1;
+  neighbours.sampling.filterWidth = 0.5f;
+  EvalReport before = traced, now = traced;
+  evaluateField(before, FieldEvaluator(bakeField(mesh, neighbours, test::openCl())), receivers);
+  evaluateField(now, FieldEvaluator(bakeField(mesh, bakePreset("default"), test::openCl())), receivers);
+  std::printf(
+      "homer contact: cap model %.4f; supersampling 1, filter 0.5: MAE %.4f, bias %+.4f; default: MAE %.4f, bias "
+      "%+.4f\n",
+      now.capModelNear.mae, before.fieldNear.mae, before.fieldNear.bias, now.fieldNear.mae, now.fieldNear.bias);
+  EXPECT_LT(now.fieldNear.mae, 0.85 * before.fieldNear.mae);
+  EXPECT_GT(now.fieldNear.bias, before.fieldNear.bias + 0.0015) << "the default's contact shadows are less too light";
+}
+
 }  // namespace aof
