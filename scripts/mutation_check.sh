@@ -41,7 +41,7 @@ fade linear instead of smooth	kernels/aof_runtime.h	return AOF_R(1.0) - t * t * 
 inside blend ignores p	kernels/aof_runtime.h	aof_real t = pow(r / r0, p);	aof_real t = r / r0;
 bilinear look-up takes the wrong neighbour	host/src/field/field_evaluator.cpp	texel(face, static_cast<int>(column) + 1, static_cast<int>(row), corner[1]);	texel(face, static_cast<int>(column), static_cast<int>(row) + 1, corner[1]);
 GL shader halves A	runtime_gl/shaders/field.frag	visibility = vec4(1.0 - A);	visibility = vec4(1.0 - 0.5 * A);
-writer stores rFar as rNear	host/src/field/field_io.cpp	out.put<float>(field.rNear);	out.put<float>(field.rFar);
+reader takes rFar as rNear	host/src/field/field_io.cpp	field.rNear = settings.rNear;	field.rNear = settings.rFar;
 reader skips the checksum	host/src/field/field_io.cpp	if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)	if (false)
 self-occlusion counts the whole sphere	kernels/coverage.cl	    aofReduceRow(hemisphere != 0u ? mask[r] & aofHemisphereRow(normal, r, cubeSize) : mask[r],	    aofReduceRow(mask[r],
 self-occlusion back faces take the front's value	runtime_gl/shaders/gbuffer.frag	clamp(gl_FrontFacing ? selfOcclusion.x : selfOcclusion.y, 0.0, 1.0)	clamp(selfOcclusion.x, 0.0, 1.0)
