@@ -20,6 +20,13 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
+// The unit sphere's exact AO at d radii from its centre, for a normal whose cosine with the
+// direction to the centre is `cosine`: the cap of its solid angle.
+double sphereOcclusion(double d, double cosine) {
+  const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
+  return mathd::aofAcap(Omega, cosine);
+}
+
 struct ErrorSummary {
   double maxError = 0, meanError = 0, meanAo = 0;
   std::size_t points = 0;
@@ -35,10 +42,9 @@ ErrorSummary compareWithAnalytic(const FieldEvaluator& evaluator, double sphereR
   ErrorSummary summary;
   for (const double d : distances) {
     const glm::dvec3 w = randomUnit(), n = randomUnit();
-    const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
     // The field's lengths are in bounding radii; the icosphere's bounding radius is R.
     const double expected =
-        mathd::aofAcap(Omega, glm::dot(n, -w)) * mathd::aofFade(d, evaluator.field().rNear, evaluator.field().rFar);
+        sphereOcclusion(d, glm::dot(n, -w)) * mathd::aofFade(d, evaluator.field().rNear, evaluator.field().rFar);
     const double error = std::fabs(evaluator.occlusion(centre + d * sphereRadius * w, n) - expected);
     summary.maxError = std::max(summary.maxError, error);
     summary.meanError += error;
@@ -119,8 +125,7 @@ TEST(BakeSphere, DefaultFieldIsSmoothOnTheGround) {
     for (int column = 0; column < n; ++column) {
       const glm::dvec3 p(-2.0 + 4.0 * column / (n - 1), -1.3, -2.0 + 4.0 * row / (n - 1));
       const double d = glm::length(p);
-      const double Omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / (d * d)));
-      exact[row * n + column] = mathd::aofAcap(Omega, glm::dot(up, -p / d));
+      exact[row * n + column] = sphereOcclusion(d, glm::dot(up, -p / d));
       error[row * n + column] = field.occlusion(p, up) - exact[row * n + column];
     }
   double sum = 0.0;
