@@ -1,5 +1,4 @@
 #include <aof/error.h>
-#include <aof/field_io.h>
 #include <aof/self_io.h>
 #include "util/atomic_file.h"
 

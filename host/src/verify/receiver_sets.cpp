@@ -1,6 +1,5 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
-#include <aof/field_io.h>
 #include <aof/receiver_sets.h>
 #include "util/atomic_file.h"
 
