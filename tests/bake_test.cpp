@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "test_support.h"
 
@@ -113,30 +114,34 @@ namespace {
 TEST(Bake, InvariantToScaleAndOffset) {
   const Mesh mesh = loadMesh(test::sharedMesh("suzanne.obj"));
   auto backend = makeOpenClBackend("");
+  const std::vector<ReceiverPoint> receivers = makeReceiverSet(mesh, ReceiverSet::Shell, 300, 2);
+  const glm::dvec3 offset(1e6, -2e6, 5e5);
+  const double scales[] = {1e-4, 1e4};
+  // Each moved mesh from a file written with 17 significant digits, as a user's mesh arrives
+  // (issue 14: the file path once lost precision that the in-memory one kept).
+  std::vector<Mesh> movedMeshes;
+  for (const double scale : scales) {
+    test::TempDir dir;
+    std::string obj;
+    char line[128];
+    for (const auto& p : mesh.positions) {
+      const glm::dvec3 moved = scale * p + offset;
+      std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", moved.x, moved.y, moved.z);
+      obj += line;
+    }
+    for (const auto& t : mesh.triangles)
+      obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+    test::writeText(dir.path("moved.obj"), obj);
+    movedMeshes.push_back(loadMesh(dir.path("moved.obj")));
+  }
   BakeSettings quick = quickSettings();
   quick.faceSize = 8;
   for (const BakeSettings& settings : {quick, bakePreset("default")}) {
     SCOPED_TRACE(settings.sampling.supersampling == 1 ? "quick settings" : "default preset");
     const FieldEvaluator reference(bakeField(mesh, settings, *backend));
-    const std::vector<ReceiverPoint> receivers = makeReceiverSet(mesh, ReceiverSet::Shell, 300, 2);
-    for (const double scale : {1e-4, 1e4}) {
-      const glm::dvec3 offset(1e6, -2e6, 5e5);
-      Mesh moved = mesh;
-      for (auto& p : moved.positions) p = scale * p + offset;
-      // from a file written with 17 significant digits, as a user's mesh arrives (issue 14: the
-      // file path once lost precision that the in-memory one kept)
-      test::TempDir dir;
-      std::string obj;
-      char line[128];
-      for (const auto& p : moved.positions) {
-        std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x, p.y, p.z);
-        obj += line;
-      }
-      for (const auto& t : moved.triangles)
-        obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
-      test::writeText(dir.path("moved.obj"), obj);
-      moved = loadMesh(dir.path("moved.obj"));
-      const FieldEvaluator field(bakeField(moved, settings, *backend));
+    for (std::size_t s = 0; s < std::size(scales); ++s) {
+      const double scale = scales[s];
+      const FieldEvaluator field(bakeField(movedMeshes[s], settings, *backend));
       double worst = 0, meanAo = 0;
       for (const auto& r : receivers) {
         const double expected = reference.occlusion(r.position, r.normal);
