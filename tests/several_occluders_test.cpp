@@ -90,11 +90,13 @@ TEST(SeveralOccluders, ProductOfFieldsAgainstTheRayTracedUnion) {
                 isTwo ? "two" : "three", a.points, a.meanUnion, a.fieldVsUnion, a.fieldVsProduct, a.productMinusUnion,
                 a.worstOutsideBound);
     EXPECT_GT(a.points, 200);
-    // Measured (fields against the union / against the product of exact A): two 0.0175 /
-    // 0.0036, three 0.0269 / 0.0078. Spheres make the cap model exact, so the second is the
-    // bake's error and most of the first is the product rule's (mean +0.0059, +0.0088).
+    // Measured (fields against the union / against the product of exact A): two 0.0178 /
+    // 0.0020, three 0.0275 / 0.0045 (0.0179 / 0.0020 and 0.0279 / 0.0044 with one fine texel
+    // and filter 0.5, the default before issue 13's footprint finding). Spheres make the cap
+    // model exact, so the second is the bake's error and most of the first is the product
+    // rule's (mean +0.0059, +0.0088).
     EXPECT_LT(a.fieldVsUnion, isTwo ? 0.023 : 0.035);
-    EXPECT_LT(a.fieldVsProduct, isTwo ? 0.0047 : 0.0101);
+    EXPECT_LT(a.fieldVsProduct, isTwo ? 0.0026 : 0.0059);
     EXPECT_GT(a.productMinusUnion, 0.0) << "overlapping occluders: the product over-darkens";
     if (isTwo) {
       EXPECT_LT(a.worstOutsideBound, 1e-9);

@@ -104,7 +104,8 @@ TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
   }
   std::printf("disc: axis max error %.4f; in-plane max A %.4f; around mean error %.4f (mean A %.3f)\n", axisWorst,
               planeWorst, aroundSum / around, aroundTruth / around);
-  // Measured: axis 0.0084, in-plane 0.0002, around 0.0176 (mean A 0.176). Before sheets
+  // Measured at the default preset: axis 0.0046, in-plane below 0.0001, around 0.0168 (mean A
+  // 0.176). Before sheets
   // (issue 14): axis 0.057, in-plane 0.87 (at 1.2, facing the disc). Issue 14's targets: 0.02
   // on the axis, 0.01 in the plane.
   EXPECT_LT(axisWorst, 0.011);
@@ -144,7 +145,8 @@ TEST(Sheets, SquarePlateAgreesWithTheClosedForm) {
         planeWorst = std::max(planeWorst, double(field.occlusion(x, glm::normalize(normal))));
   std::printf("square plate: axis max error %.4f (exact at h = 1: %.4f); in-plane max A %.4f\n", axisWorst,
               exact(1.0), planeWorst);
-  // Measured: axis 0.0078, in-plane 0.0002 (issue 14: 0.02 and 0.01). With a 24 depth cube
+  // Measured: axis 0.0100 (0.0078 with one fine texel and filter 0.5, the default before issue
+  // 13's footprint finding), in-plane below 0.0001 (issue 14: 0.02 and 0.01). With a 24 depth cube
   // the axis was 0.0316: the square's edges line up with the depth cube's texel grid, so the
   // far samples' coverage rounded the same way (+11% Omega at 8 radii) and the radial fit
   // followed them; the default's 48 depth cube resolves them.
@@ -170,15 +172,16 @@ TEST(Sheets, ThinBoxIsSeenEdgeOn) {
   const double above = field.occlusion({0, 0, 1.0}, {0, 0, -1});
   std::printf("thin box: in-plane max |A - ray traced| %.4f (largest true A %.4f); on its axis 1 above %.4f\n", worst,
               largestTruth, above);
-  // Measured: in-plane 0.0019 at true A up to 0.0050 (a 24 depth cube gave A 0.0002 there:
-  // the rim face fell between its texel centres), above 0.5554. Issue 14 asks below 0.01.
+  // Measured: in-plane 0.0017 at true A up to 0.0050 (a 24 depth cube gave A 0.0002 there:
+  // the rim face fell between its texel centres), above 0.5588. Issue 14 asks below 0.01.
   EXPECT_LT(worst, 0.003);
   EXPECT_NEAR(above, 0.5541, 0.02);
 }
 
 // A slab 0.2 thick on a 2 x 2 square (a table top) is a sheet: receivers near its mid-plane
-// beyond the rim, random normals, against 1024-ray truth. Measured: MAE 0.0170 at mean AO
-// 0.037 (0.0144 with the 24 depth cube and filter 0.65 of before; as a solid, 0.0395 on a
+// beyond the rim, random normals, against 1024-ray truth. Measured: MAE 0.0145 at mean AO
+// 0.037 (0.0170 with one fine texel and filter 0.5, 0.0144 with the 24 depth cube and filter
+// 0.65 of before; as a solid, 0.0395 on a
 // similar set: docs/BAKE.md, "Slabs").
 TEST(Sheets, ThickSlabNearItsPlane) {
   const Mesh slab = loadMesh("builtin:box:x=2,y=2,z=0.2");
@@ -217,7 +220,7 @@ TEST(Sheets, CoplanarNeighboursGetNoHalo) {
     glm::dvec3 centre, normal, halfU, halfV;  // the sheet's footprint on the receiving surface
     double bound;                             // on max |A - ray traced|
   };
-  // Measured: rug 0.0059 (its 0.002 rim: true A up to 0.0076), sticker 0.0005, label 0.0132
+  // Measured: rug 0.0040 (its 0.002 rim: true A up to 0.0076), sticker 0.0005, label 0.0119
   // (a rim of 1/300 of its width: true A up to 0.025, the field follows it less well); issue
   // 14's target is 0.01 where the truth is 0. Before sheets, coplanar shapes got A 0.17-0.32.
   const Case cases[] = {
@@ -277,7 +280,8 @@ TEST(Sheets, CoplanarNeighboursGetNoHalo) {
 // truth, beside the cap model's own error there. Pins what the field does today; issue 14's
 // targets (max 0.02, in-plane 0.01) are not met: along a ray from the centre that crosses a
 // plate's plane, Omega has a kink the radial model cannot follow. Measured: in the planes,
-// near MAE 0.0477 (cap model 0.0042), max 0.253; around, 0.0169 (0.0050).
+// near MAE 0.0342 (cap model 0.0042), max 0.188; around, 0.0122 (0.0050) (0.0477, 0.253 and
+// 0.0169 with one fine texel and filter 0.5, the default before issue 13's footprint finding).
 TEST(Sheets, ParallelPlatesPinned) {
   Mesh plates;
   plates.source = "plates";
@@ -325,8 +329,8 @@ TEST(Sheets, ParallelPlatesPinned) {
   EXPECT_GT(planes.fieldNear.count, 100u);
   EXPECT_GT(shell.fieldNear.count, 100u);
   EXPECT_LT(planes.capModelNear.mae, 0.01) << "the cap model itself is good here: the error is the field's";
-  EXPECT_LT(planes.fieldNear.mae, 1.3 * 0.0477);
-  EXPECT_LT(shell.fieldNear.mae, 1.3 * 0.0169);
+  EXPECT_LT(planes.fieldNear.mae, 1.3 * 0.0342);
+  EXPECT_LT(shell.fieldNear.mae, 1.3 * 0.0122);
 }
 
 }  // namespace
