@@ -109,7 +109,9 @@ TEST_P(KernelVsReference, FieldsAgree) {
               meanAo / count);
   // Same samples to ~1e-5 sr, fitted in float vs double. Levenberg-Marquardt stops where
   // float can no longer resolve a decrease, earlier than double in ill-conditioned texels.
-  // Measured at the defaults: max 9.5e-4 (woody), mean 1e-5 or less; with the narrower
+  // Measured with the default's footprint (supersampling 2, filter 0.25): max 7.0e-3 (beetle,
+  // one point), mean 3.4e-5 (beetle) or less. Before it, at supersampling 1 and filter 0.65:
+  // max 9.5e-4 (woody), mean 1e-5 or less; with the narrower
   // filter of 0.5 the max was 8.8e-3 (beetle, one point), with supersampling 2 1.4e-3; with
   // levels of detail by distance 5.6e-3 (beetle: its coverage identical at all 384 sample
   // points, the fit of one texel stopping elsewhere); woody, a sheet, 5.1e-4. The mean is the
