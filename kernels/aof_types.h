@@ -79,6 +79,24 @@ typedef struct {
   float x, y, z, r;
 } AofSamplePoint;
 
+/* Self-occlusion's shared far field (host/src/bake/self_occlusion.cpp): shading vertices near
+ * each other with similar normals form a cell. The clusters wholly beyond nearRadius of the
+ * cell's centre are rendered once, from the centre, into a coverage mask that each vertex of
+ * the cell starts from; each vertex renders the clusters reaching within nearRadius itself.
+ * Every vertex of the cell lies within reach of the centre (the far clusters' parallax is at
+ * most reach / nearRadius) and has |n - normal| <= spread. */
+typedef struct {
+  float centreX, centreY, centreZ, nearRadius;
+  float normalX, normalY, normalZ, spread;
+  float reach, unused0, unused1, unused2;
+} AofSelfCell;
+
+/* The coverage kernel's passes (its argument farPass). */
+#define AOF_PASS_WHOLE 0u /* every cluster, at each point */
+#define AOF_PASS_NEAR 1u  /* a vertex of a cell: its near clusters, from the cell's far mask on */
+#define AOF_PASS_FAR 2u   /* a cell, at its centre: its far clusters, into the cell's far mask */
+#define AOF_NO_CELL 0xffffffffu /* AOF_PASS_NEAR: a point in no cell, which renders every cluster */
+
 /* Omega and the unnormalised integral of V(x, w) w dw at one sample point. */
 typedef struct {
   float Omega, upsilonX, upsilonY, upsilonZ;

@@ -30,6 +30,11 @@
  *    the cube's lower half starts covered and only directions with n.d > 0 are reduced, and
  *    clusters and triangles on or below the plane through p are dropped (they reach no such
  *    direction).
+ *  - Self-occlusion's shared far field (farPass, AofSelfCell): a cell's far pass renders, from
+ *    its centre, the clusters wholly beyond its radius (as their simplified twins, level
+ *    pointLevels[id]) over the directions any vertex of the cell may see, into the cell's mask;
+ *    each vertex's near pass starts from that mask and renders the clusters reaching within
+ *    the radius. Every cluster is in exactly one of the two.
  *  - A triangle seen edge-on (p within AOF_EDGE_ON of its plane, relative to its distance)
  *    covers nothing and is dropped: rounding could otherwise put its three edge functions on
  *    one side of the plane, a half-space.
@@ -468,12 +473,14 @@ static inline void aofReduceRow(ulong bits, __global const AofRowPrefix* prefix,
 }
 
 /* The texels of depth-cube row r (face r / size, row r % size) whose centre direction d has
- * n.d > 0: the hemisphere around a surface normal n (self-occlusion). n.d on a row is linear
- * in the column (E = nu i + nv j + C, as aofEdgesOnFace), so they are one span. */
-static inline ulong aofHemisphereRow(float3 n, uint r, uint size) {
+ * n.d + lift > 0 (d = e_m + u e_u + v e_v, unnormalised): with lift 0 the hemisphere around a
+ * surface normal n (self-occlusion). n.d on a row is linear in the column (E = nu i + nv j +
+ * C, as aofEdgesOnFace), so they are one span. */
+static inline ulong aofHemisphereRow(float3 n, float lift, uint r, uint size) {
   float nu, nv, nm;
   aofFaceComponents(r / size, n.x, n.y, n.z, &nu, &nv, &nm);
   float rest = nv * (float)(r % size) + (0.5f * (float)size) * nm - (0.5f * (float)(size - 1u)) * (nu + nv);
+  rest += (0.5f * (float)size) * lift; /* exact for lift 0 */
   int first = 0, last = (int)size - 1;
   if (nu == 0.0f) return rest > 0.0f ? aofSpanBits(first, last) : 0UL;
   float crossing = clamp(-rest / nu, -2.0f, (float)size + 1.0f); /* E > 0: i > crossing (nu > 0) */
@@ -482,6 +489,86 @@ static inline ulong aofHemisphereRow(float3 n, uint r, uint size) {
   else
     last = min(aofCeil(crossing) - 1, last);
   return first <= last ? aofSpanBits(first, last) : 0UL;
+}
+
+/* aofHemisphereRow for rows j .. j + 7 of `face` (rows past the face: any value), the same
+ * arithmetic lane by lane. */
+static inline ulong8 aofHemisphereRows8(float3 n, float lift, uint face, int j, uint size) {
+  float nu, nv, nm;
+  aofFaceComponents(face, n.x, n.y, n.z, &nu, &nv, &nm);
+  float8 row = convert_float8((int8)(j) + AOF_LANES8);
+  float8 rest = nv * row + (0.5f * (float)size) * nm - (0.5f * (float)(size - 1u)) * (nu + nv);
+  rest += (0.5f * (float)size) * lift;
+  ulong8 full = (ulong8)(aofSpanBits(0, (int)size - 1));
+  if (nu == 0.0f) return full & as_ulong8(convert_long8(rest > 0.0f));
+  float8 crossing = clamp(-rest / nu, -2.0f, (float)size + 1.0f);
+  int8 first = (int8)(0), last = (int8)((int)size - 1);
+  if (nu > 0.0f)
+    first = max(aofFloor8(crossing) + 1, first);
+  else
+    last = min(aofCeil8(crossing) - 1, last);
+  return aofSpanBits8(first, last);
+}
+
+/* Self-occlusion's pass (AOF_PASS_*) at a point, and its cell (AofSelfCell) where it has one. */
+typedef struct {
+  uint farPass;
+  float centreX, centreY, centreZ, nearRadius, spread, reach;
+} AofPass;
+
+static inline AofPass aofPassAt(uint farPass, __global const AofSelfCell* cells, __global const uint* pointCells,
+                                uint id) {
+  AofPass pass = {farPass, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  if (farPass == AOF_PASS_WHOLE) return pass;
+  uint cellIndex = farPass == AOF_PASS_NEAR ? pointCells[id] : id;
+  if (cellIndex == AOF_NO_CELL) { /* a vertex alone in its cell: every cluster, itself */
+    pass.farPass = AOF_PASS_WHOLE;
+    return pass;
+  }
+  AofSelfCell cell = cells[cellIndex];
+  pass.centreX = cell.centreX;
+  pass.centreY = cell.centreY;
+  pass.centreZ = cell.centreZ;
+  pass.nearRadius = cell.nearRadius;
+  pass.spread = cell.spread;
+  pass.reach = cell.reach;
+  return pass;
+}
+
+/* AOF_PASS_FAR's hemisphere: the directions some vertex of the cell may see. A vertex normal
+ * n_v with |n_v - n| <= spread has n_v.w <= n.w + spread, so n.w <= -spread hides w from
+ * every vertex; on a face |d| <= sqrt 3, so n.d + sqrt 3 spread > 0 keeps all the others. */
+static inline float aofPassLift(const AofPass* pass) {
+  return pass->farPass == AOF_PASS_FAR ? 1.7320509f * pass->spread * 1.0001f + 1.0e-6f : 0.0f;
+}
+
+/* True when a sphere (centre q, radius rho: a cluster's or a group's) can change nothing of
+ * this pass: with a hemisphere, wholly on or below the plane through p (for AOF_PASS_FAR the
+ * plane of every vertex of the cell: n_v.(x - v) <= n.(x - c) + spread |x - c| + reach); or
+ * on the other side of the cell's near/far split (AOF_PASS_NEAR renders the clusters
+ * reaching within nearRadius of the cell's centre, AOF_PASS_FAR all others; a group is
+ * dropped from AOF_PASS_FAR only when wholly within). */
+static inline bool aofSphereDropped(float qx, float qy, float qz, float rho, float px, float py, float pz,
+                                    float3 normal, uint hemisphere, const AofPass* pass, bool group) {
+  if (pass->farPass != AOF_PASS_WHOLE) { /* squared distances: no square root for most spheres */
+    float ex = qx - pass->centreX, ey = qy - pass->centreY, ez = qz - pass->centreZ;
+    float fromCentre2 = ex * ex + ey * ey + ez * ez, outer = pass->nearRadius + rho;
+    if (pass->farPass == AOF_PASS_NEAR) {
+      if (fromCentre2 > outer * outer) return true;
+    } else if (group) {
+      float inner = pass->nearRadius - rho;
+      if (inner >= 0.0f && fromCentre2 <= inner * inner) return true;
+    } else if (fromCentre2 <= outer * outer) {
+      return true;
+    }
+  }
+  if (hemisphere != 0u) {
+    float dx = qx - px, dy = qy - py, dz = qz - pz;
+    float lift = pass->farPass == AOF_PASS_FAR ? pass->spread * (sqrt(dx * dx + dy * dy + dz * dz) + rho) + pass->reach
+                                               : 0.0f;
+    if (normal.x * dx + normal.y * dy + normal.z * dz + rho + lift <= 0.0f) return true;
+  }
+  return false;
 }
 
 
@@ -811,7 +898,8 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
                                 __global const AofRowPrefix* rowPrefix, uint cubeSize,
                                 __global AofCoverage* coverage, __global uint* statistics,
                                 __global const float* hemisphereNormals, uint hemisphere,
-                                __global const AofCluster* groups) {
+                                __global const AofCluster* groups, __global const AofSelfCell* cells,
+                                __global const uint* pointCells, __global ulong* cellMasks, uint farPass) {
   uint id = (uint)get_global_id(0);
   if (id >= pointCount) return;
   AOF_COUNT(AOF_STAT_POINTS);
@@ -824,8 +912,24 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
   uint rows = 6u * cubeSize;
   /* A hemisphere's lower half starts covered, so that what lies only there is skipped. */
   float3 normal = hemisphere != 0u ? vload3(0, hemisphereNormals + 4u * id) : (float3)(0.0f);
+  AofPass pass = aofPassAt(farPass, cells, pointCells, id);
+  float lift = aofPassLift(&pass);
   ulong fullRow = aofSpanBits(0, (int)cubeSize - 1);
-  for (uint r = 0u; r < rows; ++r) mask[r] = hemisphere != 0u ? fullRow & ~aofHemisphereRow(normal, r, cubeSize) : 0UL;
+  /* The hemisphere's rows, once: they start the mask and, with lift 0 wherever the kernel
+   * reduces, bound the reduction. */
+  ulong hemisphereRows[AOF_MASK_ROWS];
+  if (hemisphere != 0u) /* eight rows at a time; a face's rows past its last are overwritten by the next face's */
+    for (uint face = 0u; face < 6u; ++face)
+      for (uint j = 0u; j < cubeSize; j += 8u)
+        vstore8(aofHemisphereRows8(normal, lift, face, (int)j, cubeSize), 0, hemisphereRows + face * cubeSize + j);
+  for (uint r = 0u; r < rows; ++r) {
+    if (hemisphere == 0u) hemisphereRows[r] = fullRow;
+    mask[r] = fullRow & ~hemisphereRows[r];
+  }
+  if (pass.farPass == AOF_PASS_NEAR) {
+    __global const ulong* farMask = cellMasks + (size_t)pointCells[id] * rows;
+    for (uint r = 0u; r < rows; ++r) mask[r] |= farMask[r];
+  }
   for (uint r = rows; r < rows + 8u; ++r) mask[r] = 0UL;
   float px = points[id].x, py = points[id].y, pz = points[id].z;
   float3 p = (float3)(px, py, pz);
@@ -842,6 +946,9 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
   uint groupCount = (clusterBegin + clusterCount + AOF_CLUSTER_GROUP - 1u) / AOF_CLUSTER_GROUP - groupFirst;
   uint sorted = clusterCount <= AOF_SORTED_CLUSTERS ? clusterCount : 0u;
   uint sortedGroups = sorted == 0u && groupCount <= AOF_SORTED_CLUSTERS ? groupCount : 0u;
+  /* A near pass keeps few clusters, most groups drop on their distance from the cell's
+   * centre: sorting them all cost more than the order saved (the bunny: 0.63 -> 0.59 s). */
+  if (pass.farPass == AOF_PASS_NEAR) sorted = sortedGroups = 0u;
   uint items = sorted != 0u ? sorted : sortedGroups;
   for (uint m = 0u; m < items; ++m) {
     __global const AofCluster* item = sorted != 0u ? clusters + m : groups + groupFirst + m;
@@ -876,10 +983,9 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
                                        : clusterBegin + m;
       if (m == 0u || overall % AOF_CLUSTER_GROUP == 0u) {
         __global const AofCluster* group = groups + overall / AOF_CLUSTER_GROUP;
-        bool below = hemisphere != 0u && normal.x * (group->centreX - px) + normal.y * (group->centreY - py) +
-                                                 normal.z * (group->centreZ - pz) + group->radius <=
-                                             0.0f;
-        if (below || aofClusterSkipped8(mask, group, px, py, pz, keepFacing, cubeSize)) {
+        bool dropped = aofSphereDropped(group->centreX, group->centreY, group->centreZ, group->radius, px, py, pz,
+                                        normal, hemisphere, &pass, true);
+        if (dropped || aofClusterSkipped8(mask, group, px, py, pz, keepFacing, cubeSize)) {
           m = sortedGroups != 0u ? (m / AOF_CLUSTER_GROUP + 1u) * AOF_CLUSTER_GROUP - 1u
                                  : min((overall / AOF_CLUSTER_GROUP + 1u) * AOF_CLUSTER_GROUP - clusterBegin,
                                        clusterCount) - 1u;
@@ -891,9 +997,9 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
     }
     __global const AofCluster* cluster = clusters + index;
     AOF_COUNT(AOF_STAT_CLUSTERS);
-    if (hemisphere != 0u && normal.x * (cluster->centreX - px) + normal.y * (cluster->centreY - py) +
-                                    normal.z * (cluster->centreZ - pz) + cluster->radius <= 0.0f)
-      continue; /* wholly below the hemisphere's plane */
+    if (aofSphereDropped(cluster->centreX, cluster->centreY, cluster->centreZ, cluster->radius, px, py, pz, normal,
+                         hemisphere, &pass, false))
+      continue; /* wholly below the hemisphere's plane, or the other pass's */
     if (aofClusterSkipped8(mask, cluster, px, py, pz, keepFacing, cubeSize)) continue;
     __global const float* clusterSoup = soup + cluster->soupOffset;
     uint triangleCount = cluster->triangleCount;
@@ -921,8 +1027,17 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
         continue;
       }
       kept &= ~aofEdgeOnN(ax, ay, az, bx, by, bz, cx, cy, cz, det);
-      /* A triangle on or below the hemisphere's plane reaches no direction of it (exact). */
-      if (hemisphere != 0u)
+      /* A triangle on or below the hemisphere's plane reaches no direction of it (exact); for
+       * AOF_PASS_FAR, on or below every vertex's plane (aofSphereDropped; convex in x, so the
+       * corners decide). */
+      if (hemisphere != 0u && pass.farPass == AOF_PASS_FAR)
+        kept &= (normal.x * ax + normal.y * ay + normal.z * az + pass.spread * sqrt(ax * ax + ay * ay + az * az) +
+                     pass.reach > 0.0f) |
+                (normal.x * bx + normal.y * by + normal.z * bz + pass.spread * sqrt(bx * bx + by * by + bz * bz) +
+                     pass.reach > 0.0f) |
+                (normal.x * cx + normal.y * cy + normal.z * cz + pass.spread * sqrt(cx * cx + cy * cy + cz * cz) +
+                     pass.reach > 0.0f);
+      else if (hemisphere != 0u)
         kept &= (normal.x * ax + normal.y * ay + normal.z * az > 0.0f) |
                 (normal.x * bx + normal.y * by + normal.z * bz > 0.0f) |
                 (normal.x * cx + normal.y * cy + normal.z * cz > 0.0f);
@@ -1008,10 +1123,15 @@ __kernel void aofRenderCoverage(__global const AofCluster* clusters, __global co
       }
     }
   }
+  if (pass.farPass == AOF_PASS_FAR) { /* the cell's far mask, for its vertices' AOF_PASS_NEAR */
+    __global ulong* farMask = cellMasks + (size_t)id * rows;
+    for (uint r = 0u; r < rows; ++r) farMask[r] = mask[r];
+    return;
+  }
   /* Reduce span by span, in row order: deterministic for a given device. */
   float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   for (uint r = 0u; r < rows; ++r)
-    aofReduceRow(hemisphere != 0u ? mask[r] & aofHemisphereRow(normal, r, cubeSize) : mask[r],
+    aofReduceRow(mask[r] & hemisphereRows[r],
                  rowPrefix + r * (cubeSize + 1u), sum);
   AofCoverage result;
   result.Omega = sum[0];
@@ -1055,7 +1175,8 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
     __global const uchar* pointLevels, uint outsideHull, __global const AofSamplePoint* points, uint pointCount,
     __global const AofRowPrefix* rowPrefix, uint cubeSize, __global AofCoverage* coverage,
     __global uint* statistics, __global const float* hemisphereNormals, uint hemisphere,
-    __global const AofCluster* groups) {
+    __global const AofCluster* groups, __global const AofSelfCell* cells, __global const uint* pointCells,
+    __global ulong* cellMasks, uint farPass) {
   __local uint mask[2 * AOF_MASK_ROWS];
   __local float partial[4 * AOF_LOCAL_SIZE];
   __local int skip;
@@ -1068,9 +1189,12 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
   int keepFacing = outsideHull != 0u && level.closedSurface != 0u ? -1 : 0;
   uint rows = 6u * cubeSize;
   float3 normal = hemisphere != 0u ? vload3(0, hemisphereNormals + 4u * pointIndex) : (float3)(0.0f);
+  AofPass pass = aofPassAt(farPass, cells, pointCells, pointIndex);
+  float lift = aofPassLift(&pass);
   ulong fullRow = aofSpanBits(0, (int)cubeSize - 1);
   for (uint r = lane; r < rows + 8u; r += AOF_LOCAL_SIZE) {
-    ulong bits = hemisphere != 0u && r < rows ? fullRow & ~aofHemisphereRow(normal, r, cubeSize) : 0UL;
+    ulong bits = hemisphere != 0u && r < rows ? fullRow & ~aofHemisphereRow(normal, lift, r, cubeSize) : 0UL;
+    if (pass.farPass == AOF_PASS_NEAR && r < rows) bits |= cellMasks[(size_t)pointCells[pointIndex] * rows + r];
     mask[2u * r] = (uint)bits;
     mask[2u * r + 1u] = (uint)(bits >> 32);
   }
@@ -1079,23 +1203,36 @@ __kernel __attribute__((reqd_work_group_size(AOF_LOCAL_SIZE, 1, 1))) void aofRen
   barrier(CLK_LOCAL_MEM_FENCE);
   for (uint m = 0u; m < clusterCount; ++m) {
     __global const AofCluster* cluster = clusters + m;
-    if (lane == 0u) skip = aofClusterSkipped(mask, cluster, px, py, pz, keepFacing, cubeSize) ? 1 : 0;
+    if (lane == 0u)
+      skip = aofSphereDropped(cluster->centreX, cluster->centreY, cluster->centreZ, cluster->radius, px, py, pz,
+                              normal, hemisphere, &pass, false) ||
+                     aofClusterSkipped(mask, cluster, px, py, pz, keepFacing, cubeSize)
+                 ? 1
+                 : 0;
     barrier(CLK_LOCAL_MEM_FENCE);
     if (!skip && lane < cluster->triangleCount) {
       __global const float* clusterSoup = soup + cluster->soupOffset;
       float3 a = aofCorner(clusterSoup, lane, 0u, p), b = aofCorner(clusterSoup, lane, 1u, p),
              c = aofCorner(clusterSoup, lane, 2u, p);
-      /* a triangle on or below the hemisphere's plane reaches no direction of it (exact) */
-      if (hemisphere == 0u || dot(normal, a) > 0.0f || dot(normal, b) > 0.0f || dot(normal, c) > 0.0f)
+      /* a triangle on or below the hemisphere's plane reaches no direction of it (exact); for
+       * AOF_PASS_FAR, every vertex's plane (as the work-item layout) */
+      float up = pass.farPass == AOF_PASS_FAR ? pass.spread : 0.0f, reach = pass.farPass == AOF_PASS_FAR ? pass.reach : 0.0f;
+      if (hemisphere == 0u || dot(normal, a) + up * length(a) + reach > 0.0f ||
+          dot(normal, b) + up * length(b) + reach > 0.0f || dot(normal, c) + up * length(c) + reach > 0.0f)
         aofRasteriseTriangle(mask, a, b, c, keepFacing, cubeSize);
     }
     barrier(CLK_LOCAL_MEM_FENCE);
   }
   /* Each lane reduces whole rows (every lane the same rows for a given cube size), then a
    * fixed tree adds the lanes' sums: deterministic for a given device. */
+  if (pass.farPass == AOF_PASS_FAR) { /* the cell's far mask, for its vertices' AOF_PASS_NEAR */
+    if (id < pointCount)
+      for (uint r = lane; r < rows; r += AOF_LOCAL_SIZE) cellMasks[(size_t)id * rows + r] = aofLoadRow(mask, r);
+    return;
+  }
   float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   for (uint r = lane; r < rows; r += AOF_LOCAL_SIZE)
-    aofReduceRow(hemisphere != 0u ? aofLoadRow(mask, r) & aofHemisphereRow(normal, r, cubeSize) : aofLoadRow(mask, r),
+    aofReduceRow(hemisphere != 0u ? aofLoadRow(mask, r) & aofHemisphereRow(normal, 0.0f, r, cubeSize) : aofLoadRow(mask, r),
                  rowPrefix + r * (cubeSize + 1u), sum);
   for (int k = 0; k < 4; ++k) partial[4u * lane + (uint)k] = sum[k];
   barrier(CLK_LOCAL_MEM_FENCE);

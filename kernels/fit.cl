@@ -42,4 +42,5 @@ __kernel void aofLayoutProbe(__global uint* sizes) {
   sizes[4] = (uint)sizeof(AofTexelFit);
   sizes[5] = (uint)sizeof(AofCluster);
   sizes[6] = (uint)sizeof(AofLevel);
+  sizes[7] = (uint)sizeof(AofSelfCell);
 }

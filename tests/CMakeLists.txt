@@ -68,7 +68,7 @@ set_tests_properties(KernelVsReference.EightLaneFilter PROPERTIES
   ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu;AOF_FILTER_LANES=8")
 
 # Self-occlusion's hemisphere mode in the work-group layout and at 8 lanes, the same checks.
-set(AOF_SELF_KERNEL_TESTS SelfOcclusion.KernelAgrees*:SelfOcclusion.InsideAClosedSphere*:SelfOcclusion.FootOfA*)
+set(AOF_SELF_KERNEL_TESTS SelfOcclusion.KernelAgrees*:SelfOcclusion.SharedFarField*:SelfOcclusion.InsideAClosedSphere*:SelfOcclusion.FootOfA*)
 add_test(NAME SelfOcclusion.WorkGroupLayout COMMAND aof_tests --gtest_filter=${AOF_SELF_KERNEL_TESTS})
 set_tests_properties(SelfOcclusion.WorkGroupLayout PROPERTIES
   ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;AOF_KERNEL_CACHE_DIR=${CMAKE_BINARY_DIR}/kernel-cache;AOF_DEVICE=cpu;AOF_COVERAGE_LAYOUT=group")

@@ -5,6 +5,7 @@
 #include <aof/bake.h>
 #include <aof/cube_map.h>
 #include <aof/error.h>
+#include <aof/field_cache.h>
 #include <aof/field_frame.h>
 #include <aof/ground_truth.h>
 #include "util/parallel.h"
@@ -13,6 +14,7 @@
 #include <aof/self_occlusion.h>
 #include <aof/scene_ground_truth.h>
 #include <aof/prepared_scene.h>
+#include "bake/occluder_clusters.h"
 #include "mesh/shading_vertices.h"
 #include <aof_gl/renderer.h>
 
@@ -21,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -109,6 +112,115 @@ TEST(SelfOcclusion, KernelAgreesWithTheReferenceOnTheHemisphere) {
   EXPECT_GT(meanA, 0.1) << "points inside the mesh see it over their whole hemisphere";
   EXPECT_LE(differing, count / 100);
   EXPECT_LT(maxDifference, 0.01);
+}
+
+// Cells whose members are one point twice, with one normal: the cell's far pass sees from
+// where its vertices are, so the two passes together must cover exactly what one point's
+// whole pass covers (the same texel centres: Omega bit for bit) if every cluster is in one
+// of them, the cell masks reach their vertices, and the far pass's culls keep what a vertex
+// sees. With the clusters' twins the far part is simplified: within their deviation.
+TEST(SelfOcclusion, SharedFarFieldOfCoincidentPointsIsTheWholePass) {
+  const Mesh mesh = loadMesh(test::sharedMesh("spot.obj"));
+  const FieldFrame frame = computeFieldFrame(mesh);
+  const ShadingVertices vertices = shadingVertices(mesh);
+  const CubeTexelTable table = makeCubeTexelTable(16);
+  std::mt19937 random(7);
+  std::normal_distribution<double> gaussian;
+  std::vector<double> points, normals;
+  HemisphereCells cells;
+  cells.nearRadius = 0.15;
+  for (std::size_t v = 0; v < vertices.positions.size(); v += 5) {
+    const glm::dvec3 n = v % 2 == 1 ? glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)))
+                                    : vertices.normals[v];
+    const glm::dvec3 p = frame.toField(vertices.positions[v]) + (v % 3 == 0 ? -0.01 : 1e-4) * vertices.normals[v];
+    const auto cell = static_cast<std::uint32_t>(cells.spread.size());
+    for (int copy = 0; copy < 2; ++copy) {
+      points.insert(points.end(), {p.x, p.y, p.z, 0.0});
+      normals.insert(normals.end(), {n.x, n.y, n.z});
+      cells.pointCell.push_back(v % 7 == 0 ? HemisphereCells::kNoCell : cell);
+    }
+    if (v % 7 == 0) continue;
+    cells.centres.insert(cells.centres.end(), {p.x, p.y, p.z});
+    cells.normals.insert(cells.normals.end(), {n.x, n.y, n.z});
+    cells.spread.push_back(1e-6);
+    cells.reach.push_back(1e-6);
+  }
+  const std::size_t count = points.size() / 4;
+  std::vector<double> whole, shared;
+  test::openCl().setOccluder(fieldOccluder(mesh, frame), table);
+  test::openCl().computeHemisphereCoverage(points, normals, whole, {});
+  test::openCl().computeSharedHemisphereCoverage(points, normals, cells, shared, {});
+  std::size_t differing = 0;
+  double meanA = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    differing += shared[4 * i] != whole[4 * i];
+    meanA += selfOcclusionFromCoverage(&whole[4 * i], {normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]}) / count;
+  }
+  std::printf("%zu points in %zu cells, mean A %.3f: %zu with Omega differing\n", count, cells.spread.size(), meanA,
+              differing);
+  EXPECT_GT(meanA, 0.1);
+  EXPECT_EQ(differing, 0u);
+  // The twins: the far clusters simplified within 0.01 bounding radii (spot's 5856 triangles
+  // to 3216; at 0.002 they lose 12% and no texel centre changes).
+  OccluderGeometry withTwins = fieldOccluder(mesh, frame);
+  withTwins.twinDeviation = 0.01;
+  test::openCl().setOccluder(withTwins, table);
+  test::openCl().computeSharedHemisphereCoverage(points, normals, cells, shared, {});
+  double largest = 0, mean = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const glm::dvec3 n(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
+    const double difference = std::fabs(selfOcclusionFromCoverage(&shared[4 * i], n) - selfOcclusionFromCoverage(&whole[4 * i], n));
+    largest = std::max(largest, difference);
+    mean += difference / count;
+  }
+  std::printf("with twins: |A difference| mean %.2g, largest %.2g\n", mean, largest);
+  EXPECT_LT(mean, 0.001);
+  EXPECT_LT(largest, 0.02);
+}
+
+// A corner of a cluster's soup (kernels/coverage.cl's blocks of AOF_SOUP_BLOCK).
+glm::dvec3 soupCorner(const OccluderClusters& clusters, const AofCluster& cluster, std::uint32_t t, int k) {
+  const float* block = clusters.soup.data() + cluster.soupOffset + (t / AOF_SOUP_BLOCK) * 9 * AOF_SOUP_BLOCK +
+                       t % AOF_SOUP_BLOCK;
+  return {block[(3 * k) * AOF_SOUP_BLOCK], block[(3 * k + 1) * AOF_SOUP_BLOCK], block[(3 * k + 2) * AOF_SOUP_BLOCK]};
+}
+
+// The far passes' twins: one per cluster, fewer triangles, inside the cluster's sphere (the
+// near/far split tests the cluster's), within the deviation asked, and, their borders locked,
+// still a closed surface together: no edge in one triangle only (two clusters' twins may both
+// span the corner where they meet: an edge in four).
+TEST(SelfOcclusion, TwinsAreSimplifiedClosedAndInsideTheirClusters) {
+  const Mesh mesh = makeBuiltinMesh("builtin:sphere:subdivisions=5");
+  OccluderGeometry occluder = fieldOccluder(mesh, computeFieldFrame(mesh));
+  occluder.twinDeviation = 0.004;
+  const OccluderClusters clusters = buildOccluderClusters(occluder);
+  ASSERT_EQ(clusters.twins.size(), clusters.clusters.size());
+  std::size_t triangles = 0, twinTriangles = 0;
+  std::map<std::pair<std::array<float, 3>, std::array<float, 3>>, int> edges;
+  double outside = 0;
+  for (std::size_t c = 0; c < clusters.clusters.size(); ++c) {
+    const AofCluster &own = clusters.clusters[c], &twin = clusters.twins[c];
+    EXPECT_EQ(twin.centreX, own.centreX);
+    EXPECT_EQ(twin.radius, own.radius);
+    triangles += own.triangleCount;
+    twinTriangles += twin.triangleCount;
+    for (std::uint32_t t = 0; t < twin.triangleCount; ++t)
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 a = soupCorner(clusters, twin, t, k), b = soupCorner(clusters, twin, t, (k + 1) % 3);
+        outside = std::max(outside, glm::length(a - glm::dvec3(own.centreX, own.centreY, own.centreZ)) - own.radius);
+        std::array<float, 3> from{float(a.x), float(a.y), float(a.z)}, to{float(b.x), float(b.y), float(b.z)};
+        ++edges[std::minmax(from, to)];
+      }
+  }
+  std::size_t open = 0;
+  for (const auto& edge : edges) open += edge.second < 2;  // a crack: an edge of one triangle
+  std::printf("%zu clusters: %zu -> %zu triangles, deviation %.4f; %zu edges in one triangle only\n",
+              clusters.clusters.size(), triangles, twinTriangles, clusters.twinDeviation, open);
+  EXPECT_LT(twinTriangles, 0.7 * triangles);
+  EXPECT_GT(clusters.twinDeviation, 0.0);
+  EXPECT_LE(clusters.twinDeviation, occluder.twinDeviation);
+  EXPECT_LE(outside, 0.0);
+  EXPECT_EQ(open, 0u);
 }
 
 // From the bottom of a hemispherical bowl, facing up, the sky is a cone of 45 degrees around
@@ -221,18 +333,54 @@ VertexError errorAgainstTruth(const Mesh& mesh, const SelfOcclusion& self, std::
 TEST(SelfOcclusion, AgreesWithRayTracedTruthOnSharedMeshes) {
   struct Case {
     const char* mesh;
-    double mae, p95;
+    double nearRadius, mae, p95;
   };
-  for (const Case& c : {Case{"spot.obj", 0.0012, 0.0037}, Case{"suzanne.obj", 0.0012, 0.0037}, Case{"fandisk.obj", 0.0015, 0.0040}}) {
+  // spot and suzanne have too few vertices for cells, fandisk has them (7196), and is also
+  // measured with every vertex on its own
+  for (const Case& c : {Case{"spot.obj", 0.2, 0.0012, 0.0037}, Case{"suzanne.obj", 0.2, 0.0012, 0.0037},
+                        Case{"fandisk.obj", 0.2, 0.0025, 0.0093}, Case{"fandisk.obj", 0.0, 0.0015, 0.0040}}) {
     const Mesh mesh = loadMesh(test::sharedMesh(c.mesh));
-    const SelfOcclusion self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, test::openCl());
+    SelfOcclusionSettings settings;
+    settings.nearRadius = c.nearRadius;
+    const SelfOcclusion self = bakeSelfOcclusion(mesh, settings, test::openCl());
     const VertexError error = errorAgainstTruth(mesh, self, 3, 4096);
-    std::printf("%s: MAE %.4f, p95 %.4f, bias %+.4f, mean A %.3f\n", c.mesh, error.mae, error.p95, error.bias,
-                error.meanA);
+    std::printf("%s, near radius %.2f: MAE %.4f, p95 %.4f, bias %+.4f, mean A %.3f\n", c.mesh, c.nearRadius, error.mae,
+                error.p95, error.bias, error.meanA);
     EXPECT_GT(error.meanA, 0.05) << c.mesh;
     EXPECT_LE(error.mae, c.mae) << c.mesh;
     EXPECT_LE(error.p95, c.p95) << c.mesh;
   }
+}
+
+// The far field's settings: absurd ones are usage errors naming the value; the cache tells
+// fields of other far-field settings apart.
+TEST(SelfOcclusion, FarFieldSettingsAreCheckedAndKeyed) {
+  const auto rejected = [](double nearRadius, double cellSize) {
+    SelfOcclusionSettings settings;
+    settings.nearRadius = nearRadius;
+    settings.cellSize = cellSize;
+    try {
+      settings.validate();
+    } catch (const Error& error) {
+      EXPECT_EQ(error.kind(), ErrorKind::Usage);
+      return true;
+    }
+    return false;
+  };
+  EXPECT_FALSE(rejected(0.2, 0.04));
+  EXPECT_FALSE(rejected(0.0, 100.0)) << "no cells: the cell size is unused";
+  EXPECT_TRUE(rejected(5.0, 0.04));
+  EXPECT_TRUE(rejected(0.001, 1e-4));
+  EXPECT_TRUE(rejected(std::nan(""), 0.04));
+  EXPECT_TRUE(rejected(0.2, 0.1)) << "a parallax of up to 0.43 rad";
+  EXPECT_TRUE(rejected(0.2, 0.0));
+  const Mesh mesh = makeBuiltinMesh("builtin:torus");
+  SelfOcclusionSettings other;
+  other.nearRadius = 0.3;
+  EXPECT_NE(selfOcclusionKey(mesh, SelfOcclusionSettings{}, "cpu"), selfOcclusionKey(mesh, other, "cpu"));
+  other = SelfOcclusionSettings{};
+  other.cellSize = 0.03;
+  EXPECT_NE(selfOcclusionKey(mesh, SelfOcclusionSettings{}, "cpu"), selfOcclusionKey(mesh, other, "cpu"));
 }
 
 TEST(SelfOcclusion, FileRoundTripsAndRejectsDamage) {

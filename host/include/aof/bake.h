@@ -91,6 +91,9 @@ struct OccluderGeometry {
   bool closedSurface = false;
   double deviation = 0.0;    // bounding radii: how far it is from the input mesh (0: it is the input)
   double minDistance = 0.0;  // bounding radii from the hull: the nearest sample points it serves
+  // Self-occlusion's far passes (HemisphereCells): > 0 asks a backend that shares far fields
+  // for each cluster's twin, its triangles simplified deviating at most this (bounding radii).
+  double twinDeviation = 0.0;
 
   std::vector<double> soup() const;  // 9 doubles per triangle
 };
@@ -113,6 +116,17 @@ std::uint8_t levelForDistance(const std::vector<OccluderGeometry>& levels, doubl
 
 // Called with the number of sample points just finished.
 using PointsDone = std::function<void(std::uint64_t)>;
+
+// Self-occlusion's shared far field (AofSelfCell in kernels/aof_types.h): shading vertices
+// near each other with similar normals form a cell; a point of no cell is computed alone.
+struct HemisphereCells {
+  double nearRadius = 0.0;               // the cells' near/far split, bounding radii
+  std::vector<double> centres, normals;  // 3 doubles per cell; normals unit, the members' mean
+  std::vector<double> spread;            // per cell: the most any member's normal is from its mean (|n - mean|)
+  std::vector<double> reach;             // per cell: the farthest any member point is from its centre
+  std::vector<std::uint32_t> pointCell;  // per point: its cell, or kNoCell
+  static constexpr std::uint32_t kNoCell = 0xffffffffu;
+};
 
 // How a backend got ready: seconds (for OpenCL: finding the device, the context and the
 // program, on a thread of its own) and where its program came from ("" when it has none).
@@ -147,6 +161,15 @@ class BakeBackend {
   // from points anywhere (no culling hints); 4 doubles each (Omega, integral of w dw).
   virtual void computeHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
                                          std::vector<double>& coverage, const PointsDone& pointsDone) = 0;
+  // The same with a far field shared per cell (HemisphereCells): where a backend implements
+  // it, the clusters wholly beyond cells.nearRadius of a point's cell centre are seen from
+  // that centre, once per cell; this default computes every point on its own (exact).
+  virtual void computeSharedHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
+                                               const HemisphereCells& cells, std::vector<double>& coverage,
+                                               const PointsDone& pointsDone) {
+    (void)cells;
+    computeHemisphereCoverage(points, normals, coverage, pointsDone);
+  }
   virtual void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) = 0;
 
   // One batch of the bake: coverage at the points outside the hull, then the fit of

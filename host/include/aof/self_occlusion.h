@@ -21,6 +21,12 @@ constexpr double kBackSideBoundaryFraction = 0.01;
 struct SelfOcclusionSettings {
   std::uint32_t coverageFaceSize = 32;  // depth-cube face at each vertex
   double offset = 1e-4;                 // along the normal, bounding radii
+  // The far field shared per cell (docs/BAKE.md): vertices in one cube of cellSize whose
+  // normals share a bucket see the clusters wholly beyond nearRadius of their centre from
+  // that centre (a parallax of at most cellSize sqrt(3) / 2 / nearRadius radians); each
+  // renders the rest itself. nearRadius 0: every vertex renders every cluster itself.
+  double nearRadius = 0.2;              // bounding radii
+  double cellSize = 0.04;               // bounding radii
   void validate() const;                // throws aof::Error (Usage) naming the absurd value
 };
 
@@ -38,8 +44,10 @@ struct SelfOcclusion {
 
 // The occluder the kernel sees is the mesh itself, every triangle (the nearest geometry
 // decides a vertex's occlusion, where a simplification would move it; levels of detail by
-// distance were tried and cost more than they saved, docs/BAKE.md), in `frame`. progress:
-// (done, total) of the points, a shading vertex's each side one.
+// distance were tried and cost more than they saved, docs/BAKE.md), in `frame`; with a
+// shared far field (settings.nearRadius > 0, on meshes of 4096 points or more), the clusters
+// beyond nearRadius of a cell are seen from its centre, simplified within a quarter texel
+// there. progress: (done, total) of the points, a shading vertex's each side one.
 SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const SelfOcclusionSettings& settings,
                                 BakeBackend& backend, const BakeProgress& progress = {});
 

@@ -1,10 +1,13 @@
 #include "bake/occluder_clusters.h"
 
 #include <aof/error.h>
+#include "mesh/simplify.h"
+#include "util/parallel.h"
 
 #include <meshoptimizer.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <glm/common.hpp>
@@ -103,6 +106,116 @@ std::vector<unsigned> blockOrder(const std::vector<glm::dvec3>& normals) {
   std::stable_sort(order.begin(), order.end(), [&](unsigned a, unsigned b) { return along[a] < along[b]; });
   return order;
 }
+using Triangle = std::array<unsigned, 3>;
+
+glm::dvec3 vertexAt(const std::vector<float>& positions, unsigned v) {
+  return glm::dvec3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+}
+
+// A cluster of `triangles` (vertex indices into positions, 3 floats each), its triangles
+// appended to `soup` in blocks: its box, sphere and normal cone.
+AofCluster makeCluster(const std::vector<Triangle>& triangles, const std::vector<float>& positions,
+                       std::vector<float>& soupStore) {
+  AofCluster cluster{};
+  cluster.soupOffset = static_cast<aof_u32>(soupStore.size());
+  cluster.triangleCount = static_cast<aof_u32>(triangles.size());
+  const std::size_t blocks = (triangles.size() + AOF_SOUP_BLOCK - 1) / AOF_SOUP_BLOCK;
+  soupStore.resize(soupStore.size() + blocks * 9 * AOF_SOUP_BLOCK, 0.0f);
+  float* soup = soupStore.data() + cluster.soupOffset;
+  std::vector<unsigned> vertices;  // each once, in order of first use
+  for (const Triangle& t : triangles)
+    for (const unsigned v : t)
+      if (std::find(vertices.begin(), vertices.end(), v) == vertices.end()) vertices.push_back(v);
+  std::vector<glm::dvec3> points, normals;
+  for (const unsigned v : vertices) points.push_back(vertexAt(positions, v));
+  // every triangle's unit normal (zero for a degenerate one: sorted with the rest, left out
+  // of the cone)
+  std::vector<glm::dvec3> triangleNormals(triangles.size(), glm::dvec3(0.0));
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const glm::dvec3 a = vertexAt(positions, triangles[t][0]);
+    const glm::dvec3 normal =
+        glm::cross(vertexAt(positions, triangles[t][1]) - a, vertexAt(positions, triangles[t][2]) - a);
+    if (glm::length(normal) > 0.0) {
+      triangleNormals[t] = glm::normalize(normal);
+      normals.push_back(triangleNormals[t]);
+    }
+  }
+  const std::vector<unsigned> order = blockOrder(triangleNormals);
+  for (unsigned slot = 0; slot < triangles.size(); ++slot) {
+    const Triangle& corner = triangles[order[slot]];
+    float* block = soup + (slot / AOF_SOUP_BLOCK) * 9 * AOF_SOUP_BLOCK + slot % AOF_SOUP_BLOCK;
+    for (int k = 0; k < 3; ++k)
+      for (int axis = 0; axis < 3; ++axis) block[(3 * k + axis) * AOF_SOUP_BLOCK] = positions[3 * corner[k] + axis];
+  }
+  if (!points.empty()) boundingSphere(points, cluster);
+  normalCone(normals, cluster);
+  return cluster;
+}
+
+constexpr double kTwinFirstTarget = 0.5;
+
+// Each cluster's triangles simplified on their own, their border locked (meshoptimizer), so
+// that the twins of neighbouring clusters still meet, and a twin lies within its cluster's
+// box and sphere (its vertices are some of the cluster's). meshoptimizer's error is an
+// estimate: the twins' deviation from the occluder is measured, and the target tightened
+// until it is within occluder.twinDeviation.
+void buildTwins(const OccluderGeometry& occluder, const std::vector<std::vector<Triangle>>& clusterTriangles,
+                const std::vector<float>& positions, OccluderClusters& result) {
+  Mesh original;
+  original.positions = occluder.positions;
+  original.triangles = occluder.triangles;
+  // meshoptimizer's estimate read 0.0052 for a target of 0.0034 on the bunny: start lower
+  double target = kTwinFirstTarget * occluder.twinDeviation;
+  for (int pass = 0;; ++pass) {
+    std::vector<std::vector<Triangle>> twins(clusterTriangles.size());
+    parallelFor(clusterTriangles.size(), [&](std::size_t c) {
+      const std::vector<Triangle>& triangles = clusterTriangles[c];
+      // the cluster's own vertices, locally numbered: meshoptimizer's work is the cluster's
+      std::vector<unsigned> vertices, local;
+      for (const Triangle& t : triangles)
+        for (const unsigned v : t) {
+          auto found = std::find(vertices.begin(), vertices.end(), v);
+          local.push_back(static_cast<unsigned>(found - vertices.begin()));
+          if (found == vertices.end()) vertices.push_back(v);
+        }
+      std::vector<float> localPositions;
+      for (const unsigned v : vertices)
+        for (int k = 0; k < 3; ++k) localPositions.push_back(positions[3 * v + k]);
+      const float scale = meshopt_simplifyScale(localPositions.data(), vertices.size(), 3 * sizeof(float));
+      std::vector<unsigned> simplified(local.size());
+      simplified.resize(meshopt_simplify(simplified.data(), local.data(), local.size(), localPositions.data(),
+                                         vertices.size(), 3 * sizeof(float), 0,
+                                         scale > 0.0f ? static_cast<float>(target / scale) : 0.0f,
+                                         meshopt_SimplifyLockBorder, nullptr));
+      std::vector<Triangle>& twin = twins[c];
+      twin.resize(simplified.size() / 3);
+      for (std::size_t t = 0; t < twin.size(); ++t)
+        for (int k = 0; k < 3; ++k) twin[t][k] = vertices[simplified[3 * t + k]];
+    });
+    Mesh twinMesh;
+    twinMesh.positions = occluder.positions;
+    for (const std::vector<Triangle>& twin : twins)
+      for (const Triangle& t : twin) twinMesh.triangles.push_back({t[0], t[1], t[2]});
+    const double deviation = surfaceDeviation(original, twinMesh);
+    if (deviation <= occluder.twinDeviation || pass == 3) {
+      if (deviation > occluder.twinDeviation) twins = clusterTriangles;  // not met: the clusters as they are
+      for (std::size_t c = 0; c < twins.size(); ++c) {
+        AofCluster twin = makeCluster(twins[c], positions, result.soup);
+        const AofCluster& own = result.clusters[c];
+        // the cluster's bounds, which contain the twin's: the partition of self-occlusion's
+        // passes tests the same spheres in both
+        twin.lowX = own.lowX, twin.lowY = own.lowY, twin.lowZ = own.lowZ;
+        twin.highX = own.highX, twin.highY = own.highY, twin.highZ = own.highZ;
+        twin.centreX = own.centreX, twin.centreY = own.centreY, twin.centreZ = own.centreZ, twin.radius = own.radius;
+        result.twins.push_back(twin);
+      }
+      result.twinDeviation = deviation > occluder.twinDeviation ? 0.0 : deviation;
+      return;
+    }
+    target *= 0.9 * occluder.twinDeviation / deviation;
+  }
+}
+
 }  // namespace
 
 OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
@@ -128,44 +241,16 @@ OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
                                         indices.data(), indices.size(), positions.data(), vertexCount,
                                         3 * sizeof(float), AOF_CLUSTER_MAX_VERTICES, AOF_CLUSTER_MAX_TRIANGLES,
                                         kConeWeight));
-  std::vector<glm::dvec3> points, normals;
+  std::vector<std::vector<Triangle>> clusterTriangles;
   for (const meshopt_Meshlet& meshlet : meshlets) {
-    AofCluster cluster{};
-    cluster.soupOffset = static_cast<aof_u32>(result.soup.size());
-    cluster.triangleCount = meshlet.triangle_count;
-    const std::size_t blocks = (meshlet.triangle_count + AOF_SOUP_BLOCK - 1) / AOF_SOUP_BLOCK;
-    result.soup.resize(result.soup.size() + blocks * 9 * AOF_SOUP_BLOCK, 0.0f);
-    float* soup = result.soup.data() + cluster.soupOffset;
-    points.clear();
-    normals.clear();
-    for (unsigned k = 0; k < meshlet.vertex_count; ++k) {
-      const unsigned v = meshletVertices[meshlet.vertex_offset + k];
-      points.emplace_back(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
-    }
-    // every triangle's unit normal (zero for a degenerate one: sorted with the rest, left
-    // out of the cone)
-    std::vector<glm::dvec3> triangleNormals(meshlet.triangle_count, glm::dvec3(0.0));
-    for (unsigned t = 0; t < meshlet.triangle_count; ++t) {
-      const unsigned char* corner = &meshletTriangles[meshlet.triangle_offset + 3 * t];
-      const glm::dvec3 normal =
-          glm::cross(points[corner[1]] - points[corner[0]], points[corner[2]] - points[corner[0]]);
-      if (glm::length(normal) > 0.0) {
-        triangleNormals[t] = glm::normalize(normal);
-        normals.push_back(triangleNormals[t]);
-      }
-    }
-    const std::vector<unsigned> order = blockOrder(triangleNormals);
-    for (unsigned slot = 0; slot < meshlet.triangle_count; ++slot) {
-      const unsigned char* corner = &meshletTriangles[meshlet.triangle_offset + 3 * order[slot]];
-      float* block = soup + (slot / AOF_SOUP_BLOCK) * 9 * AOF_SOUP_BLOCK + slot % AOF_SOUP_BLOCK;
+    std::vector<Triangle> triangles(meshlet.triangle_count);
+    for (unsigned t = 0; t < meshlet.triangle_count; ++t)
       for (int k = 0; k < 3; ++k)
-        for (int axis = 0; axis < 3; ++axis)
-          block[(3 * k + axis) * AOF_SOUP_BLOCK] = static_cast<float>(points[corner[k]][axis]);
-    }
-    boundingSphere(points, cluster);
-    normalCone(normals, cluster);
-    result.clusters.push_back(cluster);
+        triangles[t][k] = meshletVertices[meshlet.vertex_offset + meshletTriangles[meshlet.triangle_offset + 3 * t + k]];
+    result.clusters.push_back(makeCluster(triangles, positions, result.soup));
+    clusterTriangles.push_back(std::move(triangles));
   }
+  if (occluder.twinDeviation > 0.0) buildTwins(occluder, clusterTriangles, positions, result);
   // Clusters along a Morton curve of their centres: AOF_CLUSTER_GROUP consecutive ones are
   // near each other, so that their group's bounds are tight (coverage does not depend on the
   // order: it is an OR).
@@ -188,9 +273,13 @@ OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder) {
     std::vector<std::pair<std::uint64_t, std::size_t>> keys;
     for (std::size_t i = 0; i < result.clusters.size(); ++i) keys.emplace_back(morton(result.clusters[i]), i);
     std::sort(keys.begin(), keys.end());
-    std::vector<AofCluster> ordered;
-    for (const auto& key : keys) ordered.push_back(result.clusters[key.second]);
+    std::vector<AofCluster> ordered, orderedTwins;
+    for (const auto& key : keys) {
+      ordered.push_back(result.clusters[key.second]);
+      if (!result.twins.empty()) orderedTwins.push_back(result.twins[key.second]);
+    }
     result.clusters = std::move(ordered);
+    result.twins = std::move(orderedTwins);
   }
   return result;
 }

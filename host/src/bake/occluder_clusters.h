@@ -16,6 +16,12 @@ namespace aof {
 struct OccluderClusters {
   std::vector<AofCluster> clusters;
   std::vector<float> soup;  // per cluster, AofCluster::soupOffset on
+  // With OccluderGeometry::twinDeviation: cluster k's twin, its triangles simplified with
+  // their border locked, with cluster k's box and sphere; its soup in `soup` too. Empty
+  // otherwise. twinDeviation: the twins' measured deviation from the occluder (bounding
+  // radii; 0 when the bound was not met and the twins are the clusters' own triangles).
+  std::vector<AofCluster> twins;
+  double twinDeviation = 0.0;
 };
 
 OccluderClusters buildOccluderClusters(const OccluderGeometry& occluder);

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <tuple>
 
 #include <glm/geometric.hpp>
 
@@ -17,7 +19,91 @@ void SelfOcclusionSettings::validate() const {
          "]");
   if (!(offset > 0.0 && offset <= 0.1))
     fail(ErrorKind::Usage, "self-occlusion offset = ", offset, " bounding radii is outside (0, 0.1]");
+  if (!(nearRadius == 0.0 || (nearRadius >= 0.01 && nearRadius <= 4.0)))
+    fail(ErrorKind::Usage, "self-occlusion near radius = ", nearRadius, " bounding radii is neither 0 nor in [0.01, 4]");
+  // A cell's parallax, reach / nearRadius, at most about 0.35 rad (0.87 cellSize / nearRadius).
+  if (nearRadius > 0.0 && !(cellSize >= 1e-4 && cellSize <= 0.4 * nearRadius))
+    fail(ErrorKind::Usage, "self-occlusion cell size = ", cellSize, " bounding radii is outside [1e-4, 0.4 x the near radius ",
+         nearRadius, "]");
 }
+
+namespace {
+
+// Normals per cube face of the normal buckets: 2 x 2, 24 buckets, each within about 35
+// degrees of its members' mean.
+constexpr int kNormalBucketsPerAxis = 2;
+
+// Points (both sides counted) from which the far field is shared.
+constexpr std::size_t kSharedFarFieldPoints = 4096;
+
+int normalBucket(const glm::dvec3& n) {
+  const glm::dvec3 a = glm::abs(n);
+  const int axis = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);
+  const double major = a[axis];
+  const double u = n[(axis + 1) % 3] / major, v = n[(axis + 2) % 3] / major;  // in [-1, 1]
+  const auto cell = [](double t) {
+    return std::clamp(static_cast<int>((t + 1.0) * 0.5 * kNormalBucketsPerAxis), 0, kNormalBucketsPerAxis - 1);
+  };
+  const int face = 2 * axis + (n[axis] < 0.0 ? 1 : 0);
+  return (face * kNormalBucketsPerAxis + cell(u)) * kNormalBucketsPerAxis + cell(v);
+}
+
+// Points (4 doubles each) and unit normals (3 each) into cells: the same cube of cellSize and
+// normal bucket; a point alone in its cell is in none.
+HemisphereCells makeCells(const std::vector<double>& points, const std::vector<double>& normals,
+                          const SelfOcclusionSettings& settings) {
+  HemisphereCells cells;
+  cells.nearRadius = settings.nearRadius;
+  const std::size_t count = points.size() / 4;
+  cells.pointCell.assign(count, HemisphereCells::kNoCell);
+  struct Keyed {
+    std::int64_t x, y, z;
+    int bucket;
+    std::uint32_t point;
+  };
+  std::vector<Keyed> keyed(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto grid = [&](int k) { return static_cast<std::int64_t>(std::floor(points[4 * i + k] / settings.cellSize)); };
+    keyed[i] = {grid(0), grid(1), grid(2), normalBucket({normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]}),
+                static_cast<std::uint32_t>(i)};
+  }
+  const auto key = [](const Keyed& k) { return std::tie(k.x, k.y, k.z, k.bucket, k.point); };
+  std::sort(keyed.begin(), keyed.end(), [&](const Keyed& a, const Keyed& b) { return key(a) < key(b); });
+  for (std::size_t begin = 0; begin < count;) {
+    std::size_t end = begin + 1;
+    while (end < count && keyed[end].x == keyed[begin].x && keyed[end].y == keyed[begin].y &&
+           keyed[end].z == keyed[begin].z && keyed[end].bucket == keyed[begin].bucket)
+      ++end;
+    if (end - begin >= 2) {
+      glm::dvec3 centre(0.0), normal(0.0);
+      for (std::size_t k = begin; k < end; ++k) {
+        const std::uint32_t i = keyed[k].point;
+        centre += glm::dvec3(points[4 * i], points[4 * i + 1], points[4 * i + 2]);
+        normal += glm::dvec3(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
+      }
+      centre /= static_cast<double>(end - begin);
+      normal = glm::normalize(normal);  // one bucket's normals are within 90 degrees of each other
+      double spread = 0.0, reach = 0.0;
+      for (std::size_t k = begin; k < end; ++k) {
+        const std::uint32_t i = keyed[k].point;
+        spread = std::max(spread, glm::length(glm::dvec3(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]) - normal));
+        reach = std::max(reach, glm::length(glm::dvec3(points[4 * i], points[4 * i + 1], points[4 * i + 2]) - centre));
+        cells.pointCell[i] = static_cast<std::uint32_t>(cells.spread.size());
+      }
+      // The kernel tests in float: a little slack keeps its culls conservative.
+      cells.spread.push_back(spread * (1.0 + 1e-5) + 1e-6);
+      cells.reach.push_back(reach * (1.0 + 1e-5) + 1e-6);
+      for (int k = 0; k < 3; ++k) {
+        cells.centres.push_back(centre[k]);
+        cells.normals.push_back(normal[k]);
+      }
+    }
+    begin = end;
+  }
+  return cells;
+}
+
+}  // namespace
 
 double selfOcclusionFromCoverage(const double* coverage, const glm::dvec3& normal) {
   const double A = glm::dot(normal, glm::dvec3(coverage[1], coverage[2], coverage[3])) / 3.141592653589793;
@@ -46,14 +132,28 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
         normals[3 * at + k] = normal[k];
       }
     }
-  backend.setOccluder(fieldOccluder(mesh, frame), makeCubeTexelTable(settings.coverageFaceSize));
+  // Few points: cells cost more to set up than they save (suzanne's 1323 vertices: 0.026 s
+  // on their own, 0.037 s in cells).
+  const bool shared = settings.nearRadius > 0.0 && points.size() / 4 >= kSharedFarFieldPoints;
+  OccluderGeometry occluder = fieldOccluder(mesh, frame);
+  // The far passes see each cluster's twin, simplified within a quarter texel (half a texel
+  // at a face centre is 1 / faceSize radians) at the nearest a far cluster comes to a vertex
+  // of the cell: nearRadius less the cell's reach.
+  if (shared)
+    occluder.twinDeviation =
+        0.5 * (settings.nearRadius - 0.5 * std::sqrt(3.0) * settings.cellSize) / settings.coverageFaceSize;
+  backend.setOccluder(occluder, makeCubeTexelTable(settings.coverageFaceSize));
   std::vector<double> coverage;
   std::uint64_t done = 0;
   const std::uint64_t total = points.size() / 4;  // every side's points
-  backend.computeHemisphereCoverage(points, normals, coverage, [&](std::uint64_t finished) {
+  const PointsDone pointsDone = [&](std::uint64_t finished) {
     done += finished;
     if (progress) progress(done, total);
-  });
+  };
+  if (shared)
+    backend.computeSharedHemisphereCoverage(points, normals, makeCells(points, normals, settings), coverage, pointsDone);
+  else
+    backend.computeHemisphereCoverage(points, normals, coverage, pointsDone);
   SelfOcclusion out;
   out.meshHash = meshHash(mesh);
   out.meshTriangles = static_cast<std::uint32_t>(mesh.triangles.size());

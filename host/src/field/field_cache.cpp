@@ -83,11 +83,13 @@ std::string bakeKey(const Mesh& mesh, const BakeSettings& settings, const std::s
 
 std::string selfOcclusionKey(const Mesh& mesh, const SelfOcclusionSettings& settings, const std::string& deviceClass) {
   Hasher h;
-  h.text("aofield self-occlusion key 1");
+  h.text("aofield self-occlusion key 2");
   h.value(kSelfFormatVersion);
   hashMesh(h, mesh);
   h.value(settings.coverageFaceSize);
   h.value(settings.offset);
+  h.value(settings.nearRadius);
+  h.value(settings.cellSize);
   hashDevice(h, deviceClass);
   return h.hex();
 }

@@ -256,6 +256,8 @@ const char* simplifierName(Simplifier simplifier) {
   return simplifier == Simplifier::OpenMesh ? "openmesh" : "meshoptimizer";
 }
 
+double surfaceDeviation(const Mesh& original, const Mesh& simplified) { return vertexDeviation(original, simplified); }
+
 Simplification simplifyMesh(const Mesh& mesh, std::size_t targetTriangles, double maxDeviation, Simplifier simplifier) {
   Simplification result;
   result.inputTriangles = mesh.triangles.size();

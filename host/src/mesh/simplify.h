@@ -30,6 +30,10 @@ struct Simplification {
 // with its Hausdorff module, or meshoptimizer passes checked by measuring.
 Simplification simplifyMesh(const Mesh& mesh, std::size_t targetTriangles, double maxDeviation, Simplifier simplifier);
 
+// The largest distance from the original's vertices (those its triangles use) to the
+// simplified surface, measured (its units).
+double surfaceDeviation(const Mesh& original, const Mesh& simplified);
+
 // The deviation a depth cube cannot see, in bounding radii: half a depth-cube texel at a face
 // centre (1 / coverageFaceSize radians) at the distance of the silhouette seen from the
 // nearest sample points. A point h outside a surface of curvature radius R sees its silhouette

@@ -80,6 +80,7 @@ class OpenClBackend final : public BakeBackend {
     // Every level's clusters in one set of buffers; a level is a range of clusters.
     OccluderClusters all;
     std::vector<AofLevel> levelTable;
+    std::vector<AofCluster> twins;
     for (const OccluderGeometry& level : levels) {
       OccluderClusters clusters = buildOccluderClusters(level);
       const auto soupBase = static_cast<aof_u32>(all.soup.size());
@@ -90,6 +91,19 @@ class OpenClBackend final : public BakeBackend {
         all.clusters.push_back(cluster);
       }
       all.soup.insert(all.soup.end(), clusters.soup.begin(), clusters.soup.end());
+      if (!clusters.twins.empty()) {
+        // the twins: a level of their own, after every other, for AOF_PASS_FAR
+        AOF_CHECK(levels.size() == 1);
+        twins = std::move(clusters.twins);
+        for (AofCluster& twin : twins) twin.soupOffset += soupBase;
+      }
+    }
+    twinLevel_ = 0;
+    if (!twins.empty()) {
+      twinLevel_ = static_cast<std::uint8_t>(levelTable.size());
+      levelTable.push_back({static_cast<aof_u32>(all.clusters.size()), static_cast<aof_u32>(twins.size()),
+                            levelTable[0].closedSurface, 0u});
+      all.clusters.insert(all.clusters.end(), twins.begin(), twins.end());
     }
     uploadClusters(all, levelTable, table);
   }
@@ -144,6 +158,88 @@ class OpenClBackend final : public BakeBackend {
     widen(result, coverage);
   }
 
+  // Cells a chunk at a time, so that their far masks (6 x face rows of 8 bytes each) stay
+  // bounded: a chunk's far pass, then the near pass of its cells' points; the points of no
+  // cell last, each on its own.
+  void computeSharedHemisphereCoverage(const std::vector<double>& points, const std::vector<double>& normals,
+                                       const HemisphereCells& cells, std::vector<double>& coverage,
+                                       const PointsDone& pointsDone) override {
+    const std::size_t count = points.size() / 4, cellCount = cells.centres.size() / 3;
+    AOF_CHECK(normals.size() == 3 * count && cells.pointCell.size() == count && cells.normals.size() == 3 * cellCount &&
+              cells.spread.size() == cellCount && cells.reach.size() == cellCount);
+    // The points in cell order (the points of no cell after every cell's).
+    std::vector<std::uint32_t> order(count);
+    for (std::size_t i = 0; i < count; ++i) order[i] = static_cast<std::uint32_t>(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return cells.pointCell[a] < cells.pointCell[b]; });
+    for (const std::uint32_t cell : cells.pointCell) AOF_CHECK(cell == HemisphereCells::kNoCell || cell < cellCount);
+    std::vector<AofCoverage> result(count);
+    const std::size_t rows = 6 * static_cast<std::size_t>(coverageFaceSize_);
+    try {
+      std::size_t next = 0;  // into order
+      for (std::size_t cellBegin = 0; cellBegin <= cellCount; cellBegin += kCellsPerChunk) {
+        const bool lastChunk = cellBegin + kCellsPerChunk > cellCount;
+        const std::size_t cellEnd = std::min(cellCount, cellBegin + kCellsPerChunk);
+        const std::size_t chunkCells = cellEnd - cellBegin;
+        // This chunk's points: those of its cells, and in the last chunk those of no cell too.
+        std::size_t end = next;
+        while (end < count && (cells.pointCell[order[end]] < cellEnd ||
+                               (lastChunk && cells.pointCell[order[end]] == HemisphereCells::kNoCell)))
+          ++end;
+        if (end == next) continue;
+        std::vector<AofSelfCell> cellTable(std::max<std::size_t>(chunkCells, 1));
+        std::vector<double> centres(4 * std::max<std::size_t>(chunkCells, 1), 0.0);
+        std::vector<AofSamplePoint> cellNormals(std::max<std::size_t>(chunkCells, 1));
+        for (std::size_t c = 0; c < chunkCells; ++c) {
+          const std::size_t at = cellBegin + c;
+          const auto f = [](double v) { return static_cast<float>(v); };
+          cellTable[c] = {f(cells.centres[3 * at]), f(cells.centres[3 * at + 1]), f(cells.centres[3 * at + 2]),
+                          f(cells.nearRadius), f(cells.normals[3 * at]), f(cells.normals[3 * at + 1]),
+                          f(cells.normals[3 * at + 2]), f(cells.spread[at]), f(cells.reach[at]), 0.0f, 0.0f, 0.0f};
+          for (int k = 0; k < 3; ++k) centres[4 * c + k] = cells.centres[3 * at + k];
+          cellNormals[c] = {cellTable[c].normalX, cellTable[c].normalY, cellTable[c].normalZ, 0.0f};
+        }
+        cl::Buffer cellBuffer = upload(runtime().context, cellTable);
+        cl::Buffer maskBuffer(runtime().context, CL_MEM_READ_WRITE,
+                              std::max<std::size_t>(chunkCells, 1) * rows * sizeof(cl_ulong));
+        if (chunkCells > 0) {
+          cl::Buffer centreBuffer = uploadPoints(centres), cellNormalBuffer = upload(runtime().context, cellNormals);
+          std::vector<std::uint32_t> unused(1, 0);
+          cl::Buffer unusedBuffer = upload(runtime().context, unused);
+          const SelfPass far{AOF_PASS_FAR, &cellBuffer, &unusedBuffer, &maskBuffer};
+          // the far clusters as their twins (level twinLevel_), where the occluder has them
+          runCoverage(centreBuffer, std::vector<std::uint8_t>(chunkCells, twinLevel_), chunkCells, false, {},
+                      &cellNormalBuffer, &far);
+        }
+        const std::size_t chunkPoints = end - next;
+        std::vector<double> chunkPointData(4 * chunkPoints);
+        std::vector<AofSamplePoint> chunkNormals(chunkPoints);
+        std::vector<std::uint32_t> chunkCellOf(chunkPoints);
+        for (std::size_t k = 0; k < chunkPoints; ++k) {
+          const std::uint32_t i = order[next + k];
+          for (int j = 0; j < 4; ++j) chunkPointData[4 * k + j] = points[4 * i + j];
+          chunkNormals[k] = {static_cast<float>(normals[3 * i]), static_cast<float>(normals[3 * i + 1]),
+                             static_cast<float>(normals[3 * i + 2]), 0.0f};
+          const std::uint32_t cell = cells.pointCell[i];
+          chunkCellOf[k] = cell == HemisphereCells::kNoCell ? AOF_NO_CELL : static_cast<std::uint32_t>(cell - cellBegin);
+        }
+        cl::Buffer pointBuffer = uploadPoints(chunkPointData), normalBuffer = upload(runtime().context, chunkNormals);
+        cl::Buffer cellOfBuffer = upload(runtime().context, chunkCellOf);
+        const SelfPass near{AOF_PASS_NEAR, &cellBuffer, &cellOfBuffer, &maskBuffer};
+        cl::Buffer coverageBuffer = runCoverage(pointBuffer, {}, chunkPoints, false, pointsDone, &normalBuffer, &near);
+        std::vector<AofCoverage> chunkResult(chunkPoints);
+        runtime().queue.enqueueReadBuffer(coverageBuffer, CL_TRUE, 0, chunkPoints * sizeof(AofCoverage),
+                                          chunkResult.data());
+        for (std::size_t k = 0; k < chunkPoints; ++k) result[order[next + k]] = chunkResult[k];
+        next = end;
+      }
+      AOF_CHECK(next == count);
+    } catch (const cl::Error& error) {
+      rethrowOpenCl(error, runtime().deviceName);
+    }
+    widen(result, coverage);
+  }
+
   void fitTexels(const FitProblem& problem, std::vector<TexelModel>& models) override {
     try {
       const std::vector<float> coverage(problem.coverage->begin(), problem.coverage->end());
@@ -174,6 +270,19 @@ class OpenClBackend final : public BakeBackend {
   }
 
  private:
+  // Cells per chunk of computeSharedHemisphereCoverage: 6 MB of far masks at a 32 cube.
+  static constexpr std::size_t kCellsPerChunk = 4096;
+  std::uint8_t twinLevel_ = 0;  // the level of the clusters' twins (0: none, the clusters themselves)
+
+  // Self-occlusion's pass (AOF_PASS_*) and its buffers: the cells (AofSelfCell), each
+  // point's cell, and the cells' far masks.
+  struct SelfPass {
+    cl_uint farPass;
+    const cl::Buffer* cells;
+    const cl::Buffer* pointCells;
+    const cl::Buffer* masks;
+  };
+
   static void widen(const std::vector<AofCoverage>& result, std::vector<double>& coverage) {
     coverage.resize(4 * result.size());
     for (std::size_t i = 0; i < result.size(); ++i) {
@@ -198,7 +307,7 @@ class OpenClBackend final : public BakeBackend {
   // floats per point), only the hemisphere around each point's normal.
   cl::Buffer runCoverage(const cl::Buffer& pointBuffer, const std::vector<std::uint8_t>& levels, std::size_t count,
                          bool outsideHull, const PointsDone& pointsDone,
-                         const cl::Buffer* hemisphereNormals = nullptr) {
+                         const cl::Buffer* hemisphereNormals = nullptr, const SelfPass* selfPass = nullptr) {
     for (const std::uint8_t level : levels) AOF_CHECK(level < levelCount_);
     std::vector<std::uint8_t> pointLevels(levels);
     pointLevels.resize(count, 0);
@@ -221,6 +330,11 @@ class OpenClBackend final : public BakeBackend {
     coverageKernel_.setArg(11, hemisphereNormals ? *hemisphereNormals : pointBuffer);  // unread without
     coverageKernel_.setArg(12, static_cast<cl_uint>(hemisphereNormals ? 1 : 0));
     coverageKernel_.setArg(13, groups_);
+    // Without a self-occlusion pass the cell arguments are unread.
+    coverageKernel_.setArg(14, selfPass ? *selfPass->cells : groups_);
+    coverageKernel_.setArg(15, selfPass ? *selfPass->pointCells : levelBuffer);
+    coverageKernel_.setArg(16, selfPass ? *selfPass->masks : coverageBuffer);
+    coverageKernel_.setArg(17, static_cast<cl_uint>(selfPass ? selfPass->farPass : AOF_PASS_WHOLE));
     for (std::size_t offset = 0; offset < count;) {
       const std::size_t launch = std::min(pointsPerLaunch_, count - offset);
       try {

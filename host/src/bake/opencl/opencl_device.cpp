@@ -285,7 +285,7 @@ cl::Program buildProgram(OpenClRuntime& runtime, const std::string& source, cons
 }
 
 void checkLayouts(OpenClRuntime& runtime) {
-  constexpr int kStructs = 7;
+  constexpr int kStructs = 8;
   cl::Buffer sizes(runtime.context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * kStructs);
   cl::Kernel probe(runtime.program, "aofLayoutProbe");
   probe.setArg(0, sizes);
@@ -294,7 +294,7 @@ void checkLayouts(OpenClRuntime& runtime) {
   runtime.queue.enqueueReadBuffer(sizes, CL_TRUE, 0, sizeof device, device);
   const cl_uint host[kStructs] = {sizeof(AofRowPrefix), sizeof(AofSamplePoint), sizeof(AofCoverage),
                                   sizeof(AofFitTask),   sizeof(AofTexelFit),    sizeof(AofCluster),
-                                  sizeof(AofLevel)};
+                                  sizeof(AofLevel),     sizeof(AofSelfCell)};
   for (int i = 0; i < kStructs; ++i)
     if (device[i] != host[i])
       fail(ErrorKind::Device, runtime.deviceName, ": struct layout ", i, " is ", device[i], " bytes on the device but ",
