@@ -13,4 +13,4 @@ for mesh in ../shared/meshes/*.obj; do meshes+=("$mesh"); done
   build/bench/self_occlusion_bench --reps 5 "${meshes[@]}"
 } > "$out.tmp"
 mv "$out.tmp" "$out"
-grep -v "^#" "$out" | cut -f1-14 | column -t -s $'\t'
+grep -v "^#" "$out" | column -t -s $'\t'

@@ -9,7 +9,9 @@
 // One line per mesh: vertices, seconds (kernel, peer, field bake), ratios, and the kernel's
 // error: MAE, 95th percentile, bias and mean true A over the subset (both sides of an open
 // mesh), and MAE over vertices whose true A is at least 0.05; then the sides baked; then the
-// kernel's whole passes' seconds (every vertex on its own), MAE and p95, and the peer's MAE.
+// kernel's whole passes' seconds (every vertex on its own), MAE and p95, the peer's MAE, the
+// cells' vertices per cell, and the far passes' twins' triangles (0: the far field was not
+// shared, too few vertices per cell).
 #include <aof/bake.h>
 #include <aof/error.h>
 #include <aof/field_frame.h>
@@ -17,6 +19,7 @@
 #include <aof/mesh.h>
 #include "util/parallel.h"
 #include <aof/self_occlusion.h>
+#include "bake/occluder_clusters.h"
 #include "mesh/shading_vertices.h"
 
 #include <algorithm>
@@ -47,6 +50,17 @@ double medianSeconds(int reps, const std::function<void()>& run) {
     seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
   }
   return median(seconds);
+}
+
+// The far passes' twins of the mesh's clusters (docs/BAKE.md), as bakeSelfOcclusion asks for
+// them: their triangles.
+std::size_t twinTriangles(const aof::Mesh& mesh, const aof::FieldFrame& frame, const aof::SelfOcclusionSettings& settings) {
+  if (!(settings.nearRadius > 0.0)) return 0;
+  aof::OccluderGeometry occluder = aof::fieldOccluder(mesh, frame);
+  occluder.twinDeviation = aof::selfOcclusionTwinDeviation(settings);
+  std::size_t triangles = 0;
+  for (const AofCluster& twin : aof::buildOccluderClusters(occluder).twins) triangles += twin.triangleCount;
+  return triangles;
 }
 
 }  // namespace
@@ -83,7 +97,7 @@ int main(int argc, char** argv) try {
               settings.nearRadius, settings.cellSize, rays);
   std::printf("mesh\ttriangles\tshading vertices\tkernel s\tpeer s\tfield bake s\tpeer/kernel\tkernel/field\t"
               "MAE\tp95\tbias\tmean A\tMAE (A >= 0.05)\tvertices (A >= 0.05)\tsides\twhole s\twhole MAE\twhole p95\t"
-              "peer MAE\n");
+              "peer MAE\tvertices per cell\ttwin triangles\n");
   for (const std::string& path : meshes) {
     const aof::Mesh mesh = aof::loadMesh(path);
     const aof::FieldFrame frame = aof::computeFieldFrame(mesh);
@@ -152,11 +166,12 @@ int main(int argc, char** argv) try {
     std::sort(errors.begin(), errors.end());
     const double p95 = errors.empty() ? 0.0 : errors[std::min(errors.size() - 1, errors.size() * 95 / 100)];
     std::printf("%s\t%zu\t%zu\t%.3f\t%.3f\t%.3f\t%.2fx\t%.2fx\t%.4f\t%.4f\t%+.4f\t%.3f\t%.4f\t%zu\t%zu\t%.3f\t%.4f\t%.4f\t"
-                "%.4f\n",
+                "%.4f\t%.2f\t%zu\n",
                 path.substr(path.find_last_of('/') + 1).c_str(), mesh.triangles.size(), count, kernelSeconds,
                 peerSeconds, fieldSeconds, peer ? peerSeconds / kernelSeconds : 0.0, kernelSeconds / fieldSeconds,
                 mae / n, p95, bias / n, meanA / n, nearCount ? nearSum / nearCount : 0.0, nearCount, sides,
-                wholeSeconds, wholeError.first, wholeError.second, peerMae);
+                wholeSeconds, wholeError.first, wholeError.second, peerMae, self.verticesPerCell,
+                self.sharedFarField ? twinTriangles(mesh, frame, settings) : std::size_t{0});
     std::fflush(stdout);
   }
   return 0;

@@ -43,7 +43,11 @@ bilinear look-up takes the wrong neighbour	host/src/field/field_evaluator.cpp	te
 GL shader halves A	runtime_gl/shaders/field.frag	visibility = vec4(1.0 - A);	visibility = vec4(1.0 - 0.5 * A);
 reader takes rFar as rNear	host/src/field/field_io.cpp	field.rNear = settings.rNear;	field.rNear = settings.rFar;
 reader skips the checksum	host/src/field/field_io.cpp	if (XXH3_64bits(bytes.data(), bytes.size() - kChecksumBytes) != storedChecksum)	if (false)
-self-occlusion counts the whole sphere	kernels/coverage.cl	    aofReduceRow(hemisphere != 0u ? mask[r] & aofHemisphereRow(normal, r, cubeSize) : mask[r],	    aofReduceRow(mask[r],
+self-occlusion counts the whole sphere	kernels/coverage.cl	    aofReduceRow(mask[r] & hemisphereRows[r],	    aofReduceRow(mask[r],
+self-occlusion near pass forgets its cell's far mask	kernels/coverage.cl	    for (uint r = 0u; r < rows; ++r) mask[r] |= farMask[r];	    for (uint r = 0u; r < rows; ++r) mask[r] |= 0UL;
+self-occlusion far pass not widened to the cell's normals	kernels/coverage.cl	  return pass->farPass == AOF_PASS_FAR ? 1.7320509f * pass->spread * 1.0001f + 1.0e-6f : 0.0f;	  return 0.0f;
+self-occlusion far pass renders the near clusters too	kernels/coverage.cl	    } else if (fromCentre2 <= outer * outer) {	    } else if (false) {
+self-occlusion twins' borders not locked	host/src/bake/occluder_clusters.cpp	                                         meshopt_SimplifyLockBorder, nullptr));	                                         0, nullptr));
 self-occlusion back faces take the front's value	runtime_gl/shaders/gbuffer.frag	clamp(gl_FrontFacing ? selfOcclusion.x : selfOcclusion.y, 0.0, 1.0)	clamp(selfOcclusion.x, 0.0, 1.0)
 self-occlusion reference forgets the receiver	host/src/scene/scene_ground_truth.cpp	return anyHit(pointWorld, direction, receiver) || (own && hits(static_cast<std::size_t>(receiver), above, direction));	return anyHit(pointWorld, direction, receiver);
 edge-on triangles not dropped	kernels/coverage.cl	#define AOF_EDGE_ON 1.0e-5f	#define AOF_EDGE_ON 0.0f

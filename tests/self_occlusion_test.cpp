@@ -329,21 +329,25 @@ VertexError errorAgainstTruth(const Mesh& mesh, const SelfOcclusion& self, std::
 // Per-vertex self-occlusion against ray-traced truth (4096 stratified cosine rays from the
 // same points, the full mesh). Bounds are 1.3x what this measured (bench/self_occlusion.sh
 // gives every shared mesh; docs/ACCURACY.md). fandisk's concave creases put the point in the
-// plane of the crease's other face, which the kernel must see edge-on.
+// plane of the crease's other face, which the kernel must see edge-on; rocker-arm's far field
+// is shared per cell (docs/BAKE.md).
 TEST(SelfOcclusion, AgreesWithRayTracedTruthOnSharedMeshes) {
   struct Case {
     const char* mesh;
-    double nearRadius, mae, p95;
+    double nearRadius;
+    bool shared;  // what the default decides: the cells of spot, suzanne and fandisk hold too few vertices
+    std::size_t step;
+    double mae, p95;
   };
-  // spot and suzanne have too few vertices for cells, fandisk has them (7196), and is also
-  // measured with every vertex on its own
-  for (const Case& c : {Case{"spot.obj", 0.2, 0.0012, 0.0037}, Case{"suzanne.obj", 0.2, 0.0012, 0.0037},
-                        Case{"fandisk.obj", 0.2, 0.0025, 0.0093}, Case{"fandisk.obj", 0.0, 0.0015, 0.0040}}) {
+  for (const Case& c : {Case{"spot.obj", 0.2, false, 3, 0.0012, 0.0037}, Case{"suzanne.obj", 0.2, false, 3, 0.0012, 0.0037},
+                        Case{"fandisk.obj", 0.0, false, 3, 0.0015, 0.0040},
+                        Case{"rocker-arm.obj", 0.2, true, 6, 0.0026, 0.0116}}) {
     const Mesh mesh = loadMesh(test::sharedMesh(c.mesh));
     SelfOcclusionSettings settings;
     settings.nearRadius = c.nearRadius;
     const SelfOcclusion self = bakeSelfOcclusion(mesh, settings, test::openCl());
-    const VertexError error = errorAgainstTruth(mesh, self, 3, 4096);
+    EXPECT_EQ(self.sharedFarField, c.shared) << c.mesh;
+    const VertexError error = errorAgainstTruth(mesh, self, c.step, 4096);
     std::printf("%s, near radius %.2f: MAE %.4f, p95 %.4f, bias %+.4f, mean A %.3f\n", c.mesh, c.nearRadius, error.mae,
                 error.p95, error.bias, error.meanA);
     EXPECT_GT(error.meanA, 0.05) << c.mesh;

@@ -40,20 +40,28 @@ struct SelfOcclusion {
   // (boundary edges at least kBackSideBoundaryFraction of its edges); empty otherwise.
   std::vector<float> backOcclusion;
   double seconds = 0.0;            // the coverage's wall time
+  // How the far field went (not stored in files): shared per cell or not, and the cells'
+  // vertices per cell (0: no cells, nearRadius 0).
+  bool sharedFarField = false;
+  double verticesPerCell = 0.0;
 };
 
 // The occluder the kernel sees is the mesh itself, every triangle (the nearest geometry
 // decides a vertex's occlusion, where a simplification would move it; levels of detail by
 // distance were tried and cost more than they saved, docs/BAKE.md), in `frame`; with a
-// shared far field (settings.nearRadius > 0, on meshes of 4096 points or more), the clusters
-// beyond nearRadius of a cell are seen from its centre, simplified within a quarter texel
-// there. progress: (done, total) of the points, a shading vertex's each side one.
+// shared far field (settings.nearRadius > 0, where the cells hold 3.5 vertices or more on
+// average), the clusters beyond nearRadius of a cell are seen from its centre, simplified
+// within a quarter texel there. progress: (done, total) of the points, a shading vertex's each side one.
 SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const SelfOcclusionSettings& settings,
                                 BakeBackend& backend, const BakeProgress& progress = {});
 
 // The same in the mesh's own field frame (computeFieldFrame).
 SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const SelfOcclusionSettings& settings, BakeBackend& backend,
                                 const BakeProgress& progress = {});
+
+// How far the far passes' twins of the clusters may deviate from the mesh (bounding radii):
+// a quarter texel at the nearest a far cluster comes to a vertex of its cell.
+double selfOcclusionTwinDeviation(const SelfOcclusionSettings& settings);
 
 // A = n . Upsilon / pi, clamped to [0, 1]: from one point's hemisphere coverage (Omega,
 // Upsilon) and its unit normal.

@@ -33,8 +33,10 @@ namespace {
 // degrees of its members' mean.
 constexpr int kNormalBucketsPerAxis = 2;
 
-// Points (both sides counted) from which the far field is shared.
-constexpr std::size_t kSharedFarFieldPoints = 4096;
+// Vertices per cell (of those in one) from which the far field is shared: with fewer, the
+// cells' set-up and far passes cost about what they save (docs/BAKE.md: homer's 3.2 per cell,
+// 0.155 -> 0.151 s; rocker-arm's 3.7, 0.305 -> 0.255 s; the bunny's 6.5, 1.41 -> 0.90 s).
+constexpr double kSharedFarFieldVerticesPerCell = 3.5;
 
 int normalBucket(const glm::dvec3& n) {
   const glm::dvec3 a = glm::abs(n);
@@ -105,6 +107,12 @@ HemisphereCells makeCells(const std::vector<double>& points, const std::vector<d
 
 }  // namespace
 
+// A quarter texel (half a texel at a face centre is 1 / faceSize radians) at the nearest a far
+// cluster comes to a vertex of its cell: nearRadius less the cell's reach.
+double selfOcclusionTwinDeviation(const SelfOcclusionSettings& settings) {
+  return 0.5 * (settings.nearRadius - 0.5 * std::sqrt(3.0) * settings.cellSize) / settings.coverageFaceSize;
+}
+
 double selfOcclusionFromCoverage(const double* coverage, const glm::dvec3& normal) {
   const double A = glm::dot(normal, glm::dvec3(coverage[1], coverage[2], coverage[3])) / 3.141592653589793;
   return std::clamp(A, 0.0, 1.0);
@@ -132,16 +140,13 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
         normals[3 * at + k] = normal[k];
       }
     }
-  // Few points: cells cost more to set up than they save (suzanne's 1323 vertices: 0.026 s
-  // on their own, 0.037 s in cells).
-  const bool shared = settings.nearRadius > 0.0 && points.size() / 4 >= kSharedFarFieldPoints;
+  HemisphereCells cells;
+  if (settings.nearRadius > 0.0) cells = makeCells(points, normals, settings);
+  std::size_t inCells = 0;
+  for (const std::uint32_t cell : cells.pointCell) inCells += cell != HemisphereCells::kNoCell;
+  const bool shared = !cells.spread.empty() && inCells >= kSharedFarFieldVerticesPerCell * cells.spread.size();
   OccluderGeometry occluder = fieldOccluder(mesh, frame);
-  // The far passes see each cluster's twin, simplified within a quarter texel (half a texel
-  // at a face centre is 1 / faceSize radians) at the nearest a far cluster comes to a vertex
-  // of the cell: nearRadius less the cell's reach.
-  if (shared)
-    occluder.twinDeviation =
-        0.5 * (settings.nearRadius - 0.5 * std::sqrt(3.0) * settings.cellSize) / settings.coverageFaceSize;
+  if (shared) occluder.twinDeviation = selfOcclusionTwinDeviation(settings);
   backend.setOccluder(occluder, makeCubeTexelTable(settings.coverageFaceSize));
   std::vector<double> coverage;
   std::uint64_t done = 0;
@@ -151,7 +156,7 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
     if (progress) progress(done, total);
   };
   if (shared)
-    backend.computeSharedHemisphereCoverage(points, normals, makeCells(points, normals, settings), coverage, pointsDone);
+    backend.computeSharedHemisphereCoverage(points, normals, cells, coverage, pointsDone);
   else
     backend.computeHemisphereCoverage(points, normals, coverage, pointsDone);
   SelfOcclusion out;
@@ -159,6 +164,8 @@ SelfOcclusion bakeSelfOcclusion(const Mesh& mesh, const FieldFrame& frame, const
   out.meshTriangles = static_cast<std::uint32_t>(mesh.triangles.size());
   out.coverageFaceSize = settings.coverageFaceSize;
   out.offset = static_cast<float>(settings.offset);
+  out.sharedFarField = shared;
+  out.verticesPerCell = cells.spread.empty() ? 0.0 : static_cast<double>(inCells) / cells.spread.size();
   out.occlusion.resize(count);
   if (sides == 2) out.backOcclusion.resize(count);
   for (int side = 0; side < sides; ++side)
