@@ -51,7 +51,9 @@ TEST(Cli, BakeInfoQuery) {
   EXPECT_EQ(json["payload"], "fp16");
   EXPECT_EQ(json["mesh"]["triangles"], 12);
   // The self-occlusion beside it (a box is convex: nothing), shown with the field and alone.
-  EXPECT_NE(bake.err.find("self-occlusion of 24 shading vertices"), std::string::npos) << bake.err;
+  EXPECT_NE(bake.err.find("self-occlusion of 24 shading vertices (depth cube 32, every vertex on its own)"),
+            std::string::npos)
+      << bake.err;
   EXPECT_EQ(json["selfOcclusion"]["shadingVertices"], 24);
   EXPECT_EQ(json["selfOcclusion"]["sides"], 1);
   EXPECT_EQ(json["selfOcclusion"]["maxA"], 0.0);

@@ -261,8 +261,11 @@ void runBake(const BakeCommand& command) {
     }
     writeSelfOcclusion(selfOutput, self);
     char line[400];
-    std::snprintf(line, sizeof line, "self-occlusion of %zu shading vertices (depth cube %u), %.2f s -> %s",
-                  self.occlusion.size(), self.coverageFaceSize, self.seconds, selfOutput.c_str());
+    char farField[80] = "every vertex on its own";
+    if (self.sharedFarField)
+      std::snprintf(farField, sizeof farField, "far field shared, %.1f vertices per cell", self.verticesPerCell);
+    std::snprintf(line, sizeof line, "self-occlusion of %zu shading vertices (depth cube %u, %s), %.2f s -> %s",
+                  self.occlusion.size(), self.coverageFaceSize, farField, self.seconds, selfOutput.c_str());
     logInfo(line);
   }
   ErrorStats simplificationError;
@@ -338,6 +341,8 @@ void runBake(const BakeCommand& command) {
                                                               {"shadingVertices", self.occlusion.size()},
                                                               {"depthCube", self.coverageFaceSize},
                                                               {"offset", self.offset},
+                                                              {"sharedFarField", self.sharedFarField},
+                                                              {"verticesPerCell", self.verticesPerCell},
                                                               {"seconds", self.seconds}}},
         {"fileBytes", fileBytes},
         {"peakMemoryBytes", peakMemoryBytes()}};

@@ -42,6 +42,7 @@ int normalBucket(const glm::dvec3& n) {
   const glm::dvec3 a = glm::abs(n);
   const int axis = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);
   const double major = a[axis];
+  if (!(major > 0.0)) return 0;  // not a unit normal (shading normals are): any bucket
   const double u = n[(axis + 1) % 3] / major, v = n[(axis + 2) % 3] / major;  // in [-1, 1]
   const auto cell = [](double t) {
     return std::clamp(static_cast<int>((t + 1.0) * 0.5 * kNormalBucketsPerAxis), 0, kNormalBucketsPerAxis - 1);
