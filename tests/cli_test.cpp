@@ -87,6 +87,27 @@ TEST(Cli, BakeInfoQuery) {
 
 // A preset sets every bake setting; options given explicitly override it; the file and the
 // JSON report record what was used.
+// Self-occlusion's far field from the command line: the bunny's cells share theirs by default
+// (docs/BAKE.md); --self-near-radius 0 renders everything at every vertex; absurd values and
+// combinations are one-line usage errors.
+TEST(Cli, SelfOcclusionNearRadius) {
+  test::TempDir dir;
+  const std::string bunny = test::sharedMesh("stanford-bunny.obj");
+  const std::string quick = " --face-size 4 --radial-samples 3 --depth-cube 8 ";
+  const auto shared = runAof("bake " + bunny + quick + "-o " + dir.path("a.aof"));
+  ASSERT_EQ(shared.exitCode, 0) << shared.err;
+  EXPECT_NE(shared.err.find("far field shared, 6.5 vertices per cell"), std::string::npos) << shared.err;
+  const auto whole = runAof("bake " + bunny + quick + "--self-near-radius 0 --json -o " + dir.path("b.aof"));
+  ASSERT_EQ(whole.exitCode, 0) << whole.err;
+  EXPECT_NE(whole.err.find("every vertex on its own"), std::string::npos) << whole.err;
+  EXPECT_EQ(nlohmann::json::parse(whole.out)["selfOcclusion"]["sharedFarField"], false);
+  expectOneLineError(runAof("bake builtin:box" + quick + "--self-near-radius 7 -o " + dir.path("c.aof")), 1,
+                     "self-occlusion near radius = 7");
+  expectOneLineError(runAof("bake builtin:box" + quick + "--self-near-radius 0.3 --no-self -o " + dir.path("d.aof")), 1,
+                     "--self-near-radius with --no-self");
+  EXPECT_FALSE(std::filesystem::exists(dir.path("c.aof")));
+}
+
 TEST(Cli, PresetsAndExplicitOverrides) {
   test::TempDir dir;
   const auto draft = runAof("bake builtin:torus -o " + dir.path("t.aof") + " --preset draft --face-size 6 --json -q");

@@ -58,6 +58,10 @@ class BakeOptions {
     command.add_flag("--no-ground", bake.noGround, "Scene bakes: no ground plane, not even the one added under a glTF scene without receivers");
     command.add_flag("--no-self", bake.noSelf,
                      "No self-occlusion (the mesh's occlusion of itself at its vertices, for renders)");
+    command.add_option("--self-near-radius", bake.selfNearRadius,
+                       "Mesh bakes: self-occlusion renders what lies within this many bounding radii of each vertex's "
+                       "cell at the vertex, and the rest once per cell (default 0.2; 0: everything at every vertex, "
+                       "slower and more accurate; docs/BAKE.md)");
     command.add_option("--self-out", bake.selfOutput,
                        "Mesh bakes: the self-occlusion file (default: -o's path with the extension .aofself)");
     command.add_option("--max-error", bake.maxError,

@@ -142,6 +142,7 @@ void runSceneBake(const BakeCommand& command) {
   applyGroundOption(scene, command.noGround);
   if (command.noSelf) scene.selfOcclusion = false;
   if (!command.selfOutput.empty()) fail(ErrorKind::Usage, "--self-out: a scene bake writes to the cache");
+  if (command.selfNearRadius) fail(ErrorKind::Usage, "--self-near-radius: a scene bake's self-occlusion takes the defaults");
   SceneBakeOptions options;
   options.cacheDirectory = command.cache.empty() ? FieldCache::defaultDirectory() : command.cache;
   options.force = command.force;
@@ -227,6 +228,10 @@ void runBake(const BakeCommand& command) {
   if (isSceneFile(command.mesh)) return runSceneBake(command);
   if (command.output.empty()) fail(ErrorKind::Usage, "-o,--output is required when baking a mesh");
   if (command.noSelf && !command.selfOutput.empty()) fail(ErrorKind::Usage, "--self-out with --no-self");
+  if (command.noSelf && command.selfNearRadius) fail(ErrorKind::Usage, "--self-near-radius with --no-self");
+  SelfOcclusionSettings selfSettings;
+  if (command.selfNearRadius) selfSettings.nearRadius = *command.selfNearRadius;
+  selfSettings.validate();
   const std::string selfOutput =
       command.noSelf ? "" : command.selfOutput.empty() ? selfOcclusionPathFor(command.output) : command.selfOutput;
   checkOutputPaths(selfOutput.empty() ? std::vector<std::string>{command.output}
@@ -257,7 +262,7 @@ void runBake(const BakeCommand& command) {
     {
       ProgressDisplay progress("self-occlusion of " + std::filesystem::path(command.mesh).filename().string(),
                                "vertex sides");
-      self = bakeSelfOcclusion(mesh, SelfOcclusionSettings{}, *backend, std::ref(progress));
+      self = bakeSelfOcclusion(mesh, selfSettings, *backend, std::ref(progress));
     }
     writeSelfOcclusion(selfOutput, self);
     char line[400];

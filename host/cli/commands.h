@@ -24,6 +24,7 @@ struct BakeCommand {
   bool noGround = false;  // scene bakes: no ground where the reader would add one
   bool noSelf = false;    // no self-occlusion (mesh bakes: no .aofself beside the field)
   std::string selfOutput;  // mesh bakes: the self-occlusion file (default: beside -o, .aofself)
+  std::optional<double> selfNearRadius;  // mesh bakes: SelfOcclusionSettings::nearRadius (0: no shared far field)
 };
 struct QueryCommand {
   std::string field, points, output;
