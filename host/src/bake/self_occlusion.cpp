@@ -34,8 +34,8 @@ namespace {
 constexpr int kNormalBucketsPerAxis = 2;
 
 // Vertices per cell (of those in one) from which the far field is shared: with fewer, the
-// cells' set-up and far passes cost about what they save (docs/BAKE.md: homer's 3.2 per cell,
-// 0.155 -> 0.151 s; rocker-arm's 3.7, 0.305 -> 0.255 s; the bunny's 6.5, 1.41 -> 0.90 s).
+// cells' set-up and far passes cost about what they save (issue 18's closing note: homer's 3.2
+// per cell, 0.155 -> 0.151 s; rocker-arm's 3.7, 0.305 -> 0.255 s; the bunny's 6.5, 1.41 -> 0.90 s).
 constexpr double kSharedFarFieldVerticesPerCell = 3.5;
 
 int normalBucket(const glm::dvec3& n) {
