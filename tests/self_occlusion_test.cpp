@@ -114,6 +114,25 @@ TEST(SelfOcclusion, KernelAgreesWithTheReferenceOnTheHemisphere) {
   EXPECT_LT(maxDifference, 0.01);
 }
 
+// The Embree peer (`--sampler embree`) and the kernel on fandisk, every vertex on its own: at
+// its concave creases the point lies in the plane of the crease's other face, which a ray from
+// t = 0 met at once (96 of 7196 vertices read half a hemisphere more than the kernel, A = 1);
+// the peer's rays start 1e-6 bounding radii out, as the ground truth's: 16 differ by more than
+// 0.05 now.
+TEST(SelfOcclusion, EmbreePeerAgreesAtConcaveCreases) {
+  const Mesh mesh = loadMesh(test::sharedMesh("fandisk.obj"));
+  SelfOcclusionSettings settings;
+  settings.nearRadius = 0.0;
+  auto embree = makeEmbreeBackend(16);
+  const SelfOcclusion kernel = bakeSelfOcclusion(mesh, settings, test::openCl());
+  const SelfOcclusion peer = bakeSelfOcclusion(mesh, settings, *embree);
+  ASSERT_EQ(kernel.occlusion.size(), peer.occlusion.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < kernel.occlusion.size(); ++i) differing += std::fabs(peer.occlusion[i] - kernel.occlusion[i]) > 0.05;
+  std::printf("%zu of %zu vertices differ by more than 0.05\n", differing, kernel.occlusion.size());
+  EXPECT_LE(differing, kernel.occlusion.size() / 200);
+}
+
 // Cells whose members are one point twice, with one normal: the cell's far pass sees from
 // where its vertices are, so the two passes together must cover exactly what one point's
 // whole pass covers (the same texel centres: Omega bit for bit) if every cluster is in one

@@ -150,7 +150,11 @@ class EmbreePacketBackend final : public BakeBackend {
       rays.org_x[k] = ox;
       rays.org_y[k] = oy;
       rays.org_z[k] = oz;
-      rays.tnear[k] = 0.0f;
+      // Self-occlusion's points lie on the surface, 1e-4 bounding radii off it: at a concave
+      // crease in the plane of the crease's other face, which a ray from t = 0 meets at once
+      // (half the hemisphere read as covered; the kernel drops such a face as edge-on). The
+      // ground truth's start, 1e-6 bounding radii out, ignores it too.
+      rays.tnear[k] = normal ? 1e-6f : 0.0f;
       rays.time[k] = 0.0f;
       rays.mask[k] = 0xFFFFFFFFu;
       rays.id[k] = static_cast<unsigned>(k);
