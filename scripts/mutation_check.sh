@@ -51,6 +51,7 @@ self-occlusion twins' borders not locked	host/src/bake/occluder_clusters.cpp	   
 self-occlusion back faces take the front's value	runtime_gl/shaders/gbuffer.frag	clamp(gl_FrontFacing ? selfOcclusion.x : selfOcclusion.y, 0.0, 1.0)	clamp(selfOcclusion.x, 0.0, 1.0)
 self-occlusion reference forgets the receiver	host/src/scene/scene_ground_truth.cpp	return anyHit(pointWorld, direction, receiver) || (own && hits(static_cast<std::size_t>(receiver), above, direction));	return anyHit(pointWorld, direction, receiver);
 edge-on triangles not dropped	kernels/coverage.cl	#define AOF_EDGE_ON 1.0e-5f	#define AOF_EDGE_ON 0.0f
+Embree self-occlusion rays start on the surface	host/src/bake/cpu/embree_backend.cpp	      rays.tnear[k] = normal ? 1e-6f : 0.0f;	      rays.tnear[k] = 0.0f;
 filter width left out of the cache key	host/src/bake/bake_settings_table.h	X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, 88,	X(filterWidth, sampling.filterWidth, Real, 0, 4, false, false, 88,
 instances lose their shared field	host/src/scene/prepared_scene.cpp	    for (const std::size_t k : planned.objects) prepared.fields[k] = field;	    prepared.fields[planned.objects.front()] = field;
 LIST
