@@ -84,11 +84,11 @@ typedef struct {
  * cell's centre are rendered once, from the centre, into a coverage mask that each vertex of
  * the cell starts from; each vertex renders the clusters reaching within nearRadius itself.
  * Every vertex of the cell lies within reach of the centre (the far clusters' parallax is at
- * most reach / nearRadius) and has |n - normal| <= spread. */
+ * most reach / nearRadius) and has |n - n_cell| <= spread, n_cell the members' mean normal,
+ * which the far pass reads as its point's hemisphere normal. */
 typedef struct {
   float centreX, centreY, centreZ, nearRadius;
-  float normalX, normalY, normalZ, spread;
-  float reach, unused0, unused1, unused2;
+  float spread, reach, unused0, unused1;
 } AofSelfCell;
 
 /* The coverage kernel's passes (its argument farPass). */

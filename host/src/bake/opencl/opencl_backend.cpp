@@ -141,10 +141,8 @@ class OpenClBackend final : public BakeBackend {
                                  std::vector<double>& coverage, const PointsDone& pointsDone) override {
     const std::size_t count = points.size() / 4;
     AOF_CHECK(normals.size() == 3 * count);
-    std::vector<AofSamplePoint> normalsF(count);  // the kernel reads 4 floats per normal
-    for (std::size_t i = 0; i < count; ++i)
-      normalsF[i] = {static_cast<float>(normals[3 * i]), static_cast<float>(normals[3 * i + 1]),
-                     static_cast<float>(normals[3 * i + 2]), 0.0f};
+    std::vector<AofSamplePoint> normalsF(count);
+    for (std::size_t i = 0; i < count; ++i) normalsF[i] = asKernelNormal(&normals[3 * i]);
     std::vector<AofCoverage> result(count);
     try {
       cl::Buffer pointBuffer = uploadPoints(points);
@@ -194,10 +192,9 @@ class OpenClBackend final : public BakeBackend {
           const std::size_t at = cellBegin + c;
           const auto f = [](double v) { return static_cast<float>(v); };
           cellTable[c] = {f(cells.centres[3 * at]), f(cells.centres[3 * at + 1]), f(cells.centres[3 * at + 2]),
-                          f(cells.nearRadius), f(cells.normals[3 * at]), f(cells.normals[3 * at + 1]),
-                          f(cells.normals[3 * at + 2]), f(cells.spread[at]), f(cells.reach[at]), 0.0f, 0.0f, 0.0f};
+                          f(cells.nearRadius), f(cells.spread[at]), f(cells.reach[at]), 0.0f, 0.0f};
           for (int k = 0; k < 3; ++k) centres[4 * c + k] = cells.centres[3 * at + k];
-          cellNormals[c] = {cellTable[c].normalX, cellTable[c].normalY, cellTable[c].normalZ, 0.0f};
+          cellNormals[c] = asKernelNormal(&cells.normals[3 * at]);
         }
         cl::Buffer cellBuffer = upload(runtime().context, cellTable);
         cl::Buffer maskBuffer(runtime().context, CL_MEM_READ_WRITE,
@@ -218,8 +215,7 @@ class OpenClBackend final : public BakeBackend {
         for (std::size_t k = 0; k < chunkPoints; ++k) {
           const std::uint32_t i = order[next + k];
           for (int j = 0; j < 4; ++j) chunkPointData[4 * k + j] = points[4 * i + j];
-          chunkNormals[k] = {static_cast<float>(normals[3 * i]), static_cast<float>(normals[3 * i + 1]),
-                             static_cast<float>(normals[3 * i + 2]), 0.0f};
+          chunkNormals[k] = asKernelNormal(&normals[3 * i]);
           const std::uint32_t cell = cells.pointCell[i];
           chunkCellOf[k] = cell == HemisphereCells::kNoCell ? AOF_NO_CELL : static_cast<std::uint32_t>(cell - cellBegin);
         }
@@ -282,6 +278,11 @@ class OpenClBackend final : public BakeBackend {
     const cl::Buffer* pointCells;
     const cl::Buffer* masks;
   };
+
+  // A unit normal (3 doubles) as the kernel's hemisphereNormals read it: 4 floats.
+  static AofSamplePoint asKernelNormal(const double* n) {
+    return {static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]), 0.0f};
+  }
 
   static void widen(const std::vector<AofCoverage>& result, std::vector<double>& coverage) {
     coverage.resize(4 * result.size());
