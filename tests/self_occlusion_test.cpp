@@ -72,28 +72,43 @@ std::size_t nearestVertex(const ShadingVertices& vertices, const glm::dvec3& whe
   return best;
 }
 
+// Hemisphere probes at every step-th shading vertex of a mesh, in its field frame: just above
+// the surface, or (every third vertex) 0.01 bounding radii inside it, with the vertex's normal
+// or (odd vertices) a random one.
+struct HemisphereProbes {
+  std::vector<double> points, normals;  // 4 and 3 doubles per probe
+  std::vector<std::size_t> vertex;      // the shading vertex each is at
+};
+
+HemisphereProbes hemisphereProbes(const Mesh& mesh, const FieldFrame& frame, std::size_t step, unsigned seed) {
+  const ShadingVertices vertices = shadingVertices(mesh);
+  std::mt19937 random(seed);
+  std::normal_distribution<double> gaussian;
+  HemisphereProbes probes;
+  for (std::size_t v = 0; v < vertices.positions.size(); v += step) {
+    const glm::dvec3 n = v % 2 == 1 ? glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)))
+                                    : vertices.normals[v];
+    const glm::dvec3 p = frame.toField(vertices.positions[v]) + (v % 3 == 0 ? -0.01 : 1e-4) * vertices.normals[v];
+    probes.points.insert(probes.points.end(), {p.x, p.y, p.z, 0.0});
+    probes.normals.insert(probes.normals.end(), {n.x, n.y, n.z});
+    probes.vertex.push_back(v);
+  }
+  return probes;
+}
+
 // Both ways of computing the hemisphere's coverage count the same texel centres, but for
 // those within rounding of an edge; here on the whole mesh (no levels), from points just above
 // the surface and from points inside it, with their shading normals and random ones.
 TEST(SelfOcclusion, KernelAgreesWithTheReferenceOnTheHemisphere) {
   const Mesh mesh = loadMesh(test::sharedMesh("spot.obj"));
   const FieldFrame frame = computeFieldFrame(mesh);
-  const ShadingVertices vertices = shadingVertices(mesh);
   const CubeTexelTable table = makeCubeTexelTable(16);
   auto reference = makeReferenceBackend();
   test::openCl().setOccluder(fieldOccluder(mesh, frame), table);
   reference->setOccluder(fieldOccluder(mesh, frame), table);
-  std::mt19937 random(5);
-  std::normal_distribution<double> gaussian;
-  std::vector<double> points, normals;
-  for (std::size_t v = 0; v < vertices.positions.size(); v += 11) {
-    const bool randomNormal = v % 2 == 1;
-    const glm::dvec3 n = randomNormal ? glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)))
-                                      : vertices.normals[v];
-    const glm::dvec3 p = frame.toField(vertices.positions[v]) + (v % 3 == 0 ? -0.01 : 1e-4) * vertices.normals[v];
-    points.insert(points.end(), {p.x, p.y, p.z, 0.0});
-    normals.insert(normals.end(), {n.x, n.y, n.z});
-  }
+  const HemisphereProbes probes = hemisphereProbes(mesh, frame, 11, 5);
+  const std::vector<double>& points = probes.points;
+  const std::vector<double>& normals = probes.normals;
   std::vector<double> got, expected;
   test::openCl().computeHemisphereCoverage(points, normals, got, {});
   reference->computeHemisphereCoverage(points, normals, expected, {});
@@ -141,26 +156,24 @@ TEST(SelfOcclusion, EmbreePeerAgreesAtConcaveCreases) {
 TEST(SelfOcclusion, SharedFarFieldOfCoincidentPointsIsTheWholePass) {
   const Mesh mesh = loadMesh(test::sharedMesh("spot.obj"));
   const FieldFrame frame = computeFieldFrame(mesh);
-  const ShadingVertices vertices = shadingVertices(mesh);
   const CubeTexelTable table = makeCubeTexelTable(16);
-  std::mt19937 random(7);
-  std::normal_distribution<double> gaussian;
+  const HemisphereProbes probes = hemisphereProbes(mesh, frame, 5, 7);
   std::vector<double> points, normals;
   HemisphereCells cells;
   cells.nearRadius = 0.15;
-  for (std::size_t v = 0; v < vertices.positions.size(); v += 5) {
-    const glm::dvec3 n = v % 2 == 1 ? glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)))
-                                    : vertices.normals[v];
-    const glm::dvec3 p = frame.toField(vertices.positions[v]) + (v % 3 == 0 ? -0.01 : 1e-4) * vertices.normals[v];
+  for (std::size_t k = 0; k < probes.vertex.size(); ++k) {
+    const double* p = &probes.points[4 * k];
+    const double* n = &probes.normals[3 * k];
+    const bool alone = probes.vertex[k] % 7 == 0;  // in no cell: the whole pass in the same launch
     const auto cell = static_cast<std::uint32_t>(cells.spread.size());
     for (int copy = 0; copy < 2; ++copy) {
-      points.insert(points.end(), {p.x, p.y, p.z, 0.0});
-      normals.insert(normals.end(), {n.x, n.y, n.z});
-      cells.pointCell.push_back(v % 7 == 0 ? HemisphereCells::kNoCell : cell);
+      points.insert(points.end(), p, p + 4);
+      normals.insert(normals.end(), n, n + 3);
+      cells.pointCell.push_back(alone ? HemisphereCells::kNoCell : cell);
     }
-    if (v % 7 == 0) continue;
-    cells.centres.insert(cells.centres.end(), {p.x, p.y, p.z});
-    cells.normals.insert(cells.normals.end(), {n.x, n.y, n.z});
+    if (alone) continue;
+    cells.centres.insert(cells.centres.end(), p, p + 3);
+    cells.normals.insert(cells.normals.end(), n, n + 3);
     cells.spread.push_back(1e-6);
     cells.reach.push_back(1e-6);
   }
