@@ -97,16 +97,39 @@ AOF_FN aof_real aofCentreDrift(aof_real r, aof_real r0) {
   return AOF_R(1.0) / (AOF_R(1.0) + r) - AOF_R(1.0) / (AOF_R(1.0) + r0);
 }
 
+/* A sheet's outline (docs/BAKE.md, "Sheets"): the runtime takes it as a polygon of this many
+ * points in the sheet's plane, at equal azimuths, each at the distance r0 of the in-plane
+ * direction (the 2-D convex hull of the sheet's vertices). */
+#define AOF_SHEET_OUTLINE_VERTICES 48
+
+/* Lambert's formula for one edge (a, b) of a polygon, both relative to the receiver: the
+ * edge's part of 2 pi A for the unit normal n, the angle the edge subtends times the cosine
+ * between n and the normal of the plane through the receiver and the edge. Summed over a
+ * closed polygon wholly on n's side (the caller clips it), |sum| / (2 pi) is the polygon's
+ * exact A. */
+AOF_FN aof_real aofLambertEdge(aof_real ax, aof_real ay, aof_real az, aof_real bx, aof_real by,
+                               aof_real bz, aof_real nx, aof_real ny, aof_real nz) {
+  aof_real cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+  aof_real len = sqrt(cx * cx + cy * cy + cz * cz);
+  if (!(len > AOF_R(1.0e-30))) {
+    return AOF_R(0.0);
+  }
+  return atan2(len, ax * bx + ay * by + az * bz) * (nx * cx + ny * cy + nz * cz) / len;
+}
+
 /* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1, d) are the filtered
  * cube-map values at x's direction (a sheet's: at its looked-up direction); x in the field
  * frame (bounding radii, relative to o); n a unit normal; N the sheet's unit plane normal,
- * or 0 for a field that is not a sheet's. Returns A in [0, 1]; 0 beyond rFar. */
+ * or 0 for a field that is not a sheet's; lensA the A of a sheet's outline polygon at x
+ * for n (Lambert's formula, clipped to n's side), which the caller computes only where x is
+ * inside a sheet's lens (|x| < r0) and this uses only there. Returns A in [0, 1]; 0 beyond
+ * rFar. */
 AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r0, aof_real C0x,
                                   aof_real C0y, aof_real C0z, aof_real C1x, aof_real C1y,
                                   aof_real C1z, aof_real d, aof_real A0, aof_real p,
                                   aof_real rNear, aof_real rFar, aof_real x, aof_real y,
                                   aof_real z, aof_real nx, aof_real ny, aof_real nz,
-                                  aof_real Nx, aof_real Ny, aof_real Nz) {
+                                  aof_real Nx, aof_real Ny, aof_real Nz, aof_real lensA) {
   aof_real r = sqrt(x * x + y * y + z * z);
   if (!(r < rFar)) {
     return AOF_R(0.0);
@@ -132,14 +155,9 @@ AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r
   if (r < r0) {
     if (Nx * Nx + Ny * Ny + Nz * Nz > AOF_R(0.5)) {
       /* Inside a sheet's lens (docs/BAKE.md) a receiver is just off the sheet, within its
-       * outline: the sheet seen from there is a half-plane, its edge (r0 - r) cos(elevation)
-       * away along x's direction and |height| below; the cap is centred across the plane. */
-      aof_real height = Nx * x + Ny * y + Nz * z;
-      aof_real s = height / r;
-      aof_real edge = (r0 - r) * sqrt(fmax(AOF_R(1.0) - s * s, AOF_R(0.0)));
-      aof_real OmegaIn = AOF_TWO_PI - AOF_R(2.0) * atan2(fabs(height), edge);
-      aof_real facing = nx * Nx + ny * Ny + nz * Nz;
-      A = AOF_ACAP(OmegaIn, height > AOF_R(0.0) ? -facing : (height < AOF_R(0.0) ? facing : AOF_R(0.0)));
+       * outline, where the radial model does not reach: the sheet seen from there is its
+       * outline polygon, whose A the caller has from Lambert's formula. */
+      A = lensA;
     } else {
       aof_real t = pow(r / r0, p);
       A = t * A + (AOF_R(1.0) - t) * A0;

@@ -100,6 +100,44 @@ TEST(FieldFrame, SheetsAreThinInOneDirectionOnly) {
   EXPECT_FALSE(computeFieldFrame(loadMesh("builtin:box:x=2,y=2,z=0.4")).isSheet());
 }
 
+// How high over a sheet its outline polygon stands for it (the lens height, docs/BAKE.md):
+// from afar for a thin sheet that fills its outline, close to it only for one that does not
+// (woody's outline is a figure: 0.71 of its hull) or is thick (the polygon is its mid-plane).
+TEST(FieldFrame, SheetFillAndThicknessSetTheLensHeight) {
+  const FieldFrame woody = computeFieldFrame(loadMesh(test::sharedMesh("woody.obj")));
+  ASSERT_TRUE(woody.isSheet());
+  EXPECT_GT(woody.outlineFill, 0.6);
+  EXPECT_LT(woody.outlineFill, 0.8);
+  EXPECT_EQ(woody.lensHeight, kSheetLensHeight);
+  // Both faces of a thin box cover its outline once: 1, not 2.
+  const FieldFrame thin = computeFieldFrame(loadMesh("builtin:box:x=2,y=1,z=0.002"));
+  ASSERT_TRUE(thin.isSheet());
+  EXPECT_NEAR(thin.outlineFill, 1.0, 1e-9);
+  EXPECT_LT(thin.sheetHalfThickness, kThinSheet);
+  EXPECT_EQ(thin.lensHeight, kFilledSheetLensHeight);
+  // Steep directions over a filled sheet cross its outline high: inside its lens all the same.
+  const glm::dvec3 steep = glm::normalize(glm::dvec3(1, 0, 3));
+  EXPECT_NEAR(thin.r0(steep), thin.outlineDistance(glm::dvec3(1, 0, 0)) / steep.x, 1e-9);
+  const FieldFrame slab = computeFieldFrame(loadMesh("builtin:box:x=2,y=2,z=0.2"));
+  ASSERT_TRUE(slab.isSheet());
+  EXPECT_NEAR(slab.outlineFill, 1.0, 1e-9);
+  EXPECT_GT(slab.sheetHalfThickness, kThinSheet);
+  EXPECT_EQ(slab.lensHeight, kSheetLensHeight);
+  // A square with a square hole of half its width: 3/4 of its outline.
+  Mesh frame;
+  frame.source = "frame";
+  frame.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, {-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}};
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    const std::uint32_t next = (k + 1) % 4;
+    frame.triangles.push_back({k, next, 4 + next});
+    frame.triangles.push_back({k, 4 + next, 4 + k});
+  }
+  const FieldFrame holed = computeFieldFrame(frame);
+  ASSERT_TRUE(holed.isSheet());
+  EXPECT_NEAR(holed.outlineFill, 0.75, 0.02);
+  EXPECT_EQ(holed.lensHeight, kSheetLensHeight);
+}
+
 TEST(FieldFrame, ZeroExtentMeshIsAnInputError) {
   Mesh point;
   point.source = "point.obj";

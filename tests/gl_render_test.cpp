@@ -103,7 +103,7 @@ TEST(OcclusionImage, WhiteMinusOcclusionInSrgb) {
   EXPECT_EQ(rgba[15], 255);      // opaque
 }
 
-// A sheet's field (remapped look-up, lens, half-plane inside: aof_runtime.h and field.frag)
+// A sheet's field (remapped look-up, lens, outline polygon inside: aof_runtime.h and field.frag)
 // renders in GL as the CPU evaluates it: scenes/coplanar.json's rug, tile and label, with
 // receivers beside, above and under the lens.
 TEST_F(GlRender, SheetsAgreeWithTheCpuEvaluator) {

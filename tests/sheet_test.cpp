@@ -102,15 +102,83 @@ TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
     aroundSum += std::fabs(field.occlusion(x, n) - truth);
     aroundTruth += truth;
   }
-  std::printf("disc: axis max error %.4f; in-plane max A %.4f; around mean error %.4f (mean A %.3f)\n", axisWorst,
-              planeWorst, aroundSum / around, aroundTruth / around);
-  // Measured at the default preset: axis 0.0046, in-plane below 0.0001, around 0.0168 (mean A
-  // 0.176). Before sheets
-  // (issue 14): axis 0.057, in-plane 0.87 (at 1.2, facing the disc). Issue 14's targets: 0.02
-  // on the axis, 0.01 in the plane.
+  // Over it, both sides, within its outline (its lens: the outline polygon, docs/BAKE.md):
+  // heights 0.02 to 2, random normals, against the quadrature.
+  double overWorst = 0.0, overSum = 0.0, overTruth = 0.0;
+  const int over = 150;
+  for (int k = 0; k < over; ++k) {
+    const double rho = 0.95 * std::sqrt(uniform(random)), angle = 2 * kPi * uniform(random);
+    const double height = (k % 2 == 0 ? -1 : 1) * std::exp(std::log(0.02) + uniform(random) * std::log(100.0));
+    const glm::dvec3 x(rho * std::cos(angle), rho * std::sin(angle), height), n = unit();
+    const double truth = discAo(x, n), error = std::fabs(field.occlusion(x, n) - truth);
+    overWorst = std::max(overWorst, error);
+    overSum += error;
+    overTruth += truth;
+  }
+  std::printf("disc: axis max error %.4f; in-plane max A %.4f; around mean error %.4f (mean A %.3f); over it mean "
+              "error %.4f, max %.4f (mean A %.3f)\n",
+              axisWorst, planeWorst, aroundSum / around, aroundTruth / around, overSum / over, overWorst,
+              overTruth / over);
+  // Measured at the default preset: axis 0.0048, in-plane below 0.0001, around 0.0018 (mean A
+  // 0.176), over it mean 0.0005, max 0.0049 (mean A 0.295). Before the outline polygon (a
+  // half-plane inside a lens 0.5 high, the field above it): axis 0.0046, around 0.0168. Before
+  // sheets (issue 14): axis 0.057, in-plane 0.87 (at 1.2, facing the
+  // disc). Issue 14's targets: max 0.02, 0.01 in the plane.
   EXPECT_LT(axisWorst, 0.011);
   EXPECT_LT(planeWorst, 0.002);
-  EXPECT_LT(aroundSum / around, 0.023);
+  EXPECT_LT(aroundSum / around, 0.0035);
+  EXPECT_LT(overWorst, 0.01);
+}
+
+// The outline polygon's A (polygonOcclusion: Lambert's formula, clipped to the receiver's
+// side of its tangent plane) against a quadrature of a 2 x 1 rectangle, from above, below, in
+// its plane, with normals that cut it: exact up to the quadrature's 1e-4.
+TEST(Sheets, OutlinePolygonIsLambertsFormulaClipped) {
+  const std::vector<glm::vec3> rectangle = {{-1, -0.5, 0}, {1, -0.5, 0}, {1, 0.5, 0}, {-1, 0.5, 0}};
+  auto quadrature = [](const glm::dvec3& x, const glm::dvec3& n) {
+    const int cells = 400;
+    double sum = 0.0;
+    for (int i = 0; i < cells; ++i)
+      for (int j = 0; j < cells / 2; ++j) {
+        const glm::dvec3 d = glm::dvec3(-1 + 2.0 * (i + 0.5) / cells, -0.5 + 2.0 * (j + 0.5) / cells, 0) - x;
+        const double cosine = glm::dot(n, d), d2 = glm::dot(d, d);
+        if (cosine > 0.0) sum += cosine * std::fabs(d.z) / (d2 * d2);
+      }
+    return sum * (2.0 / cells) * (2.0 / cells) / kPi;
+  };
+  std::mt19937 random(41);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  double worst = 0.0, clippedWorst = 0.0;
+  int clipped = 0;
+  for (int k = 0; k < 120; ++k) {
+    const glm::dvec3 x(1.5 * uniform(random), 1.0 * uniform(random), (k % 2 == 0 ? 1 : -1) * (0.05 + std::fabs(uniform(random))));
+    const glm::dvec3 n = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const double error = std::fabs(polygonOcclusion(rectangle, glm::vec3(x), glm::vec3(n)) - quadrature(x, n));
+    worst = std::max(worst, error);
+    bool cut = false, positive = false, negative = false;
+    for (const glm::vec3& corner : rectangle) {
+      const double side = glm::dot(n, glm::dvec3(corner) - x);
+      positive |= side > 0.0;
+      negative |= side < 0.0;
+    }
+    cut = positive && negative;
+    if (cut) {
+      ++clipped;
+      clippedWorst = std::max(clippedWorst, error);
+    }
+  }
+  EXPECT_GT(clipped, 30) << "normals that cut the rectangle";
+  EXPECT_LT(worst, 2e-3);
+  EXPECT_LT(clippedWorst, 2e-3);
+  // Facing it from straight above the centre: the closed form of issue 14's square plate test.
+  const double X = 1.0, Y = 0.5, h = 0.7;
+  const double a = X / h, b = Y / h, sa = std::sqrt(1 + a * a), sb = std::sqrt(1 + b * b);
+  const double exact = 4.0 / (2.0 * kPi) * (a / sa * std::atan(b / sa) + b / sb * std::atan(a / sb));
+  EXPECT_NEAR(polygonOcclusion(rectangle, {0, 0, h}, {0, 0, -1}), exact, 1e-5);
+  // In its plane, beyond it, any normal: edge-on, nothing; facing away from above: nothing.
+  EXPECT_LT(polygonOcclusion(rectangle, {1.5, 0.2, 0}, glm::normalize(glm::vec3(-1, 0.3, 0.2))), 1e-6);
+  EXPECT_EQ(polygonOcclusion(rectangle, {0, 0, 0.3f}, {0, 0, 1}), 0.0f);
 }
 
 // A square plate of zero thickness (8 x 8 quads, 2 x 2): on its axis against the closed form
@@ -145,8 +213,9 @@ TEST(Sheets, SquarePlateAgreesWithTheClosedForm) {
         planeWorst = std::max(planeWorst, double(field.occlusion(x, glm::normalize(normal))));
   std::printf("square plate: axis max error %.4f (exact at h = 1: %.4f); in-plane max A %.4f\n", axisWorst,
               exact(1.0), planeWorst);
-  // Measured: axis 0.0100 (0.0078 with one fine texel and filter 0.5, the default before issue
-  // 13's footprint finding), in-plane below 0.0001 (issue 14: 0.02 and 0.01). With a 24 depth cube
+  // Measured: axis 0.0063 (the outline polygon from h = 0.25 to 4; 0.0100 when the lens was
+  // 0.5 high and the field answered above it; 0.0078 with one fine texel and filter 0.5, the
+  // default before issue 13's footprint finding), in-plane below 0.0001 (issue 14: 0.02 and 0.01). With a 24 depth cube
   // the axis was 0.0316: the square's edges line up with the depth cube's texel grid, so the
   // far samples' coverage rounded the same way (+11% Omega at 8 radii) and the radial fit
   // followed them; the default's 48 depth cube resolves them.

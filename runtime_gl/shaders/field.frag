@@ -14,6 +14,7 @@ uniform float insideExponent;  // p
 uniform float rNear;
 uniform float rFar;
 uniform vec3 sheetNormal;      // a sheet's plane normal (its cube map is remapped), or 0
+uniform vec3 sheetOutline[AOF_SHEET_OUTLINE_VERTICES];  // a sheet's outline polygon (FieldEvaluator)
 
 layout(location = 0) out vec4 visibility;
 
@@ -22,6 +23,46 @@ float aofAcapLookup(float Omega, float cb) {
   vec2 at = vec2(clamp(Omega / AOF_TWO_PI, 0.0, 1.0), clamp(0.5 * (cb + 1.0), 0.0, 1.0));
   // Texel centres hold the exact table points, edges included: sample between them.
   return texture(acapTable, (at * (size - 1.0) + 0.5) / size).r;
+}
+
+// polygonOcclusion (host/src/field/field_evaluator.cpp) in GLSL: the outline polygon clipped
+// to n's side of x's tangent plane, Lambert's formula over its edges.
+float sheetLensOcclusion(vec3 x, vec3 n) {
+  float sum = 0.0;
+  vec3 previous = sheetOutline[AOF_SHEET_OUTLINE_VERTICES - 1] - x, exitPoint = vec3(0.0), firstEntry = vec3(0.0);
+  float previousSide = dot(n, previous);
+  bool exited = false, entryPending = false;
+  for (int k = 0; k < AOF_SHEET_OUTLINE_VERTICES; ++k) {
+    vec3 current = sheetOutline[k] - x;
+    float side = dot(n, current);
+    if (previousSide >= 0.0 && side >= 0.0) {
+      sum += aofLambertEdge(previous.x, previous.y, previous.z, current.x, current.y, current.z, n.x, n.y, n.z);
+    } else if (previousSide >= 0.0 || side >= 0.0) {
+      vec3 crossing = previous + (current - previous) * (previousSide / (previousSide - side));
+      if (previousSide >= 0.0) {
+        sum += aofLambertEdge(previous.x, previous.y, previous.z, crossing.x, crossing.y, crossing.z, n.x, n.y, n.z);
+        exitPoint = crossing;
+        exited = true;
+      } else {
+        if (exited) {
+          sum += aofLambertEdge(exitPoint.x, exitPoint.y, exitPoint.z, crossing.x, crossing.y, crossing.z, n.x, n.y,
+                                n.z);
+          exited = false;
+        } else {
+          firstEntry = crossing;
+          entryPending = true;
+        }
+        sum += aofLambertEdge(crossing.x, crossing.y, crossing.z, current.x, current.y, current.z, n.x, n.y, n.z);
+      }
+    }
+    previous = current;
+    previousSide = side;
+  }
+  if (exited && entryPending) {
+    sum += aofLambertEdge(exitPoint.x, exitPoint.y, exitPoint.z, firstEntry.x, firstEntry.y, firstEntry.z, n.x, n.y,
+                          n.z);
+  }
+  return min(abs(sum) / AOF_TWO_PI, 1.0);
 }
 
 void main() {
@@ -48,8 +89,9 @@ void main() {
   vec4 abcr0 = texture(abcr0Map, lookup);
   vec3 C0 = texture(c0Map, lookup).xyz;
   vec4 C1d = texture(c1dMap, lookup);
+  float lensA = sheetNormal != vec3(0.0) && r < abcr0.w ? sheetLensOcclusion(x, n) : 0.0;
   float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, C1d.x, C1d.y, C1d.z, C1d.w,
                               A0, insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
-                              sheetNormal.y, sheetNormal.z);
+                              sheetNormal.y, sheetNormal.z, lensA);
   visibility = vec4(1.0 - A);
 }

@@ -399,6 +399,11 @@ struct SceneRenderer::Impl {
       glUniform1f(location(program, "rNear"), field.rNear);
       glUniform1f(location(program, "rFar"), field.rFar);
       glUniform3fv(location(program, "sheetNormal"), 1, glm::value_ptr(field.sheetNormal));
+      const std::vector<glm::vec3>& outline = scene.fields[i]->sheetOutline();
+      if (!outline.empty()) {
+        glUniform3fv(location(program, "sheetOutline"), static_cast<GLsizei>(outline.size()),
+                     glm::value_ptr(outline.front()));
+      }
       glActiveTexture(GL_TEXTURE2);
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][0]);
       glActiveTexture(GL_TEXTURE3);

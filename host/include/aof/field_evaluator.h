@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -24,9 +25,21 @@ class FieldEvaluator {
 
   const Field& field() const { return field_; }
 
+  // A sheet's outline polygon (field frame, AOF_SHEET_OUTLINE_VERTICES points in its plane
+  // at equal azimuths around N, each at the r0 of its in-plane direction); empty for a field
+  // that is not a sheet's. The GL runtime takes the same points.
+  const std::vector<glm::vec3>& sheetOutline() const { return sheetOutline_; }
+
  private:
   void texel(std::uint32_t face, int column, int row, float values[kTexelValues]) const;
   Field field_;
+  std::vector<glm::vec3> sheetOutline_;
 };
+
+// A of a polygon (points relative to the field frame's o, any orientation) at x for the unit
+// normal n: the polygon clipped to n's side of x's tangent plane, Lambert's formula over its
+// edges (aofLambertEdge). Exact for a flat polygon; field.frag's sheetLensOcclusion is the
+// same loop in GLSL.
+float polygonOcclusion(const std::vector<glm::vec3>& polygon, const glm::vec3& x, const glm::vec3& n);
 
 }  // namespace aof

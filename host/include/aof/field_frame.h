@@ -29,8 +29,16 @@ double hullExitDistance(const ConvexHull& hull, const glm::dvec3& origin, const 
 // (a slab up to 0.07 radii thick measured better as a sheet than as a solid; at 0.14 mixed).
 constexpr double kSheetThickness = 0.1;
 // A sheet's lens: directions whose ray from o crosses the sheet's outline less than this many
-// bounding radii off its plane start their radial samples beyond the outline (docs/BAKE.md).
-constexpr double kSheetLensHeight = 0.5;
+// bounding radii off its plane start their radial samples beyond the outline, and receivers
+// over the sheet within it see the outline polygon (docs/BAKE.md). A sheet that fills its
+// outline (kSheetFilled) is that polygon, seen from any height; one that does not is the
+// polygon only close to it; so is a filled sheet thicker than kThinSheet, since the polygon
+// lies in its mid-plane, not on its faces.
+constexpr double kSheetLensHeight = 1.0;
+constexpr double kFilledSheetLensHeight = 4.0;
+// The share of its outline's area a sheet's triangles cover, at least, to be taken as filled.
+constexpr double kSheetFilled = 0.95;
+constexpr double kThinSheet = 0.01;  // half-thickness, bounding radii
 
 struct FieldFrame {
   glm::dvec3 centre{0.0};       // o, world units
@@ -45,6 +53,11 @@ struct FieldFrame {
   glm::dvec3 sheetU{0.0}, sheetV{0.0};
   std::vector<glm::dvec2> outline;
   std::vector<double> outlineAngles;
+  // The share of the outline's area the triangles cover (on a 128 x 128 grid), and the lens
+  // height that follows from it and the thickness (kSheetLensHeight or kFilledSheetLensHeight).
+  double outlineFill = 0.0;
+  double sheetHalfThickness = 0.0;  // largest |N.x| of a vertex, bounding radii
+  double lensHeight = 0.0;
 
   // Distance from o within the sheet's plane along a unit in-plane direction to its outline.
   double outlineDistance(const glm::dvec3& inPlaneDirection) const;
