@@ -97,16 +97,20 @@ AOF_FN aof_real aofCentreDrift(aof_real r, aof_real r0) {
   return AOF_R(1.0) / (AOF_R(1.0) + r) - AOF_R(1.0) / (AOF_R(1.0) + r0);
 }
 
-/* A sheet's outline (docs/BAKE.md, "Sheets"): the runtime takes it as a polygon of this many
- * points in the sheet's plane, at equal azimuths, each at the distance r0 of the in-plane
- * direction (the 2-D convex hull of the sheet's vertices). */
+/* A sheet's outline (docs/BAKE.md, "Sheets"): where a file stores none (format versions 1 to 3)
+ * the runtime takes it as a polygon of this many points in the sheet's plane, at equal
+ * azimuths, each at the distance r0 of the in-plane direction (the 2-D convex hull of the
+ * sheet's vertices). */
 #define AOF_SHEET_OUTLINE_VERTICES 48
+/* A receiver this close to a sheet's plane (field units) sees its region edge-on: A = 0 (the
+ * horizon line of the Lambert sum would pass through it). */
+#define AOF_SHEET_PLANE_TOLERANCE 1.0e-7
+/* The most boundary edges a sheet's region has (files of format version 4 on). */
+#define AOF_SHEET_MAX_EDGES 128
 
 /* Lambert's formula for one edge (a, b) of a polygon, both relative to the receiver: the
  * edge's part of 2 pi A for the unit normal n, the angle the edge subtends times the cosine
- * between n and the normal of the plane through the receiver and the edge. Summed over a
- * closed polygon wholly on n's side (the caller clips it), |sum| / (2 pi) is the polygon's
- * exact A. */
+ * between n and the normal of the plane through the receiver and the edge. */
 AOF_FN aof_real aofLambertEdge(aof_real ax, aof_real ay, aof_real az, aof_real bx, aof_real by,
                                aof_real bz, aof_real nx, aof_real ny, aof_real nz) {
   aof_real cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
@@ -115,6 +119,37 @@ AOF_FN aof_real aofLambertEdge(aof_real ax, aof_real ay, aof_real az, aof_real b
     return AOF_R(0.0);
   }
   return atan2(len, ax * bx + ay * by + az * bz) * (nx * cx + ny * cy + nz * cz) / len;
+}
+
+/* One boundary edge (a, b) of a flat region (relative to the receiver; the region on the same
+ * side of every edge), clipped to n's side of the receiver's tangent plane: its part of 2 pi A.
+ * The clipped region's boundary also runs along the horizon line, where the sheet's plane
+ * meets the tangent plane, from each point where an edge leaves n's side to one where an edge
+ * comes back; such a segment's Lambert term is the angle it turns through around n, so the
+ * segments together give the sum of those points' angles around n, entries counted plus and
+ * exits minus, whatever the pairing: each edge adds its own crossing's, with no state, and
+ * regions with holes and bays need nothing more. e: a unit vector along the horizon line (its
+ * points' angles from e then stay within (-pi, pi) without wrapping). |sum| / (2 pi) over all
+ * edges is the region's exact A. */
+AOF_FN aof_real aofClippedEdgeOcclusion(aof_real ax, aof_real ay, aof_real az, aof_real bx,
+                                        aof_real by, aof_real bz, aof_real nx, aof_real ny,
+                                        aof_real nz, aof_real ex, aof_real ey, aof_real ez) {
+  aof_real sa = nx * ax + ny * ay + nz * az, sb = nx * bx + ny * by + nz * bz;
+  if (sa >= AOF_R(0.0) && sb >= AOF_R(0.0)) {
+    return aofLambertEdge(ax, ay, az, bx, by, bz, nx, ny, nz);
+  }
+  if (sa < AOF_R(0.0) && sb < AOF_R(0.0)) {
+    return AOF_R(0.0);
+  }
+  aof_real t = sa / (sa - sb);
+  aof_real cx = ax + (bx - ax) * t, cy = ay + (by - ay) * t, cz = az + (bz - az) * t;
+  /* The crossing's angle around n from e: atan2(n . (e x c), e . c). */
+  aof_real angle = atan2(nx * (ey * cz - ez * cy) + ny * (ez * cx - ex * cz) + nz * (ex * cy - ey * cx),
+                         ex * cx + ey * cy + ez * cz);
+  if (sa >= AOF_R(0.0)) { /* leaves n's side at c */
+    return aofLambertEdge(ax, ay, az, cx, cy, cz, nx, ny, nz) - angle;
+  }
+  return aofLambertEdge(cx, cy, cz, bx, by, bz, nx, ny, nz) + angle; /* comes back at c */
 }
 
 /* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1, d) are the filtered

@@ -36,11 +36,11 @@ radial samples forget the hull	host/src/bake/radial_samples.cpp	radii[k] = r0 + 
 coverage boxes half a texel short	kernels/coverage.cl	#define AOF_BOX_SLACK 1.0e-3f	#define AOF_BOX_SLACK -0.5f
 bounding radius in normalised units	host/src/frame/field_frame.cpp	frame.boundingRadius = radius * boxScale;	frame.boundingRadius = radius;
 sheet lens dropped	host/src/frame/field_frame.cpp	return lens ? std::max(hullDistance, outlineDistance / inPlaneLength) : hullDistance;	return hullDistance;
-outline polygon not clipped to the receiver's side	host/src/field/field_evaluator.cpp	if (previousSide >= 0.0f && side >= 0.0f) {	if (true) {
-outline polygon's closing edge dropped	host/src/field/field_evaluator.cpp	if (exited && entryPending) sum += edge(exitPoint, firstEntry);	if (false) sum += edge(exitPoint, firstEntry);
-outline lens 1 high for every sheet	host/src/frame/field_frame.cpp	frame.lensHeight = polygonFromAfar ? kFilledSheetLensHeight : kSheetLensHeight;	frame.lensHeight = kSheetLensHeight;
-outline polygon skipped by the GL runtime	runtime_gl/shaders/field.frag	float lensA = sheetNormal != vec3(0.0) && r < abcr0.w ? sheetLensOcclusion(x, n) : 0.0;	float lensA = 0.0;
-outline fill taken as full	host/src/frame/field_frame.cpp	filled += covered[j * kGrid + i];	filled += 1;
+sheet region never clipped to the receiver's side	kernels/aof_runtime.h	aof_real sa = nx * ax + ny * ay + nz * az, sb = nx * bx + ny * by + nz * bz;	aof_real sa = AOF_R(1.0), sb = AOF_R(1.0);
+sheet region's horizon angles dropped	kernels/aof_runtime.h	return aofLambertEdge(ax, ay, az, cx, cy, cz, nx, ny, nz) - angle;	return aofLambertEdge(ax, ay, az, cx, cy, cz, nx, ny, nz);
+sheet region's lens 1 high for thin sheets	host/src/frame/field_frame.cpp	frame.lensHeight = halfThickness <= kThinSheet && !frame.sheetEdges.empty() ? kThinSheetLensHeight : kSheetLensHeight;	frame.lensHeight = kSheetLensHeight;
+sheet region skipped by the GL runtime	runtime_gl/shaders/field.frag	float lensA = sheetEdgeCount > 0 && r < abcr0.w ? sheetRegionOcclusion(x, n) : 0.0;	float lensA = 0.0;
+sheet region taken as its convex outline	host/src/frame/sheet_region.cpp	if (region.fill >= filledShare) {	if (true) {
 Acap without the cosine	kernels/aof_runtime.h	return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);	return cb > AOF_R(0.0) ? s2 : AOF_R(0.0);
 fade linear instead of smooth	kernels/aof_runtime.h	return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);	return AOF_R(1.0) - t;
 inside blend ignores p	kernels/aof_runtime.h	aof_real t = pow(r / r0, p);	aof_real t = r / r0;

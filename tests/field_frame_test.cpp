@@ -11,6 +11,7 @@
 #include <glm/vec2.hpp>
 
 #include "test_support.h"
+#include "util/kernel_math.h"
 
 namespace aof {
 namespace {
@@ -52,7 +53,7 @@ TEST(FieldFrame, InvariantToScaleAndOffset) {
 }
 
 // woody.obj lies in z = 0: no hull volume, a sheet with normal +-z. r0 is 0 off its lens
-// and the outline's distance in its plane (kSheetLensHeight).
+// and the outline's distance in its plane (kThinSheetLensHeight).
 TEST(FieldFrame, FlatOccluderIsASheet) {
   const Mesh woody = loadMesh(test::sharedMesh("woody.obj"));
   const FieldFrame frame = computeFieldFrame(woody);
@@ -60,7 +61,9 @@ TEST(FieldFrame, FlatOccluderIsASheet) {
   ASSERT_TRUE(frame.isSheet());
   EXPECT_NEAR(std::fabs(frame.sheetNormal.z), 1.0, 1e-12);
   EXPECT_EQ(frame.r0({0, 0, 1}), 0.0);
-  EXPECT_EQ(frame.r0(glm::normalize(glm::dvec3(1, 1, 3))), 0.0);  // steep: crosses the outline high
+  EXPECT_EQ(frame.r0(glm::normalize(glm::dvec3(1e-4, 1e-4, 1))), 0.0);  // at the pole: crosses the outline 64+ high
+  EXPECT_GT(frame.r0(glm::normalize(glm::dvec3(1, 1, 3))), 0.5);          // steep, in a thin sheet's lens all the same
+  EXPECT_EQ(frame.receiverStart(glm::normalize(glm::dvec3(1, 1, 3))), 0.0);  // receiver sets: the old 0.5-high rule
   // In the plane: the distance to the outline, inside the bounding sphere.
   double farthestPlanar = 0.0;
   for (const auto& p : woody.positions) {
@@ -100,30 +103,45 @@ TEST(FieldFrame, SheetsAreThinInOneDirectionOnly) {
   EXPECT_FALSE(computeFieldFrame(loadMesh("builtin:box:x=2,y=2,z=0.4")).isSheet());
 }
 
-// How high over a sheet its outline polygon stands for it (the lens height, docs/BAKE.md):
-// from afar for a thin sheet that fills its outline, close to it only for one that does not
-// (woody's outline is a figure: 0.71 of its hull) or is thick (the polygon is its mid-plane).
-TEST(FieldFrame, SheetFillAndThicknessSetTheLensHeight) {
+// A sheet's region (sheet_region.h): the share of its convex outline its triangles cover, the
+// boundary edges the runtime's Lambert sum runs over (the outline itself for a filled sheet,
+// the covered cells' boundary, simplified, otherwise: holes and bays included), and the lens
+// height (high for a thin sheet, whose region stands for it from any height; low for a thick
+// one, whose region lies in its mid-plane).
+TEST(FieldFrame, SheetRegionFollowsWhatItsTrianglesCover) {
+  auto signedArea = [](const std::vector<glm::dvec4>& edges) {
+    double twice = 0.0;
+    for (const auto& e : edges) twice += e.x * e.w - e.y * e.z;
+    return 0.5 * twice;
+  };
   const FieldFrame woody = computeFieldFrame(loadMesh(test::sharedMesh("woody.obj")));
   ASSERT_TRUE(woody.isSheet());
-  EXPECT_GT(woody.outlineFill, 0.6);
+  EXPECT_GT(woody.outlineFill, 0.6);  // a figure: its limbs leave gaps in its hull
   EXPECT_LT(woody.outlineFill, 0.8);
-  EXPECT_EQ(woody.lensHeight, kSheetLensHeight);
-  // Both faces of a thin box cover its outline once: 1, not 2.
+  EXPECT_GT(woody.sheetEdges.size(), 8u);
+  EXPECT_LE(woody.sheetEdges.size(), std::size_t(AOF_SHEET_MAX_EDGES));
+  EXPECT_EQ(woody.lensHeight, kThinSheetLensHeight);
+  double hullArea = 0.0;
+  for (std::size_t k = 0; k < woody.outline.size(); ++k) {
+    const glm::dvec2 a = woody.outline[k], b = woody.outline[(k + 1) % woody.outline.size()];
+    hullArea += 0.5 * (a.x * b.y - a.y * b.x);
+  }
+  EXPECT_NEAR(signedArea(woody.sheetEdges) / hullArea, woody.outlineFill, 0.03);
+  // Both faces of a thin box cover its outline once: 1, not 2; its region is the outline.
   const FieldFrame thin = computeFieldFrame(loadMesh("builtin:box:x=2,y=1,z=0.002"));
   ASSERT_TRUE(thin.isSheet());
   EXPECT_NEAR(thin.outlineFill, 1.0, 1e-9);
+  EXPECT_EQ(thin.sheetEdges.size(), thin.outline.size());
   EXPECT_LT(thin.sheetHalfThickness, kThinSheet);
-  EXPECT_EQ(thin.lensHeight, kFilledSheetLensHeight);
-  // Steep directions over a filled sheet cross its outline high: inside its lens all the same.
+  EXPECT_EQ(thin.lensHeight, kThinSheetLensHeight);
+  // Steep directions over a thin sheet cross its outline high: inside its lens all the same.
   const glm::dvec3 steep = glm::normalize(glm::dvec3(1, 0, 3));
   EXPECT_NEAR(thin.r0(steep), thin.outlineDistance(glm::dvec3(1, 0, 0)) / steep.x, 1e-9);
   const FieldFrame slab = computeFieldFrame(loadMesh("builtin:box:x=2,y=2,z=0.2"));
   ASSERT_TRUE(slab.isSheet());
-  EXPECT_NEAR(slab.outlineFill, 1.0, 1e-9);
   EXPECT_GT(slab.sheetHalfThickness, kThinSheet);
   EXPECT_EQ(slab.lensHeight, kSheetLensHeight);
-  // A square with a square hole of half its width: 3/4 of its outline.
+  // A square with a square hole of half its width: 3/4 of its outline, the hole a clockwise loop.
   Mesh frame;
   frame.source = "frame";
   frame.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, {-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}};
@@ -135,7 +153,9 @@ TEST(FieldFrame, SheetFillAndThicknessSetTheLensHeight) {
   const FieldFrame holed = computeFieldFrame(frame);
   ASSERT_TRUE(holed.isSheet());
   EXPECT_NEAR(holed.outlineFill, 0.75, 0.02);
-  EXPECT_EQ(holed.lensHeight, kSheetLensHeight);
+  const double scale = 1.0 / (holed.boundingRadius * holed.boundingRadius);  // field units
+  EXPECT_NEAR(signedArea(holed.sheetEdges), 3.0 * scale, 0.02 * 3.0 * scale);
+  EXPECT_LE(holed.sheetEdges.size(), 16u) << "two squares' staircases simplified to their corners";
 }
 
 TEST(FieldFrame, ZeroExtentMeshIsAnInputError) {

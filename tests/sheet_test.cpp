@@ -49,13 +49,15 @@ Mesh unitDisc() {
 }
 
 // The exact A of a flat occluder has no self-shadowing: the view factor integral over the
-// polygonal disc itself (polar midpoint quadrature, converged to 1e-4 here).
-double discAo(const glm::dvec3& x, const glm::dvec3& n) {
+// polygonal disc itself, or a ring of it from `inner` out (polar midpoint quadrature,
+// converged to 1e-4 here).
+double discAo(const glm::dvec3& x, const glm::dvec3& n, double inner = 0.0) {
   const int rings = 16 * 8, segments = 96 * 3;
   double sum = 0.0;
   for (int i = 0; i < rings; ++i) {
-    const double inner = double(i) / rings, outer = double(i + 1) / rings, radius = 0.5 * (inner + outer);
-    const double area = 0.5 * (outer * outer - inner * inner) * 2 * kPi / segments;
+    const double ringInner = inner + (1.0 - inner) * i / rings, ringOuter = inner + (1.0 - inner) * (i + 1) / rings;
+    const double radius = 0.5 * (ringInner + ringOuter);
+    const double area = 0.5 * (ringOuter * ringOuter - ringInner * ringInner) * 2 * kPi / segments;
     for (int j = 0; j < segments; ++j) {
       const double angle = 2 * kPi * (j + 0.5) / segments;
       const glm::dvec3 d = glm::dvec3(radius * std::cos(angle), radius * std::sin(angle), 0) - x;
@@ -64,6 +66,25 @@ double discAo(const glm::dvec3& x, const glm::dvec3& n) {
     }
   }
   return sum / kPi;
+}
+
+// A ring (annulus) from radius `inner` to 1 in z = 0, `rings` x 96 quads.
+Mesh unitRing(double inner, int rings) {
+  Mesh ring;
+  ring.source = "ring";
+  const int segments = 96;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double radius = inner + (1.0 - inner) * i / rings, angle = 2 * kPi * j / segments;
+      ring.positions.push_back({radius * std::cos(angle), radius * std::sin(angle), 0});
+    }
+  auto at = [&](int i, int j) { return std::uint32_t(i * segments + (j % segments)); };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      ring.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      ring.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return ring;
 }
 
 TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
@@ -130,17 +151,90 @@ TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
   EXPECT_LT(overWorst, 0.01);
 }
 
-// The outline polygon's A (polygonOcclusion: Lambert's formula, clipped to the receiver's
-// side of its tangent plane) against a quadrature of a 2 x 1 rectangle, from above, below, in
-// its plane, with normals that cut it: exact up to the quadrature's 1e-4.
-TEST(Sheets, OutlinePolygonIsLambertsFormulaClipped) {
-  const std::vector<glm::vec3> rectangle = {{-1, -0.5, 0}, {1, -0.5, 0}, {1, 0.5, 0}, {-1, 0.5, 0}};
-  auto quadrature = [](const glm::dvec3& x, const glm::dvec3& n) {
+// A ring (a washer, a frame, a leaf with a hole): its convex outline is a disc, so only its
+// region's edges (FieldFrame::sheetEdges: the covered cells' boundary, the hole a loop of its
+// own) tell a receiver over the hole that it sees through. On the axis against the closed form
+// a^2 / (a^2 + h^2) - b^2 / (b^2 + h^2), in the plane (in the hole too) against 0, over and
+// around it against the quadrature.
+TEST(Sheets, RingSeesThroughItsHole) {
+  const double inner = 0.5;
+  const FieldEvaluator field(bakeField(unitRing(inner, 8), BakeSettings{}, test::openCl()));
+  ASSERT_NE(field.field().sheetNormal, glm::vec3(0.0f));
+  ASSERT_FALSE(field.field().sheetEdges.empty());
+  double axisWorst = 0.0;
+  for (const double h : {0.1, 0.25, 0.5, 1.0, 2.0})
+    for (const double side : {1.0, -1.0}) {
+      const double exact = 1.0 / (1.0 + h * h) - inner * inner / (inner * inner + h * h);
+      axisWorst = std::max(axisWorst, std::fabs(field.occlusion({0, 0, side * h}, {0, 0, -side}) - exact));
+    }
+  std::mt19937 random(6);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  auto unit = [&] { return glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random))); };
+  double planeWorst = 0.0;
+  for (const double rho : {0.1, 0.3, 0.45, 1.05, 1.5, 3.0})
+    for (int k = 0; k < 8; ++k) {
+      // In the plane and, in the hole, just off it (where the Lambert sum's horizon line
+      // nearly passes through the receiver): edge-on, nothing.
+      const double angle = 2 * kPi * uniform(random);
+      const double height = rho < inner && k >= 2 ? (k % 2 ? -5.0 : 5.0) * std::pow(10.0, -3 - k) : 0.0;  // 5e-6 .. 5e-11
+      const glm::dvec3 x(rho * std::cos(angle), rho * std::sin(angle), height);
+      for (const glm::dvec3 n : {unit(), glm::dvec3(0, 0, 1), glm::dvec3(0, 0, -1)})
+        planeWorst = std::max(planeWorst, double(field.occlusion(x, n)));
+    }
+  double overWorst = 0.0, overSum = 0.0, overTruth = 0.0, aroundSum = 0.0, aroundTruth = 0.0;
+  const int count = 150;
+  for (int k = 0; k < count; ++k) {
+    const double angle = 2 * kPi * uniform(random);
+    const double height = (k % 2 == 0 ? -1 : 1) * std::exp(std::log(0.02) + uniform(random) * std::log(100.0));
+    const double rhoOver = 0.95 * std::sqrt(uniform(random)), rhoAround = 2.0 * uniform(random);
+    const glm::dvec3 over(rhoOver * std::cos(angle), rhoOver * std::sin(angle), height), n = unit();
+    const double truth = discAo(over, n, inner), error = std::fabs(field.occlusion(over, n) - truth);
+    overWorst = std::max(overWorst, error);
+    overSum += error;
+    overTruth += truth;
+    const glm::dvec3 around(rhoAround * std::cos(angle), rhoAround * std::sin(angle), height);
+    const double aroundReference = discAo(around, n, inner);
+    aroundSum += std::fabs(field.occlusion(around, n) - aroundReference);
+    aroundTruth += aroundReference;
+  }
+  std::printf("ring (inner radius %.1f): axis max error %.4f; in-plane max A %.4f; over it (within radius 0.95) mean "
+              "error %.4f, max %.4f (mean A %.3f); around mean error %.4f (mean A %.3f)\n",
+              inner, axisWorst, planeWorst, overSum / count, overWorst, overTruth / count, aroundSum / count,
+              aroundTruth / count);
+  // Measured at the default preset: axis 0.0024, in-plane 0.0003, over it mean 0.0010, max 0.0085 (mean A
+  // 0.22), around 0.0020 (mean A 0.11). With its convex outline instead (the disc), A over the hole is a
+  // disc's: 0.99 instead of 0.03 at height 0.1 on the axis.
+  EXPECT_LT(axisWorst, 0.02);
+  EXPECT_LT(planeWorst, 0.01);
+  EXPECT_LT(overWorst, 0.02);
+  EXPECT_LT(aroundSum / count, 0.005);
+}
+
+// A flat region's A (regionOcclusion: Lambert's formula over its boundary edges, clipped to
+// the receiver's side of its tangent plane) against a quadrature: a 2 x 1 rectangle, and the
+// same with a 1 x 0.5 hole (a clockwise loop), from above, below, in the plane, with normals
+// that cut it: exact up to the quadrature's 1e-4.
+TEST(Sheets, RegionIsLambertsFormulaClipped) {
+  auto loop = [](std::vector<glm::vec4>& edges, std::vector<glm::vec2> corners) {
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      const glm::vec2 a = corners[k], b = corners[(k + 1) % corners.size()];
+      edges.emplace_back(a.x, a.y, b.x, b.y);
+    }
+  };
+  std::vector<glm::vec4> rectangle, holed;
+  loop(rectangle, {{-1, -0.5}, {1, -0.5}, {1, 0.5}, {-1, 0.5}});
+  holed = rectangle;
+  loop(holed, {{-0.5, -0.25}, {-0.5, 0.25}, {0.5, 0.25}, {0.5, -0.25}});
+  const glm::vec3 u(1, 0, 0), v(0, 1, 0);
+  auto quadrature = [](const glm::dvec3& x, const glm::dvec3& n, bool hole) {
     const int cells = 400;
     double sum = 0.0;
     for (int i = 0; i < cells; ++i)
       for (int j = 0; j < cells / 2; ++j) {
-        const glm::dvec3 d = glm::dvec3(-1 + 2.0 * (i + 0.5) / cells, -0.5 + 2.0 * (j + 0.5) / cells, 0) - x;
+        const glm::dvec3 p(-1 + 2.0 * (i + 0.5) / cells, -0.5 + 2.0 * (j + 0.5) / cells, 0);
+        if (hole && std::fabs(p.x) < 0.5 && std::fabs(p.y) < 0.25) continue;
+        const glm::dvec3 d = p - x;
         const double cosine = glm::dot(n, d), d2 = glm::dot(d, d);
         if (cosine > 0.0) sum += cosine * std::fabs(d.z) / (d2 * d2);
       }
@@ -151,34 +245,39 @@ TEST(Sheets, OutlinePolygonIsLambertsFormulaClipped) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   double worst = 0.0, clippedWorst = 0.0;
   int clipped = 0;
-  for (int k = 0; k < 120; ++k) {
+  for (int k = 0; k < 160; ++k) {
+    const bool hole = k % 4 >= 2;
     const glm::dvec3 x(1.5 * uniform(random), 1.0 * uniform(random), (k % 2 == 0 ? 1 : -1) * (0.05 + std::fabs(uniform(random))));
     const glm::dvec3 n = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
-    const double error = std::fabs(polygonOcclusion(rectangle, glm::vec3(x), glm::vec3(n)) - quadrature(x, n));
+    const double error =
+        std::fabs(regionOcclusion(hole ? holed : rectangle, u, v, glm::vec3(x), glm::vec3(n)) - quadrature(x, n, hole));
     worst = std::max(worst, error);
-    bool cut = false, positive = false, negative = false;
-    for (const glm::vec3& corner : rectangle) {
-      const double side = glm::dot(n, glm::dvec3(corner) - x);
+    bool positive = false, negative = false;
+    for (const glm::vec4& edge : rectangle) {
+      const double side = glm::dot(n, glm::dvec3(edge.x, edge.y, 0) - x);
       positive |= side > 0.0;
       negative |= side < 0.0;
     }
-    cut = positive && negative;
-    if (cut) {
+    if (positive && negative) {
       ++clipped;
       clippedWorst = std::max(clippedWorst, error);
     }
   }
-  EXPECT_GT(clipped, 30) << "normals that cut the rectangle";
+  EXPECT_GT(clipped, 40) << "normals that cut the rectangle";
   EXPECT_LT(worst, 2e-3);
   EXPECT_LT(clippedWorst, 2e-3);
-  // Facing it from straight above the centre: the closed form of issue 14's square plate test.
+  // Facing it from straight above the centre: the closed form of a rectangle's view factor.
   const double X = 1.0, Y = 0.5, h = 0.7;
   const double a = X / h, b = Y / h, sa = std::sqrt(1 + a * a), sb = std::sqrt(1 + b * b);
   const double exact = 4.0 / (2.0 * kPi) * (a / sa * std::atan(b / sa) + b / sb * std::atan(a / sb));
-  EXPECT_NEAR(polygonOcclusion(rectangle, {0, 0, h}, {0, 0, -1}), exact, 1e-5);
+  EXPECT_NEAR(regionOcclusion(rectangle, u, v, {0, 0, h}, {0, 0, -1}), exact, 1e-5);
+  // Over the hole's middle, facing down: the rectangle's view factor less the hole's.
+  const double ha = 0.5 / h, hb = 0.25 / h, hsa = std::sqrt(1 + ha * ha), hsb = std::sqrt(1 + hb * hb);
+  const double holeExact = 4.0 / (2.0 * kPi) * (ha / hsa * std::atan(hb / hsa) + hb / hsb * std::atan(ha / hsb));
+  EXPECT_NEAR(regionOcclusion(holed, u, v, {0, 0, h}, {0, 0, -1}), exact - holeExact, 1e-5);
   // In its plane, beyond it, any normal: edge-on, nothing; facing away from above: nothing.
-  EXPECT_LT(polygonOcclusion(rectangle, {1.5, 0.2, 0}, glm::normalize(glm::vec3(-1, 0.3, 0.2))), 1e-6);
-  EXPECT_EQ(polygonOcclusion(rectangle, {0, 0, 0.3f}, {0, 0, 1}), 0.0f);
+  EXPECT_LT(regionOcclusion(rectangle, u, v, {1.5, 0.2, 0}, glm::normalize(glm::vec3(-1, 0.3, 0.2))), 1e-6);
+  EXPECT_EQ(regionOcclusion(rectangle, u, v, {0, 0, 0.3f}, {0, 0, 1}), 0.0f);
 }
 
 // A square plate of zero thickness (8 x 8 quads, 2 x 2): on its axis against the closed form

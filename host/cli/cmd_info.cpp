@@ -85,6 +85,7 @@ void runInfo(const std::string& fieldPath, bool json) {
       {"sheetNormal", field.sheetNormal == glm::vec3(0.0f) ? nlohmann::json(nullptr)
                                                             : nlohmann::json({field.sheetNormal.x, field.sheetNormal.y,
                                                                               field.sheetNormal.z})},
+      {"sheetEdges", field.sheetEdges.size()},
       {"r0Range", {r0Min, r0Max}},
       {"emptyTexels", empty},
       {"bake", bakeSettingsJson(bakeSettingsOf(field), true)},
@@ -114,8 +115,10 @@ void runInfo(const std::string& fieldPath, bool json) {
               field.rNear, field.rFar);
   std::printf("  inside hull   A0 %.4f, p %.3g\n", field.A0, field.p);
   if (field.sheetNormal != glm::vec3(0.0f))
-    std::printf("  sheet         plane normal (%.6f, %.6f, %.6f): directions remapped near the plane, lens inside\n",
-                field.sheetNormal.x, field.sheetNormal.y, field.sheetNormal.z);
+    std::printf("  sheet         plane normal (%.6f, %.6f, %.6f): directions remapped near the plane; over it, %s\n",
+                field.sheetNormal.x, field.sheetNormal.y, field.sheetNormal.z,
+                field.sheetEdges.empty() ? "its convex outline from r0 (a file from before regions)"
+                                         : (std::to_string(field.sheetEdges.size()) + " region edges").c_str());
   std::printf("  bake          supersampling %u, %u radial samples, depth cube %u, nearest %.3g, filter %.3g, "
               "levels of detail by distance %s\n",
               field.bake.supersampling, field.bake.radialSamples, field.bake.coverageFaceSize,

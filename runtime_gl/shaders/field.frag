@@ -14,7 +14,12 @@ uniform float insideExponent;  // p
 uniform float rNear;
 uniform float rFar;
 uniform vec3 sheetNormal;      // a sheet's plane normal (its cube map is remapped), or 0
-uniform vec3 sheetOutline[AOF_SHEET_OUTLINE_VERTICES];  // a sheet's outline polygon (FieldEvaluator)
+// A sheet's region (FieldEvaluator::sheetEdges): boundary edges (ax, ay, bx, by) in the plane
+// basis (sheetU, sheetV), field units, the region on their left.
+uniform vec4 sheetEdges[AOF_SHEET_MAX_EDGES];
+uniform int sheetEdgeCount;
+uniform vec3 sheetU;
+uniform vec3 sheetV;
 
 layout(location = 0) out vec4 visibility;
 
@@ -25,42 +30,18 @@ float aofAcapLookup(float Omega, float cb) {
   return texture(acapTable, (at * (size - 1.0) + 0.5) / size).r;
 }
 
-// polygonOcclusion (host/src/field/field_evaluator.cpp) in GLSL: the outline polygon clipped
-// to n's side of x's tangent plane, Lambert's formula over its edges.
-float sheetLensOcclusion(vec3 x, vec3 n) {
+// regionOcclusion (host/src/field/field_evaluator.cpp) in GLSL: Lambert's formula over the
+// region's edges, clipped to n's side of x's tangent plane.
+float sheetRegionOcclusion(vec3 x, vec3 n) {
+  if (abs(dot(sheetNormal, x)) < AOF_SHEET_PLANE_TOLERANCE) return 0.0;
+  vec3 along = cross(sheetNormal, n);
+  float alongLength = length(along);
+  vec3 e = alongLength > 0.0 ? along / alongLength : vec3(0.0);
   float sum = 0.0;
-  vec3 previous = sheetOutline[AOF_SHEET_OUTLINE_VERTICES - 1] - x, exitPoint = vec3(0.0), firstEntry = vec3(0.0);
-  float previousSide = dot(n, previous);
-  bool exited = false, entryPending = false;
-  for (int k = 0; k < AOF_SHEET_OUTLINE_VERTICES; ++k) {
-    vec3 current = sheetOutline[k] - x;
-    float side = dot(n, current);
-    if (previousSide >= 0.0 && side >= 0.0) {
-      sum += aofLambertEdge(previous.x, previous.y, previous.z, current.x, current.y, current.z, n.x, n.y, n.z);
-    } else if (previousSide >= 0.0 || side >= 0.0) {
-      vec3 crossing = previous + (current - previous) * (previousSide / (previousSide - side));
-      if (previousSide >= 0.0) {
-        sum += aofLambertEdge(previous.x, previous.y, previous.z, crossing.x, crossing.y, crossing.z, n.x, n.y, n.z);
-        exitPoint = crossing;
-        exited = true;
-      } else {
-        if (exited) {
-          sum += aofLambertEdge(exitPoint.x, exitPoint.y, exitPoint.z, crossing.x, crossing.y, crossing.z, n.x, n.y,
-                                n.z);
-          exited = false;
-        } else {
-          firstEntry = crossing;
-          entryPending = true;
-        }
-        sum += aofLambertEdge(crossing.x, crossing.y, crossing.z, current.x, current.y, current.z, n.x, n.y, n.z);
-      }
-    }
-    previous = current;
-    previousSide = side;
-  }
-  if (exited && entryPending) {
-    sum += aofLambertEdge(exitPoint.x, exitPoint.y, exitPoint.z, firstEntry.x, firstEntry.y, firstEntry.z, n.x, n.y,
-                          n.z);
+  for (int k = 0; k < sheetEdgeCount; ++k) {
+    vec3 a = sheetEdges[k].x * sheetU + sheetEdges[k].y * sheetV - x;
+    vec3 b = sheetEdges[k].z * sheetU + sheetEdges[k].w * sheetV - x;
+    sum += aofClippedEdgeOcclusion(a.x, a.y, a.z, b.x, b.y, b.z, n.x, n.y, n.z, e.x, e.y, e.z);
   }
   return min(abs(sum) / AOF_TWO_PI, 1.0);
 }
@@ -89,7 +70,7 @@ void main() {
   vec4 abcr0 = texture(abcr0Map, lookup);
   vec3 C0 = texture(c0Map, lookup).xyz;
   vec4 C1d = texture(c1dMap, lookup);
-  float lensA = sheetNormal != vec3(0.0) && r < abcr0.w ? sheetLensOcclusion(x, n) : 0.0;
+  float lensA = sheetEdgeCount > 0 && r < abcr0.w ? sheetRegionOcclusion(x, n) : 0.0;
   float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, C1d.x, C1d.y, C1d.z, C1d.w,
                               A0, insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
                               sheetNormal.y, sheetNormal.z, lensA);

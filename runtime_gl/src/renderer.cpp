@@ -399,10 +399,12 @@ struct SceneRenderer::Impl {
       glUniform1f(location(program, "rNear"), field.rNear);
       glUniform1f(location(program, "rFar"), field.rFar);
       glUniform3fv(location(program, "sheetNormal"), 1, glm::value_ptr(field.sheetNormal));
-      const std::vector<glm::vec3>& outline = scene.fields[i]->sheetOutline();
-      if (!outline.empty()) {
-        glUniform3fv(location(program, "sheetOutline"), static_cast<GLsizei>(outline.size()),
-                     glm::value_ptr(outline.front()));
+      const std::vector<glm::vec4>& edges = scene.fields[i]->sheetEdges();
+      glUniform1i(location(program, "sheetEdgeCount"), static_cast<GLint>(edges.size()));
+      if (!edges.empty()) {
+        glUniform4fv(location(program, "sheetEdges"), static_cast<GLsizei>(edges.size()), glm::value_ptr(edges.front()));
+        glUniform3fv(location(program, "sheetU"), 1, glm::value_ptr(scene.fields[i]->sheetU()));
+        glUniform3fv(location(program, "sheetV"), 1, glm::value_ptr(scene.fields[i]->sheetV()));
       }
       glActiveTexture(GL_TEXTURE2);
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][0]);

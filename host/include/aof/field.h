@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 namespace aof {
 
@@ -44,6 +45,11 @@ struct Field {
   // A sheet's unit plane normal (field frame), or 0: its cube map holds remapped directions
   // (aofSheetLookupSine in kernels/aof_runtime.h; docs/BAKE.md, "Sheets").
   glm::vec3 sheetNormal{0.0f};
+  // A sheet's region in its plane (docs/BAKE.md, "Sheets"): boundary edges (ax, ay, bx, by) in
+  // the plane basis sheetPlaneBasis(N) (field_frame.h), field units, the region on their left;
+  // at most AOF_SHEET_MAX_EDGES. Empty for a field that is not a sheet's, and in files of
+  // format versions 1 to 3 (the runtime then takes the convex outline from r0).
+  std::vector<glm::vec4> sheetEdges;
   std::uint32_t fileVersion = 0;  // the format version it was read from (0: made in memory)
   BakeParameters bake;
   std::uint64_t meshHash = 0;

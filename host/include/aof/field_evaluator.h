@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <aof/field.h>
 
@@ -25,21 +26,26 @@ class FieldEvaluator {
 
   const Field& field() const { return field_; }
 
-  // A sheet's outline polygon (field frame, AOF_SHEET_OUTLINE_VERTICES points in its plane
-  // at equal azimuths around N, each at the r0 of its in-plane direction); empty for a field
-  // that is not a sheet's. The GL runtime takes the same points.
-  const std::vector<glm::vec3>& sheetOutline() const { return sheetOutline_; }
+  // A sheet's region for the runtime (docs/BAKE.md, "Sheets"): its boundary edges in the
+  // plane basis (sheetU, sheetV) below, the field's stored ones or, for a file without them
+  // (format versions 1 to 3), its convex outline from r0 (AOF_SHEET_OUTLINE_VERTICES points
+  // at equal azimuths); empty for a field that is not a sheet's. The GL runtime takes the same.
+  const std::vector<glm::vec4>& sheetEdges() const { return sheetEdges_; }
+  const glm::vec3& sheetU() const { return sheetU_; }
+  const glm::vec3& sheetV() const { return sheetV_; }
 
  private:
   void texel(std::uint32_t face, int column, int row, float values[kTexelValues]) const;
   Field field_;
-  std::vector<glm::vec3> sheetOutline_;
+  std::vector<glm::vec4> sheetEdges_;
+  glm::vec3 sheetU_{0.0f}, sheetV_{0.0f};
 };
 
-// A of a polygon (points relative to the field frame's o, any orientation) at x for the unit
-// normal n: the polygon clipped to n's side of x's tangent plane, Lambert's formula over its
-// edges (aofLambertEdge). Exact for a flat polygon; field.frag's sheetLensOcclusion is the
-// same loop in GLSL.
-float polygonOcclusion(const std::vector<glm::vec3>& polygon, const glm::vec3& x, const glm::vec3& n);
+// A of a flat region at x for the unit normal n: its boundary edges (ax, ay, bx, by) in the
+// plane through o spanned by (u, v), the region on their left, clipped to n's side of x's
+// tangent plane, Lambert's formula (aofClippedEdgeOcclusion). Exact for any flat region,
+// holes and bays included; field.frag's sheetRegionOcclusion is the same sum in GLSL.
+float regionOcclusion(const std::vector<glm::vec4>& edges, const glm::vec3& u, const glm::vec3& v, const glm::vec3& x,
+                      const glm::vec3& n);
 
 }  // namespace aof

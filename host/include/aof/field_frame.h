@@ -30,15 +30,26 @@ double hullExitDistance(const ConvexHull& hull, const glm::dvec3& origin, const 
 constexpr double kSheetThickness = 0.1;
 // A sheet's lens: directions whose ray from o crosses the sheet's outline less than this many
 // bounding radii off its plane start their radial samples beyond the outline, and receivers
-// over the sheet within it see the outline polygon (docs/BAKE.md). A sheet that fills its
-// outline (kSheetFilled) is that polygon, seen from any height; one that does not is the
-// polygon only close to it; so is a filled sheet thicker than kThinSheet, since the polygon
-// lies in its mid-plane, not on its faces.
+// over the sheet within it see the sheet's region by Lambert's formula (docs/BAKE.md). The
+// region lies in the sheet's mid-plane, so it stands for a thin sheet seen from any height but
+// for a thick one (half-thickness above kThinSheet) only close to it.
 constexpr double kSheetLensHeight = 1.0;
-constexpr double kFilledSheetLensHeight = 4.0;
-// The share of its outline's area a sheet's triangles cover, at least, to be taken as filled.
-constexpr double kSheetFilled = 0.95;
+// Every direction but the nearest to the poles: r0 (up to this) passes r_far there, so every
+// receiver over a thin sheet is inside its lens.
+constexpr double kThinSheetLensHeight = 64.0;
+// Receiver sets and error estimates start this far past a sheet's outline within this height
+// of its plane, past the hull elsewhere (FieldFrame::receiverStart): a geometric rule that the
+// lens height does not move.
+constexpr double kReceiverOutlineHeight = 0.5;
 constexpr double kThinSheet = 0.01;  // half-thickness, bounding radii
+// A sheet whose triangles cover at least this share of its convex outline is that outline; one
+// that does not (holes, bays, a figure's limbs) is the boundary of what they cover.
+constexpr double kSheetFilled = 0.95;
+
+// A sheet's in-plane basis (u, v) for its unit normal N: one fixed rule, so that the bake, the
+// file's edges and the runtime agree (u = normalize(N x x-axis), or N x y-axis when N is near
+// the x-axis; v = N x u).
+void sheetPlaneBasis(const glm::dvec3& N, glm::dvec3* u, glm::dvec3* v);
 
 struct FieldFrame {
   glm::dvec3 centre{0.0};       // o, world units
@@ -53,11 +64,18 @@ struct FieldFrame {
   glm::dvec3 sheetU{0.0}, sheetV{0.0};
   std::vector<glm::dvec2> outline;
   std::vector<double> outlineAngles;
-  // The share of the outline's area the triangles cover (on a 128 x 128 grid), and the lens
-  // height that follows from it and the thickness (kSheetLensHeight or kFilledSheetLensHeight).
+  // The share of the outline's area the triangles cover (on a 256-cell grid), the region's
+  // boundary edges (ax, ay, bx, by) in the basis (sheetU, sheetV), the region on their left
+  // (sheet_region.h; at most AOF_SHEET_MAX_EDGES), and the lens height.
   double outlineFill = 0.0;
+  std::vector<glm::dvec4> sheetEdges;
   double sheetHalfThickness = 0.0;  // largest |N.x| of a vertex, bounding radii
   double lensHeight = 0.0;
+
+ private:
+  double r0WithLens(const glm::dvec3& direction, double height) const;
+
+ public:
 
   // Distance from o within the sheet's plane along a unit in-plane direction to its outline.
   double outlineDistance(const glm::dvec3& inPlaneDirection) const;
@@ -70,6 +88,10 @@ struct FieldFrame {
   // Distance from o along a real unit direction to the hull, or for a sheet's lens
   // directions to its outline.
   double r0(const glm::dvec3& direction) const;
+  // Where points "outside the occluder" along a real unit direction start: past the hull, or
+  // for a sheet's directions that cross its outline within kReceiverOutlineHeight of its
+  // plane, past the outline (r0 with that lens height).
+  double receiverStart(const glm::dvec3& direction) const;
 };
 
 // o is the hull's volume centroid (strictly inside a hull with volume), or the mean vertex of

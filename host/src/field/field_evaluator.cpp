@@ -1,4 +1,5 @@
 #include <aof/field_evaluator.h>
+#include <aof/field_frame.h>
 #include "util/kernel_math.h"
 
 #include <algorithm>
@@ -11,55 +12,41 @@ namespace aof {
 FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {
   const glm::vec3& N = field_.sheetNormal;
   if (N == glm::vec3(0.0f)) return;
-  // In-plane axes: any pair will do, one fixed rule so that the GL runtime gets these points.
-  const glm::vec3 T = glm::normalize(glm::cross(N, std::fabs(N.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0)));
-  const glm::vec3 B = glm::cross(N, T);
-  sheetOutline_.reserve(AOF_SHEET_OUTLINE_VERTICES);
+  glm::dvec3 u, v;
+  sheetPlaneBasis(glm::dvec3(N), &u, &v);
+  sheetU_ = glm::vec3(u);
+  sheetV_ = glm::vec3(v);
+  if (!field_.sheetEdges.empty()) {
+    sheetEdges_ = field_.sheetEdges;
+    return;
+  }
+  // A file without the region: the convex outline, from the r0 of the in-plane directions.
+  std::vector<glm::vec2> outline;
   for (int k = 0; k < AOF_SHEET_OUTLINE_VERTICES; ++k) {
     const float azimuth = 6.28318530717958647692f * static_cast<float>(k) / AOF_SHEET_OUTLINE_VERTICES;
-    const glm::vec3 u = std::cos(azimuth) * T + std::sin(azimuth) * B;
-    sheetOutline_.push_back(sample(u)[3] * u);  // in-plane: the remapped look-up is u itself
+    const glm::vec3 direction = std::cos(azimuth) * sheetU_ + std::sin(azimuth) * sheetV_;
+    outline.push_back(sample(direction)[3] * glm::vec2(std::cos(azimuth), std::sin(azimuth)));  // in-plane: looked up as is
+  }
+  for (std::size_t k = 0; k < outline.size(); ++k) {
+    const glm::vec2 a = outline[k], b = outline[(k + 1) % outline.size()];
+    sheetEdges_.emplace_back(a.x, a.y, b.x, b.y);
   }
 }
 
-float polygonOcclusion(const std::vector<glm::vec3>& polygon, const glm::vec3& x, const glm::vec3& n) {
-  // Sutherland-Hodgman against the tangent plane, streamed into the sum: each exit from n's
-  // side is joined to the next entry along the plane (for a polygon that is not convex the
-  // extra edges along the plane cancel in the sum).
-  auto edge = [&](const glm::vec3& a, const glm::vec3& b) {
-    return mathf::aofLambertEdge(a.x, a.y, a.z, b.x, b.y, b.z, n.x, n.y, n.z);
-  };
-  if (polygon.size() < 3) return 0.0f;
+float regionOcclusion(const std::vector<glm::vec4>& edges, const glm::vec3& u, const glm::vec3& v, const glm::vec3& x,
+                      const glm::vec3& n) {
+  // In the region's plane it is seen edge-on (and the horizon line would pass through x).
+  const glm::vec3 N = glm::cross(u, v);
+  if (std::fabs(glm::dot(N, x)) < AOF_SHEET_PLANE_TOLERANCE) return 0.0f;
+  // The horizon line, where the region's plane meets x's tangent plane: along N x n.
+  const glm::vec3 along = glm::cross(N, n);
+  const float alongLength = glm::length(along);
+  const glm::vec3 e = alongLength > 0.0f ? along / alongLength : glm::vec3(0.0f);
   float sum = 0.0f;
-  glm::vec3 previous = polygon.back() - x, exitPoint(0.0f), firstEntry(0.0f);
-  float previousSide = glm::dot(n, previous);
-  bool exited = false, entryPending = false;
-  for (const glm::vec3& point : polygon) {
-    const glm::vec3 current = point - x;
-    const float side = glm::dot(n, current);
-    if (previousSide >= 0.0f && side >= 0.0f) {
-      sum += edge(previous, current);
-    } else if (previousSide >= 0.0f || side >= 0.0f) {
-      const glm::vec3 crossing = previous + (current - previous) * (previousSide / (previousSide - side));
-      if (previousSide >= 0.0f) {  // leaves n's side
-        sum += edge(previous, crossing);
-        exitPoint = crossing;
-        exited = true;
-      } else {  // comes back
-        if (exited) {
-          sum += edge(exitPoint, crossing);
-          exited = false;
-        } else {
-          firstEntry = crossing;
-          entryPending = true;
-        }
-        sum += edge(crossing, current);
-      }
-    }
-    previous = current;
-    previousSide = side;
+  for (const glm::vec4& edge : edges) {
+    const glm::vec3 a = edge.x * u + edge.y * v - x, b = edge.z * u + edge.w * v - x;
+    sum += mathf::aofClippedEdgeOcclusion(a.x, a.y, a.z, b.x, b.y, b.z, n.x, n.y, n.z, e.x, e.y, e.z);
   }
-  if (exited && entryPending) sum += edge(exitPoint, firstEntry);
   return std::min(std::fabs(sum) / 6.28318530717958647692f, 1.0f);
 }
 
@@ -127,7 +114,7 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& n
     values = sample(mathf::aofSheetLookupScale(s, lookup) * (w - s * N) + lookup * N);
   }
   const glm::vec3 n(normal);
-  const float lensA = !sheetOutline_.empty() && r < values[3] ? polygonOcclusion(sheetOutline_, x, n) : 0.0f;
+  const float lensA = !sheetEdges_.empty() && r < values[3] ? regionOcclusion(sheetEdges_, sheetU_, sheetV_, x, n) : 0.0f;
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
                                   values[7], values[8], values[9], values[10], field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
                                   N.y, N.z, lensA);

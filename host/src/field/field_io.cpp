@@ -2,6 +2,7 @@
 #include <aof/field_io.h>
 #include "bake/bake_settings_table.h"
 #include "util/atomic_file.h"
+#include "util/kernel_math.h"
 
 #include <cmath>
 #include <cstring>
@@ -21,6 +22,9 @@ namespace {
 
 constexpr char kMagic[8] = {'A', 'O', 'F', 'I', 'E', 'L', 'D', '\x1a'};
 constexpr std::size_t kChecksumBytes = 8;
+
+// A sheet's region edges follow the payload from version 4: a count, then (ax, ay, bx, by) fp32.
+std::uint64_t sheetSectionBytes(std::uint32_t version, std::uint64_t edges) { return version >= 4 ? 4 + 16 * edges : 0; }
 
 // Values per texel in a file of `version`: planes 2 and 3 (C1, d) came with version 3.
 std::uint64_t texelValuesFor(std::uint32_t version) { return version >= 3 ? kTexelValues : 7u; }
@@ -74,6 +78,8 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   AOF_CHECK(field.C0.size() == 3ull * field.texelCount());
   AOF_CHECK(field.C1.size() == 3ull * field.texelCount());
   AOF_CHECK(field.d.size() == field.texelCount());
+  AOF_CHECK(field.sheetEdges.size() <= AOF_SHEET_MAX_EDGES);
+  AOF_CHECK(field.sheetEdges.empty() || field.sheetNormal != glm::vec3(0.0f));
   ByteWriter out;
   out.data.assign(kFieldHeaderBytes, 0);  // reserved bytes stay zero
   out.putAt(0, kMagic);
@@ -110,6 +116,9 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   for (std::size_t i = 0; i < field.C0.size(); ++i) putValue(field.C0[i], "C0", i);
   for (std::size_t i = 0; i < field.C1.size(); ++i) putValue(field.C1[i], "C1", i);
   for (std::size_t i = 0; i < field.d.size(); ++i) putValue(field.d[i], "d", i);
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(field.sheetEdges.size()));
+  for (const glm::vec4& edge : field.sheetEdges)
+    for (int k = 0; k < 4; ++k) out.put<float>(edge[k]);
   out.put<std::uint64_t>(XXH3_64bits(out.data.data(), out.data.size()));
   return std::move(out.data);
 }
@@ -179,7 +188,18 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   if (payloadBytes != expectedPayload)
     fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",
          expectedPayload, ")");
-  const std::uint64_t expectedSize = headerBytes + expectedPayload + kChecksumBytes;
+  std::uint64_t sheetEdgeCount = 0;
+  if (version >= 4) {
+    if (bytes.size() < headerBytes + expectedPayload + 4 + kChecksumBytes)
+      fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; no sheet edge count)");
+    sheetEdgeCount = in.getAt<std::uint32_t>(headerBytes + expectedPayload);
+    if (sheetEdgeCount > AOF_SHEET_MAX_EDGES)
+      fail(ErrorKind::Input, name, ": ", sheetEdgeCount, " sheet edges (at most ", AOF_SHEET_MAX_EDGES, ")");
+    if (sheetEdgeCount > 0 && field.sheetNormal == glm::vec3(0.0f))
+      fail(ErrorKind::Input, name, ": sheet edges in a field that is not a sheet's");
+  }
+  const std::uint64_t expectedSize =
+      headerBytes + expectedPayload + sheetSectionBytes(version, sheetEdgeCount) + kChecksumBytes;
   if (bytes.size() != expectedSize)
     fail(ErrorKind::Input, name,
          bytes.size() < expectedSize ? ": truncated field file (" : ": trailing bytes in field file (", bytes.size(),
@@ -244,6 +264,16 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   };
   checkLengths(field.C0, "C0");
   checkLengths(field.C1, "C1");
+  // A sheet's region lies within its outline, inside the bounding sphere (field units).
+  ByteReader edges(bytes, headerBytes + expectedPayload + 4);
+  field.sheetEdges.resize(sheetEdgeCount);
+  for (std::uint64_t e = 0; e < sheetEdgeCount; ++e)
+    for (int k = 0; k < 4; ++k) {
+      const float value = edges.get<float>();
+      if (!(std::fabs(value) <= 1.01f))
+        fail(ErrorKind::Input, name, ": invalid sheet edge ", e, ": coordinate ", value, " outside [-1.01, 1.01]");
+      field.sheetEdges[e][k] = value;
+    }
   if (formatOut) *formatOut = format;
   return field;
 }
@@ -259,7 +289,7 @@ Field readField(const std::string& path, PayloadFormat* format) {
   if (error) fail(ErrorKind::Input, path, ": cannot read field file (", error.message(), ")");
   const std::uint64_t largest =
       kFieldHeaderBytes + payloadBytesFor(kMaxFieldFaceSize, PayloadFormat::Float32, kFieldFormatVersion) +
-      kChecksumBytes;
+      sheetSectionBytes(kFieldFormatVersion, AOF_SHEET_MAX_EDGES) + kChecksumBytes;
   if (size > largest) fail(ErrorKind::Input, path, ": ", size, " bytes is larger than any valid field file");
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes(size);

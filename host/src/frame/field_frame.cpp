@@ -1,5 +1,6 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
+#include "frame/sheet_region.h"
 #include "util/kernel_math.h"
 
 extern "C" {
@@ -185,56 +186,12 @@ std::vector<glm::dvec2> convexHull2d(std::vector<glm::dvec2> points) {
   return hull;
 }
 
-// The share of a convex outline's area that triangles (their corners projected on its plane,
-// in the same units) cover: grid cells over the outline's box whose centre lies in the outline
-// and in some triangle, over those in the outline. A grid, not a polygon union: overlapping
-// and doubled (two-sided) triangles count once.
-double outlineFillOf(const std::vector<glm::dvec2>& outline, const std::vector<glm::dvec2>& corners,
-                     const std::vector<std::array<std::uint32_t, 3>>& triangles) {
-  constexpr int kGrid = 128;
-  glm::dvec2 low(std::numeric_limits<double>::max()), high(-std::numeric_limits<double>::max());
-  for (const auto& p : outline) {
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
-  const glm::dvec2 cell = (high - low) / double(kGrid);
-  if (!(cell.x > 0.0 && cell.y > 0.0)) return 0.0;
-  auto centreOf = [&](int i, int j) { return low + (glm::dvec2(i, j) + 0.5) * cell; };
-  auto cross = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
-    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  };
-  std::vector<char> covered(kGrid * kGrid, 0);
-  for (const auto& t : triangles) {
-    const glm::dvec2 a = corners[t[0]], b = corners[t[1]], c = corners[t[2]];
-    const double area = cross(a, b, c);
-    if (!(std::fabs(area) > 0.0)) continue;  // edge-on (a rim face) or degenerate
-    const glm::dvec2 tLow = glm::min(a, glm::min(b, c)), tHigh = glm::max(a, glm::max(b, c));
-    const int i0 = std::max(0, int(std::floor((tLow.x - low.x) / cell.x - 0.5)));
-    const int i1 = std::min(kGrid - 1, int(std::ceil((tHigh.x - low.x) / cell.x - 0.5)));
-    const int j0 = std::max(0, int(std::floor((tLow.y - low.y) / cell.y - 0.5)));
-    const int j1 = std::min(kGrid - 1, int(std::ceil((tHigh.y - low.y) / cell.y - 0.5)));
-    const double sign = area > 0.0 ? 1.0 : -1.0, slack = -1e-9 * std::fabs(area);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
-        const glm::dvec2 q = centreOf(i, j);
-        if (sign * cross(a, b, q) >= slack && sign * cross(b, c, q) >= slack && sign * cross(c, a, q) >= slack)
-          covered[j * kGrid + i] = 1;
-      }
-  }
-  std::size_t inside = 0, filled = 0;
-  for (int j = 0; j < kGrid; ++j)
-    for (int i = 0; i < kGrid; ++i) {
-      const glm::dvec2 q = centreOf(i, j);
-      bool in = true;
-      for (std::size_t k = 0; k < outline.size() && in; ++k) in = cross(outline[k], outline[(k + 1) % outline.size()], q) >= 0.0;
-      if (!in) continue;
-      ++inside;
-      filled += covered[j * kGrid + i];
-    }
-  return inside > 0 ? double(filled) / double(inside) : 0.0;
-}
-
 }  // namespace
+
+void sheetPlaneBasis(const glm::dvec3& N, glm::dvec3* u, glm::dvec3* v) {
+  *u = glm::normalize(std::fabs(N.x) < 0.9 ? glm::cross(N, glm::dvec3(1, 0, 0)) : glm::cross(N, glm::dvec3(0, 1, 0)));
+  *v = glm::cross(N, *u);
+}
 
 double FieldFrame::outlineDistance(const glm::dvec3& inPlaneDirection) const {
   if (outline.size() < 3) return 0.0;
@@ -266,7 +223,13 @@ glm::dvec3 FieldFrame::sampleDirection(const glm::dvec3& lookup) const {
   return std::sqrt(std::max(0.0, 1.0 - s * s)) / inPlaneLength * inPlane + s * sheetNormal;
 }
 
-double FieldFrame::r0(const glm::dvec3& direction) const {
+double FieldFrame::r0(const glm::dvec3& direction) const { return r0WithLens(direction, lensHeight); }
+
+double FieldFrame::receiverStart(const glm::dvec3& direction) const {
+  return r0WithLens(direction, kReceiverOutlineHeight);
+}
+
+double FieldFrame::r0WithLens(const glm::dvec3& direction, double height) const {
   const double hullDistance = hullExitDistance(hull, glm::dvec3(0.0), direction);
   if (!isSheet()) return hullDistance;
   const double s = glm::dot(direction, sheetNormal);
@@ -276,7 +239,7 @@ double FieldFrame::r0(const glm::dvec3& direction) const {
   const double outlineDistance = this->outlineDistance(inPlane / inPlaneLength);
   // Along the lens directions the ray passes the outline so close to the sheet that Omega
   // falls from 2 pi to 0 there faster than radial samples resolve: the samples start beyond it.
-  const bool lens = outlineDistance * std::fabs(s) < lensHeight * inPlaneLength;
+  const bool lens = outlineDistance * std::fabs(s) < height * inPlaneLength;
   return lens ? std::max(hullDistance, outlineDistance / inPlaneLength) : hullDistance;
 }
 
@@ -315,9 +278,8 @@ FieldFrame computeFieldFrame(const Mesh& mesh) {
   const glm::dvec3 sheetNormal = sheetNormalOf(normalised, centreNormalised, radius);
   if (sheetNormal == glm::dvec3(0.0)) return frame;
   // The outline in the plane's basis, field units around o; o must be strictly inside it.
-  const glm::dvec3 u = glm::normalize(std::fabs(sheetNormal.x) < 0.9 ? glm::cross(sheetNormal, glm::dvec3(1, 0, 0))
-                                                                    : glm::cross(sheetNormal, glm::dvec3(0, 1, 0)));
-  const glm::dvec3 v = glm::cross(sheetNormal, u);
+  glm::dvec3 u, v;
+  sheetPlaneBasis(sheetNormal, &u, &v);
   std::vector<glm::dvec2> projected;
   projected.reserve(normalised.size());
   for (const auto& p : normalised) {
@@ -342,13 +304,14 @@ FieldFrame computeFieldFrame(const Mesh& mesh) {
   frame.sheetV = v;
   frame.outline = std::move(outline);
   frame.outlineAngles = std::move(angles);
-  frame.outlineFill = outlineFillOf(frame.outline, projected, mesh.triangles);
+  SheetRegion region = sheetRegion(frame.outline, projected, mesh.triangles, kSheetFilled, AOF_SHEET_MAX_EDGES);
+  frame.outlineFill = region.fill;
+  frame.sheetEdges = std::move(region.edges);
   double halfThickness = 0.0;
   for (const auto& p : normalised) halfThickness = std::max(halfThickness, std::fabs(glm::dot(p - centreNormalised, sheetNormal)) / radius);
   frame.sheetHalfThickness = halfThickness;
-  // The polygon lies in the mid-plane: it stands for a thick sheet's faces only close to it.
-  const bool polygonFromAfar = frame.outlineFill >= kSheetFilled && halfThickness <= kThinSheet;
-  frame.lensHeight = polygonFromAfar ? kFilledSheetLensHeight : kSheetLensHeight;
+  // The region lies in the mid-plane: it stands for a thick sheet's faces only close to it.
+  frame.lensHeight = halfThickness <= kThinSheet && !frame.sheetEdges.empty() ? kThinSheetLensHeight : kSheetLensHeight;
   return frame;
 }
 

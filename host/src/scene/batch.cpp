@@ -147,7 +147,7 @@ ErrorStats estimateLevelError(const Mesh& full, const FieldFrame& frame, const M
   for (int i = 0; i < 200; ++i) {
     const glm::dvec3 w = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
     const double hullDistance = minDistance + unit(random) * (maxDistance - minDistance);
-    const glm::dvec3 x = frame.centre + frame.boundingRadius * (frame.r0(w) + hullDistance) * w;
+    const glm::dvec3 x = frame.centre + frame.boundingRadius * (frame.receiverStart(w) + hullDistance) * w;
     ReceiverPoint receiver;
     receiver.position = x;
     receiver.normal = -w;

@@ -77,7 +77,7 @@ std::vector<ReceiverPoint> makeReceiverSet(const Mesh& mesh, ReceiverSet set, st
     for (std::size_t i = 0; i < count; ++i) {
       const glm::dvec3 w = unit();
       const double distance = 0.02 * std::pow(100.0, uniform(random));  // 0.02 .. 2 bounding radii
-      points.push_back(makePoint(frame.centre + R * (frame.r0(w) + distance) * w, unit()));
+      points.push_back(makePoint(frame.centre + R * (frame.receiverStart(w) + distance) * w, unit()));
     }
   }
   return points;
