@@ -152,19 +152,58 @@ AOF_FN aof_real aofClippedEdgeOcclusion(aof_real ax, aof_real ay, aof_real az, a
   return aofLambertEdge(cx, cy, cz, bx, by, bz, nx, ny, nz) + angle; /* comes back at c */
 }
 
+/* A sheet is thin (docs/BAKE.md, "Sheets") at a half-thickness of at most this (field units):
+ * its region, in its mid-plane, then stands for it off the plane outside its lens too. */
+#define AOF_THIN_SHEET 0.01
+/* Outside a thin sheet's lens the region takes over from the field with the receiver's height
+ * above the sheet's face: not within the first of these (where its rim, which the region
+ * leaves out, shows), entirely beyond the second (field units). */
+#define AOF_SHEET_BAND_LOW 0.01
+#define AOF_SHEET_BAND_HIGH 0.03
+
+/* The share of a sheet's A that its region gives, the rest the field's: all inside the lens
+ * (r < r0); outside it, for a thin sheet, rising smoothly with the height above its face
+ * (|height| - halfThickness) across the band; none for a thick one (its walls are not in the
+ * region) or one of unknown thickness (halfThickness < 0: files from before regions). */
+AOF_FN aof_real aofSheetRegionWeight(aof_real r, aof_real r0, aof_real height, aof_real halfThickness) {
+  if (r < r0) {
+    return AOF_R(1.0);
+  }
+  if (halfThickness < AOF_R(0.0) || halfThickness > AOF_R(AOF_THIN_SHEET)) {
+    return AOF_R(0.0);
+  }
+  aof_real t = (fabs(height) - halfThickness - AOF_R(AOF_SHEET_BAND_LOW)) /
+               AOF_R(AOF_SHEET_BAND_HIGH - AOF_SHEET_BAND_LOW);
+  t = t < AOF_R(0.0) ? AOF_R(0.0) : (t > AOF_R(1.0) ? AOF_R(1.0) : t);
+  return t * t * (AOF_R(3.0) - AOF_R(2.0) * t);
+}
+
+/* A receiver's height above the sheet's face on its side, signed like `height` (its height
+ * above the mid-plane): the region's Lambert sum places the region at the face. At least
+ * 1e-5 (field units) from it, so that a receiver touching the face or within the sheet's
+ * thickness (a floor under a rug, at its edge) sees it as a face just in front of it (well
+ * clear of AOF_SHEET_PLANE_TOLERANCE, where the region is edge-on). */
+AOF_FN aof_real aofSheetFaceHeight(aof_real height, aof_real halfThickness) {
+  aof_real thickness = halfThickness > AOF_R(0.0) ? halfThickness : AOF_R(0.0);
+  aof_real above = fabs(height) - thickness;
+  above = above > AOF_R(1.0e-5) ? above : AOF_R(1.0e-5);
+  return height < AOF_R(0.0) ? -above : above;
+}
+
 /* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1, d) are the filtered
  * cube-map values at x's direction (a sheet's: at its looked-up direction); x in the field
  * frame (bounding radii, relative to o); n a unit normal; N the sheet's unit plane normal,
- * or 0 for a field that is not a sheet's; lensA the A of a sheet's outline polygon at x
- * for n (Lambert's formula, clipped to n's side), which the caller computes only where x is
- * inside a sheet's lens (|x| < r0) and this uses only there. Returns A in [0, 1]; 0 beyond
- * rFar. */
+ * or 0 for a field that is not a sheet's; regionA the A of a sheet's region at x for n
+ * (Lambert's formula, clipped to n's side) and regionWeight its share
+ * (aofSheetRegionWeight), which the caller computes for a sheet only where the weight is not
+ * 0. Returns A in [0, 1]; 0 beyond rFar. */
 AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r0, aof_real C0x,
                                   aof_real C0y, aof_real C0z, aof_real C1x, aof_real C1y,
                                   aof_real C1z, aof_real d, aof_real A0, aof_real p,
                                   aof_real rNear, aof_real rFar, aof_real x, aof_real y,
                                   aof_real z, aof_real nx, aof_real ny, aof_real nz,
-                                  aof_real Nx, aof_real Ny, aof_real Nz, aof_real lensA) {
+                                  aof_real Nx, aof_real Ny, aof_real Nz, aof_real regionA,
+                                  aof_real regionWeight) {
   aof_real r = sqrt(x * x + y * y + z * z);
   if (!(r < rFar)) {
     return AOF_R(0.0);
@@ -187,16 +226,14 @@ AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r
     cb = -(nx * wx + ny * wy + nz * wz);
   }
   aof_real A = AOF_ACAP(Omega, cb);
-  if (r < r0) {
-    if (Nx * Nx + Ny * Ny + Nz * Nz > AOF_R(0.5)) {
-      /* Inside a sheet's lens (docs/BAKE.md) a receiver is just off the sheet, within its
-       * outline, where the radial model does not reach: the sheet seen from there is its
-       * outline polygon, whose A the caller has from Lambert's formula. */
-      A = lensA;
-    } else {
-      aof_real t = pow(r / r0, p);
-      A = t * A + (AOF_R(1.0) - t) * A0;
-    }
+  if (Nx * Nx + Ny * Ny + Nz * Nz > AOF_R(0.5)) {
+    /* A sheet (docs/BAKE.md): over it, inside its lens, where the radial model does not
+     * reach, its region alone (regionWeight 1); off its plane outside the lens, a thin
+     * sheet's region more and more. */
+    A = A + regionWeight * (regionA - A);
+  } else if (r < r0) {
+    aof_real t = pow(r / r0, p);
+    A = t * A + (AOF_R(1.0) - t) * A0;
   }
   return A * aofFade(r, rNear, rFar);
 }

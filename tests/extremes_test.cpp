@@ -236,10 +236,10 @@ TEST(Extremes, DegenerateOccludersAgreeWithGroundTruth) {
     double maxMae;
   };
   std::vector<Case> cases;
-  cases.push_back({singleTriangle(), 0.08});  // flat, like woody: measured 0.069 (mean AO 0.38)
+  cases.push_back({singleTriangle(), 0.02});  // flat, a sheet: measured 0.0066 (0.069 before sheets' regions)
   cases.push_back({needle(), 0.06});
   cases.push_back({boxWithDuplicatesAndZeroAreaFaces(), 0.06});
-  cases.push_back({loadMesh(test::sharedMesh("woody.obj")), 0.08});   // exactly flat: measured 0.065
+  cases.push_back({loadMesh(test::sharedMesh("woody.obj")), 0.02});   // exactly flat: measured 0.0058 (0.065 before)
   cases.push_back({loadMesh(test::sharedMesh("teapot.obj")), 0.06});  // open
   cases.push_back({loadMesh(test::sharedMesh("beetle.obj")), 0.06});  // non-manifold
   Mesh far = loadMesh(test::sharedMesh("suzanne.obj"));
@@ -355,9 +355,8 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
 // Measured max 4.0e-3 (beetle; spot 1.3e-3), mean 9e-5: fits whose radial terms would cancel
 // more than fp16 holds keep three terms (AOF_Q_CANCELLATION; without it beetle's max was
 // 1.2e-2); bound 5e-3, a fifth of the bake's own error against ground truth. woody is a sheet:
-// inside its lens A follows the edge distance r0 - r, and fp16's r0 (1e-3 relative) moves it
-// by up to 1.25e-2 right at the outline (mean 1e-4; 7.6e-3 with draft's earlier 16 depth
-// cube); bound 1.5e-2 for it.
+// its region's edges are fp32 in either payload, so its A over it does not move (max 2.4e-4;
+// 1.25e-2 when a half-plane model followed fp16's r0 - r there).
 TEST(Extremes, Fp16StorageErrorIsBounded) {
   for (const char* name : {"spot.obj", "woody.obj", "beetle.obj"}) {
     const Mesh mesh = loadMesh(test::sharedMesh(name));
@@ -371,7 +370,7 @@ TEST(Extremes, Fp16StorageErrorIsBounded) {
       mean += difference / receivers.size();
     }
     std::printf("%s: |A fp16 - A fp32| max %.5f, mean %.6f\n", name, worst, mean);
-    EXPECT_LT(worst, std::string(name) == "woody.obj" ? 1.5e-2 : 5e-3) << name;
+    EXPECT_LT(worst, 5e-3) << name;
   }
 }
 

@@ -63,8 +63,8 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
     EXPECT_FALSE(decoded.bake.distanceLevels);
   }
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 66u * 4u + 4u + 8u);
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 66u * 2u + 4u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 66u * 4u + 8u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 66u * 2u + 8u + 8u);
 }
 
 // Files of version 3 (before sheets' region edges) still read, their values as written, with
@@ -85,18 +85,21 @@ TEST(FieldFormat, Version3StillReads) {
   }
 }
 
-// A sheet's region edges follow the payload (a u32 count, then fp32 ax, ay, bx, by, in fp16
-// files too) and survive the round trip; hostile counts and values are refused by name.
+// A sheet's region follows the payload (a u32 edge count, its f32 half-thickness, then fp32
+// ax, ay, bx, by per edge, in fp16 files too) and survives the round trip; hostile counts and
+// values are refused by name.
 TEST(FieldFormat, SheetEdgesAfterThePayload) {
   Field field = goldenField();
   field.sheetNormal = glm::vec3(0.0f, 0.0f, 1.0f);
   field.sheetEdges = {{-0.5f, -0.5f, 0.5f, -0.5f}, {0.5f, -0.5f, 0.0f, 0.7f}, {0.0f, 0.7f, -0.5f, -0.5f}};
+  field.sheetHalfThickness = 0.004f;
   for (const PayloadFormat format : {PayloadFormat::Float32, PayloadFormat::Float16}) {
     const auto bytes = encodeField(field, format);
     const Field decoded = decodeField(bytes, "sheet.aof");
     EXPECT_EQ(decoded.sheetEdges, field.sheetEdges);
+    EXPECT_EQ(decoded.sheetHalfThickness, 0.004f);
     const std::size_t payload = (format == PayloadFormat::Float32 ? 4u : 2u) * 66u;
-    ASSERT_EQ(bytes.size(), 144u + payload + 4u + 3u * 16u + 8u);
+    ASSERT_EQ(bytes.size(), 144u + payload + 8u + 3u * 16u + 8u);
     std::uint32_t count;
     std::memcpy(&count, bytes.data() + 144 + payload, 4);
     EXPECT_EQ(count, 3u);
@@ -105,9 +108,11 @@ TEST(FieldFormat, SheetEdgesAfterThePayload) {
     expectRejected(bad, "100000 sheet edges (at most 128)");
     bad = bytes, poke<std::uint32_t>(bad, 144 + payload, 4);
     expectRejected(bad, "truncated field file");
-    bad = bytes, poke<float>(bad, 144 + payload + 4 + 4, NAN);
+    bad = bytes, poke<float>(bad, 144 + payload + 4, 0.5f);
+    expectRejected(bad, "invalid sheet half-thickness 0.5 (0 to 0.11)");
+    bad = bytes, poke<float>(bad, 144 + payload + 8 + 4, NAN);
     expectRejected(bad, "invalid sheet edge 0");
-    bad = bytes, poke<float>(bad, 144 + payload + 4 + 16, 3.0f);
+    bad = bytes, poke<float>(bad, 144 + payload + 8 + 16, 3.0f);
     expectRejected(bad, "invalid sheet edge 1: coordinate 3 outside [-1.01, 1.01]");
     bad = bytes, poke<float>(bad, 132, 0.0f);  // not a sheet any more, but edges
     expectRejected(bad, "sheet edges in a field that is not a sheet's");
@@ -224,7 +229,7 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   bytes = good, poke<std::uint32_t>(bytes, 8, 0);
   expectRejected(bytes, "unsupported field format version 0");
   bytes = good, poke<std::uint32_t>(bytes, 8, 3);  // a version 3 file has no sheet edge count
-  expectRejected(bytes, "trailing bytes in field file (420 bytes, expected 416)");
+  expectRejected(bytes, "trailing bytes in field file (424 bytes, expected 416)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 2);  // a version 2 payload has two planes
   expectRejected(bytes, "payload size 264 does not match face size 1 (168)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 1);  // a version 1 header is 128 bytes

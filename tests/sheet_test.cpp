@@ -113,14 +113,15 @@ TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
         planeWorst = std::max(planeWorst, double(field.occlusion(x, n)));
     }
   // Around it, both sides: heights 0.02 to 1.5, within 2 radii of the axis, random normals.
-  double aroundSum = 0.0, aroundTruth = 0.0;
+  double aroundSum = 0.0, aroundTruth = 0.0, aroundWorst = 0.0;
   const int around = 150;
   for (int k = 0; k < around; ++k) {
     const double rho = 2.0 * uniform(random), angle = 2 * kPi * uniform(random);
     const double height = (uniform(random) < 0.5 ? -1 : 1) * std::exp(std::log(0.02) + uniform(random) * std::log(75.0));
     const glm::dvec3 x(rho * std::cos(angle), rho * std::sin(angle), height), n = unit();
-    const double truth = discAo(x, n);
-    aroundSum += std::fabs(field.occlusion(x, n) - truth);
+    const double truth = discAo(x, n), error = std::fabs(field.occlusion(x, n) - truth);
+    aroundWorst = std::max(aroundWorst, error);
+    aroundSum += error;
     aroundTruth += truth;
   }
   // Over it, both sides, within its outline (its lens: the outline polygon, docs/BAKE.md):
@@ -136,18 +137,19 @@ TEST(Sheets, DiscAgreesWithTheClosedFormOnItsAxisInItsPlaneAndAround) {
     overSum += error;
     overTruth += truth;
   }
-  std::printf("disc: axis max error %.4f; in-plane max A %.4f; around mean error %.4f (mean A %.3f); over it mean "
-              "error %.4f, max %.4f (mean A %.3f)\n",
-              axisWorst, planeWorst, aroundSum / around, aroundTruth / around, overSum / over, overWorst,
+  std::printf("disc: axis max error %.4f; in-plane max A %.4f; around mean error %.4f, max %.4f (mean A %.3f); over "
+              "it mean error %.4f, max %.4f (mean A %.3f)\n",
+              axisWorst, planeWorst, aroundSum / around, aroundWorst, aroundTruth / around, overSum / over, overWorst,
               overTruth / over);
-  // Measured at the default preset: axis 0.0048, in-plane below 0.0001, around 0.0018 (mean A
-  // 0.176), over it mean 0.0005, max 0.0049 (mean A 0.295). Before the outline polygon (a
-  // half-plane inside a lens 0.5 high, the field above it): axis 0.0046, around 0.0168. Before
-  // sheets (issue 14): axis 0.057, in-plane 0.87 (at 1.2, facing the
+  // Measured at the default preset: axis 0.0002, in-plane below 0.0001, around mean 0.0001, max
+  // 0.0009 (mean A 0.176), over it mean 0.0002, max 0.0048 (mean A 0.295): the sheet's region
+  // by Lambert's formula over it and off its plane. Before regions (a half-plane inside a lens
+  // 0.5 high, the field elsewhere): axis 0.0046, around 0.0168. Before sheets (issue 14): axis 0.057, in-plane 0.87 (at 1.2, facing the
   // disc). Issue 14's targets: max 0.02, 0.01 in the plane.
   EXPECT_LT(axisWorst, 0.011);
   EXPECT_LT(planeWorst, 0.002);
-  EXPECT_LT(aroundSum / around, 0.0035);
+  EXPECT_LT(aroundSum / around, 0.001);
+  EXPECT_LT(aroundWorst, 0.005);
   EXPECT_LT(overWorst, 0.01);
 }
 
@@ -203,12 +205,12 @@ TEST(Sheets, RingSeesThroughItsHole) {
               inner, axisWorst, planeWorst, overSum / count, overWorst, overTruth / count, aroundSum / count,
               aroundTruth / count);
   // Measured at the default preset: axis 0.0024, in-plane 0.0003, over it mean 0.0010, max 0.0085 (mean A
-  // 0.22), around 0.0020 (mean A 0.11). With its convex outline instead (the disc), A over the hole is a
+  // 0.22), around 0.0008 (mean A 0.11). With its convex outline instead (the disc), A over the hole is a
   // disc's: 0.99 instead of 0.03 at height 0.1 on the axis.
   EXPECT_LT(axisWorst, 0.02);
   EXPECT_LT(planeWorst, 0.01);
   EXPECT_LT(overWorst, 0.02);
-  EXPECT_LT(aroundSum / count, 0.005);
+  EXPECT_LT(aroundSum / count, 0.003);
 }
 
 // A flat region's A (regionOcclusion: Lambert's formula over its boundary edges, clipped to
@@ -371,10 +373,26 @@ TEST(Sheets, ThickSlabNearItsPlane) {
     ao += exact;
     ++count;
   }
-  std::printf("slab 0.2 thick: MAE %.4f near its plane (mean AO %.3f, %d receivers)\n", sum / count, ao / count,
-              count);
+  // Over its faces, within its outline (inside its lens), 0.005 to 0.5 off a face: the region
+  // stands at the face on the receiver's side (aofSheetFaceHeight), not in the mid-plane 0.1
+  // further away.
+  double overSum = 0.0, overWorst = 0.0, overAo = 0.0;
+  const int over = 100;
+  for (int k = 0; k < over; ++k) {
+    const double lift = 0.005 * std::pow(100.0, uniform(random));
+    const glm::dvec3 x(1.8 * uniform(random) - 0.9, 1.8 * uniform(random) - 0.9, (k % 2 ? -1 : 1) * (0.1 + lift));
+    const glm::dvec3 n = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const double exact = truth.ambientOcclusion(x, n, 1024, 900 + k), error = std::fabs(field.occlusion(x, n) - exact);
+    overSum += error;
+    overWorst = std::max(overWorst, error);
+    overAo += exact;
+  }
+  std::printf("slab 0.2 thick: MAE %.4f near its plane (mean AO %.3f, %d receivers); over its faces MAE %.4f, max "
+              "%.4f (mean AO %.3f)\n",
+              sum / count, ao / count, count, overSum / over, overWorst, overAo / over);
   EXPECT_GT(count, 200);
   EXPECT_LT(sum / count, 1.3 * 0.0170);
+  EXPECT_LT(overSum / over, 0.01);
 }
 
 // Coplanar neighbours (issue 14 item 3): a rug lying on the floor and a label on a panel's

@@ -20,6 +20,7 @@ uniform vec4 sheetEdges[AOF_SHEET_MAX_EDGES];
 uniform int sheetEdgeCount;
 uniform vec3 sheetU;
 uniform vec3 sheetV;
+uniform float sheetHalfThickness;  // field units; -1: unknown (a file from before regions)
 
 layout(location = 0) out vec4 visibility;
 
@@ -70,9 +71,16 @@ void main() {
   vec4 abcr0 = texture(abcr0Map, lookup);
   vec3 C0 = texture(c0Map, lookup).xyz;
   vec4 C1d = texture(c1dMap, lookup);
-  float lensA = sheetEdgeCount > 0 && r < abcr0.w ? sheetRegionOcclusion(x, n) : 0.0;
+  float regionA = 0.0, regionWeight = 0.0;
+  if (sheetEdgeCount > 0) {
+    float height = dot(x, sheetNormal);
+    regionWeight = aofSheetRegionWeight(r, abcr0.w, height, sheetHalfThickness);
+    if (regionWeight > 0.0 && abs(height) >= AOF_SHEET_PLANE_TOLERANCE) {
+      regionA = sheetRegionOcclusion(x + (aofSheetFaceHeight(height, sheetHalfThickness) - height) * sheetNormal, n);
+    }
+  }
   float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, C1d.x, C1d.y, C1d.z, C1d.w,
                               A0, insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
-                              sheetNormal.y, sheetNormal.z, lensA);
+                              sheetNormal.y, sheetNormal.z, regionA, regionWeight);
   visibility = vec4(1.0 - A);
 }

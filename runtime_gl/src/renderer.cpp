@@ -405,6 +405,7 @@ struct SceneRenderer::Impl {
         glUniform4fv(location(program, "sheetEdges"), static_cast<GLsizei>(edges.size()), glm::value_ptr(edges.front()));
         glUniform3fv(location(program, "sheetU"), 1, glm::value_ptr(scene.fields[i]->sheetU()));
         glUniform3fv(location(program, "sheetV"), 1, glm::value_ptr(scene.fields[i]->sheetV()));
+        glUniform1f(location(program, "sheetHalfThickness"), scene.fields[i]->sheetHalfThickness());
       }
       glActiveTexture(GL_TEXTURE2);
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][0]);

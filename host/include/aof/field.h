@@ -50,6 +50,9 @@ struct Field {
   // at most AOF_SHEET_MAX_EDGES. Empty for a field that is not a sheet's, and in files of
   // format versions 1 to 3 (the runtime then takes the convex outline from r0).
   std::vector<glm::vec4> sheetEdges;
+  // A sheet's half-thickness (field units: the largest |N.x| of a vertex): the region stands at
+  // the face on a receiver's side. -1 where unknown (files of format versions 1 to 3).
+  float sheetHalfThickness = -1.0f;
   std::uint32_t fileVersion = 0;  // the format version it was read from (0: made in memory)
   BakeParameters bake;
   std::uint64_t meshHash = 0;

@@ -33,12 +33,16 @@ class FieldEvaluator {
   const std::vector<glm::vec4>& sheetEdges() const { return sheetEdges_; }
   const glm::vec3& sheetU() const { return sheetU_; }
   const glm::vec3& sheetV() const { return sheetV_; }
+  // The sheet's half-thickness for aofSheetRegionWeight and aofSheetFaceHeight: the file's, or
+  // -1 (unknown: the region only inside the lens) where the region is the convex outline.
+  float sheetHalfThickness() const { return sheetHalfThickness_; }
 
  private:
   void texel(std::uint32_t face, int column, int row, float values[kTexelValues]) const;
   Field field_;
   std::vector<glm::vec4> sheetEdges_;
   glm::vec3 sheetU_{0.0f}, sheetV_{0.0f};
+  float sheetHalfThickness_ = -1.0f;
 };
 
 // A of a flat region at x for the unit normal n: its boundary edges (ax, ay, bx, by) in the

@@ -257,6 +257,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   field.A0 = static_cast<float>(A0);
   field.sheetNormal = glm::vec3(frame.sheetNormal);
   for (const glm::dvec4& edge : frame.sheetEdges) field.sheetEdges.emplace_back(edge);
+  field.sheetHalfThickness = frame.isSheet() ? static_cast<float>(frame.sheetHalfThickness) : -1.0f;
   field.p = settings.p;
   field.bake = settings.sampling;
   field.bake.distanceLevels = levelGeometry.size() > 1;  // what the bake did: none made, none used

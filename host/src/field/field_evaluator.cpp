@@ -18,6 +18,7 @@ FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {
   sheetV_ = glm::vec3(v);
   if (!field_.sheetEdges.empty()) {
     sheetEdges_ = field_.sheetEdges;
+    sheetHalfThickness_ = field_.sheetHalfThickness;
     return;
   }
   // A file without the region: the convex outline, from the r0 of the in-plane directions.
@@ -114,10 +115,18 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& n
     values = sample(mathf::aofSheetLookupScale(s, lookup) * (w - s * N) + lookup * N);
   }
   const glm::vec3 n(normal);
-  const float lensA = !sheetEdges_.empty() && r < values[3] ? regionOcclusion(sheetEdges_, sheetU_, sheetV_, x, n) : 0.0f;
+  float regionA = 0.0f, regionWeight = 0.0f;
+  if (!sheetEdges_.empty()) {
+    const float height = glm::dot(x, N), halfThickness = sheetHalfThickness_;
+    regionWeight = mathf::aofSheetRegionWeight(r, values[3], height, halfThickness);
+    // In the plane itself (height 0 within the tolerance) the region is edge-on: no face to see.
+    if (regionWeight > 0.0f && std::fabs(height) >= AOF_SHEET_PLANE_TOLERANCE)
+      regionA = regionOcclusion(sheetEdges_, sheetU_, sheetV_,
+                                x + (mathf::aofSheetFaceHeight(height, halfThickness) - height) * N, n);
+  }
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
                                   values[7], values[8], values[9], values[10], field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
-                                  N.y, N.z, lensA);
+                                  N.y, N.z, regionA, regionWeight);
 }
 
 }  // namespace aof

@@ -4,6 +4,7 @@
 #include "util/atomic_file.h"
 #include "util/kernel_math.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -23,8 +24,9 @@ namespace {
 constexpr char kMagic[8] = {'A', 'O', 'F', 'I', 'E', 'L', 'D', '\x1a'};
 constexpr std::size_t kChecksumBytes = 8;
 
-// A sheet's region edges follow the payload from version 4: a count, then (ax, ay, bx, by) fp32.
-std::uint64_t sheetSectionBytes(std::uint32_t version, std::uint64_t edges) { return version >= 4 ? 4 + 16 * edges : 0; }
+// A sheet's region follows the payload from version 4: an edge count, the half-thickness (f32),
+// then (ax, ay, bx, by) fp32 per edge.
+std::uint64_t sheetSectionBytes(std::uint32_t version, std::uint64_t edges) { return version >= 4 ? 8 + 16 * edges : 0; }
 
 // Values per texel in a file of `version`: planes 2 and 3 (C1, d) came with version 3.
 std::uint64_t texelValuesFor(std::uint32_t version) { return version >= 3 ? kTexelValues : 7u; }
@@ -117,6 +119,7 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   for (std::size_t i = 0; i < field.C1.size(); ++i) putValue(field.C1[i], "C1", i);
   for (std::size_t i = 0; i < field.d.size(); ++i) putValue(field.d[i], "d", i);
   out.put<std::uint32_t>(static_cast<std::uint32_t>(field.sheetEdges.size()));
+  out.put<float>(field.sheetNormal == glm::vec3(0.0f) ? 0.0f : std::max(field.sheetHalfThickness, 0.0f));
   for (const glm::vec4& edge : field.sheetEdges)
     for (int k = 0; k < 4; ++k) out.put<float>(edge[k]);
   out.put<std::uint64_t>(XXH3_64bits(out.data.data(), out.data.size()));
@@ -190,7 +193,7 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
          expectedPayload, ")");
   std::uint64_t sheetEdgeCount = 0;
   if (version >= 4) {
-    if (bytes.size() < headerBytes + expectedPayload + 4 + kChecksumBytes)
+    if (bytes.size() < headerBytes + expectedPayload + 8 + kChecksumBytes)
       fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; no sheet edge count)");
     sheetEdgeCount = in.getAt<std::uint32_t>(headerBytes + expectedPayload);
     if (sheetEdgeCount > AOF_SHEET_MAX_EDGES)
@@ -265,7 +268,13 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   checkLengths(field.C0, "C0");
   checkLengths(field.C1, "C1");
   // A sheet's region lies within its outline, inside the bounding sphere (field units).
-  ByteReader edges(bytes, headerBytes + expectedPayload + 4);
+  if (version >= 4) {
+    const float halfThickness = in.getAt<float>(headerBytes + expectedPayload + 4);
+    if (!(halfThickness >= 0.0f && halfThickness <= 0.11f))
+      fail(ErrorKind::Input, name, ": invalid sheet half-thickness ", halfThickness, " (0 to 0.11)");
+    if (field.sheetNormal != glm::vec3(0.0f)) field.sheetHalfThickness = halfThickness;
+  }
+  ByteReader edges(bytes, headerBytes + expectedPayload + 8);
   field.sheetEdges.resize(sheetEdgeCount);
   for (std::uint64_t e = 0; e < sheetEdgeCount; ++e)
     for (int k = 0; k < 4; ++k) {
