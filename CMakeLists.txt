@@ -79,6 +79,7 @@ add_library(aof STATIC
   # METHOD.md step 1: the field frame, and the cube map's texels
   host/src/frame/field_frame.cpp
   host/src/frame/sheet_region.cpp
+  host/src/frame/sheet_layers.cpp
   host/src/frame/cube_map.cpp
   # steps 2-4: sample points, depth cubes, the fit; the backends that compute them
   host/src/bake/bake_settings_table.cpp

@@ -39,10 +39,14 @@ sheet lens dropped	host/src/frame/field_frame.cpp	return lens ? std::max(hullDis
 sheet region never clipped to the receiver's side	kernels/aof_runtime.h	aof_real sa = nx * ax + ny * ay + nz * az, sb = nx * bx + ny * by + nz * bz;	aof_real sa = AOF_R(1.0), sb = AOF_R(1.0);
 sheet region's horizon angles dropped	kernels/aof_runtime.h	return aofLambertEdge(ax, ay, az, cx, cy, cz, nx, ny, nz) - angle;	return aofLambertEdge(ax, ay, az, cx, cy, cz, nx, ny, nz);
 sheet region's lens 1 high for thin sheets	host/src/frame/field_frame.cpp	frame.lensHeight = halfThickness <= kThinSheet && !frame.sheetEdges.empty() ? kThinSheetLensHeight : kSheetLensHeight;	frame.lensHeight = kSheetLensHeight;
-sheet region skipped by the GL runtime	runtime_gl/shaders/field.frag	float lensA = sheetEdgeCount > 0 && r < abcr0.w ? sheetRegionOcclusion(x, n) : 0.0;	float lensA = 0.0;
+sheet region skipped by the GL runtime	runtime_gl/shaders/field.frag	regionA = sheetRegionOcclusion(x + (aofSheetFaceHeight(height, sheetHalfThickness) - height) * sheetNormal, n);	regionA = 0.0;
 sheet region taken as its convex outline	host/src/frame/sheet_region.cpp	if (region.fill >= filledShare) {	if (true) {
 sheet region only inside the lens	kernels/aof_runtime.h	if (halfThickness < AOF_R(0.0) || halfThickness > AOF_R(AOF_THIN_SHEET)) {	if (AOF_R(1.0) > AOF_R(0.0)) {
 sheet region in the mid-plane, not at the face	kernels/aof_runtime.h	aof_real above = fabs(height) - thickness;	aof_real above = fabs(height);
+sheet layers never detected	host/src/frame/sheet_layers.cpp	if (count < 2 || count > kMaxSheetLayers) return {};	return {};
+sheet layers' overlaps counted twice	host/src/field/field_evaluator.cpp	if (from < to) {	if (false) {
+sheet layers above and below summed together	host/src/field/field_evaluator.cpp	return std::min((std::fabs(sums[0]) + std::fabs(sums[1])) / 6.28318530717958647692f, 1.0f);	return std::min(std::fabs(sums[0] + sums[1]) / 6.28318530717958647692f, 1.0f);
+sheet layers skipped by the GL runtime	runtime_gl/shaders/field.frag	visibility = vec4(1.0 - layeredOcclusion(x, n) * aofFade(r, rNear, rFar));	visibility = vec4(1.0);
 Acap without the cosine	kernels/aof_runtime.h	return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);	return cb > AOF_R(0.0) ? s2 : AOF_R(0.0);
 fade linear instead of smooth	kernels/aof_runtime.h	return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);	return AOF_R(1.0) - t;
 inside blend ignores p	kernels/aof_runtime.h	aof_real t = pow(r / r0, p);	aof_real t = r / r0;

@@ -158,6 +158,45 @@ TEST(FieldFrame, SheetRegionFollowsWhatItsTrianglesCover) {
   EXPECT_LE(holed.sheetEdges.size(), 16u) << "two squares' staircases simplified to their corners";
 }
 
+// Layered sheets (sheet_layers.h): two to four thin convex flat parts in parallel planes, no
+// triangle joining two; anything else stays a solid (or a sheet).
+TEST(FieldFrame, ParallelFlatPartsAreLayers) {
+  auto plates = [](std::vector<double> heights, bool wall, bool ring) {
+    Mesh mesh;
+    mesh.source = "plates";
+    for (const double z : heights) {
+      const auto base = static_cast<std::uint32_t>(mesh.positions.size());
+      mesh.positions.insert(mesh.positions.end(), {{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}});
+      if (ring) {  // a frame: the square with a hole of half its width
+        mesh.positions.insert(mesh.positions.end(), {{-0.5, -0.5, z}, {0.5, -0.5, z}, {0.5, 0.5, z}, {-0.5, 0.5, z}});
+        for (std::uint32_t k = 0; k < 4; ++k) {
+          const std::uint32_t next = (k + 1) % 4;
+          mesh.triangles.push_back({base + k, base + next, base + 4 + next});
+          mesh.triangles.push_back({base + k, base + 4 + next, base + 4 + k});
+        }
+      } else {
+        mesh.triangles.push_back({base, base + 1, base + 2});
+        mesh.triangles.push_back({base, base + 2, base + 3});
+      }
+    }
+    if (wall) mesh.triangles.push_back({0, 1, 5});  // joins the first two layers
+    return mesh;
+  };
+  const FieldFrame two = computeFieldFrame(plates({0.0, 0.5}, false, false));
+  EXPECT_FALSE(two.isSheet());
+  ASSERT_EQ(two.layers.size(), 2u);
+  EXPECT_NEAR(std::fabs(two.layerNormal.z), 1.0, 1e-12);
+  EXPECT_NEAR(std::fabs(two.layers[1].offset - two.layers[0].offset), 0.5 / two.boundingRadius, 1e-9);
+  EXPECT_EQ(two.layers[0].edges.size(), 4u);
+  EXPECT_TRUE(computeFieldFrame(plates({0.0, 0.3, 0.6, 0.9}, false, false)).isLayered());
+  EXPECT_FALSE(computeFieldFrame(plates({0.0, 0.3, 0.6, 0.9, 1.2}, false, false)).isLayered()) << "five";
+  EXPECT_FALSE(computeFieldFrame(plates({0.0, 0.5}, true, false)).isLayered()) << "a wall joins them";
+  EXPECT_FALSE(computeFieldFrame(plates({0.0, 0.5}, false, true)).isLayered()) << "not convex";
+  EXPECT_FALSE(computeFieldFrame(loadMesh("builtin:box:x=2,y=2,z=0.5")).isLayered());
+  EXPECT_FALSE(computeFieldFrame(loadMesh("builtin:sphere")).isLayered());
+  EXPECT_FALSE(computeFieldFrame(plates({0.0, 0.05}, false, false)).isLayered()) << "close: one sheet";
+}
+
 TEST(FieldFrame, ZeroExtentMeshIsAnInputError) {
   Mesh point;
   point.source = "point.obj";

@@ -63,8 +63,8 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
     EXPECT_FALSE(decoded.bake.distanceLevels);
   }
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 66u * 4u + 8u + 8u);
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 66u * 2u + 8u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 66u * 4u + 12u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 66u * 2u + 12u + 8u);
 }
 
 // Files of version 3 (before sheets' region edges) still read, their values as written, with
@@ -99,7 +99,7 @@ TEST(FieldFormat, SheetEdgesAfterThePayload) {
     EXPECT_EQ(decoded.sheetEdges, field.sheetEdges);
     EXPECT_EQ(decoded.sheetHalfThickness, 0.004f);
     const std::size_t payload = (format == PayloadFormat::Float32 ? 4u : 2u) * 66u;
-    ASSERT_EQ(bytes.size(), 144u + payload + 8u + 3u * 16u + 8u);
+    ASSERT_EQ(bytes.size(), 144u + payload + 8u + 3u * 16u + 4u + 8u);
     std::uint32_t count;
     std::memcpy(&count, bytes.data() + 144 + payload, 4);
     EXPECT_EQ(count, 3u);
@@ -183,6 +183,45 @@ TEST(FieldFormat, DistanceLevelsFlagAtOffset120) {
   }
 }
 
+// A layered sheet's layers follow the sheet section (a u32 count; the layers' normal; per
+// layer its offset, half-thickness, u32 edge count and fp32 edges) and survive the round trip;
+// hostile counts and values are refused by name.
+TEST(FieldFormat, SheetLayersAfterTheRegion) {
+  Field field = goldenField();
+  field.layerNormal = glm::vec3(0.0f, 1.0f, 0.0f);
+  for (const float offset : {-0.2f, 0.3f}) {
+    FieldLayer layer;
+    layer.offset = offset;
+    layer.halfThickness = 0.002f;
+    layer.edges = {{-0.5f, -0.5f, 0.5f, -0.5f}, {0.5f, -0.5f, 0.0f, 0.7f}, {0.0f, 0.7f, -0.5f, -0.5f}};
+    field.layers.push_back(layer);
+  }
+  const auto bytes = encodeField(field, PayloadFormat::Float16);
+  const Field decoded = decodeField(bytes, "layers.aof");
+  ASSERT_EQ(decoded.layers.size(), 2u);
+  EXPECT_EQ(decoded.layerNormal, field.layerNormal);
+  EXPECT_EQ(decoded.layers[1].offset, 0.3f);
+  EXPECT_EQ(decoded.layers[1].halfThickness, 0.002f);
+  EXPECT_EQ(decoded.layers[1].edges, field.layers[1].edges);
+  const std::size_t section = 144 + 66 * 2 + 8;  // the layer count, after a region of no edges
+  ASSERT_EQ(bytes.size(), section + 4 + 12 + 2 * (12 + 3 * 16) + 8);
+  auto bad = bytes;
+  poke<std::uint32_t>(bad, section, 100000);
+  expectRejected(bad, "100000 sheet layers (0 or 2 to 4)");
+  bad = bytes, poke<std::uint32_t>(bad, section, 1);
+  expectRejected(bad, "1 sheet layers");
+  bad = bytes, poke<float>(bad, section + 4, 0.5f);
+  expectRejected(bad, "invalid layer normal (0.5, 1, 0)");
+  bad = bytes, poke<std::uint32_t>(bad, section + 16 + 8, 100000);
+  expectRejected(bad, "layer 0 has 100000 edges (3 to 32)");
+  bad = bytes, poke<float>(bad, section + 16 + 4, -1.0f);
+  expectRejected(bad, "invalid layer 0: offset -0.2, half-thickness -1");
+  bad = bytes, poke<float>(bad, section + 16 + 12 + 8, INFINITY);
+  expectRejected(bad, "invalid layer 0 edge coordinate inf");
+  bad = bytes, poke<float>(bad, 124, 1.0f);  // a sheet cannot also be layered
+  expectRejected(bad, "sheet layers in a sheet's field");
+}
+
 TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {
   Field field = goldenField();
   for (std::size_t i = 0; i < field.abcr0.size(); ++i) field.abcr0[i] = 0.1f + 0.37f * static_cast<float>(i);
@@ -229,7 +268,7 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   bytes = good, poke<std::uint32_t>(bytes, 8, 0);
   expectRejected(bytes, "unsupported field format version 0");
   bytes = good, poke<std::uint32_t>(bytes, 8, 3);  // a version 3 file has no sheet edge count
-  expectRejected(bytes, "trailing bytes in field file (424 bytes, expected 416)");
+  expectRejected(bytes, "trailing bytes in field file (428 bytes, expected 416)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 2);  // a version 2 payload has two planes
   expectRejected(bytes, "payload size 264 does not match face size 1 (168)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 1);  // a version 1 header is 128 bytes

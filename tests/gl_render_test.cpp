@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/gtc/quaternion.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -120,6 +122,43 @@ TEST_F(GlRender, SheetsAgreeWithTheCpuEvaluator) {
   EXPECT_GT(a.pixels, 10000u);
   EXPECT_LT(a.maxError, 3e-4);
   EXPECT_LT(a.meanError, 2e-5);
+}
+
+// A layered sheet (two parallel plates: aof_runtime.h and field.frag's layeredOcclusion, the
+// union of the plates' regions) renders in GL as the CPU evaluates it, over the ground and
+// tilted so that the ground sees both plates, one partly behind the other.
+TEST_F(GlRender, LayeredSheetsAgreeWithTheCpuEvaluator) {
+  Mesh plates;
+  plates.source = "plates";
+  for (const double z : {0.0, 0.5}) {
+    const auto base = static_cast<std::uint32_t>(plates.positions.size());
+    plates.positions.insert(plates.positions.end(), {{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}});
+    plates.triangles.push_back({base, base + 1, base + 2});
+    plates.triangles.push_back({base, base + 2, base + 3});
+  }
+  PreparedScene prepared;
+  prepared.scene = parseScene(test::kTestScene, "test.json");
+  prepared.scene.objects.clear();
+  SceneObject object;
+  object.name = "plates";
+  object.mesh = "plates";
+  object.translation = {0.2, 0.9, 0.1};
+  object.rotation = glm::angleAxis(1.2, glm::normalize(glm::dvec3(1.0, 0.2, 0.3)));
+  object.scale = 0.6;
+  prepared.scene.objects.push_back(object);
+  BakeSettings settings;
+  settings.faceSize = 4;
+  settings.sampling.radialSamples = 4;
+  settings.sampling.coverageFaceSize = 8;
+  prepared.fields.push_back(std::make_shared<const FieldEvaluator>(bakeField(plates, settings, test::openCl())));
+  ASSERT_EQ(prepared.fields.back()->field().layers.size(), 2u);
+  prepared.meshes.add(std::move(plates));
+  const Agreement a = compare(prepared, gl::SceneRenderer(prepared).render({}));
+  std::printf("layered sheet: %zu receiver pixels, |GL - CPU| max %.5f, mean %.6f (mean AO %.4f)\n", a.pixels,
+              a.maxError, a.meanError, a.meanAo);
+  EXPECT_GT(a.pixels, 5000u);
+  EXPECT_GT(a.meanAo, 0.01);
+  EXPECT_LT(a.maxError, 3e-4);
 }
 
 // Fields of random triangle soups (flat ones, tiny ones, the camera inside their r_far)

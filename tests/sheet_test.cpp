@@ -338,14 +338,32 @@ TEST(Sheets, ThinBoxIsSeenEdgeOn) {
       largestTruth = std::max(largestTruth, traced);
       worst = std::max(worst, std::fabs(field.occlusion({rho, 0.0, 0.0}, glm::normalize(n)) - traced));
     }
-  // Facing the box on its axis, 1 above: the square's view factor, 0.5 within 0.02.
+  // Facing the box on its axis, 1 above: the square's view factor, 0.5541.
   const double above = field.occlusion({0, 0, 1.0}, {0, 0, -1});
-  std::printf("thin box: in-plane max |A - ray traced| %.4f (largest true A %.4f); on its axis 1 above %.4f\n", worst,
-              largestTruth, above);
+  // Around and over it, heights 0.01 to 1.5 either side, random normals, 16384 rays (noise
+  // about 0.004): issue 14's max 0.02.
+  std::mt19937 random(13);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  double aroundWorst = 0.0, aroundSum = 0.0;
+  const int around = 60;
+  for (int k = 0; k < around; ++k) {
+    const double height = (k % 2 ? 1 : -1) * 0.01 * std::pow(150.0, 0.5 * (1.0 + uniform(random)));
+    const glm::dvec3 x(2.0 * uniform(random), 2.0 * uniform(random), height);
+    const glm::dvec3 n = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    const double error = std::fabs(field.occlusion(x, n) - truth.ambientOcclusion(x, n, 16384, 100 + k));
+    aroundWorst = std::max(aroundWorst, error);
+    aroundSum += error;
+  }
+  std::printf("thin box: in-plane max |A - ray traced| %.4f (largest true A %.4f); on its axis 1 above %.4f; around "
+              "mean %.4f, max %.4f\n",
+              worst, largestTruth, above, aroundSum / around, aroundWorst);
   // Measured: in-plane 0.0017 at true A up to 0.0050 (a 24 depth cube gave A 0.0002 there:
-  // the rim face fell between its texel centres), above 0.5588. Issue 14 asks below 0.01.
+  // the rim face fell between its texel centres), above 0.5546, around mean 0.0007, max
+  // 0.0128 (the truth's noise is about 0.004). Issue 14 asks below 0.01 in the plane, 0.02 elsewhere.
   EXPECT_LT(worst, 0.003);
-  EXPECT_NEAR(above, 0.5541, 0.02);
+  EXPECT_NEAR(above, 0.5541, 0.002);
+  EXPECT_LT(aroundWorst, 0.02);
 }
 
 // A slab 0.2 thick on a 2 x 2 square (a table top) is a sheet: receivers near its mid-plane
@@ -460,15 +478,15 @@ TEST(Sheets, CoplanarNeighboursGetNoHalo) {
   }
 }
 
-// Two parallel 2 x 2 plates 0.5 apart (issue 14 item 2): not a sheet (the hull is a 2 x 2 x 0.5
-// box), so the field is a solid's. Receivers in each plate's plane beyond its rim (0.05 to 1
+// Two parallel 2 x 2 plates 0.5 apart (issue 14 item 2): not one sheet (the hull is a
+// 2 x 2 x 0.5 box), but a layered one (docs/BAKE.md, "Layers"): A is the union of the plates'
+// regions seen from the receiver. Receivers in each plate's plane beyond its rim (0.05 to 1
 // from it, any normal) and around the pair (0.05 to 1 beyond the hull), against 4096-ray
-// truth, beside the cap model's own error there. Pins what the field does today; issue 14's
-// targets (max 0.02, in-plane 0.01) are not met: along a ray from the centre that crosses a
-// plate's plane, Omega has a kink the radial model cannot follow. Measured: in the planes,
-// near MAE 0.0342 (cap model 0.0042), max 0.188; around, 0.0122 (0.0050) (0.0477, 0.253 and
-// 0.0169 with one fine texel and filter 0.5, the default before issue 13's footprint finding).
-TEST(Sheets, ParallelPlatesPinned) {
+// truth, beside the cap model's own error there. Measured: in the planes near MAE 0.0008, max
+// 0.004; around 0.0009, max 0.003 (the truth's own noise included). As a solid's field, before
+// layers: 0.0342, max 0.188, and 0.0122, max 0.114 (along a ray from the centre that crosses a
+// plate's plane Omega has a kink that the radial model cannot follow).
+TEST(Sheets, ParallelPlatesAreLayers) {
   Mesh plates;
   plates.source = "plates";
   for (const double z : {0.0, 0.5}) {
@@ -479,6 +497,7 @@ TEST(Sheets, ParallelPlatesPinned) {
   }
   const FieldEvaluator field(bakeField(plates, BakeSettings{}, test::openCl()));
   ASSERT_EQ(field.field().sheetNormal, glm::vec3(0.0f)) << "two plates 0.5 apart are not a sheet";
+  ASSERT_EQ(field.field().layers.size(), 2u) << "but two layers";
   const RayTracedOccluder occluder(plates);
   std::mt19937 random(14);
   std::normal_distribution<double> gaussian;
@@ -514,9 +533,67 @@ TEST(Sheets, ParallelPlatesPinned) {
               shell.fieldNear.meanReference, shell.fieldNear.count);
   EXPECT_GT(planes.fieldNear.count, 100u);
   EXPECT_GT(shell.fieldNear.count, 100u);
-  EXPECT_LT(planes.capModelNear.mae, 0.01) << "the cap model itself is good here: the error is the field's";
-  EXPECT_LT(planes.fieldNear.mae, 1.3 * 0.0342);
-  EXPECT_LT(shell.fieldNear.mae, 1.3 * 0.0122);
+  // Issue 14's targets: max 0.02, in the planes 0.01.
+  EXPECT_LT(planes.fieldNear.mae, 0.005);
+  EXPECT_LT(planes.fieldNear.max, 0.01);
+  EXPECT_LT(shell.fieldNear.mae, 0.005);
+  EXPECT_LT(shell.fieldNear.max, 0.02);
+}
+
+// Three plates of different sizes, offsets and thicknesses stacked (shelves): a layered sheet
+// whose layers hide one another in every combination, against 4096-ray truth around them and
+// in and near every plate's plane, any normal. Measured: near MAE 0.0009, max 0.005 (the cap
+// model: 0.025, where its one cap stands for plates above and below).
+TEST(Sheets, StackedPlatesHideOneAnother) {
+  Mesh shelves;
+  shelves.source = "shelves";
+  struct Plate {
+    double x, y, half, z, thickness;
+  };
+  for (const Plate& plate : {Plate{0.0, 0.0, 1.0, 0.0, 0.0}, Plate{0.3, -0.2, 0.5, 0.35, 0.004},
+                             Plate{-0.2, 0.1, 0.8, 0.8, 0.0}}) {
+    for (const double top : plate.thickness > 0.0 ? std::vector<double>{-0.5, 0.5} : std::vector<double>{0.0}) {
+      const auto base = static_cast<std::uint32_t>(shelves.positions.size());
+      const double z = plate.z + top * plate.thickness;
+      shelves.positions.insert(shelves.positions.end(), {{plate.x - plate.half, plate.y - plate.half, z},
+                                                         {plate.x + plate.half, plate.y - plate.half, z},
+                                                         {plate.x + plate.half, plate.y + plate.half, z},
+                                                         {plate.x - plate.half, plate.y + plate.half, z}});
+      shelves.triangles.push_back({base, base + 1, base + 2});
+      shelves.triangles.push_back({base, base + 2, base + 3});
+    }
+  }
+  const FieldEvaluator field(bakeField(shelves, BakeSettings{}, test::openCl()));
+  ASSERT_EQ(field.field().layers.size(), 3u);
+  const RayTracedOccluder occluder(shelves);
+  std::mt19937 random(15);
+  std::normal_distribution<double> gaussian;
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<ReceiverPoint> receivers;
+  while (receivers.size() < 500) {
+    ReceiverPoint r;
+    const double z = receivers.size() % 3 == 0 ? (receivers.size() % 2 ? 0.35 : 0.8) + 0.002 * uniform(random)
+                                               : 0.4 + 1.2 * uniform(random);
+    r.position = glm::dvec3(1.8 * uniform(random), 1.8 * uniform(random), z);
+    r.normal = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
+    // Not on a plate itself (a receiver there is the plate's own surface), nor in the 0.004
+    // plate's plane within 0.05 of its rim, whose wall the layers leave out (it casts up to 0.06
+    // there, 0.01 from the rim; docs/BAKE.md, "Layers").
+    bool onPlate = false;
+    for (const glm::dvec4 p : {glm::dvec4(0.0, 0.0, 1.0, 0.0), glm::dvec4(0.3, -0.2, 0.5, 0.35), glm::dvec4(-0.2, 0.1, 0.8, 0.8)}) {
+      const double margin = p.w == 0.35 ? 0.05 : 0.01;
+      onPlate |= std::fabs(z - p.w) < 0.01 && std::fabs(r.position.x - p.x) < p.z + margin &&
+                 std::fabs(r.position.y - p.y) < p.z + margin;
+    }
+    if (!onPlate) receivers.push_back(r);
+  }
+  const EvalReport report = evaluateAgainstGroundTruth(occluder, field, receivers, 4096, 5);
+  std::printf("stacked plates: near MAE %.4f (cap model %.4f), max %.3f, mean AO %.3f, %zu receivers\n",
+              report.fieldNear.mae, report.capModelNear.mae, report.fieldNear.max, report.fieldNear.meanReference,
+              report.fieldNear.count);
+  EXPECT_GT(report.fieldNear.count, 200u);
+  EXPECT_LT(report.fieldNear.mae, 0.005);
+  EXPECT_LT(report.fieldNear.max, 0.02);
 }
 
 }  // namespace

@@ -86,6 +86,7 @@ void runInfo(const std::string& fieldPath, bool json) {
                                                             : nlohmann::json({field.sheetNormal.x, field.sheetNormal.y,
                                                                               field.sheetNormal.z})},
       {"sheetEdges", field.sheetEdges.size()},
+      {"layers", field.layers.size()},
       {"r0Range", {r0Min, r0Max}},
       {"emptyTexels", empty},
       {"bake", bakeSettingsJson(bakeSettingsOf(field), true)},
@@ -119,6 +120,9 @@ void runInfo(const std::string& fieldPath, bool json) {
                 field.sheetNormal.x, field.sheetNormal.y, field.sheetNormal.z,
                 field.sheetEdges.empty() ? "its convex outline from r0 (a file from before regions)"
                                          : (std::to_string(field.sheetEdges.size()) + " region edges").c_str());
+  if (!field.layers.empty())
+    std::printf("  layers        %zu parallel flat parts, normal (%.6f, %.6f, %.6f): A is their regions' union\n",
+                field.layers.size(), field.layerNormal.x, field.layerNormal.y, field.layerNormal.z);
   std::printf("  bake          supersampling %u, %u radial samples, depth cube %u, nearest %.3g, filter %.3g, "
               "levels of detail by distance %s\n",
               field.bake.supersampling, field.bake.radialSamples, field.bake.coverageFaceSize,

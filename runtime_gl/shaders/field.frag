@@ -21,6 +21,13 @@ uniform int sheetEdgeCount;
 uniform vec3 sheetU;
 uniform vec3 sheetV;
 uniform float sheetHalfThickness;  // field units; -1: unknown (a file from before regions)
+// A layered sheet (FieldLayer; layerCount 0 otherwise): layer l's convex outline is sheetEdges
+// [l * 32, l * 32 + layerEdgeCount[l]) in the basis (sheetU, sheetV) of layerNormal.
+uniform int layerCount;
+uniform vec3 layerNormal;
+uniform float layerOffset[4];
+uniform float layerHalfThickness[4];
+uniform int layerEdgeCount[4];
 
 layout(location = 0) out vec4 visibility;
 
@@ -47,6 +54,85 @@ float sheetRegionOcclusion(vec3 x, vec3 n) {
   return min(abs(sum) / AOF_TWO_PI, 1.0);
 }
 
+// layeredOcclusion (host/src/field/field_evaluator.cpp) in GLSL: the union of the layers'
+// regions, each region's edges where they lie outside every other same-side region.
+float layeredOcclusion(vec3 x, vec3 n) {
+  vec3 along = cross(layerNormal, n);
+  float alongLength = length(along);
+  vec3 e = alongLength > 0.0 ? along / alongLength : vec3(0.0);
+  float height = dot(x, layerNormal);
+  vec2 foot = vec2(dot(x, sheetU), dot(x, sheetV));
+  float distance[4];
+  for (int l = 0; l < layerCount; ++l) {
+    float above = height - layerOffset[l];
+    distance[l] = abs(above) < AOF_SHEET_PLANE_TOLERANCE ? 0.0 : aofSheetFaceHeight(above, layerHalfThickness[l]);
+  }
+  float sumBelow = 0.0, sumAbove = 0.0;
+  for (int i = 0; i < layerCount; ++i) {
+    if (distance[i] == 0.0) continue;
+    for (int k = 0; k < layerEdgeCount[i]; ++k) {
+      vec4 edge = sheetEdges[i * 32 + k];
+      vec2 a = edge.xy, b = edge.zw;
+      float insideFrom[4], insideTo[4];
+      int intervals = 0;
+      for (int j = 0; j < layerCount; ++j) {
+        if (j == i || distance[j] == 0.0 || (distance[j] > 0.0) != (distance[i] > 0.0)) continue;
+        float scale = distance[j] / distance[i];
+        vec2 pa = foot + (a - foot) * scale, pb = foot + (b - foot) * scale;
+        float from = 0.0, to = 1.0;
+        for (int c = 0; c < layerEdgeCount[j]; ++c) {
+          vec4 clip = sheetEdges[j * 32 + c];
+          vec2 corner = clip.xy, d = clip.zw - clip.xy;
+          float start = d.x * (pa.y - corner.y) - d.y * (pa.x - corner.x);
+          float slope = d.x * (pb.y - pa.y) - d.y * (pb.x - pa.x);
+          if (slope == 0.0) {
+            if (start < 0.0) {
+              from = 1.0;
+              to = 0.0;
+            }
+          } else if (slope > 0.0) {
+            from = max(from, -start / slope);
+          } else {
+            to = min(to, -start / slope);
+          }
+        }
+        if (from < to) {
+          insideFrom[intervals] = from;
+          insideTo[intervals] = to;
+          ++intervals;
+        }
+      }
+      for (int p = 1; p < intervals; ++p) {
+        for (int q = p; q > 0 && insideFrom[q] < insideFrom[q - 1]; --q) {
+          float f = insideFrom[q];
+          insideFrom[q] = insideFrom[q - 1];
+          insideFrom[q - 1] = f;
+          float t = insideTo[q];
+          insideTo[q] = insideTo[q - 1];
+          insideTo[q - 1] = t;
+        }
+      }
+      vec3 planeShift = (height - distance[i]) * layerNormal - x;
+      vec3 pa = a.x * sheetU + a.y * sheetV + planeShift, pb = b.x * sheetU + b.y * sheetV + planeShift;
+      float cursor = 0.0;
+      for (int p = 0; p <= intervals; ++p) {
+        float to = p < intervals ? insideFrom[p] : 1.0;
+        if (to > cursor) {
+          vec3 p0 = pa + cursor * (pb - pa), p1 = pa + to * (pb - pa);
+          float term = aofClippedEdgeOcclusion(p0.x, p0.y, p0.z, p1.x, p1.y, p1.z, n.x, n.y, n.z, e.x, e.y, e.z);
+          if (distance[i] > 0.0) {
+            sumAbove += term;
+          } else {
+            sumBelow += term;
+          }
+        }
+        if (p < intervals) cursor = max(cursor, insideTo[p]);
+      }
+    }
+  }
+  return min((abs(sumBelow) + abs(sumAbove)) / AOF_TWO_PI, 1.0);
+}
+
 void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 position = texelFetch(gPosition, pixel, 0);
@@ -60,6 +146,10 @@ void main() {
   float r = length(x);
   if (!(r < rFar)) {
     visibility = vec4(1.0);
+    return;
+  }
+  if (layerCount > 0) {  // a layered sheet: its regions' union, not the cube map
+    visibility = vec4(1.0 - layeredOcclusion(x, n) * aofFade(r, rNear, rFar));
     return;
   }
   vec3 w = r > 0.0 ? x / r : vec3(0.0, 0.0, 1.0);

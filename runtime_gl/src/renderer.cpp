@@ -1,6 +1,7 @@
 #include <epoxy/gl.h>
 
 #include <aof/error.h>
+#include <aof/field_io.h>
 #include <aof/prepared_scene.h>
 #include "util/kernel_math.h"
 #include "mesh/shading_vertices.h"
@@ -399,6 +400,25 @@ struct SceneRenderer::Impl {
       glUniform1f(location(program, "rNear"), field.rNear);
       glUniform1f(location(program, "rFar"), field.rFar);
       glUniform3fv(location(program, "sheetNormal"), 1, glm::value_ptr(field.sheetNormal));
+      glUniform1i(location(program, "layerCount"), static_cast<GLint>(field.layers.size()));
+      if (!field.layers.empty()) {
+        std::vector<glm::vec4> layerEdges(field.layers.size() * kMaxFieldLayerEdges, glm::vec4(0.0f));
+        GLint edgeCounts[kMaxFieldLayers] = {}, layers = static_cast<GLint>(field.layers.size());
+        GLfloat offsets[kMaxFieldLayers] = {}, thicknesses[kMaxFieldLayers] = {};
+        for (std::size_t l = 0; l < field.layers.size(); ++l) {
+          std::copy(field.layers[l].edges.begin(), field.layers[l].edges.end(), layerEdges.begin() + l * kMaxFieldLayerEdges);
+          edgeCounts[l] = static_cast<GLint>(field.layers[l].edges.size());
+          offsets[l] = field.layers[l].offset;
+          thicknesses[l] = field.layers[l].halfThickness;
+        }
+        glUniform4fv(location(program, "sheetEdges"), static_cast<GLsizei>(layerEdges.size()), glm::value_ptr(layerEdges.front()));
+        glUniform1iv(location(program, "layerEdgeCount"), layers, edgeCounts);
+        glUniform1fv(location(program, "layerOffset"), layers, offsets);
+        glUniform1fv(location(program, "layerHalfThickness"), layers, thicknesses);
+        glUniform3fv(location(program, "layerNormal"), 1, glm::value_ptr(field.layerNormal));
+        glUniform3fv(location(program, "sheetU"), 1, glm::value_ptr(scene.fields[i]->sheetU()));
+        glUniform3fv(location(program, "sheetV"), 1, glm::value_ptr(scene.fields[i]->sheetV()));
+      }
       const std::vector<glm::vec4>& edges = scene.fields[i]->sheetEdges();
       glUniform1i(location(program, "sheetEdgeCount"), static_cast<GLint>(edges.size()));
       if (!edges.empty()) {

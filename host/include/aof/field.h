@@ -34,6 +34,15 @@ struct BakeParameters {
 // Values per stored texel: a, b, c, r0 (plane 0), C0 (plane 1), C1 (plane 2), d (plane 3).
 constexpr int kTexelValues = 11;
 
+// One layer of a layered sheet (docs/BAKE.md, "Layers"): its mid-plane's height along the
+// layers' normal and its half-thickness (field units), its convex outline counter-clockwise in
+// the basis sheetPlaneBasis(layerNormal), at most 32 edges.
+struct FieldLayer {
+  float offset = 0.0f;
+  float halfThickness = 0.0f;
+  std::vector<glm::vec4> edges;
+};
+
 struct Field {
   std::uint32_t faceSize = 0;   // stored cube map: 6 x faceSize^2 texels
   glm::dvec3 centre{0.0};       // o, in the mesh's own (world) units
@@ -53,6 +62,10 @@ struct Field {
   // A sheet's half-thickness (field units: the largest |N.x| of a vertex): the region stands at
   // the face on a receiver's side. -1 where unknown (files of format versions 1 to 3).
   float sheetHalfThickness = -1.0f;
+  // Layered sheets (2 to 4 parallel thin convex parts; not a sheet): their unit normal and the
+  // layers; A is their regions' union, the cube map unused. Empty otherwise and before version 4.
+  glm::vec3 layerNormal{0.0f};
+  std::vector<FieldLayer> layers;
   std::uint32_t fileVersion = 0;  // the format version it was read from (0: made in memory)
   BakeParameters bake;
   std::uint64_t meshHash = 0;

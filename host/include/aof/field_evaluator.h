@@ -52,4 +52,15 @@ class FieldEvaluator {
 float regionOcclusion(const std::vector<glm::vec4>& edges, const glm::vec3& u, const glm::vec3& v, const glm::vec3& x,
                       const glm::vec3& n);
 
+// A of a layered sheet (docs/BAKE.md, "Layers") at x for the unit normal n: the union of its
+// layers' regions as x sees them. Each layer's region stands at its face on x's side; a layer
+// whose plane x lies in is edge-on. The union's boundary is each region's edges where they lie
+// outside every other region on the same side of x (central projection between parallel
+// planes is a scaling about x's foot; each outline is convex, so "inside" is a clip of the
+// edge by the other's edges), and Lambert's formula runs over those pieces
+// (aofClippedEdgeOcclusion), layers above and below x summed apart. field.frag's
+// layeredOcclusion is the same loop in GLSL.
+float layeredOcclusion(const std::vector<FieldLayer>& layers, const glm::vec3& N, const glm::vec3& u, const glm::vec3& v,
+                       const glm::vec3& x, const glm::vec3& n);
+
 }  // namespace aof

@@ -51,6 +51,13 @@ constexpr double kSheetFilled = 0.95;
 // the x-axis; v = N x u).
 void sheetPlaneBasis(const glm::dvec3& N, glm::dvec3* u, glm::dvec3* v);
 
+// One layer of a layered sheet (docs/BAKE.md, "Layers"; host/src/frame/sheet_layers.h).
+struct SheetLayerGeometry {
+  double offset = 0.0;            // its mid-plane's height along the layers' normal, field units
+  double halfThickness = 0.0;     // field units
+  std::vector<glm::dvec4> edges;  // its convex outline in the plane basis, counter-clockwise
+};
+
 struct FieldFrame {
   glm::dvec3 centre{0.0};       // o, world units
   double boundingRadius = 1.0;  // world units; every vertex is within it of o
@@ -71,6 +78,11 @@ struct FieldFrame {
   std::vector<glm::dvec4> sheetEdges;
   double sheetHalfThickness = 0.0;  // largest |N.x| of a vertex, bounding radii
   double lensHeight = 0.0;
+  // Layered sheets (sheet_layers.h; not a sheet): the layers' unit normal and each layer's
+  // mid-plane height, half-thickness and convex outline in the basis sheetPlaneBasis(layerNormal).
+  glm::dvec3 layerNormal{0.0};
+  std::vector<SheetLayerGeometry> layers;
+  bool isLayered() const { return !layers.empty(); }
 
  private:
   double r0WithLens(const glm::dvec3& direction, double height) const;

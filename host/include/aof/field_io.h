@@ -13,6 +13,9 @@ namespace aof {
 // model's drift); versions 1 and 2 still read, with C1 = 0.
 constexpr std::uint32_t kFieldFormatVersion = 4;
 constexpr std::uint32_t kFieldHeaderBytes = 144;
+// A layered sheet's most layers and edges per layer (docs/FORMAT.md).
+constexpr std::uint32_t kMaxFieldLayers = 4;
+constexpr std::uint32_t kMaxFieldLayerEdges = 32;
 constexpr std::uint32_t kMaxFieldFaceSize = 1024;
 
 // Serialises a field; fp16 rounds every payload value to the nearest half (throws

@@ -258,6 +258,14 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   field.sheetNormal = glm::vec3(frame.sheetNormal);
   for (const glm::dvec4& edge : frame.sheetEdges) field.sheetEdges.emplace_back(edge);
   field.sheetHalfThickness = frame.isSheet() ? static_cast<float>(frame.sheetHalfThickness) : -1.0f;
+  field.layerNormal = glm::vec3(frame.layerNormal);
+  for (const SheetLayerGeometry& layer : frame.layers) {
+    FieldLayer stored;
+    stored.offset = static_cast<float>(layer.offset);
+    stored.halfThickness = static_cast<float>(layer.halfThickness);
+    for (const glm::dvec4& edge : layer.edges) stored.edges.emplace_back(edge);
+    field.layers.push_back(std::move(stored));
+  }
   field.p = settings.p;
   field.bake = settings.sampling;
   field.bake.distanceLevels = levelGeometry.size() > 1;  // what the bake did: none made, none used

@@ -1,5 +1,6 @@
 #include <aof/field_evaluator.h>
 #include <aof/field_frame.h>
+#include <aof/field_io.h>
 #include "util/kernel_math.h"
 
 #include <algorithm>
@@ -10,6 +11,13 @@
 namespace aof {
 
 FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {
+  if (!field_.layers.empty()) {
+    glm::dvec3 u, v;
+    sheetPlaneBasis(glm::dvec3(field_.layerNormal), &u, &v);
+    sheetU_ = glm::vec3(u);
+    sheetV_ = glm::vec3(v);
+    return;
+  }
   const glm::vec3& N = field_.sheetNormal;
   if (N == glm::vec3(0.0f)) return;
   glm::dvec3 u, v;
@@ -100,11 +108,83 @@ std::array<float, kTexelValues> FieldEvaluator::sample(const glm::vec3& directio
   return values;
 }
 
+float layeredOcclusion(const std::vector<FieldLayer>& layers, const glm::vec3& N, const glm::vec3& u, const glm::vec3& v,
+                       const glm::vec3& x, const glm::vec3& n) {
+  const glm::vec3 along = glm::cross(N, n);
+  const float alongLength = glm::length(along);
+  const glm::vec3 e = alongLength > 0.0f ? along / alongLength : glm::vec3(0.0f);
+  const float height = glm::dot(x, N);
+  const glm::vec2 foot(glm::dot(x, u), glm::dot(x, v));
+  // Each layer's signed distance from x to its face on x's side (0: x in its plane, edge-on).
+  float distance[kMaxFieldLayers];
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    const float above = height - layers[l].offset;
+    distance[l] = std::fabs(above) < AOF_SHEET_PLANE_TOLERANCE ? 0.0f : mathf::aofSheetFaceHeight(above, layers[l].halfThickness);
+  }
+  float sums[2] = {0.0f, 0.0f};  // layers below x, above x
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    if (distance[i] == 0.0f) continue;
+    for (const glm::vec4& edge : layers[i].edges) {
+      const glm::vec2 a(edge.x, edge.y), b(edge.z, edge.w);
+      // The parts of this edge inside another same-side region, as parameter intervals.
+      float insideFrom[kMaxFieldLayers], insideTo[kMaxFieldLayers];
+      std::size_t intervals = 0;
+      for (std::size_t j = 0; j < layers.size(); ++j) {
+        if (j == i || distance[j] == 0.0f || (distance[j] > 0.0f) != (distance[i] > 0.0f)) continue;
+        const float scale = distance[j] / distance[i];  // onto layer j's face, seen from x
+        const glm::vec2 pa = foot + (a - foot) * scale, pb = foot + (b - foot) * scale;
+        float from = 0.0f, to = 1.0f;
+        for (const glm::vec4& clip : layers[j].edges) {
+          const glm::vec2 c(clip.x, clip.y), d = glm::vec2(clip.z, clip.w) - c;
+          const float start = d.x * (pa.y - c.y) - d.y * (pa.x - c.x);  // >= 0: on the inner side
+          const float slope = d.x * (pb.y - pa.y) - d.y * (pb.x - pa.x);
+          if (slope == 0.0f) {
+            if (start < 0.0f) from = 1.0f, to = 0.0f;
+          } else if (slope > 0.0f) {
+            from = std::max(from, -start / slope);
+          } else {
+            to = std::min(to, -start / slope);
+          }
+        }
+        if (from < to) {
+          insideFrom[intervals] = from;
+          insideTo[intervals] = to;
+          ++intervals;
+        }
+      }
+      // Lambert over the pieces outside them all (intervals sorted by their start).
+      for (std::size_t p = 1; p < intervals; ++p)
+        for (std::size_t q = p; q > 0 && insideFrom[q] < insideFrom[q - 1]; --q) {
+          std::swap(insideFrom[q], insideFrom[q - 1]);
+          std::swap(insideTo[q], insideTo[q - 1]);
+        }
+      const glm::vec3 planeShift = (height - distance[i]) * N - x;
+      const glm::vec3 pa = a.x * u + a.y * v + planeShift, pb = b.x * u + b.y * v + planeShift;
+      float cursor = 0.0f;
+      auto piece = [&](float from, float to) {
+        if (!(to > from)) return;
+        const glm::vec3 p0 = pa + from * (pb - pa), p1 = pa + to * (pb - pa);
+        sums[distance[i] > 0.0f] += mathf::aofClippedEdgeOcclusion(p0.x, p0.y, p0.z, p1.x, p1.y, p1.z, n.x, n.y, n.z,
+                                                                   e.x, e.y, e.z);
+      };
+      for (std::size_t p = 0; p < intervals; ++p) {
+        piece(cursor, insideFrom[p]);
+        cursor = std::max(cursor, insideTo[p]);
+      }
+      piece(cursor, 1.0f);
+    }
+  }
+  return std::min((std::fabs(sums[0]) + std::fabs(sums[1])) / 6.28318530717958647692f, 1.0f);
+}
+
 float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& normal) const {
   const glm::dvec3 local = (pointMesh - field_.centre) / field_.boundingRadius;
   const glm::vec3 x(local);
   const float r = std::sqrt(x.x * x.x + x.y * x.y + x.z * x.z);
   if (!(r < field_.rFar)) return 0.0f;
+  if (!field_.layers.empty())  // a layered sheet: its regions' union, not the cube map
+    return layeredOcclusion(field_.layers, field_.layerNormal, sheetU_, sheetV_, x, glm::vec3(normal)) *
+           mathf::aofFade(r, field_.rNear, field_.rFar);
   const glm::vec3 w = r > 0.0f ? x / r : glm::vec3(0.0f, 0.0f, 1.0f);
   const glm::vec3& N = field_.sheetNormal;
   std::array<float, kTexelValues> values;

@@ -24,9 +24,11 @@ namespace {
 constexpr char kMagic[8] = {'A', 'O', 'F', 'I', 'E', 'L', 'D', '\x1a'};
 constexpr std::size_t kChecksumBytes = 8;
 
-// A sheet's region follows the payload from version 4: an edge count, the half-thickness (f32),
-// then (ax, ay, bx, by) fp32 per edge.
-std::uint64_t sheetSectionBytes(std::uint32_t version, std::uint64_t edges) { return version >= 4 ? 8 + 16 * edges : 0; }
+// From version 4 the payload is followed by a sheet's region (an edge count, the half-thickness
+// (f32), then (ax, ay, bx, by) fp32 per edge) and by a layer count and, for a layered sheet, the
+// layers' normal and per layer its offset, half-thickness, edge count and edges. The largest:
+constexpr std::uint64_t kLargestSheetSectionBytes =
+    8 + 16 * AOF_SHEET_MAX_EDGES + 4 + 12 + kMaxFieldLayers * (12 + 16 * kMaxFieldLayerEdges);
 
 // Values per texel in a file of `version`: planes 2 and 3 (C1, d) came with version 3.
 std::uint64_t texelValuesFor(std::uint32_t version) { return version >= 3 ? kTexelValues : 7u; }
@@ -122,6 +124,20 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   out.put<float>(field.sheetNormal == glm::vec3(0.0f) ? 0.0f : std::max(field.sheetHalfThickness, 0.0f));
   for (const glm::vec4& edge : field.sheetEdges)
     for (int k = 0; k < 4; ++k) out.put<float>(edge[k]);
+  AOF_CHECK(field.layers.empty() || (field.sheetNormal == glm::vec3(0.0f) && field.layers.size() >= 2 &&
+                                     field.layers.size() <= kMaxFieldLayers));
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(field.layers.size()));
+  if (!field.layers.empty()) {
+    for (int k = 0; k < 3; ++k) out.put<float>(field.layerNormal[k]);
+    for (const FieldLayer& layer : field.layers) {
+      AOF_CHECK(layer.edges.size() >= 3 && layer.edges.size() <= kMaxFieldLayerEdges);
+      out.put<float>(layer.offset);
+      out.put<float>(layer.halfThickness);
+      out.put<std::uint32_t>(static_cast<std::uint32_t>(layer.edges.size()));
+      for (const glm::vec4& edge : layer.edges)
+        for (int k = 0; k < 4; ++k) out.put<float>(edge[k]);
+    }
+  }
   out.put<std::uint64_t>(XXH3_64bits(out.data.data(), out.data.size()));
   return std::move(out.data);
 }
@@ -191,18 +207,59 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   if (payloadBytes != expectedPayload)
     fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",
          expectedPayload, ")");
-  std::uint64_t sheetEdgeCount = 0;
+  // Version 4's sheet section, read with a bound before every step (counts first, so that
+  // nothing is allocated for a hostile one).
+  std::uint64_t at = headerBytes + expectedPayload;
+  const std::uint64_t end = bytes.size() >= kChecksumBytes ? bytes.size() - kChecksumBytes : 0;
+  auto need = [&](std::uint64_t size, const char* what) {
+    if (at + size > end) fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; no ", what, ")");
+  };
+  std::uint64_t sheetEdgeCount = 0, sheetSectionAt = at;
+  std::vector<std::uint64_t> layerEdgesAt;
   if (version >= 4) {
-    if (bytes.size() < headerBytes + expectedPayload + 8 + kChecksumBytes)
-      fail(ErrorKind::Input, name, ": truncated field file (", bytes.size(), " bytes; no sheet edge count)");
-    sheetEdgeCount = in.getAt<std::uint32_t>(headerBytes + expectedPayload);
+    need(8, "sheet edge count");
+    sheetEdgeCount = in.getAt<std::uint32_t>(at);
     if (sheetEdgeCount > AOF_SHEET_MAX_EDGES)
       fail(ErrorKind::Input, name, ": ", sheetEdgeCount, " sheet edges (at most ", AOF_SHEET_MAX_EDGES, ")");
     if (sheetEdgeCount > 0 && field.sheetNormal == glm::vec3(0.0f))
       fail(ErrorKind::Input, name, ": sheet edges in a field that is not a sheet's");
+    at += 8;
+    need(16 * sheetEdgeCount + 4, "layer count");
+    at += 16 * sheetEdgeCount;
+    const std::uint32_t layerCount = in.getAt<std::uint32_t>(at);
+    at += 4;
+    if (layerCount == 1 || layerCount > kMaxFieldLayers)
+      fail(ErrorKind::Input, name, ": ", layerCount, " sheet layers (0 or 2 to ", kMaxFieldLayers, ")");
+    if (layerCount > 0 && field.sheetNormal != glm::vec3(0.0f))
+      fail(ErrorKind::Input, name, ": sheet layers in a sheet's field");
+    if (layerCount > 0) {
+      need(12, "layer normal");
+      for (int k = 0; k < 3; ++k) field.layerNormal[k] = in.getAt<float>(at + 4 * k);
+      at += 12;
+      if (!(std::fabs(glm::length(field.layerNormal) - 1.0f) < 1e-4f))
+        fail(ErrorKind::Input, name, ": invalid layer normal (", field.layerNormal.x, ", ", field.layerNormal.y, ", ",
+             field.layerNormal.z, ")");
+      field.layers.resize(layerCount);
+      for (std::uint32_t l = 0; l < layerCount; ++l) {
+        need(12, "layer header");
+        FieldLayer& layer = field.layers[l];
+        layer.offset = in.getAt<float>(at);
+        layer.halfThickness = in.getAt<float>(at + 4);
+        const std::uint32_t edgeCount = in.getAt<std::uint32_t>(at + 8);
+        at += 12;
+        if (!(std::fabs(layer.offset) <= 1.01f) || !(layer.halfThickness >= 0.0f && layer.halfThickness <= 0.011f))
+          fail(ErrorKind::Input, name, ": invalid layer ", l, ": offset ", layer.offset, ", half-thickness ",
+               layer.halfThickness);
+        if (edgeCount < 3 || edgeCount > kMaxFieldLayerEdges)
+          fail(ErrorKind::Input, name, ": layer ", l, " has ", edgeCount, " edges (3 to ", kMaxFieldLayerEdges, ")");
+        need(16 * edgeCount, "layer edges");
+        layerEdgesAt.push_back(at);
+        layer.edges.resize(edgeCount);
+        at += 16 * edgeCount;
+      }
+    }
   }
-  const std::uint64_t expectedSize =
-      headerBytes + expectedPayload + sheetSectionBytes(version, sheetEdgeCount) + kChecksumBytes;
+  const std::uint64_t expectedSize = version >= 4 ? at + kChecksumBytes : headerBytes + expectedPayload + kChecksumBytes;
   if (bytes.size() != expectedSize)
     fail(ErrorKind::Input, name,
          bytes.size() < expectedSize ? ": truncated field file (" : ": trailing bytes in field file (", bytes.size(),
@@ -269,12 +326,12 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   checkLengths(field.C1, "C1");
   // A sheet's region lies within its outline, inside the bounding sphere (field units).
   if (version >= 4) {
-    const float halfThickness = in.getAt<float>(headerBytes + expectedPayload + 4);
+    const float halfThickness = in.getAt<float>(sheetSectionAt + 4);
     if (!(halfThickness >= 0.0f && halfThickness <= 0.11f))
       fail(ErrorKind::Input, name, ": invalid sheet half-thickness ", halfThickness, " (0 to 0.11)");
     if (field.sheetNormal != glm::vec3(0.0f)) field.sheetHalfThickness = halfThickness;
   }
-  ByteReader edges(bytes, headerBytes + expectedPayload + 8);
+  ByteReader edges(bytes, sheetSectionAt + 8);
   field.sheetEdges.resize(sheetEdgeCount);
   for (std::uint64_t e = 0; e < sheetEdgeCount; ++e)
     for (int k = 0; k < 4; ++k) {
@@ -283,6 +340,15 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
         fail(ErrorKind::Input, name, ": invalid sheet edge ", e, ": coordinate ", value, " outside [-1.01, 1.01]");
       field.sheetEdges[e][k] = value;
     }
+  for (std::size_t l = 0; l < field.layers.size(); ++l) {
+    ByteReader layerEdges(bytes, layerEdgesAt[l]);
+    for (glm::vec4& edge : field.layers[l].edges)
+      for (int k = 0; k < 4; ++k) {
+        edge[k] = layerEdges.get<float>();
+        if (!(std::fabs(edge[k]) <= 1.01f))
+          fail(ErrorKind::Input, name, ": invalid layer ", l, " edge coordinate ", edge[k], " outside [-1.01, 1.01]");
+      }
+  }
   if (formatOut) *formatOut = format;
   return field;
 }
@@ -298,7 +364,7 @@ Field readField(const std::string& path, PayloadFormat* format) {
   if (error) fail(ErrorKind::Input, path, ": cannot read field file (", error.message(), ")");
   const std::uint64_t largest =
       kFieldHeaderBytes + payloadBytesFor(kMaxFieldFaceSize, PayloadFormat::Float32, kFieldFormatVersion) +
-      sheetSectionBytes(kFieldFormatVersion, AOF_SHEET_MAX_EDGES) + kChecksumBytes;
+      kLargestSheetSectionBytes + kChecksumBytes;
   if (size > largest) fail(ErrorKind::Input, path, ": ", size, " bytes is larger than any valid field file");
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes(size);

@@ -1,5 +1,6 @@
 #include <aof/error.h>
 #include <aof/field_frame.h>
+#include "frame/sheet_layers.h"
 #include "frame/sheet_region.h"
 #include "util/kernel_math.h"
 
@@ -276,7 +277,30 @@ FieldFrame computeFieldFrame(const Mesh& mesh) {
   }
   if (!(radius > 0.0)) return frame;
   const glm::dvec3 sheetNormal = sheetNormalOf(normalised, centreNormalised, radius);
-  if (sheetNormal == glm::dvec3(0.0)) return frame;
+  if (sheetNormal == glm::dvec3(0.0)) {
+    // Not one sheet; perhaps parallel ones. Their normal: the triangles' area-weighted mean
+    // normal, each turned to the largest's side (the vertices' least-spread axis tilts when
+    // the layers are offset from one another).
+    glm::dvec3 largest(0.0), sum(0.0);
+    for (const auto& t : mesh.triangles) {
+      const glm::dvec3 area = glm::cross(normalised[t[1]] - normalised[t[0]], normalised[t[2]] - normalised[t[0]]);
+      if (glm::dot(area, area) > glm::dot(largest, largest)) largest = area;
+    }
+    for (const auto& t : mesh.triangles) {
+      const glm::dvec3 area = glm::cross(normalised[t[1]] - normalised[t[0]], normalised[t[2]] - normalised[t[0]]);
+      sum += glm::dot(area, largest) < 0.0 ? -area : area;
+    }
+    if (!(glm::length(sum) > 0.0)) return frame;
+    const glm::dvec3 normal = glm::normalize(sum);
+    glm::dvec3 u, v;
+    sheetPlaneBasis(normal, &u, &v);
+    std::vector<glm::dvec3> points;
+    points.reserve(normalised.size());
+    for (const auto& p : normalised) points.push_back((p - centreNormalised) / radius);
+    frame.layers = sheetLayers(points, mesh.triangles, normal, u, v);
+    if (frame.isLayered()) frame.layerNormal = normal;
+    return frame;
+  }
   // The outline in the plane's basis, field units around o; o must be strictly inside it.
   glm::dvec3 u, v;
   sheetPlaneBasis(sheetNormal, &u, &v);
