@@ -128,14 +128,7 @@ TEST_F(GlRender, SheetsAgreeWithTheCpuEvaluator) {
 // union of the plates' regions) renders in GL as the CPU evaluates it, over the ground and
 // tilted so that the ground sees both plates, one partly behind the other.
 TEST_F(GlRender, LayeredSheetsAgreeWithTheCpuEvaluator) {
-  Mesh plates;
-  plates.source = "plates";
-  for (const double z : {0.0, 0.5}) {
-    const auto base = static_cast<std::uint32_t>(plates.positions.size());
-    plates.positions.insert(plates.positions.end(), {{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}});
-    plates.triangles.push_back({base, base + 1, base + 2});
-    plates.triangles.push_back({base, base + 2, base + 3});
-  }
+  Mesh plates = test::parallelPlates();
   PreparedScene prepared;
   prepared.scene = parseScene(test::kTestScene, "test.json");
   prepared.scene.objects.clear();

@@ -487,14 +487,7 @@ TEST(Sheets, CoplanarNeighboursGetNoHalo) {
 // layers: 0.0342, max 0.188, and 0.0122, max 0.114 (along a ray from the centre that crosses a
 // plate's plane Omega has a kink that the radial model cannot follow).
 TEST(Sheets, ParallelPlatesAreLayers) {
-  Mesh plates;
-  plates.source = "plates";
-  for (const double z : {0.0, 0.5}) {
-    const auto base = static_cast<std::uint32_t>(plates.positions.size());
-    plates.positions.insert(plates.positions.end(), {{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}});
-    plates.triangles.push_back({base, base + 1, base + 2});
-    plates.triangles.push_back({base, base + 2, base + 3});
-  }
+  Mesh plates = test::parallelPlates();
   const FieldEvaluator field(bakeField(plates, BakeSettings{}, test::openCl()));
   ASSERT_EQ(field.field().sheetNormal, glm::vec3(0.0f)) << "two plates 0.5 apart are not a sheet";
   ASSERT_EQ(field.field().layers.size(), 2u) << "but two layers";

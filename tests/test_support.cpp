@@ -17,6 +17,18 @@
 
 namespace aof::test {
 
+Mesh parallelPlates() {
+  Mesh plates;
+  plates.source = "plates";
+  for (const double z : {0.0, 0.5}) {
+    const auto base = static_cast<std::uint32_t>(plates.positions.size());
+    plates.positions.insert(plates.positions.end(), {{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}});
+    plates.triangles.push_back({base, base + 1, base + 2});
+    plates.triangles.push_back({base, base + 2, base + 3});
+  }
+  return plates;
+}
+
 Mesh hemisphericalBowl(int rings, int segments) {
   constexpr double kPi = 3.141592653589793;
   Mesh mesh;

@@ -25,6 +25,9 @@ FitProblem oneTexelFit(const std::vector<double>& points, const std::vector<doub
 // `rings` x `segments` quads (a fan at the bottom), its faces' normals towards the outside.
 Mesh hemisphericalBowl(int rings, int segments);
 
+// Two 2 x 2 squares (two triangles each) in z = 0 and z = 0.5: parallel plates, a layered sheet.
+Mesh parallelPlates();
+
 // ../shared/meshes/NAME beside the project (CI provides it); fails the test if missing.
 std::string sharedMesh(const std::string& name);
 // tests/data/NAME
