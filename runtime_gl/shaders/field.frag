@@ -62,22 +62,22 @@ float layeredOcclusion(vec3 x, vec3 n) {
   vec3 e = alongLength > 0.0 ? along / alongLength : vec3(0.0);
   float height = dot(x, layerNormal);
   vec2 foot = vec2(dot(x, sheetU), dot(x, sheetV));
-  float distance[4];
+  float faceDistance[4];
   for (int l = 0; l < layerCount; ++l) {
     float above = height - layerOffset[l];
-    distance[l] = abs(above) < AOF_SHEET_PLANE_TOLERANCE ? 0.0 : aofSheetFaceHeight(above, layerHalfThickness[l]);
+    faceDistance[l] = abs(above) < AOF_SHEET_PLANE_TOLERANCE ? 0.0 : aofSheetFaceHeight(above, layerHalfThickness[l]);
   }
   float sumBelow = 0.0, sumAbove = 0.0;
   for (int i = 0; i < layerCount; ++i) {
-    if (distance[i] == 0.0) continue;
+    if (faceDistance[i] == 0.0) continue;
     for (int k = 0; k < layerEdgeCount[i]; ++k) {
       vec4 edge = sheetEdges[i * 32 + k];
       vec2 a = edge.xy, b = edge.zw;
       float insideFrom[4], insideTo[4];
       int intervals = 0;
       for (int j = 0; j < layerCount; ++j) {
-        if (j == i || distance[j] == 0.0 || (distance[j] > 0.0) != (distance[i] > 0.0)) continue;
-        float scale = distance[j] / distance[i];
+        if (j == i || faceDistance[j] == 0.0 || (faceDistance[j] > 0.0) != (faceDistance[i] > 0.0)) continue;
+        float scale = faceDistance[j] / faceDistance[i];
         vec2 pa = foot + (a - foot) * scale, pb = foot + (b - foot) * scale;
         float from = 0.0, to = 1.0;
         for (int c = 0; c < layerEdgeCount[j]; ++c) {
@@ -112,7 +112,7 @@ float layeredOcclusion(vec3 x, vec3 n) {
           insideTo[q - 1] = t;
         }
       }
-      vec3 planeShift = (height - distance[i]) * layerNormal - x;
+      vec3 planeShift = (height - faceDistance[i]) * layerNormal - x;
       vec3 pa = a.x * sheetU + a.y * sheetV + planeShift, pb = b.x * sheetU + b.y * sheetV + planeShift;
       float cursor = 0.0;
       for (int p = 0; p <= intervals; ++p) {
@@ -120,7 +120,7 @@ float layeredOcclusion(vec3 x, vec3 n) {
         if (to > cursor) {
           vec3 p0 = pa + cursor * (pb - pa), p1 = pa + to * (pb - pa);
           float term = aofClippedEdgeOcclusion(p0.x, p0.y, p0.z, p1.x, p1.y, p1.z, n.x, n.y, n.z, e.x, e.y, e.z);
-          if (distance[i] > 0.0) {
+          if (faceDistance[i] > 0.0) {
             sumAbove += term;
           } else {
             sumBelow += term;
