@@ -152,8 +152,9 @@ AOF_FN aof_real aofClippedEdgeOcclusion(aof_real ax, aof_real ay, aof_real az, a
   return aofLambertEdge(cx, cy, cz, bx, by, bz, nx, ny, nz) + angle; /* comes back at c */
 }
 
-/* A sheet is thin (docs/BAKE.md, "Sheets") at a half-thickness of at most this (field units):
- * its region, in its mid-plane, then stands for it off the plane outside its lens too. */
+/* A sheet is thin (docs/BAKE.md, "Sheets") at a half-thickness of at most this (field units;
+ * the bake's kThinSheet): its region, which leaves its walls out, then stands for it off the
+ * plane outside its lens too. */
 #define AOF_THIN_SHEET 0.01
 /* Outside a thin sheet's lens the region takes over from the field with the receiver's height
  * above the sheet's face: not within the first of these (where its rim, which the region

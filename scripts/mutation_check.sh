@@ -45,7 +45,7 @@ sheet region only inside the lens	kernels/aof_runtime.h	if (halfThickness < AOF_
 sheet region in the mid-plane, not at the face	kernels/aof_runtime.h	aof_real above = fabs(height) - thickness;	aof_real above = fabs(height);
 sheet layers never detected	host/src/frame/sheet_layers.cpp	if (count < 2 || count > kMaxSheetLayers) return {};	return {};
 sheet layers' overlaps counted twice	host/src/field/field_evaluator.cpp	if (from < to) {	if (false) {
-sheet layers above and below summed together	host/src/field/field_evaluator.cpp	return std::min((std::fabs(sums[0]) + std::fabs(sums[1])) / 6.28318530717958647692f, 1.0f);	return std::min(std::fabs(sums[0] + sums[1]) / 6.28318530717958647692f, 1.0f);
+sheet layers above and below summed together	host/src/field/field_evaluator.cpp	return std::min((std::fabs(sums[0]) + std::fabs(sums[1])) / kTwoPi, 1.0f);	return std::min(std::fabs(sums[0] + sums[1]) / kTwoPi, 1.0f);
 sheet layers skipped by the GL runtime	runtime_gl/shaders/field.frag	visibility = vec4(1.0 - layeredOcclusion(x, n) * aofFade(r, rNear, rFar));	visibility = vec4(1.0);
 Acap without the cosine	kernels/aof_runtime.h	return cb > AOF_R(0.0) ? cb * s2 : AOF_R(0.0);	return cb > AOF_R(0.0) ? s2 : AOF_R(0.0);
 fade linear instead of smooth	kernels/aof_runtime.h	return AOF_R(1.0) - t * t * (AOF_R(3.0) - AOF_R(2.0) * t);	return AOF_R(1.0) - t;

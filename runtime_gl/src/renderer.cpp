@@ -416,17 +416,15 @@ struct SceneRenderer::Impl {
         glUniform1fv(location(program, "layerOffset"), layers, offsets);
         glUniform1fv(location(program, "layerHalfThickness"), layers, thicknesses);
         glUniform3fv(location(program, "layerNormal"), 1, glm::value_ptr(field.layerNormal));
-        glUniform3fv(location(program, "sheetU"), 1, glm::value_ptr(scene.fields[i]->sheetU()));
-        glUniform3fv(location(program, "sheetV"), 1, glm::value_ptr(scene.fields[i]->sheetV()));
       }
       const std::vector<glm::vec4>& edges = scene.fields[i]->sheetEdges();
       glUniform1i(location(program, "sheetEdgeCount"), static_cast<GLint>(edges.size()));
       if (!edges.empty()) {
         glUniform4fv(location(program, "sheetEdges"), static_cast<GLsizei>(edges.size()), glm::value_ptr(edges.front()));
-        glUniform3fv(location(program, "sheetU"), 1, glm::value_ptr(scene.fields[i]->sheetU()));
-        glUniform3fv(location(program, "sheetV"), 1, glm::value_ptr(scene.fields[i]->sheetV()));
         glUniform1f(location(program, "sheetHalfThickness"), scene.fields[i]->sheetHalfThickness());
       }
+      glUniform3fv(location(program, "sheetU"), 1, glm::value_ptr(scene.fields[i]->sheetU()));  // 0 but for (layered) sheets
+      glUniform3fv(location(program, "sheetV"), 1, glm::value_ptr(scene.fields[i]->sheetV()));
       glActiveTexture(GL_TEXTURE2);
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][0]);
       glActiveTexture(GL_TEXTURE3);

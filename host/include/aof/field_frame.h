@@ -31,8 +31,8 @@ constexpr double kSheetThickness = 0.1;
 // A sheet's lens: directions whose ray from o crosses the sheet's outline less than this many
 // bounding radii off its plane start their radial samples beyond the outline, and receivers
 // over the sheet within it see the sheet's region by Lambert's formula (docs/BAKE.md). The
-// region lies in the sheet's mid-plane, so it stands for a thin sheet seen from any height but
-// for a thick one (half-thickness above kThinSheet) only close to it.
+// region stands for a sheet's faces, not its walls: for a thin sheet seen from any height,
+// for a thick one (half-thickness above kThinSheet) only close over it.
 constexpr double kSheetLensHeight = 1.0;
 // Every direction but the nearest to the poles: r0 (up to this) passes r_far there, so every
 // receiver over a thin sheet is inside its lens.
@@ -41,7 +41,7 @@ constexpr double kThinSheetLensHeight = 64.0;
 // of its plane, past the hull elsewhere (FieldFrame::receiverStart): a geometric rule that the
 // lens height does not move.
 constexpr double kReceiverOutlineHeight = 0.5;
-constexpr double kThinSheet = 0.01;  // half-thickness, bounding radii
+constexpr double kThinSheet = 0.01;  // half-thickness, bounding radii (AOF_THIN_SHEET at run time)
 // A sheet whose triangles cover at least this share of its convex outline is that outline; one
 // that does not (holes, bays, a figure's limbs) is the boundary of what they cover.
 constexpr double kSheetFilled = 0.95;

@@ -10,20 +10,19 @@
 
 namespace aof {
 
+namespace {
+constexpr float kTwoPi = 6.28318530717958647692f;
+}  // namespace
+
 FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {
-  if (!field_.layers.empty()) {
-    glm::dvec3 u, v;
-    sheetPlaneBasis(glm::dvec3(field_.layerNormal), &u, &v);
-    sheetU_ = glm::vec3(u);
-    sheetV_ = glm::vec3(v);
-    return;
-  }
-  const glm::vec3& N = field_.sheetNormal;
+  // A sheet's or a layered sheet's plane basis; nothing more for any other field.
+  const glm::vec3 N = field_.layers.empty() ? field_.sheetNormal : field_.layerNormal;
   if (N == glm::vec3(0.0f)) return;
   glm::dvec3 u, v;
   sheetPlaneBasis(glm::dvec3(N), &u, &v);
   sheetU_ = glm::vec3(u);
   sheetV_ = glm::vec3(v);
+  if (!field_.layers.empty()) return;
   if (!field_.sheetEdges.empty()) {
     sheetEdges_ = field_.sheetEdges;
     sheetHalfThickness_ = field_.sheetHalfThickness;
@@ -32,7 +31,7 @@ FieldEvaluator::FieldEvaluator(Field field) : field_(std::move(field)) {
   // A file without the region: the convex outline, from the r0 of the in-plane directions.
   std::vector<glm::vec2> outline;
   for (int k = 0; k < AOF_SHEET_OUTLINE_VERTICES; ++k) {
-    const float azimuth = 6.28318530717958647692f * static_cast<float>(k) / AOF_SHEET_OUTLINE_VERTICES;
+    const float azimuth = kTwoPi * static_cast<float>(k) / AOF_SHEET_OUTLINE_VERTICES;
     const glm::vec3 direction = std::cos(azimuth) * sheetU_ + std::sin(azimuth) * sheetV_;
     outline.push_back(sample(direction)[3] * glm::vec2(std::cos(azimuth), std::sin(azimuth)));  // in-plane: looked up as is
   }
@@ -56,7 +55,7 @@ float regionOcclusion(const std::vector<glm::vec4>& edges, const glm::vec3& u, c
     const glm::vec3 a = edge.x * u + edge.y * v - x, b = edge.z * u + edge.w * v - x;
     sum += mathf::aofClippedEdgeOcclusion(a.x, a.y, a.z, b.x, b.y, b.z, n.x, n.y, n.z, e.x, e.y, e.z);
   }
-  return std::min(std::fabs(sum) / 6.28318530717958647692f, 1.0f);
+  return std::min(std::fabs(sum) / kTwoPi, 1.0f);
 }
 
 void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values[kTexelValues]) const {
@@ -174,7 +173,7 @@ float layeredOcclusion(const std::vector<FieldLayer>& layers, const glm::vec3& N
       piece(cursor, 1.0f);
     }
   }
-  return std::min((std::fabs(sums[0]) + std::fabs(sums[1])) / 6.28318530717958647692f, 1.0f);
+  return std::min((std::fabs(sums[0]) + std::fabs(sums[1])) / kTwoPi, 1.0f);
 }
 
 float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& normal) const {

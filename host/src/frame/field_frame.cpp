@@ -20,6 +20,9 @@ extern "C" {
 #include <glm/matrix.hpp>
 
 namespace aof {
+
+// The bake's and the runtime's thin-sheet bound are one number (aofSheetRegionWeight).
+static_assert(kThinSheet == AOF_THIN_SHEET, "kThinSheet and AOF_THIN_SHEET differ");
 namespace {
 
 struct HullWithVolume {
@@ -162,31 +165,6 @@ ConvexHull toFieldUnits(const ConvexHull& normalisedHull, const glm::dvec3& cent
   return hull;
 }
 
-// The convex hull of 2-D points, counter-clockwise, collinear points dropped (Andrew's
-// monotone chain: O(n log n), where qhull took minutes on a 30000-gon made a little thick).
-std::vector<glm::dvec2> convexHull2d(std::vector<glm::dvec2> points) {
-  std::sort(points.begin(), points.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
-    return a.x < b.x || (a.x == b.x && a.y < b.y);
-  });
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.size() < 3) return points;
-  auto turn = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
-    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  };
-  std::vector<glm::dvec2> hull(2 * points.size());
-  std::size_t k = 0;
-  for (const auto& p : points) {  // lower chain
-    while (k >= 2 && turn(hull[k - 2], hull[k - 1], p) <= 0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
-    while (k >= lower && turn(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
-
 }  // namespace
 
 void sheetPlaneBasis(const glm::dvec3& N, glm::dvec3* u, glm::dvec3* v) {
@@ -281,15 +259,14 @@ FieldFrame computeFieldFrame(const Mesh& mesh) {
     // Not one sheet; perhaps parallel ones. Their normal: the triangles' area-weighted mean
     // normal, each turned to the largest's side (the vertices' least-spread axis tilts when
     // the layers are offset from one another).
+    std::vector<glm::dvec3> areas;
+    areas.reserve(mesh.triangles.size());
     glm::dvec3 largest(0.0), sum(0.0);
     for (const auto& t : mesh.triangles) {
-      const glm::dvec3 area = glm::cross(normalised[t[1]] - normalised[t[0]], normalised[t[2]] - normalised[t[0]]);
-      if (glm::dot(area, area) > glm::dot(largest, largest)) largest = area;
+      areas.push_back(glm::cross(normalised[t[1]] - normalised[t[0]], normalised[t[2]] - normalised[t[0]]));
+      if (glm::dot(areas.back(), areas.back()) > glm::dot(largest, largest)) largest = areas.back();
     }
-    for (const auto& t : mesh.triangles) {
-      const glm::dvec3 area = glm::cross(normalised[t[1]] - normalised[t[0]], normalised[t[2]] - normalised[t[0]]);
-      sum += glm::dot(area, largest) < 0.0 ? -area : area;
-    }
+    for (const glm::dvec3& area : areas) sum += glm::dot(area, largest) < 0.0 ? -area : area;
     if (!(glm::length(sum) > 0.0)) return frame;
     const glm::dvec3 normal = glm::normalize(sum);
     glm::dvec3 u, v;
@@ -334,7 +311,7 @@ FieldFrame computeFieldFrame(const Mesh& mesh) {
   double halfThickness = 0.0;
   for (const auto& p : normalised) halfThickness = std::max(halfThickness, std::fabs(glm::dot(p - centreNormalised, sheetNormal)) / radius);
   frame.sheetHalfThickness = halfThickness;
-  // The region lies in the mid-plane: it stands for a thick sheet's faces only close to it.
+  // A thick sheet's region stands for its faces, not its walls: only close over it.
   frame.lensHeight = halfThickness <= kThinSheet && !frame.sheetEdges.empty() ? kThinSheetLensHeight : kSheetLensHeight;
   return frame;
 }

@@ -11,33 +11,8 @@
 namespace aof {
 namespace {
 
-// Layers stand this far apart at least (field units) and are each at most this thick.
+// Layers stand this far apart at least (field units); each is a thin sheet (kThinSheet).
 constexpr double kLayerGap = 0.05;
-constexpr double kLayerHalfThickness = 0.01;
-constexpr double kLayerFilled = 0.95;
-
-std::vector<glm::dvec2> convexOutline(std::vector<glm::dvec2> points) {
-  std::sort(points.begin(), points.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
-    return a.x < b.x || (a.x == b.x && a.y < b.y);
-  });
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.size() < 3) return {};
-  auto turn = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
-    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  };
-  std::vector<glm::dvec2> hull(2 * points.size());
-  std::size_t k = 0;
-  for (const auto& p : points) {
-    while (k >= 2 && turn(hull[k - 2], hull[k - 1], p) <= 0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && turn(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  return hull.size() >= 3 ? hull : std::vector<glm::dvec2>{};
-}
 
 }  // namespace
 
@@ -65,7 +40,7 @@ std::vector<SheetLayerGeometry> sheetLayers(const std::vector<glm::dvec3>& point
   const std::size_t count = low.size();
   if (count < 2 || count > kMaxSheetLayers) return {};
   for (std::size_t k = 0; k < count; ++k)
-    if (0.5 * (high[k] - low[k]) > kLayerHalfThickness) return {};
+    if (0.5 * (high[k] - low[k]) > kThinSheet) return {};
   std::vector<std::vector<std::array<std::uint32_t, 3>>> layerTriangles(count);
   for (const auto& t : triangles) {
     const int layer = layerOf[t[0]];
@@ -79,10 +54,10 @@ std::vector<SheetLayerGeometry> sheetLayers(const std::vector<glm::dvec3>& point
     std::vector<glm::dvec2> corners;
     for (std::size_t i = 0; i < points.size(); ++i)
       if (layerOf[i] == static_cast<int>(k)) corners.push_back(projected[i]);
-    const std::vector<glm::dvec2> outline = convexOutline(corners);
-    if (outline.empty()) return {};
-    SheetRegion region = sheetRegion(outline, projected, layerTriangles[k], kLayerFilled, kMaxLayerEdges);
-    if (region.fill < kLayerFilled || region.edges.size() < 3) return {};  // not convex: not a layer
+    const std::vector<glm::dvec2> outline = convexHull2d(std::move(corners));
+    if (outline.size() < 3) return {};
+    SheetRegion region = sheetRegion(outline, projected, layerTriangles[k], kSheetFilled, kMaxLayerEdges);
+    if (region.fill < kSheetFilled || region.edges.size() < 3) return {};  // not convex: not a layer
     layers[k].offset = 0.5 * (low[k] + high[k]);
     layers[k].halfThickness = 0.5 * (high[k] - low[k]);
     layers[k].edges = std::move(region.edges);

@@ -172,6 +172,31 @@ void appendLoop(const std::vector<glm::dvec2>& loop, std::vector<glm::dvec4>& ed
 
 }  // namespace
 
+// The convex hull of 2-D points, counter-clockwise, collinear points dropped (Andrew's
+// monotone chain: O(n log n), where qhull took minutes on a 30000-gon made a little thick).
+std::vector<glm::dvec2> convexHull2d(std::vector<glm::dvec2> points) {
+  std::sort(points.begin(), points.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  auto turn = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  std::vector<glm::dvec2> hull(2 * points.size());
+  std::size_t k = 0;
+  for (const auto& p : points) {  // lower chain
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], p) <= 0) --k;
+    hull[k++] = p;
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && turn(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
 SheetRegion sheetRegion(const std::vector<glm::dvec2>& outline, const std::vector<glm::dvec2>& corners,
                         const std::vector<std::array<std::uint32_t, 3>>& triangles, double filledShare,
                         std::size_t maxEdges, int gridCells) {

@@ -19,6 +19,10 @@ struct SheetRegion {
   std::vector<glm::dvec4> edges;
 };
 
+// The convex hull of 2-D points, counter-clockwise, collinear points dropped (fewer than 3
+// points back when they are all on a line).
+std::vector<glm::dvec2> convexHull2d(std::vector<glm::dvec2> points);
+
 // outline: the convex outline, counter-clockwise; corners: every vertex projected on the plane
 // (same units); triangles: indices into corners. A sheet that fills its outline (fill at least
 // filledShare) is its outline (simplified to maxEdges if it has more corners); any other is the
