@@ -570,8 +570,8 @@ TEST(Sheets, StackedPlatesHideOneAnother) {
     r.position = glm::dvec3(1.8 * uniform(random), 1.8 * uniform(random), z);
     r.normal = glm::normalize(glm::dvec3(gaussian(random), gaussian(random), gaussian(random)));
     // Not on a plate itself (a receiver there is the plate's own surface), nor in the 0.004
-    // plate's plane within 0.05 of its rim, whose wall the layers leave out (it casts up to 0.06
-    // there, 0.01 from the rim; docs/BAKE.md, "Layers").
+    // plate's plane within 0.05 of its rim, whose wall the layers leave out (by hand, with those
+    // receivers kept: max error 0.061, 0.01 from the rim; docs/BAKE.md, "Layers").
     bool onPlate = false;
     for (const glm::dvec4 p : {glm::dvec4(0.0, 0.0, 1.0, 0.0), glm::dvec4(0.3, -0.2, 0.5, 0.35), glm::dvec4(-0.2, 0.1, 0.8, 0.8)}) {
       const double margin = p.w == 0.35 ? 0.05 : 0.01;
