@@ -60,7 +60,7 @@ int run(int argc, char** argv) {
     const double r0 = values[3], rc = std::max(r, r0);
     const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], values[10], rc);
     const glm::dvec3 towardsCentre = glm::dvec3(values[4], values[5], values[6]) +
-                                     mathd::aofCentreDrift(rc, r0) * glm::dvec3(values[7], values[8], values[9]) -
+                                     mathd::aofCentreDrift(rc, r0, field.centreDriftScale) * glm::dvec3(values[7], values[8], values[9]) -
                                      rc * (x / r);
     const double modelCosine = glm::dot(normal, glm::normalize(towardsCentre));
     const SolidAngle exact = occluder.solidAngle(position, 4 * rays, receiverSeed(1, i) ^ 0x5851F42D4C957F2Dull);

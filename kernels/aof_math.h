@@ -430,7 +430,7 @@ AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int extendedMod
     aof_real ux = coverage[s + 1u], uy = coverage[s + 2u], uz = coverage[s + 3u];
     aof_real ulen = sqrt(ux * ux + uy * uy + uz * uz);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0, AOF_R(AOF_CENTRE_DRIFT_SCALE)) : AOF_R(0.0);
       aof_real dx = direction[0] + g * direction[3] - points[s];
       aof_real dy = direction[1] + g * direction[4] - points[s + 1u];
       aof_real dz = direction[2] + g * direction[5] - points[s + 2u];
@@ -458,9 +458,10 @@ AOF_FN int aofClampLength(aof_real* v, aof_real limit) {
 }
 
 /* Fits the direction model (C0, C1): a linear start where each sample's model centre
- * C0 + g_i C1 (g_i = aofCentreDrift(r_i, r0)) is closest to its line x_i + s Upsilon_i, with a
- * small ridge towards o and C1 = 0 for the rank-deficient cases (all lines parallel, all
- * samples at one distance), then Levenberg-Marquardt on the angular objective. Without
+ * C0 + g_i C1 (g_i = aofCentreDrift(r_i, r0, AOF_CENTRE_DRIFT_SCALE)) is closest to its line
+ * x_i + s Upsilon_i, with a small ridge towards o and C1 = 0 for the rank-deficient cases (all
+ * lines parallel, all samples at one distance), then Levenberg-Marquardt on the angular
+ * objective. Without
  * extendedModel, C1 stays 0 (METHOD.md's model: g = 0 decouples C1, which the ridge holds at
  * 0). */
 AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_real r0, AOF_SAMPLE_ARGS) {
@@ -474,7 +475,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_rea
     aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
       for (int i = 0; i < 3; ++i) u[i] /= ulen;
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0, AOF_R(AOF_CENTRE_DRIFT_SCALE)) : AOF_R(0.0);
       aof_real px[3] = {points[s], points[s + 1u], points[s + 2u]};
       for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
@@ -510,7 +511,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_rea
     AOF_FOR_EACH_SAMPLE(s, w) {
       aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
       aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0) : AOF_R(0.0);
+      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0, AOF_R(AOF_CENTRE_DRIFT_SCALE)) : AOF_R(0.0);
       aof_real d[3] = {direction[0] + g * direction[3] - points[s], direction[1] + g * direction[4] - points[s + 1u],
                        direction[2] + g * direction[5] - points[s + 2u]};
       aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);

@@ -86,14 +86,26 @@ AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real d, ao
   return q > AOF_Q_FLOOR ? AOF_R(1.0) / q : AOF_TWO_PI;
 }
 
+/* The distance beyond the hull (bounding radii) over which the bake's direction model moves
+ * from the centre seen at the hull to the far field's (aofCentreDrift); stored in every field
+ * file from format version 5 (docs/FORMAT.md). */
+#define AOF_CENTRE_DRIFT_SCALE 0.04
+
 /* The direction model's weight on C1 at distance r along a direction whose hull distance is
- * r0: Upsilon~(w, r) = normalize(C0 + C1 g(r) - r w), g(r) = 1 / (1 + r) - 1 / (1 + r0).
- * METHOD.md's model is C1 = 0, one centre C0 for every distance; the centre of occlusion seen
- * from a radial line moves as the line nears the surface, and a single C0 tilts contact
- * shadows' caps away from the ground (docs/BAKE.md, "Direction model"). g is 0 at the hull,
- * so C0 is the centre seen from there, a point near the occluder that fp16 keeps well even
- * where the far field's centre C0 - C1 / (1 + r0) is far away; g is finite for r0 = 0. */
-AOF_FN aof_real aofCentreDrift(aof_real r, aof_real r0) {
+ * r0: Upsilon~(w, r) = normalize(C0 + C1 g(r) - r w). METHOD.md's model is C1 = 0, one centre
+ * C0 for every distance; the centre of occlusion seen from a radial line moves as the line
+ * nears the surface, and a single C0 tilts contact shadows' caps away from the ground
+ * (docs/BAKE.md, "Direction model"). With the drift scale k > 0 (format version 5),
+ * g = k / (k + r - r0) - 1: the centre moves within a few k of the hull and is C0 - C1 beyond;
+ * with k = 0 (files of format versions 3 and 4), g = 1 / (1 + r) - 1 / (1 + r0), whose centre
+ * kept moving out to r_far and, fitted as one straight path, sat too low in the middle
+ * distances, where contact shadows are. Either way g is 0 at the hull, so C0 is the centre seen
+ * from there, a point near the occluder that fp16 keeps well, and g is finite for r0 = 0. */
+AOF_FN aof_real aofCentreDrift(aof_real r, aof_real r0, aof_real driftScale) {
+  if (driftScale > AOF_R(0.0)) {
+    aof_real beyond = r > r0 ? r - r0 : AOF_R(0.0);
+    return driftScale / (driftScale + beyond) - AOF_R(1.0);
+  }
   return AOF_R(1.0) / (AOF_R(1.0) + r) - AOF_R(1.0) / (AOF_R(1.0) + r0);
 }
 
@@ -200,7 +212,7 @@ AOF_FN aof_real aofSheetFaceHeight(aof_real height, aof_real halfThickness) {
  * 0. Returns A in [0, 1]; 0 beyond rFar. */
 AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r0, aof_real C0x,
                                   aof_real C0y, aof_real C0z, aof_real C1x, aof_real C1y,
-                                  aof_real C1z, aof_real d, aof_real A0, aof_real p,
+                                  aof_real C1z, aof_real d, aof_real driftScale, aof_real A0, aof_real p,
                                   aof_real rNear, aof_real rFar, aof_real x, aof_real y,
                                   aof_real z, aof_real nx, aof_real ny, aof_real nz,
                                   aof_real Nx, aof_real Ny, aof_real Nz, aof_real regionA,
@@ -217,7 +229,7 @@ AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r
   }
   aof_real rc = r > r0 ? r : r0;
   aof_real Omega = aofModelOmega(a, b, c, d, rc);
-  aof_real g = aofCentreDrift(rc, r0);
+  aof_real g = aofCentreDrift(rc, r0, driftScale);
   aof_real ux = C0x + g * C1x - rc * wx, uy = C0y + g * C1y - rc * wy, uz = C0z + g * C1z - rc * wz;
   aof_real len = sqrt(ux * ux + uy * uy + uz * uz);
   aof_real cb;

@@ -340,7 +340,7 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
       truthResidual += weight * std::pow(truth[k] - coverage[4 * k], 2) / radial;
       const glm::dvec3 x(points[4 * k], points[4 * k + 1], points[4 * k + 2]);
       const glm::dvec3 centre = glm::dvec3(m.C0[0], m.C0[1], m.C0[2]) +
-                                mathd::aofCentreDrift(points[4 * k + 3], 1.0) * glm::dvec3(m.C1[0], m.C1[1], m.C1[2]);
+                                mathd::aofCentreDrift(points[4 * k + 3], 1.0, AOF_CENTRE_DRIFT_SCALE) * glm::dvec3(m.C1[0], m.C1[1], m.C1[2]);
       EXPECT_GT(glm::dot(glm::normalize(centre - x), -w), 0.999) << k;
     }
     std::printf("noise %.2f: mean |Omega fit - truth| %.4f sr; weighted RMS residual fit %.4f, truth %.4f sr\n", sigma,

@@ -1,5 +1,6 @@
 // The .aof format: pinned byte for byte, and every corruption rejected with a clear error.
 #include <aof/error.h>
+#include <aof/field_evaluator.h>
 #include <aof/field_io.h>
 
 #include <gtest/gtest.h>
@@ -83,6 +84,37 @@ TEST(FieldFormat, Version3StillReads) {
       EXPECT_EQ(decoded.d, goldenField().d);
     }
   }
+}
+
+// A version 4 file (golden_face1_*_v4.aof, written by the encoder of commit 50e9fad) reads with
+// the centre drift of versions 3 and 4 (scale 0), and the evaluator applies that drift to it:
+// its A is what the drift 1 / (1 + r) - 1 / (1 + r0) gives, not what the bake's drift would.
+TEST(FieldFormat, Version4StillReadsWithItsDrift) {
+  for (const char* name : {"golden_face1_fp32_v4.aof", "golden_face1_fp16_v4.aof"}) {
+    const auto bytes = readBytes(test::testData(name));
+    ASSERT_EQ(bytes[8], 4u) << name;
+    const Field decoded = decodeField(bytes, name);
+    EXPECT_EQ(decoded.fileVersion, 4u);
+    EXPECT_EQ(decoded.centreDriftScale, 0.0f) << name;
+    EXPECT_EQ(decoded.C1.size(), goldenField().C1.size());
+  }
+  EXPECT_EQ(decodeField(encodeField(goldenField(), PayloadFormat::Float32), "now.aof").centreDriftScale,
+            kCentreDriftScale);
+  // The same texels under both drifts: the receiver's A differs, and each matches the formula.
+  Field oldDrift = goldenField(), newDrift = goldenField();
+  oldDrift.centreDriftScale = 0.0f;
+  for (Field* f : {&oldDrift, &newDrift})
+    for (std::size_t t = 0; t < f->texelCount(); ++t) {
+      f->C0[3 * t] = 0.3f, f->C0[3 * t + 1] = 0.0f, f->C0[3 * t + 2] = 0.0f;
+      f->C1[3 * t] = -1.5f, f->C1[3 * t + 1] = 0.0f, f->C1[3 * t + 2] = 0.0f;
+    }
+  const Field reread = decodeField(encodeField(oldDrift, PayloadFormat::Float32), "old.aof");
+  EXPECT_EQ(reread.centreDriftScale, 0.0f);  // re-encoded as version 5, it keeps its drift
+  const glm::dvec3 point = oldDrift.centre + oldDrift.boundingRadius * glm::dvec3(0.0, 0.0, 1.6);
+  const glm::dvec3 normal(-0.6, 0.0, -0.8);
+  const float oldA = FieldEvaluator(reread).occlusion(point, normal);
+  const float newA = FieldEvaluator(newDrift).occlusion(point, normal);
+  EXPECT_GT(std::fabs(oldA - newA), 0.01f) << oldA << " " << newA;
 }
 
 // A sheet's region follows the payload (a u32 edge count, its f32 half-thickness, then fp32
@@ -263,8 +295,8 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   auto bytes = good;
   bytes[0] = 'X';
   expectRejected(bytes, "bad magic");
-  bytes = good, poke<std::uint32_t>(bytes, 8, 5);
-  expectRejected(bytes, "unsupported field format version 5 (this build reads 1 to 4)");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 6);
+  expectRejected(bytes, "unsupported field format version 6 (this build reads 1 to 5)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 0);
   expectRejected(bytes, "unsupported field format version 0");
   bytes = good, poke<std::uint32_t>(bytes, 8, 3);  // a version 3 file has no sheet edge count
@@ -295,6 +327,10 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   expectRejected(bytes, "payload size");
   bytes = good, poke<std::uint32_t>(bytes, 116, 2);
   expectRejected(bytes, "unknown simplifier 2");
+  bytes = good, poke<float>(bytes, 136, -0.04f);
+  expectRejected(bytes, "invalid centre drift scale -0.04 (0 to 1)");
+  bytes = good, poke<float>(bytes, 136, NAN);
+  expectRejected(bytes, "invalid centre drift scale nan");
   bytes = good, poke<float>(bytes, 124, 0.5f);  // a sheet's normal is 0 or unit
   expectRejected(bytes, "invalid sheet normal (0.5, 0, 0)");
   bytes = good, poke<float>(bytes, 128, NAN);

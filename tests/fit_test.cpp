@@ -169,7 +169,7 @@ TEST(Fit, DirectionModelRecoversACentreThatMovesWithDistance) {
   std::vector<double> points, coverage;
   for (int k = 0; k < radial; ++k) {
     const double r = 0.62 + 0.02 * std::pow(7.38 / 0.02, k / double(radial - 1));  // the bake's spacing
-    const glm::dvec3 x = r * w, upsilon = glm::normalize(C0 + mathd::aofCentreDrift(r, 0.6) * C1 - x);
+    const glm::dvec3 x = r * w, upsilon = glm::normalize(C0 + mathd::aofCentreDrift(r, 0.6, AOF_CENTRE_DRIFT_SCALE) * C1 - x);
     const double Omega = 2 * kPi / (1.0 + 4.0 * (r - 0.6));
     points.insert(points.end(), {x.x, x.y, x.z, r});
     coverage.insert(coverage.end(), {Omega, Omega * upsilon.x, Omega * upsilon.y, Omega * upsilon.z});
@@ -183,8 +183,8 @@ TEST(Fit, DirectionModelRecoversACentreThatMovesWithDistance) {
       const glm::dvec3 fittedC0(m.C0[0], m.C0[1], m.C0[2]), fittedC1(m.C1[0], m.C1[1], m.C1[2]);
       double worstDegrees = 0.0;
       for (double r = 0.62; r < 8.0; r *= 1.05) {
-        const glm::dvec3 model = glm::normalize(fittedC0 + mathd::aofCentreDrift(r, 0.6) * fittedC1 - r * w);
-        const glm::dvec3 truth = glm::normalize(C0 + mathd::aofCentreDrift(r, 0.6) * C1 - r * w);
+        const glm::dvec3 model = glm::normalize(fittedC0 + mathd::aofCentreDrift(r, 0.6, AOF_CENTRE_DRIFT_SCALE) * fittedC1 - r * w);
+        const glm::dvec3 truth = glm::normalize(C0 + mathd::aofCentreDrift(r, 0.6, AOF_CENTRE_DRIFT_SCALE) * C1 - r * w);
         worstDegrees = std::max(worstDegrees, std::acos(std::min(1.0, glm::dot(model, truth))) * 180.0 / kPi);
       }
       std::printf("%s, %s: C0 (%.4f, %.4f, %.4f), C1 (%.4f, %.4f, %.4f), worst direction %.3g degrees\n",

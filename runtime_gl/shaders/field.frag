@@ -11,6 +11,7 @@ uniform mat3 normalToField;    // rotation part
 uniform float occluderId;      // its object's id in the G-buffer (gbuffer_encoding.h)
 uniform float A0;
 uniform float insideExponent;  // p
+uniform float centreDriftScale;  // the direction model's k (aofCentreDrift; 0 before format version 5)
 uniform float rNear;
 uniform float rFar;
 uniform vec3 sheetNormal;      // a sheet's plane normal (its cube map is remapped), or 0
@@ -170,7 +171,7 @@ void main() {
     }
   }
   float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, C1d.x, C1d.y, C1d.z, C1d.w,
-                              A0, insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
+                              centreDriftScale, A0, insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
                               sheetNormal.y, sheetNormal.z, regionA, regionWeight);
   visibility = vec4(1.0 - A);
 }

@@ -397,6 +397,7 @@ struct SceneRenderer::Impl {
       glUniform1f(location(program, "occluderId"), gbufferObjectId(i));
       glUniform1f(location(program, "A0"), field.A0);
       glUniform1f(location(program, "insideExponent"), field.p);
+      glUniform1f(location(program, "centreDriftScale"), field.centreDriftScale);
       glUniform1f(location(program, "rNear"), field.rNear);
       glUniform1f(location(program, "rFar"), field.rFar);
       glUniform3fv(location(program, "sheetNormal"), 1, glm::value_ptr(field.sheetNormal));

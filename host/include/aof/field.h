@@ -31,6 +31,9 @@ struct BakeParameters {
   bool distanceLevels = true;
 };
 
+// The bake's drift scale of the direction model's centre, bounding radii (Field::centreDriftScale).
+constexpr float kCentreDriftScale = 0.04f;
+
 // Values per stored texel: a, b, c, r0 (plane 0), C0 (plane 1), C1 (plane 2), d (plane 3).
 constexpr int kTexelValues = 11;
 
@@ -51,6 +54,10 @@ struct Field {
   float rFar = 8.0f;            // field ends: no occlusion at or beyond
   float A0 = 1.0f;              // occlusion deep inside the hull
   float p = 2.0f;               // inside-hull blend exponent
+  // The direction model's drift scale k, bounding radii (aofCentreDrift in kernels/aof_runtime.h:
+  // the bake's AOF_CENTRE_DRIFT_SCALE, bound to this default in field_io.cpp); 0 in files of
+  // format versions 1 to 4, whose centre drifts as 1 / (1 + r).
+  float centreDriftScale = kCentreDriftScale;
   // A sheet's unit plane normal (field frame), or 0: its cube map holds remapped directions
   // (aofSheetLookupSine in kernels/aof_runtime.h; docs/BAKE.md, "Sheets").
   glm::vec3 sheetNormal{0.0f};
@@ -74,8 +81,8 @@ struct Field {
   std::vector<float> abcr0;  // a, b, c, r0 per texel (one RGBA cube map)
   std::vector<float> C0;     // C0x, C0y, C0z per texel (one RGB cube map)
   // C1x, C1y, C1z per texel (one RGB cube map): the centre's drift, Upsilon~ =
-  // normalize(C0 + C1 (1 / (1 + r) - 1 / (1 + r0)) - r w) (aofCentreDrift; 0 in files of
-  // format versions 1, 2).
+  // normalize(C0 + C1 g(r) - r w), g = k / (k + r - r0) - 1 with k = centreDriftScale
+  // (aofCentreDrift; 0 in files of format versions 1, 2).
   std::vector<float> C1;
   // d per texel: the Omega model's 1/r term, Omega~ = 1 / (a r^2 + b r + c + d / r)
   // (aofModelOmega; 0 in files of format versions 1, 2).

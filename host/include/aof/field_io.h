@@ -11,7 +11,7 @@ namespace aof {
 
 // Version 2 added a sheet's normal, version 3 the payload's third plane (C1, the direction
 // model's drift); versions 1 and 2 still read, with C1 = 0.
-constexpr std::uint32_t kFieldFormatVersion = 4;
+constexpr std::uint32_t kFieldFormatVersion = 5;
 constexpr std::uint32_t kFieldHeaderBytes = 144;
 // A layered sheet's most layers and edges per layer (docs/FORMAT.md).
 constexpr std::uint32_t kMaxFieldLayers = 4;

@@ -204,7 +204,7 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& n
                                 x + (mathf::aofSheetFaceHeight(height, halfThickness) - height) * N, n);
   }
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
-                                  values[7], values[8], values[9], values[10], field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
+                                  values[7], values[8], values[9], values[10], field_.centreDriftScale, field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
                                   N.y, N.z, regionA, regionWeight);
 }
 

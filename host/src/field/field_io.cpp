@@ -19,6 +19,9 @@
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the field format is little-endian");
 
 namespace aof {
+static_assert(aof::kCentreDriftScale == static_cast<float>(AOF_CENTRE_DRIFT_SCALE),
+              "the field's default drift scale is the bake's");
+
 namespace {
 
 constexpr char kMagic[8] = {'A', 'O', 'F', 'I', 'E', 'L', 'D', '\x1a'};
@@ -98,6 +101,8 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   out.putAt<std::uint32_t>(92, field.meshTriangles);
   out.putAt<std::uint64_t>(96, field.meshHash);
   out.putAt<std::uint64_t>(104, payloadBytesFor(field.faceSize, format, kFieldFormatVersion));
+  AOF_CHECK(field.centreDriftScale >= 0.0f && field.centreDriftScale <= 1.0f);
+  out.putAt<float>(136, field.centreDriftScale);
   out.putAt<float>(124, field.sheetNormal.x);
   out.putAt<float>(128, field.sheetNormal.y);
   out.putAt<float>(132, field.sheetNormal.z);
@@ -203,6 +208,11 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
       fail(ErrorKind::Input, name, ": invalid sheet normal (", field.sheetNormal.x, ", ", field.sheetNormal.y, ", ",
            field.sheetNormal.z, "): neither 0 nor unit");
   }
+  // Version 5's drift scale; 0, the drift of versions 3 and 4, before (and in a file re-encoded
+  // from one of them).
+  field.centreDriftScale = version >= 5 ? in.getAt<float>(136) : 0.0f;
+  if (!(field.centreDriftScale >= 0.0f && field.centreDriftScale <= 1.0f))
+    fail(ErrorKind::Input, name, ": invalid centre drift scale ", field.centreDriftScale, " (0 to 1)");
   const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format, version);
   if (payloadBytes != expectedPayload)
     fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",
