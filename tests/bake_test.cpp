@@ -7,6 +7,7 @@
 #include <aof/field_io.h>
 #include <aof/presets.h>
 #include <aof/receiver_sets.h>
+#include "bake/low_pass_filter.h"
 
 #include <gtest/gtest.h>
 
@@ -73,6 +74,34 @@ TEST(Bake, ResultDoesNotDependOnBatchingAndIsDeterministic) {
   settings.maxBatchPoints = BakeSettings{}.maxBatchPoints;
   const auto again = encodeField(bakeField(mesh, settings, *backend), PayloadFormat::Float32);
   EXPECT_EQ(whole, again) << "the same bake gave different bytes";
+}
+
+// A Gaussian narrower than a stored texel's own fine texels' offsets (sigma below 0.12 texels
+// at supersampling 2) once left every texel without samples: an internal error for
+// `--filter-width 0.1`. Each stored texel keeps its own fine texels, weighted relative to the
+// nearest, so that even a vanishing filter neither empties a footprint nor underflows.
+TEST(Bake, NarrowFilterKeepsEachTexelsOwnFineTexels) {
+  BakeSettings settings = quickSettings();
+  settings.faceSize = 8;
+  settings.sampling.supersampling = 2;
+  const CubeTexelTable fine = makeCubeTexelTable(16);
+  for (const float width : {0.1f, 1e-3f, 1e-7f}) {
+    settings.sampling.filterWidth = width;
+    for (std::uint32_t texel = 0; texel < cubeTexelCount(8); ++texel) {
+      const LowPassFootprint footprint = lowPassFootprint(texel, settings, fine, 16, glm::dvec3(0.0));
+      std::size_t own = 0;
+      for (std::size_t k = 0; k < footprint.fine.size(); ++k) {
+        ASSERT_TRUE(footprint.weight[k] > 0.0 && std::isfinite(footprint.weight[k])) << width << " " << texel;
+        own += directionToTexel(fine.centreDirection[footprint.fine[k]], 8) == texel;
+      }
+      ASSERT_GE(own, 1u) << "texel " << texel << " at filter " << width << " sees none of its own fine texels";
+      if (width >= 0.1f) EXPECT_EQ(own, 4u) << texel;
+    }
+  }
+  const Mesh mesh = loadMesh(test::sharedMesh("suzanne.obj"));
+  settings.sampling.filterWidth = 0.1f;
+  const Field field = bakeField(mesh, settings, *makeOpenClBackend(""));
+  for (const float value : field.abcr0) ASSERT_TRUE(std::isfinite(value));
 }
 
 TEST(Bake, RejectsAbsurdSettings) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -45,9 +46,16 @@ LowPassFootprint lowPassFootprint(std::uint32_t texel, const BakeSettings& setti
   std::sort(result.fine.begin(), result.fine.end());
   result.fine.erase(std::unique(result.fine.begin(), result.fine.end()), result.fine.end());
   std::vector<std::uint32_t> kept;
-  for (const std::uint32_t f : result.fine) {
-    double weight;
-    if (sigma > 0.0) {
+  if (sigma > 0.0) {
+    // Squared (narrowed) angles first: a stored texel always sees its own fine texels, and the
+    // weights are taken relative to the nearest, so that a Gaussian narrower than the own fine
+    // texels' offsets (sigma below 0.12 texels at supersampling 2) neither leaves a texel
+    // without samples nor underflows to zero weights.
+    std::vector<double> narrowed(result.fine.size());
+    std::vector<bool> inReach(result.fine.size());
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < result.fine.size(); ++k) {
+      const std::uint32_t f = result.fine[k];
       const double angle = std::acos(std::clamp(glm::dot(centre, fine.centreDirection[f]), -1.0, 1.0));
       // A sheet's stored elevation rows are spread (FieldFrame::lookupDirection): one row apart
       // near the plane is a factor of 7 in height, so the filter narrows across the rows there
@@ -56,14 +64,23 @@ LowPassFootprint lowPassFootprint(std::uint32_t texel, const BakeSettings& setti
       if (sheetNormal != glm::dvec3(0.0) && std::fabs(glm::dot(centre, sheetNormal)) < 0.5)
         across = std::asin(std::clamp(glm::dot(fine.centreDirection[f], sheetNormal), -1.0, 1.0)) -
                  std::asin(std::clamp(glm::dot(centre, sheetNormal), -1.0, 1.0));
-      const double narrowed = angle * angle + (kSheetRowNarrowing - 1.0) * across * across;
-      weight = angle <= 3.0 * sigma ? std::exp(-0.5 * narrowed / (sigma * sigma)) : 0.0;
-    } else {  // box filter: the fine texels inside the stored one
-      weight = directionToTexel(fine.centreDirection[f], size) == texel ? 1.0 : 0.0;
+      narrowed[k] = angle * angle + (kSheetRowNarrowing - 1.0) * across * across;
+      inReach[k] = angle <= 3.0 * sigma || directionToTexel(fine.centreDirection[f], size) == texel;
+      if (inReach[k]) nearest = std::min(nearest, narrowed[k]);
     }
-    if (weight > 0.0) {
+    for (std::size_t k = 0; k < result.fine.size(); ++k) {
+      if (!inReach[k]) continue;
+      const double weight = std::exp(-0.5 * (narrowed[k] - nearest) / (sigma * sigma));
+      if (weight > 0.0) {
+        kept.push_back(result.fine[k]);
+        result.weight.push_back(weight * fine.solidAngle[result.fine[k]]);
+      }
+    }
+  } else {  // box filter: the fine texels inside the stored one
+    for (const std::uint32_t f : result.fine) {
+      if (directionToTexel(fine.centreDirection[f], size) != texel) continue;
       kept.push_back(f);
-      result.weight.push_back(weight * fine.solidAngle[f]);
+      result.weight.push_back(fine.solidAngle[f]);
     }
   }
   result.fine.swap(kept);
