@@ -70,12 +70,19 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
 
 // Files of version 3 (before sheets' region edges) still read, their values as written, with
 // no edges: the runtime takes a sheet's convex outline from r0 instead.
+// A golden file of an older version, decoded (its version byte and fileVersion checked).
+Field decodeGolden(const char* name, std::uint8_t version) {
+  const auto bytes = readBytes(test::testData(name));
+  EXPECT_EQ(bytes[8], version) << name;
+  const Field decoded = decodeField(bytes, name);
+  EXPECT_EQ(decoded.fileVersion, version) << name;
+  EXPECT_EQ(decoded.centreDriftScale, 0.0f) << name << ": files before version 5 have the old drift";
+  return decoded;
+}
+
 TEST(FieldFormat, Version3StillReads) {
   for (const char* name : {"golden_face1_fp32_v3.aof", "golden_face1_fp16_v3.aof"}) {
-    const auto bytes = readBytes(test::testData(name));
-    ASSERT_EQ(bytes[8], 3u) << name;
-    const Field decoded = decodeField(bytes, name);
-    EXPECT_EQ(decoded.fileVersion, 3u);
+    const Field decoded = decodeGolden(name, 3);
     EXPECT_TRUE(decoded.sheetEdges.empty());
     EXPECT_EQ(decoded.centre, goldenField().centre);
     if (std::string(name).find("fp32") != std::string::npos) {
@@ -90,14 +97,8 @@ TEST(FieldFormat, Version3StillReads) {
 // the centre drift of versions 3 and 4 (scale 0), and the evaluator applies that drift to it:
 // its A is what the drift 1 / (1 + r) - 1 / (1 + r0) gives, not what the bake's drift would.
 TEST(FieldFormat, Version4StillReadsWithItsDrift) {
-  for (const char* name : {"golden_face1_fp32_v4.aof", "golden_face1_fp16_v4.aof"}) {
-    const auto bytes = readBytes(test::testData(name));
-    ASSERT_EQ(bytes[8], 4u) << name;
-    const Field decoded = decodeField(bytes, name);
-    EXPECT_EQ(decoded.fileVersion, 4u);
-    EXPECT_EQ(decoded.centreDriftScale, 0.0f) << name;
-    EXPECT_EQ(decoded.C1.size(), goldenField().C1.size());
-  }
+  for (const char* name : {"golden_face1_fp32_v4.aof", "golden_face1_fp16_v4.aof"})
+    EXPECT_EQ(decodeGolden(name, 4).C1.size(), goldenField().C1.size());
   EXPECT_EQ(decodeField(encodeField(goldenField(), PayloadFormat::Float32), "now.aof").centreDriftScale,
             kCentreDriftScale);
   // The same texels under both drifts: the receiver's A differs, and each matches the formula.
