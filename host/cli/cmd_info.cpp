@@ -82,6 +82,7 @@ void runInfo(const std::string& fieldPath, bool json) {
       {"rFar", field.rFar},
       {"A0", field.A0},
       {"p", field.p},
+      {"centreDriftScale", field.centreDriftScale},
       {"sheetNormal", field.sheetNormal == glm::vec3(0.0f) ? nlohmann::json(nullptr)
                                                             : nlohmann::json({field.sheetNormal.x, field.sheetNormal.y,
                                                                               field.sheetNormal.z})},
@@ -115,6 +116,12 @@ void runInfo(const std::string& fieldPath, bool json) {
   std::printf("  radii         r0 %.3f..%.3f, fade from r_near %.3g to r_far %.3g (bounding radii)\n", r0Min, r0Max,
               field.rNear, field.rFar);
   std::printf("  inside hull   A0 %.4f, p %.3g\n", field.A0, field.p);
+  if (field.sheetNormal != glm::vec3(0.0f) || !field.layers.empty())
+    std::printf("  direction     one centre per texel (a sheet's: METHOD.md's model)\n");
+  else if (field.centreDriftScale > 0.0f)
+    std::printf("  direction     the centre drifts within %.3g bounding radii of the hull\n", field.centreDriftScale);
+  else
+    std::printf("  direction     the centre drifts as 1 / (1 + r) (a file from before version 5)\n");
   if (field.sheetNormal != glm::vec3(0.0f))
     std::printf("  sheet         plane normal (%.6f, %.6f, %.6f): directions remapped near the plane; over it, %s\n",
                 field.sheetNormal.x, field.sheetNormal.y, field.sheetNormal.z,
