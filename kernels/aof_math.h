@@ -461,9 +461,8 @@ AOF_FN int aofClampLength(aof_real* v, aof_real limit) {
  * C0 + g_i C1 (g_i = aofCentreDrift(r_i, r0, AOF_CENTRE_DRIFT_SCALE)) is closest to its line
  * x_i + s Upsilon_i, with a small ridge towards o and C1 = 0 for the rank-deficient cases (all
  * lines parallel, all samples at one distance), then Levenberg-Marquardt on the angular
- * objective. Without
- * extendedModel, C1 stays 0 (METHOD.md's model: g = 0 decouples C1, which the ridge holds at
- * 0). */
+ * objective. Without extendedModel, C1 stays 0 (METHOD.md's model: g = 0 decouples C1, which
+ * the ridge holds at 0). */
 AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_real r0, AOF_SAMPLE_ARGS) {
   aof_real m[36];
   aof_real rhs[6];

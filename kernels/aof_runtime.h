@@ -204,7 +204,8 @@ AOF_FN aof_real aofSheetFaceHeight(aof_real height, aof_real halfThickness) {
 }
 
 /* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1, d) are the filtered
- * cube-map values at x's direction (a sheet's: at its looked-up direction); x in the field
+ * cube-map values at x's direction (a sheet's: at its looked-up direction), driftScale the
+ * file's (aofCentreDrift); x in the field
  * frame (bounding radii, relative to o); n a unit normal; N the sheet's unit plane normal,
  * or 0 for a field that is not a sheet's; regionA the A of a sheet's region at x for n
  * (Lambert's formula, clipped to n's side) and regionWeight its share

@@ -10,7 +10,8 @@
 namespace aof {
 
 // Version 2 added a sheet's normal, version 3 the payload's third plane (C1, the direction
-// model's drift); versions 1 and 2 still read, with C1 = 0.
+// model's drift), version 4 a sheet's region and layers, version 5 the drift's scale; older
+// versions still read (C1 = 0 in versions 1 and 2, the drift 1 / (1 + r) in 3 and 4).
 constexpr std::uint32_t kFieldFormatVersion = 5;
 constexpr std::uint32_t kFieldHeaderBytes = 144;
 // A layered sheet's most layers and edges per layer (docs/FORMAT.md).
