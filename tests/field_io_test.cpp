@@ -68,8 +68,6 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
   EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 66u * 2u + 12u + 8u);
 }
 
-// Files of version 3 (before sheets' region edges) still read, their values as written, with
-// no edges: the runtime takes a sheet's convex outline from r0 instead.
 // A golden file of an older version, decoded (its version byte and fileVersion checked).
 Field decodeGolden(const char* name, std::uint8_t version) {
   const auto bytes = readBytes(test::testData(name));
@@ -80,6 +78,8 @@ Field decodeGolden(const char* name, std::uint8_t version) {
   return decoded;
 }
 
+// Files of version 3 (before sheets' region edges) still read, their values as written, with
+// no edges: the runtime takes a sheet's convex outline from r0 instead.
 TEST(FieldFormat, Version3StillReads) {
   for (const char* name : {"golden_face1_fp32_v3.aof", "golden_face1_fp16_v3.aof"}) {
     const Field decoded = decodeGolden(name, 3);
@@ -94,14 +94,14 @@ TEST(FieldFormat, Version3StillReads) {
 }
 
 // A version 4 file (golden_face1_*_v4.aof, written by the encoder of commit 50e9fad) reads with
-// the centre drift of versions 3 and 4 (scale 0), and the evaluator applies that drift to it:
-// its A is what the drift 1 / (1 + r) - 1 / (1 + r0) gives, not what the bake's drift would.
+// the centre drift of versions 3 and 4 (scale 0), a re-encoded one keeps it, and the evaluator
+// applies the scale it reads: the same texels give another A under the bake's drift.
 TEST(FieldFormat, Version4StillReadsWithItsDrift) {
   for (const char* name : {"golden_face1_fp32_v4.aof", "golden_face1_fp16_v4.aof"})
     EXPECT_EQ(decodeGolden(name, 4).C1.size(), goldenField().C1.size());
   EXPECT_EQ(decodeField(encodeField(goldenField(), PayloadFormat::Float32), "now.aof").centreDriftScale,
             kCentreDriftScale);
-  // The same texels under both drifts: the receiver's A differs, and each matches the formula.
+  // The same texels under both drifts: the receiver's A differs.
   Field oldDrift = goldenField(), newDrift = goldenField();
   oldDrift.centreDriftScale = 0.0f;
   for (Field* f : {&oldDrift, &newDrift})
