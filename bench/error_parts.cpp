@@ -4,7 +4,9 @@
 //   Omega part: Acap(field Omega, n . exact Upsilon) - Acap(exact Omega, n . exact Upsilon)
 //   direction part: Acap(exact Omega, n . field Upsilon) - Acap(exact Omega, n . exact Upsilon)
 //   (field Upsilon = normalize(C0 + C1 g(r) - r w), aofCentreDrift in aof_runtime.h)
-// Means per bin of r - r0 (bounding radii). Usage:
+// Means per bin of r - r0 (bounding radii), and each part's mean absolute value (signed parts
+// of opposite sign cancel in the field's error: the bake's four-term Omega errs high on contact
+// sets where the direction model errs low). Usage:
 //   error_parts MESH FIELD [SET=contact] [COUNT=1000] [RAYS=4096] [SEED=1]
 #include <aof/error.h>
 #include <aof/accuracy.h>
@@ -76,10 +78,11 @@ int run(int argc, char** argv) {
   });
   std::printf("%s with %s, %zu %s receivers, %d rays; receivers with ray-traced A >= 0.02, by r - r0:\n", argv[1],
               argv[2], receivers.size(), argc > 3 ? argv[3] : "contact", rays);
-  std::printf("%-16s %6s %8s %9s %9s %9s %11s %11s\n", "r - r0", "points", "mean A", "cap MAE", "field MAE",
-              "field bias", "Omega part", "dir. part");
+  std::printf("%-16s %6s %8s %9s %9s %9s %11s %11s %9s %9s\n", "r - r0", "points", "mean A", "cap MAE", "field MAE",
+              "field bias", "Omega part", "dir. part", "|Omega|", "|dir.|");
   auto row = [&](const char* label, double low, double high) {
     double n = 0, reference = 0, capError = 0, fieldError = 0, bias = 0, omegaPart = 0, directionPart = 0;
+    double omegaSize = 0, directionSize = 0;
     for (const Parts& p : parts) {
       if (!p.near || p.distance <= low || p.distance > high) continue;
       ++n;
@@ -89,10 +92,13 @@ int run(int argc, char** argv) {
       bias += p.field - p.reference;
       omegaPart += p.omegaPart;
       directionPart += p.directionPart;
+      omegaSize += std::fabs(p.omegaPart);
+      directionSize += std::fabs(p.directionPart);
     }
     if (n == 0) return;
-    std::printf("%-16s %6.0f %8.3f %9.4f %9.4f %+9.4f %+11.4f %+11.4f\n", label, n, reference / n, capError / n,
-                fieldError / n, bias / n, omegaPart / n, directionPart / n);
+    std::printf("%-16s %6.0f %8.3f %9.4f %9.4f %+9.4f %+11.4f %+11.4f %9.4f %9.4f\n", label, n, reference / n,
+                capError / n, fieldError / n, bias / n, omegaPart / n, directionPart / n, omegaSize / n,
+                directionSize / n);
   };
   for (std::size_t b = 0; b < kBins; ++b) {
     char label[32];
