@@ -17,6 +17,10 @@ target_link_libraries(pocl_barrier_repro PRIVATE OpenCL::Headers OpenCL::Headers
 add_executable(error_parts error_parts.cpp)
 target_link_libraries(error_parts PRIVATE aof aof_internals)
 
+# The exact field along receivers' radial lines, for bench/radial_forms.py's model-form study.
+add_executable(radial_lines radial_lines.cpp)
+target_link_libraries(radial_lines PRIVATE aof aof_internals)
+
 # Structured error on the ground around an occluder: streaks along circles, against ray tracing.
 add_executable(ground_streaks ground_streaks.cpp)
 target_link_libraries(ground_streaks PRIVATE aof aof_internals)

@@ -3,7 +3,8 @@
 # Run as root on a fresh machine; nothing is downloaded at build time.
 set -euo pipefail
 
-# --bench adds what bench/sweep.py needs beyond the build (matplotlib for its plot); --test what
+# --bench adds what bench/ needs beyond the build (matplotlib for sweep.py's plot, scipy for
+# radial_forms.py's fits); --test what
 # the suite needs beyond it (a real single-node Slurm for the job-array test: slurm-wlm, munge).
 packages=(
   build-essential cmake pkg-config ninja-build git
@@ -15,7 +16,7 @@ packages=(
 )
 for option in "$@"; do
   case "$option" in
-    --bench) packages+=(python3-matplotlib) ;;
+    --bench) packages+=(python3-matplotlib python3-scipy) ;;
     --test) packages+=(slurm-wlm munge) ;;
     *) echo "setup: unknown option '$option' (--bench, --test)" >&2; exit 2 ;;
   esac
