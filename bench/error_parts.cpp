@@ -60,9 +60,11 @@ int run(int argc, char** argv) {
     const double r = glm::length(x);
     const auto values = evaluator.sample(glm::vec3(x / r));
     const double r0 = values[3], rc = std::max(r, r0);
-    const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], values[10], rc);
+    const double Omega = mathd::aofModelOmega(values[0], values[1], values[2], values[10], values[11], rc, r0,
+                                              field.omegaNearScale);
     const glm::dvec3 towardsCentre = glm::dvec3(values[4], values[5], values[6]) +
-                                     mathd::aofCentreDrift(rc, r0, field.centreDriftScale) * glm::dvec3(values[7], values[8], values[9]) -
+                                     mathd::aofCentreDrift(rc, r0, field.centreDriftScale) * glm::dvec3(values[7], values[8], values[9]) +
+                                     mathd::aofCentreDrift(rc, r0, AOF_CENTRE_DRIFT_FAR_SCALE) * glm::dvec3(values[12], values[13], values[14]) -
                                      rc * (x / r);
     const double modelCosine = glm::dot(normal, glm::normalize(towardsCentre));
     const SolidAngle exact = occluder.solidAngle(position, 4 * rays, receiverSeed(1, i) ^ 0x5851F42D4C957F2Dull);

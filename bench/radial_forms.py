@@ -13,11 +13,12 @@ involved: what is left is the form's (and the fit's objective's), beside the mea
   /usr/bin/python3 bench/radial_forms.py lines.txt [--reach K,...] [--old-drift]
 
 Omega forms (q = 1/Omega~ = a r^2 + b r + c + ...; the fit of kernels/aof_math.h, weights
-s(Omega) = max(1 - Omega / 2 pi, 1 / pi)^2, q >= 1 / 2 pi): `three` (METHOD.md), `d/r` (the
-bake's since format version 3), `near` (a candidate: d v + e v^2, v = 0.05 / (0.05 + r - r0)). Direction
+s(Omega) = max(1 - Omega / 2 pi, 1 / pi)^2, q >= 1 / 2 pi): `three` (METHOD.md), `d/r` (format
+versions 3 to 5), `near` (version 6's: d v + e v^2, v = 0.05 / (0.05 + r - r0)). Direction
 forms (Upsilon~ = normalize(C(r) - r w), sum of squared angles): `single` (C0, METHOD.md),
-`drift` (C0 + C1 g, g = 0.04 / (0.04 + r - r0) - 1, the bake's), `two drifts` (that plus
-C2 g' with a reach of 0.3, fitted from the single drift's optimum); --reach adds the drift with
+`drift` (C0 + C1 g, g = 0.04 / (0.04 + r - r0) - 1, version 5's), `two drifts` (version 6's:
+that plus C2 g' with a reach of 0.3, fitted from the single drift's optimum; over one line's
+six samples alone it is ill-conditioned, which a stored texel's four fine lines are not); --reach adds the drift with
 other reaches K (`k=K`), --old-drift format versions 3 and 4's 1 / (1 + r) - 1 / (1 + r0)."""
 import argparse
 import math

@@ -7,7 +7,8 @@
 // outside the hull, one line: r0 r  nx ny nz  wx wy wz  A, then (r Omega Ux Uy Uz) at the
 // bake's radial sample distances (the default preset's, or RADIAL of them) and last at the
 // receiver itself; field frame (bounding radii), exact Omega and Upsilon from stratified rays.
-//   radial_lines MESH [SET=contact] [COUNT=300] [RADIAL=6] [RAYS=65536]
+// DISTANCES (comma-separated, bounding radii beyond the hull) replaces the bake's placement.
+//   radial_lines MESH [SET=contact] [COUNT=300] [RADIAL=6] [RAYS=65536] [DISTANCES]
 #include <aof/accuracy.h>
 #include <aof/error.h>
 #include <aof/field_frame.h>
@@ -18,6 +19,7 @@
 #include "bake/radial_samples.h"
 #include "util/parallel.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -30,7 +32,7 @@ namespace {
 int run(int argc, char** argv) {
   using namespace aof;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: radial_lines MESH [SET=contact] [COUNT=300] [RADIAL=6] [RAYS=65536]\n");
+    std::fprintf(stderr, "usage: radial_lines MESH [SET=contact] [COUNT=300] [RADIAL=6] [RAYS=65536] [DISTANCES]\n");
     return 1;
   }
   const Mesh mesh = loadMesh(argv[1]);
@@ -40,6 +42,20 @@ int run(int argc, char** argv) {
   if (argc > 4) settings.sampling.radialSamples = static_cast<std::uint32_t>(std::strtoul(argv[4], nullptr, 10));
   const int rays = argc > 5 ? std::atoi(argv[5]) : 65536;
   settings.validate();
+  std::vector<double> distances;  // beyond the hull, in place of the bake's
+  if (argc > 6) {
+    const std::string list = argv[6];
+    for (std::size_t at = 0; at < list.size();) {
+      const std::size_t comma = std::min(list.find(',', at), list.size());
+      char* end = nullptr;
+      const std::string item = list.substr(at, comma - at);
+      const double distance = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != '\0' || !(distance > 0.0))
+        fail(ErrorKind::Usage, "radial_lines: distance '", item, "' is not a positive number");
+      distances.push_back(distance);
+      at = comma + 1;
+    }
+  }
   const FieldFrame frame = computeFieldFrame(mesh);
   const RayTracedOccluder occluder(mesh);
   const auto receivers = makeReceiverSet(mesh, set, count, 1);
@@ -58,6 +74,10 @@ int run(int argc, char** argv) {
     std::string line = text;
     std::vector<double> radii(settings.sampling.radialSamples);
     radialSampleRadii(r0, settings, radii.data());
+    if (!distances.empty()) {
+      radii.clear();
+      for (const double distance : distances) radii.push_back(r0 + distance);
+    }
     radii.push_back(r);
     for (std::size_t k = 0; k < radii.size(); ++k) {
       const glm::dvec3 point = frame.centre + frame.boundingRadius * radii[k] * w;

@@ -17,10 +17,10 @@
  * the direction's normalise cannot overflow (the drift reaches 15 on the bunny's texels). */
 #define AOF_C0_MAX_RADIUS AOF_R(16.0)
 #define AOF_C1_MAX_LENGTH AOF_R(16.0)
-/* The Omega model's d (its 1/r term, bounding radii): fits stay far below (the reader checks
- * it, fp16 holds it). */
+/* The Omega model's near terms d, e (aofModelOmega; dimensionless): fits stay far below (the
+ * reader checks them, fp16 holds them). */
 #define AOF_D_MAX AOF_R(64.0)
-/* The most the four terms may cancel (aofQuadraticCancellation) before the fit keeps three,
+/* The most the five terms may cancel (aofQuadraticCancellation) before the fit keeps three,
  * a bound on fp16's error in Omega of 128 x 2^-11 = 6% at the worst texel's worst distance
  * (beetle's fits cancelled 2000-fold without it, and its fp16 field was off by 0.012 in A;
  * 0.004 with it, as with three terms; 32 and 64 cost accuracy on homer and fandisk). */
@@ -138,7 +138,7 @@ AOF_FN aof_real aofTexelSolidAngle(aof_u32 column, aof_u32 row, aof_u32 size) {
            once_ = AOF_R(0.0))
 
 /* Largest system the fits solve: the direction model's (C0, C1). */
-#define AOF_MAX_UNKNOWNS 6
+#define AOF_MAX_UNKNOWNS 9
 
 /* Solves the symmetric positive definite n x n system m x = rhs (m row-major, n at most
  * AOF_MAX_UNKNOWNS) by Cholesky. Returns 0 (x untouched) when m is not numerically
@@ -211,47 +211,56 @@ AOF_FN int aofAdaptDamping(int accepted, aof_real* mu) {
   return *mu <= AOF_R(1.0e8);
 }
 
-/* q(t) = a t^2 + b t + c + d / t with theta = (a, b, c, d); t is r / rMax (0 only where d is:
- * a sheet's hull distance). */
-AOF_FN aof_real aofQuadratic(const aof_real* theta, aof_real t) {
-  return (theta[0] * t + theta[1]) * t + theta[2] + (theta[3] != AOF_R(0.0) ? theta[3] / t : AOF_R(0.0));
+/* The Omega fit works in t = r / rScale, with the near variable in it: v(t) =
+ * kt / (kt + max(t - t0, 0)), t0 = r0 / rScale and kt = AOF_OMEGA_NEAR_SCALE / rScale, which is
+ * aofOmegaNearTerm's v at r = t rScale (dimensionless: the stored d, e are the fit's). */
+AOF_FN aof_real aofNearVariable(aof_real t, aof_real t0, aof_real kt) {
+  return kt / (kt + (t > t0 ? t - t0 : AOF_R(0.0)));
+}
+
+/* q(t) = a t^2 + b t + c + d v + e v^2 with theta = (a, b, c, d, e), v = aofNearVariable. */
+AOF_FN aof_real aofQuadratic(const aof_real* theta, aof_real t, aof_real t0, aof_real kt) {
+  aof_real v = aofNearVariable(t, t0, kt);
+  return (theta[0] * t + theta[1]) * t + theta[2] + (theta[3] + theta[4] * v) * v;
 }
 
 /* Brackets searched for q's stationary points between tMin and 1 (log-spaced). */
 #define AOF_Q_BRACKETS 24
 
-/* t^2 q'(t) = 2 a t^3 + b t^2 - d: q's slope, with t^2's sign. */
-AOF_FN aof_real aofQuadraticSlope(const aof_real* theta, aof_real t) {
-  return (AOF_R(2.0) * theta[0] * t + theta[1]) * t * t - theta[3];
+/* q'(t) = 2 a t + b - (d + 2 e v) v^2 / kt beyond t0 (v' = -v^2 / kt there, 0 before). */
+AOF_FN aof_real aofQuadraticSlope(const aof_real* theta, aof_real t, aof_real t0, aof_real kt) {
+  aof_real v = aofNearVariable(t, t0, kt);
+  aof_real near = t > t0 ? (theta[3] + AOF_R(2.0) * theta[4] * v) * v * v / kt : AOF_R(0.0);
+  return AOF_R(2.0) * theta[0] * t + theta[1] - near;
 }
 
 /* The smallest value of q on [tMin, 1], for finite theta: the ends and every stationary
- * point, where t^2 q'(t) = 2 a t^3 + b t^2 - d changes sign (bisected within each of
- * AOF_Q_BRACKETS log-spaced brackets; with d = 0 the quadratic's vertex, exactly). */
-AOF_FN aof_real aofQuadraticMin(const aof_real* theta, aof_real tMin) {
-  aof_real low = fmin(aofQuadratic(theta, tMin), aofQuadratic(theta, AOF_R(1.0)));
-  if (theta[3] == AOF_R(0.0)) {
+ * point, where q'(t) changes sign from - to + (bisected within each of AOF_Q_BRACKETS
+ * log-spaced brackets; with d = e = 0 the quadratic's vertex, exactly). */
+AOF_FN aof_real aofQuadraticMin(const aof_real* theta, aof_real tMin, aof_real t0, aof_real kt) {
+  aof_real low = fmin(aofQuadratic(theta, tMin, t0, kt), aofQuadratic(theta, AOF_R(1.0), t0, kt));
+  if (theta[3] == AOF_R(0.0) && theta[4] == AOF_R(0.0)) {
     if (theta[0] > AOF_R(0.0)) {
       aof_real tVertex = -theta[1] / (AOF_R(2.0) * theta[0]);
-      if (tVertex > tMin && tVertex < AOF_R(1.0)) low = fmin(low, aofQuadratic(theta, tVertex));
+      if (tVertex > tMin && tVertex < AOF_R(1.0)) low = fmin(low, aofQuadratic(theta, tVertex, t0, kt));
     }
     return low;
   }
   aof_real ratio = pow(AOF_R(1.0) / tMin, AOF_R(1.0) / (aof_real)AOF_Q_BRACKETS);
-  aof_real t0 = tMin;
-  aof_real g0 = aofQuadraticSlope(theta, t0);
+  aof_real t1 = tMin;
+  aof_real g0 = aofQuadraticSlope(theta, t1, t0, kt);
   for (int k = 0; k < AOF_Q_BRACKETS; ++k) {
-    aof_real t1 = k + 1 == AOF_Q_BRACKETS ? AOF_R(1.0) : t0 * ratio;
-    aof_real g1 = aofQuadraticSlope(theta, t1);
+    aof_real tLow = t1;
+    t1 = k + 1 == AOF_Q_BRACKETS ? AOF_R(1.0) : tLow * ratio;
+    aof_real g1 = aofQuadraticSlope(theta, t1, t0, kt);
     if (g0 < AOF_R(0.0) && g1 >= AOF_R(0.0)) { /* q falls, then rises: a minimum inside */
-      aof_real lo = t0, hi = t1;
+      aof_real lo = tLow, hi = t1;
       for (int i = 0; i < 30; ++i) {
         aof_real mid = AOF_R(0.5) * (lo + hi);
-        if (aofQuadraticSlope(theta, mid) < AOF_R(0.0)) lo = mid; else hi = mid;
+        if (aofQuadraticSlope(theta, mid, t0, kt) < AOF_R(0.0)) lo = mid; else hi = mid;
       }
-      low = fmin(low, aofQuadratic(theta, AOF_R(0.5) * (lo + hi)));
+      low = fmin(low, aofQuadratic(theta, AOF_R(0.5) * (lo + hi), t0, kt));
     }
-    t0 = t1;
     g0 = g1;
   }
   return low;
@@ -259,9 +268,9 @@ AOF_FN aof_real aofQuadraticMin(const aof_real* theta, aof_real tMin) {
 
 /* The model is usable when q(t) >= 1/(2 pi) (Omega <= 2 pi) on all of [tMin, 1]; written
  * so that a NaN anywhere makes it unusable. */
-AOF_FN int aofQuadraticValid(const aof_real* theta, aof_real tMin) {
-  return aofQuadratic(theta, tMin) >= AOF_Q_FLOOR && aofQuadratic(theta, AOF_R(1.0)) >= AOF_Q_FLOOR &&
-         aofQuadraticMin(theta, tMin) >= AOF_Q_FLOOR;
+AOF_FN int aofQuadraticValid(const aof_real* theta, aof_real tMin, aof_real t0, aof_real kt) {
+  return aofQuadratic(theta, tMin, t0, kt) >= AOF_Q_FLOOR && aofQuadratic(theta, AOF_R(1.0), t0, kt) >= AOF_Q_FLOOR &&
+         aofQuadraticMin(theta, tMin, t0, kt) >= AOF_Q_FLOOR;
 }
 
 /* The most a receiver's A can move per steradian of Omega, over all receiver normals
@@ -276,142 +285,146 @@ AOF_FN aof_real aofOmegaSensitivity(aof_real Omega) {
 }
 
 /* sum_i w_i s(Omega_i) (Omega_i - 1/q(t_i))^2 */
-AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, AOF_SAMPLE_ARGS) {
+AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, aof_real t0, aof_real kt, AOF_SAMPLE_ARGS) {
   aof_real sum = AOF_R(0.0), inverseScale = AOF_R(1.0) / rScale;
   AOF_FOR_EACH_SAMPLE(s, w) {
-    aof_real residual = coverage[s] - AOF_R(1.0) / aofQuadratic(theta, points[s + 3u] * inverseScale);
+    aof_real residual = coverage[s] - AOF_R(1.0) / aofQuadratic(theta, points[s + 3u] * inverseScale, t0, kt);
     sum += w * aofOmegaSensitivity(coverage[s]) * residual * residual;
   }
   return sum;
 }
 
 /* Levenberg-Marquardt on sum w s(Omega) (Omega - 1/q)^2 from theta (valid, its objective in
- * *objective), keeping q >= 1/(2 pi) on [tMin, 1]. Three terms (d held at 0), or, with
- * fourTerms, four with q(tMin) kept where theta has it, c following the others (its Jacobian
- * column 0, the rest's shifted by their value at tMin): the fit usually presses against
- * Omega(rMin) <= 2 pi there (the nearest samples see nearly a hemisphere), where every free
- * step would leave the valid set, and a switch on whether it does would make the field jump
- * with rounding. A step that leaves the valid set is halved back towards it. */
-AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, int fourTerms, aof_real* theta, aof_real* objective,
-                           AOF_SAMPLE_ARGS) {
+ * *objective), keeping q >= 1/(2 pi) on [tMin, 1]. Three terms (d, e held at 0), or, with
+ * nearTerms, all five with q(tMin) kept where theta has it, c following the others (its
+ * Jacobian column 0, the rest's shifted by their value at tMin): the fit usually presses
+ * against Omega(rMin) <= 2 pi there (the nearest samples see nearly a hemisphere), where every
+ * free step would leave the valid set, and a switch on whether it does would make the field
+ * jump with rounding. A step that leaves the valid set is halved back towards it. */
+AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real kt, int nearTerms, aof_real* theta,
+                           aof_real* objective, AOF_SAMPLE_ARGS) {
   aof_real inverseScale = AOF_R(1.0) / rScale;
-  aof_real tPin = fourTerms ? tMin : AOF_R(0.0);
-  aof_real qPin = aofQuadratic(theta, tMin);
+  aof_real tPin = nearTerms ? tMin : AOF_R(0.0);
+  aof_real vPin = aofNearVariable(tMin, t0, kt);
+  aof_real qPin = aofQuadratic(theta, tMin, t0, kt);
   aof_real mu = AOF_R(1.0e-3);
   for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
-    aof_real jtj[16];
-    aof_real jtr[4] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
-    for (int i = 0; i < 16; ++i) jtj[i] = AOF_R(0.0);
+    aof_real jtj[25];
+    aof_real jtr[5] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+    for (int i = 0; i < 25; ++i) jtj[i] = AOF_R(0.0);
     AOF_FOR_EACH_SAMPLE(s, w) {
       aof_real t = points[s + 3u] * inverseScale;
-      aof_real q = aofQuadratic(theta, t);
+      aof_real v = aofNearVariable(t, t0, kt);
+      aof_real q = aofQuadratic(theta, t, t0, kt);
       aof_real inverse = AOF_R(1.0) / q;
       aof_real residual = coverage[s] - inverse;
       aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
-      aof_real jac[4] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, fourTerms ? AOF_R(0.0) : -inv2,
-                         fourTerms ? -(AOF_R(1.0) / t - AOF_R(1.0) / tMin) * inv2 : AOF_R(0.0)};
-      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 4);
+      aof_real jac[5] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, nearTerms ? AOF_R(0.0) : -inv2,
+                         nearTerms ? -(v - vPin) * inv2 : AOF_R(0.0),
+                         nearTerms > 1 ? -(v * v - vPin * vPin) * inv2 : AOF_R(0.0)};
+      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 5);
     }
-    aof_real step[4];
+    aof_real step[5];
     int accepted = 0;
-    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 4)) {
-      aof_real candidate[4];
+    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 5)) {
+      aof_real candidate[5];
       for (int halving = 0; halving < 6; ++halving) {
-        for (int i = 0; i < 4; ++i) candidate[i] = theta[i] + step[i];
-        if (fourTerms) candidate[2] = qPin - ((candidate[0] * tMin + candidate[1]) * tMin + candidate[3] / tMin);
-        if (aofQuadraticValid(candidate, tMin)) {
-          accepted = aofAcceptIfBetter(theta, candidate, 4, aofOmegaObjective(candidate, rScale, AOF_SAMPLE_PASS),
-                                       objective);
+        for (int i = 0; i < 5; ++i) candidate[i] = theta[i] + step[i];
+        if (nearTerms)
+          candidate[2] = qPin - ((candidate[0] * tMin + candidate[1]) * tMin + (candidate[3] + candidate[4] * vPin) * vPin);
+        if (aofQuadraticValid(candidate, tMin, t0, kt)) {
+          accepted = aofAcceptIfBetter(theta, candidate, 5,
+                                       aofOmegaObjective(candidate, rScale, t0, kt, AOF_SAMPLE_PASS), objective);
           break;
         }
-        for (int i = 0; i < 4; ++i) step[i] *= AOF_R(0.5);
+        for (int i = 0; i < 5; ++i) step[i] *= AOF_R(0.5);
       }
     }
     if (!aofAdaptDamping(accepted, &mu)) break;
   }
 }
 
-/* How far q's terms cancel on [tMin, 1]: the largest (|a| t^2 + |b| t + |c| + |d| / t) / q at
- * the ends and the middle (in log t). fp16 stores each term to 2^-11 of itself, so q, and
- * Omega, to this many times that. */
-AOF_FN aof_real aofQuadraticCancellation(const aof_real* theta, aof_real tMin) {
+/* How far q's terms cancel on [tMin, 1]: the largest (|a| t^2 + |b| t + |c| + |d| v + |e| v^2) / q
+ * at the ends, the middle (in log t) and just beyond the hull, where the near terms are
+ * largest. fp16 stores each term to 2^-11 of itself, so q, and Omega, to this many times that. */
+AOF_FN aof_real aofQuadraticCancellation(const aof_real* theta, aof_real tMin, aof_real t0, aof_real kt) {
   aof_real worst = AOF_R(1.0);
-  for (int k = 0; k < 3; ++k) {
-    aof_real t = k == 0 ? tMin : (k == 1 ? sqrt(tMin) : AOF_R(1.0));
-    aof_real terms = (fabs(theta[0]) * t + fabs(theta[1])) * t + fabs(theta[2]) + fabs(theta[3]) / t;
-    aof_real q = aofQuadratic(theta, t);
+  for (int k = 0; k < 4; ++k) {
+    aof_real t = k == 0 ? tMin : (k == 1 ? sqrt(tMin) : (k == 2 ? AOF_R(1.0) : fmax(tMin, t0 + kt)));
+    aof_real v = aofNearVariable(t, t0, kt);
+    aof_real terms = (fabs(theta[0]) * t + fabs(theta[1])) * t + fabs(theta[2]) + (fabs(theta[3]) + fabs(theta[4]) * v) * v;
+    aof_real q = aofQuadratic(theta, t, t0, kt);
     worst = fmax(worst, q > AOF_R(0.0) ? terms / q : AOF_R(1.0e30));
   }
   return worst;
 }
 
-/* Fits theta = (a, b, c, d) in t = r / rScale. Linear start of (a, b, c) on 1/Omega (weights
+/* Fits theta = (a, b, c, d, e) in t = r / rScale. Linear start of (a, b, c) on 1/Omega (weights
  * Omega^4 turn its residuals into Omega residuals to first order), then Levenberg-Marquardt
  * on sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1] (aofRefineOmega): first with
- * d = 0 (METHOD.md's 1 / (a r^2 + b r + c)), then, with extendedModel, with d free from there,
- * so that the four terms start from the three's optimum (a linear start with d lands in poor
- * minima). Returns AOF_FIT_* flags. */
-AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, int extendedModel, aof_real* theta, aof_real* rms,
-                           AOF_SAMPLE_ARGS) {
+ * d = e = 0 (METHOD.md's 1 / (a r^2 + b r + c)), then, with extendedModel, with the near terms
+ * free from there, so that the five terms start from the three's optimum (a linear start with
+ * them lands in poor minima). t0 = r0 / rScale, kt = AOF_OMEGA_NEAR_SCALE / rScale.
+ * Returns AOF_FIT_* flags. */
+AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real kt, int extendedModel, aof_real* theta,
+                           aof_real* rms, AOF_SAMPLE_ARGS) {
   aof_real inverseScale = AOF_R(1.0) / rScale;
-  aof_real m[16];
-  aof_real rhs[4] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
-  for (int i = 0; i < 16; ++i) m[i] = AOF_R(0.0);
+  aof_real m[9];
+  aof_real rhs[3] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
+  for (int i = 0; i < 9; ++i) m[i] = AOF_R(0.0);
   aof_real weightSum = AOF_R(0.0), seenWeight = AOF_R(0.0), omegaSum = AOF_R(0.0);
   AOF_FOR_EACH_SAMPLE(s, w) {
     aof_real Omega = coverage[s];
     weightSum += w;
     if (Omega > AOF_R(0.0)) {
       aof_real t = points[s + 3u] * inverseScale;
-      aof_real phi[4] = {t * t, t, AOF_R(1.0), AOF_R(0.0)};
+      aof_real phi[3] = {t * t, t, AOF_R(1.0)};
       aof_real o2 = Omega * Omega;
       aof_real wl = w * aofOmegaSensitivity(Omega) * o2 * o2;
-      for (int i = 0; i < 4; ++i) {
-        for (int j = 0; j < 4; ++j) m[4 * i + j] += wl * phi[i] * phi[j];
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) m[3 * i + j] += wl * phi[i] * phi[j];
         rhs[i] += wl * phi[i] / Omega;
       }
       seenWeight += w;
       omegaSum += w * Omega;
     }
   }
-  theta[0] = AOF_R(0.0);
-  theta[1] = AOF_R(0.0);
+  for (int i = 0; i < 5; ++i) theta[i] = AOF_R(0.0);
   theta[2] = AOF_Q_EMPTY;
-  theta[3] = AOF_R(0.0);
   *rms = AOF_R(0.0);
   if (!(seenWeight > AOF_R(0.0))) {
     return AOF_FIT_EMPTY;
   }
   aof_u32 flags = 0u;
   /* Ridge: keeps the normal equations solvable when the radii are nearly equal. */
-  aof_real ridge = AOF_R(1.0e-7) * (m[0] + m[5] + m[10] + m[15]);
-  for (int i = 0; i < 4; ++i) m[5 * i] += ridge;
-  if (aofSolveSpd(m, rhs, theta, 4) && !aofQuadraticValid(theta, tMin)) {
+  aof_real ridge = AOF_R(1.0e-7) * (m[0] + m[4] + m[8]);
+  for (int i = 0; i < 3; ++i) m[4 * i] += ridge;
+  if (aofSolveSpd(m, rhs, theta, 3) && !aofQuadraticValid(theta, tMin, t0, kt)) {
     /* The linear fit dips below 1/(2 pi) somewhere (typically at the nearest samples, whose
      * Omega is close to 2 pi): lift it just enough to be valid, keeping its shape. */
-    theta[2] += (AOF_Q_FLOOR - aofQuadraticMin(theta, tMin)) * AOF_R(1.0001) + AOF_R(1.0e-6);
+    theta[2] += (AOF_Q_FLOOR - aofQuadraticMin(theta, tMin, t0, kt)) * AOF_R(1.0001) + AOF_R(1.0e-6);
   }
-  if (!aofQuadraticValid(theta, tMin)) {
+  if (!aofQuadraticValid(theta, tMin, t0, kt)) {
     /* Monotone fallback q = c, valid by construction: 1/q is the weighted mean Omega. */
     flags |= AOF_FIT_OMEGA_FALLBACK;
     aof_real meanOmega = omegaSum / weightSum;
     theta[0] = AOF_R(0.0);
     theta[1] = AOF_R(0.0);
-    theta[3] = AOF_R(0.0);
     theta[2] = meanOmega > AOF_R(1.0) / AOF_Q_EMPTY ? AOF_R(1.0) / meanOmega : AOF_Q_EMPTY;
     if (theta[2] < AOF_Q_FLOOR) theta[2] = AOF_Q_FLOOR;
   }
-  aof_real objective = aofOmegaObjective(theta, rScale, AOF_SAMPLE_PASS);
-  aofRefineOmega(rScale, tMin, 0, theta, &objective, AOF_SAMPLE_PASS);
-  /* The fourth term needs the radial range away from o (tMin 0 only for a flat occluder's
-   * field, whose extendedModel is off anyway). Its fit is kept unless its d is beyond
-   * AOF_D_MAX or its terms cancel beyond AOF_Q_CANCELLATION (which fp16 cannot hold). */
-  if (extendedModel && tMin > AOF_R(1.0e-4)) {
-    aof_real threeTerms[4] = {theta[0], theta[1], theta[2], theta[3]};
+  aof_real objective = aofOmegaObjective(theta, rScale, t0, kt, AOF_SAMPLE_PASS);
+  aofRefineOmega(rScale, tMin, t0, kt, 0, theta, &objective, AOF_SAMPLE_PASS);
+  /* The near terms are kept unless d or e is beyond AOF_D_MAX or the terms cancel beyond
+   * AOF_Q_CANCELLATION (which fp16 cannot hold). */
+  if (extendedModel) {
+    aof_real threeTerms[5] = {theta[0], theta[1], theta[2], theta[3], theta[4]};
     aof_real threeTermObjective = objective;
-    aofRefineOmega(rScale, tMin, 1, theta, &objective, AOF_SAMPLE_PASS);
-    if (!(fabs(theta[3] * rScale) <= AOF_D_MAX) || aofQuadraticCancellation(theta, tMin) > AOF_Q_CANCELLATION) {
-      for (int i = 0; i < 4; ++i) theta[i] = threeTerms[i];
+    aofRefineOmega(rScale, tMin, t0, kt, 1, theta, &objective, AOF_SAMPLE_PASS);
+    aofRefineOmega(rScale, tMin, t0, kt, 2, theta, &objective, AOF_SAMPLE_PASS);
+    if (!(fabs(theta[3]) <= AOF_D_MAX && fabs(theta[4]) <= AOF_D_MAX) ||
+        aofQuadraticCancellation(theta, tMin, t0, kt) > AOF_Q_CANCELLATION) {
+      for (int i = 0; i < 5; ++i) theta[i] = threeTerms[i];
       objective = threeTermObjective;
     }
   }
@@ -419,24 +432,39 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, int extendedModel, ao
   return flags;
 }
 
+/* The direction model's weights on its centres at distance r: 1 for C0, g(r) for C1
+ * (aofCentreDrift, the near reach) and, with three blocks, g'(r) for C2 (the far reach). */
+AOF_FN void aofDriftWeights(aof_real r, aof_real r0, int blocks, aof_real* g) {
+  g[0] = AOF_R(1.0);
+  g[1] = blocks > 1 ? aofCentreDrift(r, r0, AOF_R(AOF_CENTRE_DRIFT_SCALE)) : AOF_R(0.0);
+  g[2] = blocks > 2 ? aofCentreDrift(r, r0, AOF_R(AOF_CENTRE_DRIFT_FAR_SCALE)) : AOF_R(0.0);
+}
+
+/* The direction model's centre at sample point x (points[s..s+3]) less x: C0 + C1 g + C2 g' - x,
+ * the vector Upsilon~ normalises. */
+AOF_FN void aofModelCentreOffset(const aof_real* direction, int blocks, aof_real r0, AOF_GLOBAL const aof_real* points,
+                                 aof_u32 s, aof_real* d) {
+  aof_real g[3];
+  aofDriftWeights(points[s + 3u], r0, blocks, g);
+  for (int i = 0; i < 3; ++i)
+    d[i] = direction[i] + g[1] * direction[3 + i] + g[2] * direction[6 + i] - points[s + (aof_u32)i];
+}
+
 /* sum_i w_i |Upsilon_i - Upsilon~(x_i)|^2 = 2 sum_i w_i (1 - Upsilon_i . Upsilon~(x_i)) over
  * samples that see the occluder (the squared angle to second order: a direction error moves
  * A linearly; METHOD.md's (1 - cos)^2, quartic in it, left Gauss-Newton far from its optimum), with
- * Upsilon~(x) = normalize(C0 + C1 g(|x|) - x) (aofCentreDrift in aof_runtime.h);
- * direction = (C0x, C0y, C0z, C1x, C1y, C1z). */
-AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int extendedModel, aof_real r0, AOF_SAMPLE_ARGS) {
+ * Upsilon~(x) = normalize(C0 + C1 g(|x|) + C2 g'(|x|) - x) (aofDriftWeights);
+ * direction = (C0, C1, C2), blocks of them used. */
+AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int blocks, aof_real r0, AOF_SAMPLE_ARGS) {
   aof_real sum = AOF_R(0.0);
   AOF_FOR_EACH_SAMPLE(s, w) {
     aof_real ux = coverage[s + 1u], uy = coverage[s + 2u], uz = coverage[s + 3u];
     aof_real ulen = sqrt(ux * ux + uy * uy + uz * uz);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0, AOF_R(AOF_CENTRE_DRIFT_SCALE)) : AOF_R(0.0);
-      aof_real dx = direction[0] + g * direction[3] - points[s];
-      aof_real dy = direction[1] + g * direction[4] - points[s + 1u];
-      aof_real dz = direction[2] + g * direction[5] - points[s + 2u];
-      aof_real dlen = sqrt(dx * dx + dy * dy + dz * dz);
-      aof_real cosine = dlen > AOF_R(0.0) ? (ux * dx + uy * dy + uz * dz) / (ulen * dlen)
-                                          : AOF_R(0.0);
+      aof_real d[3];
+      aofModelCentreOffset(direction, blocks, r0, points, s, d);
+      aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      aof_real cosine = dlen > AOF_R(0.0) ? (ux * d[0] + uy * d[1] + uz * d[2]) / (ulen * dlen) : AOF_R(0.0);
       sum += w * AOF_R(2.0) * (AOF_R(1.0) - cosine); /* |Upsilon~ - Upsilon|^2 */
     }
   }
@@ -457,13 +485,63 @@ AOF_FN int aofClampLength(aof_real* v, aof_real limit) {
   return 1;
 }
 
-/* Fits the direction model (C0, C1): a linear start where each sample's model centre
- * C0 + g_i C1 (g_i = aofCentreDrift(r_i, r0, AOF_CENTRE_DRIFT_SCALE)) is closest to its line
- * x_i + s Upsilon_i, with a small ridge towards o and C1 = 0 for the rank-deficient cases (all
- * lines parallel, all samples at one distance), then Levenberg-Marquardt on the angular
- * objective. Without extendedModel, C1 stays 0 (METHOD.md's model: g = 0 decouples C1, which
- * the ridge holds at 0). */
-AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_real r0, AOF_SAMPLE_ARGS) {
+/* Levenberg-Marquardt on the angular objective over the first `blocks` centres, from
+ * direction (the rest held at 0). */
+AOF_FN void aofRefineDirection(aof_real* direction, int blocks, aof_real r0, AOF_SAMPLE_ARGS) {
+  int n = 3 * blocks;
+  aof_real objective = aofDirectionObjective(direction, blocks, r0, AOF_SAMPLE_PASS);
+  aof_real mu = AOF_R(1.0e-3);
+  for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
+    aof_real jtj[81];
+    aof_real jtr[9];
+    for (int i = 0; i < 81; ++i) jtj[i] = AOF_R(0.0);
+    for (int i = 0; i < 9; ++i) jtr[i] = AOF_R(0.0);
+    AOF_FOR_EACH_SAMPLE(s, w) {
+      aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
+      aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      aof_real g[3];
+      aofDriftWeights(points[s + 3u], r0, blocks, g);
+      aof_real d[3];
+      aofModelCentreOffset(direction, blocks, r0, points, s, d);
+      aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0) && dlen > AOF_R(1.0e-6)) {
+        for (int i = 0; i < 3; ++i) {
+          u[i] /= ulen;
+          d[i] /= dlen;
+        }
+        /* Residual vector Upsilon_i - d, d = normalize(C0 + g C1 + g' C2 - x): d(d)/dC0 =
+         * (I - d d^T) / |C0 + g C1 + g' C2 - x|, g and g' times that for C1 and C2. */
+        for (int k = 0; k < 3; ++k) {
+          aof_real jac[9];
+          for (int i = 0; i < 3; ++i) {
+            jac[i] = ((i == k ? AOF_R(1.0) : AOF_R(0.0)) - d[k] * d[i]) / dlen;
+            jac[i + 3] = g[1] * jac[i];
+            jac[i + 6] = g[2] * jac[i];
+          }
+          aofAccumulateNormal(jtj, jtr, jac, w, u[k] - d[k], n);
+        }
+      }
+    }
+    aof_real scale = (jtj[0] + jtj[n + 1] + jtj[2 * n + 2]) / AOF_R(3.0) + AOF_R(1.0e-20);
+    aof_real step[9];
+    int accepted = 0;
+    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-9) * scale, step, n)) {
+      aof_real candidate[9];
+      for (int i = 0; i < 9; ++i) candidate[i] = i < n ? direction[i] + step[i] : direction[i];
+      accepted = aofAcceptIfBetter(direction, candidate, n, aofDirectionObjective(candidate, blocks, r0, AOF_SAMPLE_PASS),
+                                   &objective);
+    }
+    if (!aofAdaptDamping(accepted, &mu)) break;
+  }
+}
+
+/* Fits the direction model (C0, C1, C2): a linear start of (C0, C1) where each sample's model
+ * centre C0 + g_i C1 is closest to its line x_i + s Upsilon_i, with a small ridge towards o
+ * and C1 = 0 for the rank-deficient cases (all lines parallel, all samples at one distance),
+ * then Levenberg-Marquardt on the angular objective with `blocks` centres (a joint linear start
+ * of three lands in poor minima: C2 starts at 0 from the two's optimum). With one block, C1 and
+ * C2 stay 0 (METHOD.md's model: g = 0 decouples C1, which the ridge holds at 0). */
+AOF_FN void aofFitDirectionModel(aof_real* direction, int blocks, aof_real r0, AOF_SAMPLE_ARGS) {
   aof_real m[36];
   aof_real rhs[6];
   for (int i = 0; i < 36; ++i) m[i] = AOF_R(0.0);
@@ -474,7 +552,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_rea
     aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
       for (int i = 0; i < 3; ++i) u[i] /= ulen;
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0, AOF_R(AOF_CENTRE_DRIFT_SCALE)) : AOF_R(0.0);
+      aof_real g = blocks > 1 ? aofCentreDrift(points[s + 3u], r0, AOF_R(AOF_CENTRE_DRIFT_SCALE)) : AOF_R(0.0);
       aof_real px[3] = {points[s], points[s + 1u], points[s + 2u]};
       for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
@@ -490,7 +568,7 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_rea
       seenWeight += w;
     }
   }
-  for (int i = 0; i < 6; ++i) direction[i] = AOF_R(0.0);
+  for (int i = 0; i < 9; ++i) direction[i] = AOF_R(0.0);
   if (!(seenWeight > AOF_R(0.0))) {
     return;
   }
@@ -500,75 +578,47 @@ AOF_FN void aofFitDirectionModel(aof_real* direction, int extendedModel, aof_rea
   if (!aofSolveSpd(m, rhs, direction, 6)) {
     for (int i = 0; i < 6; ++i) direction[i] = AOF_R(0.0);
   }
-  aof_real objective = aofDirectionObjective(direction, extendedModel, r0, AOF_SAMPLE_PASS);
-  aof_real mu = AOF_R(1.0e-3);
-  for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
-    aof_real jtj[36];
-    aof_real jtr[6];
-    for (int i = 0; i < 36; ++i) jtj[i] = AOF_R(0.0);
-    for (int i = 0; i < 6; ++i) jtr[i] = AOF_R(0.0);
-    AOF_FOR_EACH_SAMPLE(s, w) {
-      aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
-      aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-      aof_real g = extendedModel ? aofCentreDrift(points[s + 3u], r0, AOF_R(AOF_CENTRE_DRIFT_SCALE)) : AOF_R(0.0);
-      aof_real d[3] = {direction[0] + g * direction[3] - points[s], direction[1] + g * direction[4] - points[s + 1u],
-                       direction[2] + g * direction[5] - points[s + 2u]};
-      aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0) && dlen > AOF_R(1.0e-6)) {
-        for (int i = 0; i < 3; ++i) {
-          u[i] /= ulen;
-          d[i] /= dlen;
-        }
-        /* Residual vector Upsilon_i - d, d = normalize(C0 + g C1 - x): d(d)/dC0 = (I - d d^T) / |C0 + g C1 - x|,
-         * g times that for C1. */
-        for (int k = 0; k < 3; ++k) {
-          aof_real jac[6];
-          for (int i = 0; i < 3; ++i) {
-            jac[i] = ((i == k ? AOF_R(1.0) : AOF_R(0.0)) - d[k] * d[i]) / dlen;
-            jac[i + 3] = g * jac[i];
-          }
-          aofAccumulateNormal(jtj, jtr, jac, w, u[k] - d[k], 6);
-        }
-      }
-    }
-    aof_real scale = (jtj[0] + jtj[7] + jtj[14]) / AOF_R(3.0) + AOF_R(1.0e-20);
-    aof_real step[6];
-    int accepted = 0;
-    if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-9) * scale, step, 6)) {
-      aof_real candidate[6];
-      for (int i = 0; i < 6; ++i) candidate[i] = direction[i] + step[i];
-      accepted = aofAcceptIfBetter(direction, candidate, 6, aofDirectionObjective(candidate, extendedModel, r0, AOF_SAMPLE_PASS),
-                                   &objective);
-    }
-    if (!aofAdaptDamping(accepted, &mu)) break;
-  }
+  aofRefineDirection(direction, blocks > 1 ? 2 : 1, r0, AOF_SAMPLE_PASS);
+  if (blocks > 2) aofRefineDirection(direction, 3, r0, AOF_SAMPLE_PASS);
 }
 
-/* Fits the direction model, falling back to the single centre (C1 = 0) where C0 or C1
- * leave their bounds: there the two nearly cancel (C0 far out, C1 pulling it back), which
- * fp16 cannot store and bounding each alone would break. Returns AOF_FIT_DIRECTION_CLAMPED
- * when the single centre still had to be bounded. */
+/* Fits the direction model, falling back to fewer centres where one leaves its bound: there
+ * they nearly cancel (C0 far out, C1 pulling it back), which fp16 cannot store and bounding each
+ * alone would break. Returns AOF_FIT_DIRECTION_CLAMPED when the single centre still had to be
+ * bounded. direction: 9 values (C0, C1, C2). */
 AOF_FN aof_u32 aofFitDirection(aof_real* direction, int extendedModel, aof_real r0, AOF_SAMPLE_ARGS) {
-  aofFitDirectionModel(direction, extendedModel, r0, AOF_SAMPLE_PASS);
-  if (extendedModel && !(aofLength3(direction) <= AOF_C0_MAX_RADIUS && aofLength3(direction + 3) <= AOF_C1_MAX_LENGTH))
-    aofFitDirectionModel(direction, 0, r0, AOF_SAMPLE_PASS);
+  int blocks = extendedModel > 1 ? 3 : (extendedModel ? 2 : 1);
+  aofFitDirectionModel(direction, blocks, r0, AOF_SAMPLE_PASS);
+  while (blocks > 1 && !(aofLength3(direction) <= AOF_C0_MAX_RADIUS && aofLength3(direction + 3) <= AOF_C1_MAX_LENGTH &&
+                         aofLength3(direction + 6) <= AOF_C1_MAX_LENGTH)) {
+    blocks -= 1;
+    aofFitDirectionModel(direction, blocks, r0, AOF_SAMPLE_PASS);
+  }
   int clamped = aofClampLength(direction, AOF_C0_MAX_RADIUS);
   clamped |= aofClampLength(direction + 3, AOF_C1_MAX_LENGTH);
+  clamped |= aofClampLength(direction + 6, AOF_C1_MAX_LENGTH);
   return clamped ? AOF_FIT_DIRECTION_CLAMPED : 0u;
 }
 
-/* Fits one stored texel: model = (a, b, c, C0x, C0y, C0z, C1x, C1y, C1z, d) with a, b, c, d
- * for r in bounding radii, valid for r in [rMin, rMax]; without extendedModel (a sheet's
- * field), METHOD.md's model: C1 = 0 and d = 0. */
+/* Fits one stored texel: model = (a, b, c, C0x, C0y, C0z, C1x, C1y, C1z, d, e, C2x, C2y, C2z)
+ * with a, b, c for r in bounding radii and d, e the near terms' (aofModelOmega with the near
+ * scale AOF_OMEGA_NEAR_SCALE), valid for r in [rMin, rMax]. extendedModel 0 (a sheet's field):
+ * METHOD.md's model, C1 = C2 = 0 and d = e = 0; 1: C2 = 0 (one fine texel per stored texel:
+ * FitProblem::secondDrift); 2: all of it. */
 AOF_FN aof_u32 aofFitTexel(aof_real rMin, aof_real rMax, aof_real r0, int extendedModel, aof_real* model, aof_real* omegaRms,
                            AOF_SAMPLE_ARGS) {
-  aof_real theta[4];
+  aof_real theta[5];
   aof_real tMin = rMin / rMax;
-  aof_u32 flags = aofFitOmega(rMax, tMin, extendedModel, theta, omegaRms, AOF_SAMPLE_PASS);
+  aof_u32 flags = aofFitOmega(rMax, tMin, r0 / rMax, AOF_R(AOF_OMEGA_NEAR_SCALE) / rMax, extendedModel, theta, omegaRms,
+                              AOF_SAMPLE_PASS);
   model[0] = theta[0] / (rMax * rMax);
   model[1] = theta[1] / rMax;
   model[2] = theta[2];
-  model[9] = theta[3] * rMax;
-  flags |= aofFitDirection(model + 3, extendedModel, r0, AOF_SAMPLE_PASS);
+  model[9] = theta[3];
+  model[10] = theta[4];
+  aof_real direction[9];
+  flags |= aofFitDirection(direction, extendedModel, r0, AOF_SAMPLE_PASS);
+  for (int i = 0; i < 6; ++i) model[3 + i] = direction[i];
+  for (int i = 0; i < 3; ++i) model[11 + i] = direction[6 + i];
   return flags;
 }

@@ -77,12 +77,31 @@ AOF_FN aof_real aofSheetLookupScale(aof_real s, aof_real lookup) {
   return below > AOF_R(1.0e-12) ? sqrt(fmax(AOF_R(1.0) - lookup * lookup, AOF_R(0.0)) / below) : AOF_R(1.0);
 }
 
-/* Omega of the radial model at rc, Omega~ = 1 / (a r^2 + b r + c + d / r), clamped to the
- * valid range (0, 2 pi]. METHOD.md's model is d = 0; the 1/r term lets Omega stay near a
- * hemisphere longer before it falls, as it does off flat faces (docs/BAKE.md, "Radial
- * model"). rc is the receiver's distance, never below r0, so it is 0 only where d is. */
-AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real d, aof_real rc) {
-  aof_real q = (a * rc + b) * rc + c + (rc > AOF_R(0.0) ? d / rc : AOF_R(0.0));
+/* The distance beyond the hull (bounding radii) over which the Omega model's near terms fall
+ * off (aofOmegaNearTerm); stored in every field file from format version 6 (docs/FORMAT.md). */
+#define AOF_OMEGA_NEAR_SCALE 0.05
+
+/* The Omega model's near variable v at distance r along a direction whose hull distance is r0.
+ * With the near scale k > 0 (format version 6), v = k / (k + r - r0): 1 at the hull, falling
+ * within a few k of it, dimensionless, so its coefficients stay O(1) (fp16). With k = 0 (files
+ * of format versions 3 to 5), v = 1 / r, their single extra term d / r. */
+AOF_FN aof_real aofOmegaNearTerm(aof_real r, aof_real r0, aof_real nearScale) {
+  if (nearScale > AOF_R(0.0)) {
+    aof_real beyond = r > r0 ? r - r0 : AOF_R(0.0);
+    return nearScale / (nearScale + beyond);
+  }
+  return r > AOF_R(0.0) ? AOF_R(1.0) / r : AOF_R(0.0);
+}
+
+/* Omega of the radial model at rc, Omega~ = 1 / (a r^2 + b r + c + d v + e v^2) with v =
+ * aofOmegaNearTerm(rc, r0, nearScale), clamped to the valid range (0, 2 pi]. METHOD.md's model
+ * is d = e = 0; the near terms follow Omega where faces come into view close to the hull, which
+ * three far-field terms smooth over (docs/BAKE.md, "Radial model"). Files before version 6
+ * have e = 0 and v = 1 / r. rc is the receiver's distance, never below r0, so v is finite. */
+AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real d, aof_real e, aof_real rc, aof_real r0,
+                              aof_real nearScale) {
+  aof_real v = aofOmegaNearTerm(rc, r0, nearScale);
+  aof_real q = (a * rc + b) * rc + c + (d + e * v) * v;
   return q > AOF_Q_FLOOR ? AOF_R(1.0) / q : AOF_TWO_PI;
 }
 
@@ -90,6 +109,12 @@ AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real d, ao
  * from the centre seen at the hull to the far field's (aofCentreDrift); stored in every field
  * file from format version 5 (docs/FORMAT.md). */
 #define AOF_CENTRE_DRIFT_SCALE 0.04
+/* The second drift's reach (format version 6, C2; a constant of the format, not stored): the
+ * centre also moves over the middle distances, where, seen from a line through the ground
+ * beside an occluder, n . Upsilon climbs between the samples 0.2 and 0.7 beyond the hull, and
+ * one centre fixed beyond the first drift's reach follows that only at the samples
+ * (docs/ACCURACY.md, "The radial model's form, line by line"). */
+#define AOF_CENTRE_DRIFT_FAR_SCALE 0.3
 
 /* The direction model's weight on C1 at distance r along a direction whose hull distance is
  * r0: Upsilon~(w, r) = normalize(C0 + C1 g(r) - r w). METHOD.md's model is C1 = 0, one centre
@@ -100,7 +125,9 @@ AOF_FN aof_real aofModelOmega(aof_real a, aof_real b, aof_real c, aof_real d, ao
  * with k = 0 (files of format versions 3 and 4), g = 1 / (1 + r) - 1 / (1 + r0), whose centre
  * kept moving out to r_far and, fitted as one straight path, sat too low in the middle
  * distances, where contact shadows are. Either way g is 0 at the hull, so C0 is the centre seen
- * from there, a point near the occluder that fp16 keeps well, and g is finite for r0 = 0. */
+ * from there, a point near the occluder that fp16 keeps well, and g is finite for r0 = 0.
+ * Format version 6 adds a second drift, C2 g'(r) with g' this formula at the reach
+ * AOF_CENTRE_DRIFT_FAR_SCALE (C2 = 0 in older files). */
 AOF_FN aof_real aofCentreDrift(aof_real r, aof_real r0, aof_real driftScale) {
   if (driftScale > AOF_R(0.0)) {
     aof_real beyond = r > r0 ? r - r0 : AOF_R(0.0);
@@ -203,9 +230,9 @@ AOF_FN aof_real aofSheetFaceHeight(aof_real height, aof_real halfThickness) {
   return height < AOF_R(0.0) ? -above : above;
 }
 
-/* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1, d) are the filtered
- * cube-map values at x's direction (a sheet's: at its looked-up direction), driftScale the
- * file's (aofCentreDrift); x in the field
+/* METHOD.md's run-time formula for one receiver. (a, b, c, r0, C0, C1, C2, d, e) are the filtered
+ * cube-map values at x's direction (a sheet's: at its looked-up direction), driftScale and
+ * nearScale the file's (aofCentreDrift, aofOmegaNearTerm); x in the field
  * frame (bounding radii, relative to o); n a unit normal; N the sheet's unit plane normal,
  * or 0 for a field that is not a sheet's; regionA the A of a sheet's region at x for n
  * (Lambert's formula, clipped to n's side) and regionWeight its share
@@ -213,7 +240,8 @@ AOF_FN aof_real aofSheetFaceHeight(aof_real height, aof_real halfThickness) {
  * 0. Returns A in [0, 1]; 0 beyond rFar. */
 AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r0, aof_real C0x,
                                   aof_real C0y, aof_real C0z, aof_real C1x, aof_real C1y,
-                                  aof_real C1z, aof_real d, aof_real driftScale, aof_real A0, aof_real p,
+                                  aof_real C1z, aof_real C2x, aof_real C2y, aof_real C2z, aof_real d, aof_real e, aof_real driftScale,
+                                  aof_real nearScale, aof_real A0, aof_real p,
                                   aof_real rNear, aof_real rFar, aof_real x, aof_real y,
                                   aof_real z, aof_real nx, aof_real ny, aof_real nz,
                                   aof_real Nx, aof_real Ny, aof_real Nz, aof_real regionA,
@@ -229,9 +257,11 @@ AOF_FN aof_real aofFieldOcclusion(aof_real a, aof_real b, aof_real c, aof_real r
     wz = z / r;
   }
   aof_real rc = r > r0 ? r : r0;
-  aof_real Omega = aofModelOmega(a, b, c, d, rc);
+  aof_real Omega = aofModelOmega(a, b, c, d, e, rc, r0, nearScale);
   aof_real g = aofCentreDrift(rc, r0, driftScale);
-  aof_real ux = C0x + g * C1x - rc * wx, uy = C0y + g * C1y - rc * wy, uz = C0z + g * C1z - rc * wz;
+  aof_real g2 = aofCentreDrift(rc, r0, AOF_R(AOF_CENTRE_DRIFT_FAR_SCALE));
+  aof_real ux = C0x + g * C1x + g2 * C2x - rc * wx, uy = C0y + g * C1y + g2 * C2y - rc * wy,
+           uz = C0z + g * C1z + g2 * C2z - rc * wz;
   aof_real len = sqrt(ux * ux + uy * uy + uz * uz);
   aof_real cb;
   if (len > AOF_R(1.0e-6)) {

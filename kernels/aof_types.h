@@ -117,7 +117,7 @@ typedef struct {
 
 /* The fitted radial model of one stored texel, plus fit diagnostics. */
 typedef struct {
-  float a, b, c, C0x, C0y, C0z, C1x, C1y, C1z, d;
+  float a, b, c, C0x, C0y, C0z, C1x, C1y, C1z, d, e, C2x, C2y, C2z;
   float omegaRms;   /* weighted RMS of Omega residuals */
   aof_u32 flags;    /* AOF_FIT_* bits */
 } AofTexelFit;

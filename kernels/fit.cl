@@ -10,7 +10,7 @@ __kernel void aofFitTexels(__global const AofFitTask* tasks, uint taskCount,
   uint id = (uint)get_global_id(0);
   if (id >= taskCount) return;
   AofFitTask task = tasks[id];
-  float model[10];
+  float model[14];
   float omegaRms;
   uint flags = aofFitTexel(task.rMin, task.rMax, task.r0, (int)extendedModel, model, &omegaRms,
                            fineIndex + task.neighbourBegin, fineWeight + task.neighbourBegin,
@@ -27,6 +27,10 @@ __kernel void aofFitTexels(__global const AofFitTask* tasks, uint taskCount,
   fit.C1y = model[7];
   fit.C1z = model[8];
   fit.d = model[9];
+  fit.e = model[10];
+  fit.C2x = model[11];
+  fit.C2y = model[12];
+  fit.C2z = model[13];
   fit.omegaRms = omegaRms;
   fit.flags = flags;
   fits[id] = fit;

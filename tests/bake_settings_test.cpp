@@ -131,6 +131,8 @@ TEST(BakeSettings, TheFieldHeaderStoresWhatTheTableSays) {
   field.C0.assign(3 * field.texelCount(), 0.0f);
   field.C1.assign(3 * field.texelCount(), 0.0f);
   field.d.assign(field.texelCount(), 0.0f);
+  field.e.assign(field.texelCount(), 0.0f);
+  field.C2.assign(3 * field.texelCount(), 0.0f);
   settings.faceSize = 2;
   const Field read = decodeField(encodeField(field, PayloadFormat::Float32), "settings.aof");
   EXPECT_EQ(firstDifferentSetting(bakeSettingsOf(read), settings), nullptr)

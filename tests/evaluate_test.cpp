@@ -26,6 +26,8 @@ Field uniformField(float c, float r0) {
     field.C0.insert(field.C0.end(), {0.0f, 0.0f, 0.0f});
     field.C1.insert(field.C1.end(), {0.0f, 0.0f, 0.0f});
     field.d.push_back(0.0f);
+    field.e.push_back(0.0f);
+    field.C2.insert(field.C2.end(), {0.0f, 0.0f, 0.0f});
   }
   return field;
 }

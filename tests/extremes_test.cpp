@@ -329,18 +329,20 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
   auto openClModels = models;
   test::openCl().fitTexels(problem, openClModels);
   for (const auto& m : {models[0], openClModels[0]}) {
-    for (double v : {m.a, m.b, m.c, m.d, m.C0[0], m.C0[1], m.C0[2], m.C1[0], m.C1[1], m.C1[2]})
+    for (double v : {m.a, m.b, m.c, m.d, m.e, m.C0[0], m.C0[1], m.C0[2], m.C1[0], m.C1[1], m.C1[2], m.C2[0], m.C2[1], m.C2[2]})
       ASSERT_TRUE(std::isfinite(v));
     double fitError = 0, fitResidual = 0, truthResidual = 0;
     for (int k = 0; k < radial; ++k) {
-      const double r = points[4 * k + 3], q = (m.a * r + m.b) * r + m.c + m.d / r;
+      const double r = points[4 * k + 3], v = mathd::aofOmegaNearTerm(r, 1.0, AOF_OMEGA_NEAR_SCALE);
+      const double q = (m.a * r + m.b) * r + m.c + (m.d + m.e * v) * v;
       fitError += std::fabs(1.0 / q - truth[k]) / radial;
       const double weight = mathd::aofOmegaSensitivity(coverage[4 * k]);
       fitResidual += weight * std::pow(1.0 / q - coverage[4 * k], 2) / radial;
       truthResidual += weight * std::pow(truth[k] - coverage[4 * k], 2) / radial;
       const glm::dvec3 x(points[4 * k], points[4 * k + 1], points[4 * k + 2]);
       const glm::dvec3 centre = glm::dvec3(m.C0[0], m.C0[1], m.C0[2]) +
-                                mathd::aofCentreDrift(points[4 * k + 3], 1.0, AOF_CENTRE_DRIFT_SCALE) * glm::dvec3(m.C1[0], m.C1[1], m.C1[2]);
+                                mathd::aofCentreDrift(points[4 * k + 3], 1.0, AOF_CENTRE_DRIFT_SCALE) * glm::dvec3(m.C1[0], m.C1[1], m.C1[2]) +
+                                mathd::aofCentreDrift(points[4 * k + 3], 1.0, AOF_CENTRE_DRIFT_FAR_SCALE) * glm::dvec3(m.C2[0], m.C2[1], m.C2[2]);
       EXPECT_GT(glm::dot(glm::normalize(centre - x), -w), 0.999) << k;
     }
     std::printf("noise %.2f: mean |Omega fit - truth| %.4f sr; weighted RMS residual fit %.4f, truth %.4f sr\n", sigma,

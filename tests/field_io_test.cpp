@@ -60,12 +60,14 @@ TEST(FieldFormat, GoldenFilesPinnedByteForByte) {
     EXPECT_EQ(decoded.C0, goldenField().C0);
     EXPECT_EQ(decoded.C1, goldenField().C1);
     EXPECT_EQ(decoded.d, goldenField().d);
+    EXPECT_EQ(decoded.e, goldenField().e);
+    EXPECT_EQ(decoded.C2, goldenField().C2);
     EXPECT_EQ(decoded.centre, goldenField().centre);
     EXPECT_EQ(decoded.meshHash, goldenField().meshHash);
     EXPECT_FALSE(decoded.bake.distanceLevels);
   }
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 66u * 4u + 12u + 8u);
-  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 66u * 2u + 12u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp32.aof")).size(), 144u + 90u * 4u + 12u + 8u);
+  EXPECT_EQ(readBytes(test::testData("golden_face1_fp16.aof")).size(), 144u + 90u * 2u + 12u + 8u);
 }
 
 // A golden file of an older version, decoded (its version byte and fileVersion checked).
@@ -75,6 +77,7 @@ Field decodeGolden(const char* name, std::uint8_t version) {
   const Field decoded = decodeField(bytes, name);
   EXPECT_EQ(decoded.fileVersion, version) << name;
   EXPECT_EQ(decoded.centreDriftScale, 0.0f) << name << ": files before version 5 have the old drift";
+  EXPECT_EQ(decoded.omegaNearScale, 0.0f) << name << ": files before version 6 have d / r";
   return decoded;
 }
 
@@ -118,6 +121,38 @@ TEST(FieldFormat, Version4StillReadsWithItsDrift) {
   EXPECT_GT(std::fabs(oldA - newA), 0.01f) << oldA << " " << newA;
 }
 
+// A version 5 file (golden_face1_*_v5.aof, written by the encoder of commit 8ea6e27) reads with
+// the Omega model of versions 3 to 5 (near scale 0: d / r, e = 0) and one drift (C2 = 0), a
+// re-encoded one keeps them, and the evaluator applies the near scale it reads: the same texels
+// give another A under the near terms.
+TEST(FieldFormat, Version5StillReadsWithItsOmegaModel) {
+  for (const char* name : {"golden_face1_fp32_v5.aof", "golden_face1_fp16_v5.aof"}) {
+    const auto bytes = readBytes(test::testData(name));
+    EXPECT_EQ(bytes[8], 5) << name;
+    const Field decoded = decodeField(bytes, name);
+    EXPECT_EQ(decoded.omegaNearScale, 0.0f) << name;
+    EXPECT_EQ(decoded.centreDriftScale, kCentreDriftScale) << name;
+    EXPECT_EQ(decoded.e, std::vector<float>(decoded.texelCount(), 0.0f)) << name;
+    EXPECT_EQ(decoded.C2, std::vector<float>(3 * decoded.texelCount(), 0.0f)) << name;
+    if (std::string(name).find("fp32") != std::string::npos) EXPECT_EQ(decoded.d, goldenField().d);
+  }
+  EXPECT_EQ(decodeField(encodeField(goldenField(), PayloadFormat::Float32), "now.aof").omegaNearScale, kOmegaNearScale);
+  Field oldModel = goldenField(), nearModel = goldenField();
+  oldModel.omegaNearScale = 0.0f;
+  for (Field* f : {&oldModel, &nearModel})
+    for (std::size_t t = 0; t < f->texelCount(); ++t) {
+      f->abcr0[4 * t] = 0.5f, f->abcr0[4 * t + 1] = 0.0f, f->abcr0[4 * t + 2] = 0.3f, f->abcr0[4 * t + 3] = 1.0f;
+      f->d[t] = 2.0f, f->e[t] = 0.0f;
+    }
+  const Field reread = decodeField(encodeField(oldModel, PayloadFormat::Float32), "old.aof");
+  EXPECT_EQ(reread.omegaNearScale, 0.0f);  // re-encoded as version 6, it keeps its model
+  const glm::dvec3 point = oldModel.centre + oldModel.boundingRadius * glm::dvec3(0.0, 0.0, 1.1);
+  const glm::dvec3 normal(0.0, 0.0, -1.0);
+  const float oldA = FieldEvaluator(reread).occlusion(point, normal);
+  const float nearA = FieldEvaluator(nearModel).occlusion(point, normal);
+  EXPECT_GT(std::fabs(oldA - nearA), 0.25f * std::max(oldA, nearA)) << oldA << " " << nearA;
+}
+
 // A sheet's region follows the payload (a u32 edge count, its f32 half-thickness, then fp32
 // ax, ay, bx, by per edge, in fp16 files too) and survives the round trip; hostile counts and
 // values are refused by name.
@@ -131,7 +166,7 @@ TEST(FieldFormat, SheetEdgesAfterThePayload) {
     const Field decoded = decodeField(bytes, "sheet.aof");
     EXPECT_EQ(decoded.sheetEdges, field.sheetEdges);
     EXPECT_EQ(decoded.sheetHalfThickness, 0.004f);
-    const std::size_t payload = (format == PayloadFormat::Float32 ? 4u : 2u) * 66u;
+    const std::size_t payload = (format == PayloadFormat::Float32 ? 4u : 2u) * 90u;
     ASSERT_EQ(bytes.size(), 144u + payload + 8u + 3u * 16u + 4u + 8u);
     std::uint32_t count;
     std::memcpy(&count, bytes.data() + 144 + payload, 4);
@@ -236,7 +271,7 @@ TEST(FieldFormat, SheetLayersAfterTheRegion) {
   EXPECT_EQ(decoded.layers[1].offset, 0.3f);
   EXPECT_EQ(decoded.layers[1].halfThickness, 0.002f);
   EXPECT_EQ(decoded.layers[1].edges, field.layers[1].edges);
-  const std::size_t section = 144 + 66 * 2 + 8;  // the layer count, after a region of no edges
+  const std::size_t section = 144 + 90 * 2 + 8;  // the layer count, after a region of no edges
   ASSERT_EQ(bytes.size(), section + 4 + 12 + 2 * (12 + 3 * 16) + 8);
   auto bad = bytes;
   poke<std::uint32_t>(bad, section, 100000);
@@ -296,14 +331,14 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   auto bytes = good;
   bytes[0] = 'X';
   expectRejected(bytes, "bad magic");
-  bytes = good, poke<std::uint32_t>(bytes, 8, 6);
-  expectRejected(bytes, "unsupported field format version 6 (this build reads 1 to 5)");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 7);
+  expectRejected(bytes, "unsupported field format version 7 (this build reads 1 to 6)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 0);
   expectRejected(bytes, "unsupported field format version 0");
-  bytes = good, poke<std::uint32_t>(bytes, 8, 3);  // a version 3 file has no sheet edge count
-  expectRejected(bytes, "trailing bytes in field file (428 bytes, expected 416)");
+  bytes = good, poke<std::uint32_t>(bytes, 8, 5);  // a version 5 payload has four planes
+  expectRejected(bytes, "payload size 360 does not match face size 1 (264)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 2);  // a version 2 payload has two planes
-  expectRejected(bytes, "payload size 264 does not match face size 1 (168)");
+  expectRejected(bytes, "payload size 360 does not match face size 1 (168)");
   bytes = good, poke<std::uint32_t>(bytes, 8, 1);  // a version 1 header is 128 bytes
   expectRejected(bytes, "header size 144 (expected 128 for version 1)");
   bytes = good, poke<std::uint32_t>(bytes, 12, 64);
@@ -332,6 +367,10 @@ TEST(FieldFormat, RejectsCorruptHeaderFields) {
   expectRejected(bytes, "invalid centre drift scale -0.04 (0 to 1)");
   bytes = good, poke<float>(bytes, 136, NAN);
   expectRejected(bytes, "invalid centre drift scale nan");
+  bytes = good, poke<float>(bytes, 140, 1.5f);
+  expectRejected(bytes, "invalid Omega near scale 1.5 (0 to 1)");
+  bytes = good, poke<float>(bytes, 140, NAN);
+  expectRejected(bytes, "invalid Omega near scale nan");
   bytes = good, poke<float>(bytes, 124, 0.5f);  // a sheet's normal is 0 or unit
   expectRejected(bytes, "invalid sheet normal (0.5, 0, 0)");
   bytes = good, poke<float>(bytes, 128, NAN);
@@ -358,6 +397,12 @@ TEST(FieldFormat, RejectsChecksumMismatchAndNonFinitePayload) {
   expectRejected(bytes, "|C1| of texel 1 is");
   bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 62, -65.0f);  // plane 3, d
   expectRejected(bytes, "invalid payload value d[2] = -65 (|d| at most 64)");
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 67, 70.0f);  // plane 4, e
+  expectRejected(bytes, "invalid payload value e[1] = 70 (|e| at most 64)");
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 75, 17.0f);  // plane 5, C2
+  expectRejected(bytes, "|C2| of texel 1 is");
+  bytes = good, poke<float>(bytes, kFieldHeaderBytes + 4 * 72, NAN);
+  expectRejected(bytes, "invalid payload value C2[0]");
 }
 
 TEST(FieldFormat, WritesAtomically) {

@@ -25,8 +25,8 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-// The Omega model's (a, b, c, d): 1 / (a r^2 + b r + c + d / r).
-constexpr int kUnknowns = 4;
+// The Omega model's (a, b, c, d, e): 1 / (a r^2 + b r + c + d v + e v^2), v = aofOmegaNearTerm.
+constexpr int kUnknowns = 5;
 using Theta = std::array<double, kUnknowns>;
 
 // Nelder-Mead on f from `start`, restarted until it stops improving.
@@ -106,7 +106,13 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
         points.insert(points.end(), {r, 0.0, 0.0, r});
         coverage.insert(coverage.end(), {Omega, -Omega, 0.0, 0.0});
       }
-      double qPin = 0.0;  // the three terms' q at rMin, which the four-term pass keeps
+      double qPin = 0.0;  // the three terms' q at rMin, which the near terms' pass keeps
+      // The near variable v (aofOmegaNearTerm) about the task's r0 = rMin: 1 there.
+      auto nearTerm = [&](double r) { return mathd::aofOmegaNearTerm(r, curve.rMin, AOF_OMEGA_NEAR_SCALE); };
+      auto modelQ = [&](const Theta& t, double r) {
+        const double v = nearTerm(r);
+        return (t[0] * r + t[1]) * r + t[2] + (t[3] + t[4] * v) * v;
+      };
       for (const bool fourTerms : {false, true}) {
       const FitProblem problem = test::oneTexelFit(points, coverage, curve.rMin, curve.rMax, fourTerms);
       std::vector<TexelModel> reference, device;
@@ -115,11 +121,11 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
       test::openCl().fitTexels(problem, device);
       const double rMin = curve.rMin;
       if (!fourTerms) qPin = (reference[0].a * rMin + reference[0].b) * rMin + reference[0].c;
-      // The model the fit searches: three terms (d = 0), or four with q(rMin) kept at qPin
+      // The model the fit searches: three terms (d = e = 0), or five with q(rMin) kept at qPin
       // (c following the others).
       auto constrained = [&](Theta t) {
-        if (!fourTerms) t[3] = 0.0;
-        else t[2] = qPin - ((t[0] * rMin + t[1]) * rMin + t[3] / rMin);
+        if (!fourTerms) t[3] = t[4] = 0.0;
+        else t[2] = qPin - ((t[0] * rMin + t[1]) * rMin + (t[3] + t[4] * nearTerm(rMin)) * nearTerm(rMin));
         return t;
       };
       // The objective the fit minimises, in r units, with its validity constraint as a wall.
@@ -127,27 +133,27 @@ TEST(Fit, LevenbergMarquardtReachesWhatADirectSearchFinds) {
         const Theta t = constrained(searched);
         double sum = 0.0;
         for (int k = 0; k < radial; ++k) {
-          const double r = points[4 * k + 3], q = (t[0] * r + t[1]) * r + t[2] + t[3] / r;
+          const double r = points[4 * k + 3], q = modelQ(t, r);
           if (!(q >= 1.0 / (2 * kPi))) return 1e30;
           const double residual = coverage[4 * k] - 1.0 / q;
           sum += mathd::aofOmegaSensitivity(coverage[4 * k]) * residual * residual;
         }
         return sum;
       };
-      const Theta direct = nelderMead(objective, {reference[0].a, reference[0].b, reference[0].c, reference[0].d}, 0.3);
-      const Theta fromScratch = nelderMead(objective, {1.0, 0.0, 0.5, 0.0}, 0.5);
+      const Theta direct =
+          nelderMead(objective, {reference[0].a, reference[0].b, reference[0].c, reference[0].d, reference[0].e}, 0.3);
+      const Theta fromScratch = nelderMead(objective, {1.0, 0.0, 0.5, 0.0, 0.0}, 0.5);
       const double best = std::min(objective(direct), objective(fromScratch));
       for (const auto& [name, m] : {std::pair{"double", reference[0]}, std::pair{"OpenCL", device[0]}}) {
-        const double fitted = objective({m.a, m.b, m.c, m.d});
+        const double fitted = objective({m.a, m.b, m.c, m.d, m.e});
         const Theta winner = constrained(objective(direct) <= objective(fromScratch) ? direct : fromScratch);
         double curveGap = 0.0;
         for (int k = 0; k < radial; ++k) {
           const double r = points[4 * k + 3];
-          curveGap = std::max(curveGap, std::fabs(1.0 / ((m.a * r + m.b) * r + m.c + m.d / r) -
-                                                  1.0 / ((winner[0] * r + winner[1]) * r + winner[2] + winner[3] / r)));
+          curveGap = std::max(curveGap, std::fabs(1.0 / modelQ({m.a, m.b, m.c, m.d, m.e}, r) - 1.0 / modelQ(winner, r)));
         }
         std::printf("%-14s %s %-6s %s: objective %.6g (direct search %.6g), largest Omega gap %.2g sr\n", curve.name,
-                    noisy ? "noisy" : "exact", name, fourTerms ? "four terms" : "three terms", fitted, best, curveGap);
+                    noisy ? "noisy" : "exact", name, fourTerms ? "five terms" : "three terms", fitted, best, curveGap);
         // Measured: the same objective to 6 digits and curves within 3.4e-5 sr (float) and 7e-6
         // (double) on all twelve; float stops where it can no longer resolve a decrease.
         EXPECT_LE(fitted, best * (std::string(name) == "double" ? 1.0001 : 1.001) + 1e-12) << curve.name << " " << name;

@@ -227,6 +227,8 @@ TEST_F(GlRender, LookUpTableEdgesAgreeWithTheClosedForm) {
       field.C0.insert(field.C0.end(), {0.0f, 0.0f, 0.0f});
       field.C1.insert(field.C1.end(), {0.0f, 0.0f, 0.0f});
       field.d.push_back(0.0f);
+      field.e.push_back(0.0f);
+      field.C2.insert(field.C2.end(), {0.0f, 0.0f, 0.0f});
     }
     prepared.fields.push_back(std::make_shared<const FieldEvaluator>(field));
     prepared.fields.push_back(nullptr);

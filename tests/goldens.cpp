@@ -34,6 +34,8 @@ Field goldenField() {
   for (int i = 0; i < 18; ++i) field.C0.push_back(i * 0.0625f - 0.5f);
   for (int i = 0; i < 18; ++i) field.C1.push_back(0.75f - i * 0.125f);
   for (int i = 0; i < 6; ++i) field.d.push_back(0.25f * i - 0.5f);
+  for (int i = 0; i < 6; ++i) field.e.push_back(0.125f * i - 0.25f);
+  for (int i = 0; i < 18; ++i) field.C2.push_back(0.5f - i * 0.0625f);
   for (int t = 0; t < 6; ++t) field.abcr0[4 * t + 3] = 0.25f * t;  // r0 >= 0
   return field;
 }

@@ -115,9 +115,12 @@ TEST_P(KernelVsReference, FieldsAgree) {
   // filter of 0.5 the max was 8.8e-3 (beetle, one point), with supersampling 2 1.4e-3; with
   // levels of detail by distance 5.6e-3 (beetle: its coverage identical at all 384 sample
   // points, the fit of one texel stopping elsewhere); woody, a sheet, 5.1e-4. The mean is the
-  // sharp check: a kernel bug moves it by orders of magnitude.
-  EXPECT_LT(maxDifference, 1e-2);
-  EXPECT_LT(meanDifference / count, 5e-5);
+  // sharp check: a kernel bug moves it by orders of magnitude. With format version 6's second
+  // drift (nine direction unknowns, whose C1 and C2 columns nearly coincide far out): spot max
+  // 9.4e-3, mean 6.4e-5 (a few texels stopping elsewhere), the other meshes 6e-6 or less; with
+  // the work-group layout's coverage (KernelVsReference.WorkGroupLayout) beetle's max 1.2e-2.
+  EXPECT_LT(maxDifference, 2e-2);
+  EXPECT_LT(meanDifference / count, 1e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, KernelVsReference,

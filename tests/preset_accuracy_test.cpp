@@ -124,9 +124,10 @@ TEST(PresetAccuracy, EveryPresetOnClosedOpenFlatAndFacetedMeshes) {
 // texel's direction tilts the cap away from the ground and contact shadows come out too light;
 // the default's own four fine texels (supersampling 2, filter 0.25) pin the fit without them.
 // homer's contact set, where the difference is largest. Measured on PoCL (600 receivers,
-// 1024-ray truth; the cap model 0.0050): the previous default MAE 0.0085, bias -0.0014; the
-// default 0.0072, +0.0007 (0.0094 / -0.0066 and 0.0073 / -0.0042 with the drift of format
-// version 4, which made the neighbours' tilt larger).
+// 1024-ray truth; the cap model 0.0050): the previous default MAE 0.0080, bias -0.0009; the
+// default 0.0069, +0.0001 (0.0085 / -0.0014 and 0.0072 / +0.0007 with format version 5's
+// model, 0.0094 / -0.0066 and 0.0073 / -0.0042 with the drift of format version 4, which made
+// the neighbours' tilt larger; the second drift of version 6 leaves them less to tilt).
 TEST(PresetAccuracy, OwnFineTexelsKeepContactShadowsDark) {
   const Mesh mesh = loadMesh(test::sharedMesh("homer.obj"));
   const RayTracedOccluder truth(mesh);
@@ -143,7 +144,7 @@ TEST(PresetAccuracy, OwnFineTexelsKeepContactShadowsDark) {
       "%+.4f\n",
       now.capModelNear.mae, before.fieldNear.mae, before.fieldNear.bias, now.fieldNear.mae, now.fieldNear.bias);
   EXPECT_LT(now.fieldNear.mae, 0.9 * before.fieldNear.mae);
-  EXPECT_GT(now.fieldNear.bias, before.fieldNear.bias + 0.0015) << "the default's contact shadows are less too light";
+  EXPECT_GT(now.fieldNear.bias, before.fieldNear.bias + 0.0005) << "the default's contact shadows are less too light";
 }
 
 // Issue 13's target on the contact set, where it is met (docs/ACCURACY.md, first table): the

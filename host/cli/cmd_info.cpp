@@ -83,6 +83,7 @@ void runInfo(const std::string& fieldPath, bool json) {
       {"A0", field.A0},
       {"p", field.p},
       {"centreDriftScale", field.centreDriftScale},
+      {"omegaNearScale", field.omegaNearScale},
       {"sheetNormal", field.sheetNormal == glm::vec3(0.0f) ? nlohmann::json(nullptr)
                                                             : nlohmann::json({field.sheetNormal.x, field.sheetNormal.y,
                                                                               field.sheetNormal.z})},
@@ -118,10 +119,20 @@ void runInfo(const std::string& fieldPath, bool json) {
   std::printf("  inside hull   A0 %.4f, p %.3g\n", field.A0, field.p);
   if (field.sheetNormal != glm::vec3(0.0f) || !field.layers.empty())
     std::printf("  direction     one centre per texel (a sheet's: METHOD.md's model)\n");
+  else if (field.centreDriftScale > 0.0f && (field.fileVersion == 0 || field.fileVersion >= 6))
+    std::printf("  direction     the centre drifts within %.3g and within %.3g bounding radii of the hull\n",
+                field.centreDriftScale, kCentreDriftFarScale);
   else if (field.centreDriftScale > 0.0f)
     std::printf("  direction     the centre drifts within %.3g bounding radii of the hull\n", field.centreDriftScale);
   else
     std::printf("  direction     the centre drifts as 1 / (1 + r) (a file from before version 5)\n");
+  if (field.sheetNormal != glm::vec3(0.0f) || !field.layers.empty())
+    std::printf("  Omega         1 / (a r^2 + b r + c) (a sheet's: METHOD.md's model)\n");
+  else if (field.omegaNearScale > 0.0f)
+    std::printf("  Omega         1 / (a r^2 + b r + c + d v + e v^2), v = k / (k + r - r0), k = %.3g bounding radii\n",
+                field.omegaNearScale);
+  else
+    std::printf("  Omega         1 / (a r^2 + b r + c + d / r) (a file from before version 6)\n");
   if (field.sheetNormal != glm::vec3(0.0f))
     std::printf("  sheet         plane normal (%.6f, %.6f, %.6f): directions remapped near the plane; over it, %s\n",
                 field.sheetNormal.x, field.sheetNormal.y, field.sheetNormal.z,

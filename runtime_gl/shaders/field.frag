@@ -3,8 +3,9 @@
 uniform sampler2D gPosition;
 uniform sampler2D gNormal;
 uniform samplerCube abcr0Map;  // a, b, c, r0
-uniform samplerCube c0Map;     // C0
+uniform samplerCube c0eMap;    // C0, e
 uniform samplerCube c1dMap;    // C1, d
+uniform samplerCube c2Map;     // C2
 uniform sampler2D acapTable;   // Acap over (Omega / 2 pi, (cos beta + 1) / 2)
 uniform mat4 worldToField;     // to the field frame, in bounding radii
 uniform mat3 normalToField;    // rotation part
@@ -12,6 +13,7 @@ uniform float occluderId;      // its object's id in the G-buffer (gbuffer_encod
 uniform float A0;
 uniform float insideExponent;  // p
 uniform float centreDriftScale;  // the direction model's k (aofCentreDrift; 0 before format version 5)
+uniform float omegaNearScale;    // the Omega model's near scale (aofOmegaNearTerm; 0 before format version 6)
 uniform float rNear;
 uniform float rFar;
 uniform vec3 sheetNormal;      // a sheet's plane normal (its cube map is remapped), or 0
@@ -160,8 +162,9 @@ void main() {
     lookup = aofSheetLookupScale(s, lookupSine) * (w - s * sheetNormal) + lookupSine * sheetNormal;
   }
   vec4 abcr0 = texture(abcr0Map, lookup);
-  vec3 C0 = texture(c0Map, lookup).xyz;
+  vec4 C0e = texture(c0eMap, lookup);
   vec4 C1d = texture(c1dMap, lookup);
+  vec3 C2 = texture(c2Map, lookup).xyz;
   float regionA = 0.0, regionWeight = 0.0;
   if (sheetEdgeCount > 0) {
     float height = dot(x, sheetNormal);
@@ -170,8 +173,8 @@ void main() {
       regionA = sheetRegionOcclusion(x + (aofSheetFaceHeight(height, sheetHalfThickness) - height) * sheetNormal, n);
     }
   }
-  float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0.x, C0.y, C0.z, C1d.x, C1d.y, C1d.z, C1d.w,
-                              centreDriftScale, A0, insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
+  float A = aofFieldOcclusion(abcr0.x, abcr0.y, abcr0.z, abcr0.w, C0e.x, C0e.y, C0e.z, C1d.x, C1d.y, C1d.z, C2.x, C2.y, C2.z,
+                              C1d.w, C0e.w, centreDriftScale, omegaNearScale, A0, insideExponent, rNear, rFar, x.x, x.y, x.z, n.x, n.y, n.z, sheetNormal.x,
                               sheetNormal.y, sheetNormal.z, regionA, regionWeight);
   visibility = vec4(1.0 - A);
 }

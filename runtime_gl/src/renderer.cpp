@@ -184,7 +184,7 @@ struct SceneRenderer::Impl {
   std::vector<Geometry> objects;
   Geometry ground, cube;
   GLuint emptyVao = 0, acapTable = 0;
-  std::map<bool, std::vector<std::array<GLuint, 3>>> fieldTextures;  // by half-float flag, per object
+  std::map<bool, std::vector<std::array<GLuint, 4>>> fieldTextures;  // by half-float flag, per object
   GLuint gbufferFbo = 0, visibilityFbo = 0, colourFbo = 0;
   GLuint positionTexture = 0, normalTexture = 0, albedoTexture = 0, depthTexture = 0, visibilityTexture = 0,
          colourTexture = 0, selfTexture = 0;
@@ -275,7 +275,7 @@ struct SceneRenderer::Impl {
       fail(ErrorKind::Device, "OpenGL ", what, " incomplete (status 0x", std::hex, status, ")");
   }
 
-  const std::vector<std::array<GLuint, 3>>& textures(bool half) {
+  const std::vector<std::array<GLuint, 4>>& textures(bool half) {
     auto& list = fieldTextures[half];
     if (list.empty()) {
       // Instances share their field's evaluator: one set of textures for all of them.
@@ -286,14 +286,20 @@ struct SceneRenderer::Impl {
         } else if (field) {
           uploaded.emplace(field.get(), list.size());
           const Field& f = field->field();
-          std::vector<float> C1d;  // payload planes 2 and 3 in one RGBA map: C1, d
+          // Payload planes 1 and 4 in one RGBA map (C0, e), planes 2 and 3 in another (C1, d),
+          // plane 5 (C2) in a third.
+          std::vector<float> C0e, C1d;
+          C0e.reserve(4 * f.e.size());
           C1d.reserve(4 * f.d.size());
-          for (std::size_t t = 0; t < f.d.size(); ++t)
+          for (std::size_t t = 0; t < f.d.size(); ++t) {
+            C0e.insert(C0e.end(), {f.C0[3 * t], f.C0[3 * t + 1], f.C0[3 * t + 2], f.e[t]});
             C1d.insert(C1d.end(), {f.C1[3 * t], f.C1[3 * t + 1], f.C1[3 * t + 2], f.d[t]});
+          }
           list.push_back(
-              {cubeTexture(f, f.abcr0, 4, half), cubeTexture(f, f.C0, 3, half), cubeTexture(f, C1d, 4, half)});
+              {cubeTexture(f, f.abcr0, 4, half), cubeTexture(f, C0e, 4, half), cubeTexture(f, C1d, 4, half),
+               cubeTexture(f, f.C2, 3, half)});
         } else {
-          list.push_back({0, 0, 0});
+          list.push_back({0, 0, 0, 0});
         }
       }
     }
@@ -367,9 +373,10 @@ struct SceneRenderer::Impl {
     glUniform1i(location(program, "gPosition"), 0);
     glUniform1i(location(program, "gNormal"), 1);
     glUniform1i(location(program, "abcr0Map"), 2);
-    glUniform1i(location(program, "c0Map"), 3);
+    glUniform1i(location(program, "c0eMap"), 3);
     glUniform1i(location(program, "acapTable"), 4);
     glUniform1i(location(program, "c1dMap"), 5);
+    glUniform1i(location(program, "c2Map"), 6);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, positionTexture);
     glActiveTexture(GL_TEXTURE1);
@@ -398,6 +405,7 @@ struct SceneRenderer::Impl {
       glUniform1f(location(program, "A0"), field.A0);
       glUniform1f(location(program, "insideExponent"), field.p);
       glUniform1f(location(program, "centreDriftScale"), field.centreDriftScale);
+      glUniform1f(location(program, "omegaNearScale"), field.omegaNearScale);
       glUniform1f(location(program, "rNear"), field.rNear);
       glUniform1f(location(program, "rFar"), field.rFar);
       glUniform3fv(location(program, "sheetNormal"), 1, glm::value_ptr(field.sheetNormal));
@@ -432,6 +440,8 @@ struct SceneRenderer::Impl {
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][1]);
       glActiveTexture(GL_TEXTURE5);
       glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][2]);
+      glActiveTexture(GL_TEXTURE6);
+      glBindTexture(GL_TEXTURE_CUBE_MAP, maps[i][3]);
       glDrawArrays(GL_TRIANGLES, 0, cube.vertices);
     }
     glDisable(GL_BLEND);

@@ -71,14 +71,19 @@ struct FitProblem {
   // direction model's C1 (aofModelOmega, aofCentreDrift): not for sheets, whose remapped
   // directions and lens METHOD.md's model already follows (docs/BAKE.md).
   bool extendedModel = true;
+  // Whether the direction model also has its second drift (C2): only where a stored texel has
+  // several fine texels (supersampling 2 or more), whose lines condition its nine unknowns; on
+  // one line they fit the samples and miss between them (docs/BAKE.md, "A second drift").
+  bool secondDrift = true;
   const std::vector<double>* points = nullptr;    // 4 per sample: x, y, z, r
   const std::vector<double>* coverage = nullptr;  // 4 per sample: Omega, integral of w
 };
 
 struct TexelModel {
-  double a = 0, b = 0, c = 0, d = 0;
+  double a = 0, b = 0, c = 0, d = 0, e = 0;
   double C0[3] = {0, 0, 0};
   double C1[3] = {0, 0, 0};
+  double C2[3] = {0, 0, 0};
   double omegaRms = 0;
   std::uint32_t flags = 0;
 };

@@ -34,8 +34,15 @@ struct BakeParameters {
 // The bake's drift scale of the direction model's centre, bounding radii (Field::centreDriftScale).
 constexpr float kCentreDriftScale = 0.04f;
 
-// Values per stored texel: a, b, c, r0 (plane 0), C0 (plane 1), C1 (plane 2), d (plane 3).
-constexpr int kTexelValues = 11;
+// The direction model's second drift reach, bounding radii (format version 6; plane 5, C2).
+constexpr float kCentreDriftFarScale = 0.3f;
+
+// The bake's near scale of the Omega model, bounding radii (Field::omegaNearScale).
+constexpr float kOmegaNearScale = 0.05f;
+
+// Values per stored texel: a, b, c, r0 (plane 0), C0 (plane 1), C1 (plane 2), d (plane 3),
+// e (plane 4).
+constexpr int kTexelValues = 15;
 
 // One layer of a layered sheet (docs/BAKE.md, "Layers"): its mid-plane's height along the
 // layers' normal and its half-thickness (field units), its convex outline counter-clockwise in
@@ -58,6 +65,10 @@ struct Field {
   // the bake's AOF_CENTRE_DRIFT_SCALE, bound to this default in field_io.cpp); 0 in files of
   // format versions 1 to 4, whose centre drifts as 1 / (1 + r).
   float centreDriftScale = kCentreDriftScale;
+  // The Omega model's near scale k, bounding radii (aofOmegaNearTerm in kernels/aof_runtime.h:
+  // the bake's AOF_OMEGA_NEAR_SCALE, bound to this default in field_io.cpp); 0 in files of
+  // format versions 1 to 5, whose near variable is 1 / r.
+  float omegaNearScale = kOmegaNearScale;
   // A sheet's unit plane normal (field frame), or 0: its cube map holds remapped directions
   // (aofSheetLookupSine in kernels/aof_runtime.h; docs/BAKE.md, "Sheets").
   glm::vec3 sheetNormal{0.0f};
@@ -84,9 +95,15 @@ struct Field {
   // normalize(C0 + C1 g(r) - r w), g = k / (k + r - r0) - 1 with k = centreDriftScale
   // (aofCentreDrift; 0 in files of format versions 1, 2).
   std::vector<float> C1;
-  // d per texel: the Omega model's 1/r term, Omega~ = 1 / (a r^2 + b r + c + d / r)
-  // (aofModelOmega; 0 in files of format versions 1, 2).
+  // d and e per texel: the Omega model's near terms, Omega~ = 1 / (a r^2 + b r + c + d v + e v^2),
+  // v = k / (k + r - r0) with k = omegaNearScale, or 1 / r in files before version 6
+  // (aofModelOmega; d is 0 in files of format versions 1, 2, e before version 6).
   std::vector<float> d;
+  std::vector<float> e;
+  // C2x, C2y, C2z per texel (one RGB cube map): the centre's second drift, over the middle
+  // distances, Upsilon~ = normalize(C0 + C1 g(r) + C2 g'(r) - r w), g' the drift with reach
+  // kCentreDriftFarScale (aofCentreDrift; 0 in files before version 6).
+  std::vector<float> C2;
 
   std::uint32_t texelCount() const { return 6u * faceSize * faceSize; }
 };

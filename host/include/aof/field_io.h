@@ -10,9 +10,11 @@
 namespace aof {
 
 // Version 2 added a sheet's normal, version 3 the payload's third plane (C1, the direction
-// model's drift), version 4 a sheet's region and layers, version 5 the drift's scale; older
-// versions still read (C1 = 0 in versions 1 and 2, the drift 1 / (1 + r) in 3 and 4).
-constexpr std::uint32_t kFieldFormatVersion = 5;
+// model's drift), version 4 a sheet's region and layers, version 5 the drift's scale, version 6
+// the Omega model's second near term (plane 4, e) and its near scale; older versions still read
+// (C1 = 0 in versions 1 and 2, the drift 1 / (1 + r) in 3 and 4, the near term d / r and e = 0
+// before 6).
+constexpr std::uint32_t kFieldFormatVersion = 6;
 constexpr std::uint32_t kFieldHeaderBytes = 144;
 // A layered sheet's most layers and edges per layer (docs/FORMAT.md).
 constexpr std::uint32_t kMaxFieldLayers = 4;

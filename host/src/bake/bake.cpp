@@ -209,6 +209,7 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
     FitProblem problem;
     problem.radialCount = radialCount;
     problem.extendedModel = !frame.isSheet();
+    problem.secondDrift = settings.sampling.supersampling > 1;
     problem.points = &points;
     for (std::uint32_t t = batchBegin; t < batchEnd; ++t) {
       FitProblem::Task task;
@@ -275,15 +276,19 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
   field.C0.resize(3ull * storedCount);
   field.C1.resize(3ull * storedCount);
   field.d.resize(storedCount);
+  field.e.resize(storedCount);
+  field.C2.resize(3ull * storedCount);
   for (std::uint32_t t = 0; t < storedCount; ++t) {
     const TexelModel& m = models[t];
     const double values[kTexelValues] = {m.a,     m.b,     m.c,     r0[t],   m.C0[0], m.C0[1],
-                                         m.C0[2], m.C1[0], m.C1[1], m.C1[2], m.d};
+                                         m.C0[2], m.C1[0], m.C1[1], m.C1[2], m.d,   m.e, m.C2[0], m.C2[1], m.C2[2]};
     for (double v : values) AOF_CHECK(std::isfinite(v));
     for (int i = 0; i < 4; ++i) field.abcr0[4 * t + i] = static_cast<float>(values[i]);
     for (int i = 0; i < 3; ++i) field.C0[3 * t + i] = static_cast<float>(values[4 + i]);
     for (int i = 0; i < 3; ++i) field.C1[3 * t + i] = static_cast<float>(values[7 + i]);
     field.d[t] = static_cast<float>(values[10]);
+    field.e[t] = static_cast<float>(values[11]);
+    for (int i = 0; i < 3; ++i) field.C2[3 * t + i] = static_cast<float>(values[12 + i]);
     stats.emptyTexels += (m.flags & AOF_FIT_EMPTY) != 0;
     stats.fallbackTexels += (m.flags & AOF_FIT_OMEGA_FALLBACK) != 0;
     stats.clampedTexels += (m.flags & AOF_FIT_DIRECTION_CLAMPED) != 0;

@@ -84,6 +84,8 @@ void FieldEvaluator::texel(std::uint32_t face, int column, int row, float values
   std::copy(&field_.C0[3 * index], &field_.C0[3 * index] + 3, values + 4);
   std::copy(&field_.C1[3 * index], &field_.C1[3 * index] + 3, values + 7);
   values[10] = field_.d[index];
+  values[11] = field_.e[index];
+  std::copy(&field_.C2[3 * index], &field_.C2[3 * index] + 3, values + 12);
 }
 
 std::array<float, kTexelValues> FieldEvaluator::sample(const glm::vec3& direction) const {
@@ -204,7 +206,7 @@ float FieldEvaluator::occlusion(const glm::dvec3& pointMesh, const glm::dvec3& n
                                 x + (mathf::aofSheetFaceHeight(height, halfThickness) - height) * N, n);
   }
   return mathf::aofFieldOcclusion(values[0], values[1], values[2], values[3], values[4], values[5], values[6],
-                                  values[7], values[8], values[9], values[10], field_.centreDriftScale, field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
+                                  values[7], values[8], values[9], values[12], values[13], values[14], values[10], values[11], field_.centreDriftScale, field_.omegaNearScale, field_.A0, field_.p, field_.rNear, field_.rFar, x.x, x.y, x.z, n.x, n.y, n.z, N.x,
                                   N.y, N.z, regionA, regionWeight);
 }
 

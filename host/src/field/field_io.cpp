@@ -21,6 +21,10 @@ static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the field format is li
 namespace aof {
 static_assert(aof::kCentreDriftScale == static_cast<float>(AOF_CENTRE_DRIFT_SCALE),
               "the field's default drift scale is the bake's");
+static_assert(aof::kCentreDriftFarScale == static_cast<float>(AOF_CENTRE_DRIFT_FAR_SCALE),
+              "the second drift's reach is the bake's");
+static_assert(aof::kOmegaNearScale == static_cast<float>(AOF_OMEGA_NEAR_SCALE),
+              "the field's default near scale is the bake's");
 
 namespace {
 
@@ -33,8 +37,11 @@ constexpr std::size_t kChecksumBytes = 8;
 constexpr std::uint64_t kLargestSheetSectionBytes =
     8 + 16 * AOF_SHEET_MAX_EDGES + 4 + 12 + kMaxFieldLayers * (12 + 16 * kMaxFieldLayerEdges);
 
-// Values per texel in a file of `version`: planes 2 and 3 (C1, d) came with version 3.
-std::uint64_t texelValuesFor(std::uint32_t version) { return version >= 3 ? kTexelValues : 7u; }
+// Values per texel in a file of `version`: planes 2 and 3 (C1, d) came with version 3, plane 4
+// (e) with version 6.
+std::uint64_t texelValuesFor(std::uint32_t version) {
+  return version >= 6 ? kTexelValues : (version >= 3 ? 11u : 7u);
+}
 
 std::uint64_t payloadBytesFor(std::uint32_t faceSize, PayloadFormat format, std::uint32_t version) {
   const std::uint64_t values = texelValuesFor(version) * 6ull * faceSize * faceSize;
@@ -85,6 +92,8 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   AOF_CHECK(field.C0.size() == 3ull * field.texelCount());
   AOF_CHECK(field.C1.size() == 3ull * field.texelCount());
   AOF_CHECK(field.d.size() == field.texelCount());
+  AOF_CHECK(field.e.size() == field.texelCount());
+  AOF_CHECK(field.C2.size() == 3ull * field.texelCount());
   AOF_CHECK(field.sheetEdges.size() <= AOF_SHEET_MAX_EDGES);
   AOF_CHECK(field.sheetEdges.empty() || field.sheetNormal != glm::vec3(0.0f));
   ByteWriter out;
@@ -103,6 +112,8 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   out.putAt<std::uint64_t>(104, payloadBytesFor(field.faceSize, format, kFieldFormatVersion));
   AOF_CHECK(field.centreDriftScale >= 0.0f && field.centreDriftScale <= 1.0f);
   out.putAt<float>(136, field.centreDriftScale);
+  AOF_CHECK(field.omegaNearScale >= 0.0f && field.omegaNearScale <= 1.0f);
+  out.putAt<float>(140, field.omegaNearScale);
   out.putAt<float>(124, field.sheetNormal.x);
   out.putAt<float>(128, field.sheetNormal.y);
   out.putAt<float>(132, field.sheetNormal.z);
@@ -125,6 +136,8 @@ std::vector<std::uint8_t> encodeField(const Field& field, PayloadFormat format) 
   for (std::size_t i = 0; i < field.C0.size(); ++i) putValue(field.C0[i], "C0", i);
   for (std::size_t i = 0; i < field.C1.size(); ++i) putValue(field.C1[i], "C1", i);
   for (std::size_t i = 0; i < field.d.size(); ++i) putValue(field.d[i], "d", i);
+  for (std::size_t i = 0; i < field.e.size(); ++i) putValue(field.e[i], "e", i);
+  for (std::size_t i = 0; i < field.C2.size(); ++i) putValue(field.C2[i], "C2", i);
   out.put<std::uint32_t>(static_cast<std::uint32_t>(field.sheetEdges.size()));
   out.put<float>(field.sheetNormal == glm::vec3(0.0f) ? 0.0f : std::max(field.sheetHalfThickness, 0.0f));
   for (const glm::vec4& edge : field.sheetEdges)
@@ -213,6 +226,10 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   field.centreDriftScale = version >= 5 ? in.getAt<float>(136) : 0.0f;
   if (!(field.centreDriftScale >= 0.0f && field.centreDriftScale <= 1.0f))
     fail(ErrorKind::Input, name, ": invalid centre drift scale ", field.centreDriftScale, " (0 to 1)");
+  // Version 6's near scale; 0, the near variable 1 / r of versions 3 to 5, before.
+  field.omegaNearScale = version >= 6 ? in.getAt<float>(140) : 0.0f;
+  if (!(field.omegaNearScale >= 0.0f && field.omegaNearScale <= 1.0f))
+    fail(ErrorKind::Input, name, ": invalid Omega near scale ", field.omegaNearScale, " (0 to 1)");
   const std::uint64_t expectedPayload = payloadBytesFor(field.faceSize, format, version);
   if (payloadBytes != expectedPayload)
     fail(ErrorKind::Input, name, ": payload size ", payloadBytes, " does not match face size ", field.faceSize, " (",
@@ -294,6 +311,8 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   field.C0.resize(3 * texels);
   field.C1.assign(3 * texels, 0.0f);
   field.d.assign(texels, 0.0f);
+  field.e.assign(texels, 0.0f);
+  field.C2.assign(3 * texels, 0.0f);
   auto getValue = [&]() -> float {
     return format == PayloadFormat::Float16 ? glm::unpackHalf1x16(payload.get<std::uint16_t>()) : payload.get<float>();
   };
@@ -312,12 +331,19 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   readFinite(field.C0, "C0");
   if (version >= 3) {
     readFinite(field.C1, "C1");
-    // Fits keep |d| <= 64 (AOF_D_MAX); beyond, its 1/r term swamps the rest near o.
-    for (std::size_t t = 0; t < texels; ++t) {
-      field.d[t] = getValue();
-      if (!(std::fabs(field.d[t]) <= 64.0f))
-        fail(ErrorKind::Input, name, ": invalid payload value d[", t, "] = ", field.d[t], " (|d| at most 64)");
-    }
+    // Fits keep |d|, |e| <= 64 (AOF_D_MAX); beyond, the near terms swamp the rest (and before
+    // version 6, d / r near o).
+    auto readNearTerm = [&](std::vector<float>& plane, const char* what) {
+      for (std::size_t t = 0; t < texels; ++t) {
+        plane[t] = getValue();
+        if (!(std::fabs(plane[t]) <= 64.0f))
+          fail(ErrorKind::Input, name, ": invalid payload value ", what, "[", t, "] = ", plane[t], " (|", what,
+               "| at most 64)");
+      }
+    };
+    readNearTerm(field.d, "d");
+    if (version >= 6) readNearTerm(field.e, "e");
+    if (version >= 6) readFinite(field.C2, "C2");
   }
   // Fits keep |C0| <= 16 and |C1| <= 16 (AOF_C0_MAX_RADIUS, AOF_C1_MAX_LENGTH; 4 before
   // version 3); far past that the run-time formula's normalise overflows in float (C0 = 3e38
@@ -334,6 +360,7 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
   };
   checkLengths(field.C0, "C0");
   checkLengths(field.C1, "C1");
+  checkLengths(field.C2, "C2");
   // A sheet's region lies within its outline, inside the bounding sphere (field units).
   if (version >= 4) {
     const float halfThickness = in.getAt<float>(sheetSectionAt + 4);

@@ -44,6 +44,6 @@ static_assert(sizeof(AofRowPrefix) == 16, "AofRowPrefix layout");
 static_assert(sizeof(AofSamplePoint) == 16, "AofSamplePoint layout");
 static_assert(sizeof(AofCoverage) == 16, "AofCoverage layout");
 static_assert(sizeof(AofFitTask) == 20, "AofFitTask layout");
-static_assert(sizeof(AofTexelFit) == 48, "AofTexelFit layout");
+static_assert(sizeof(AofTexelFit) == 64, "AofTexelFit layout");
 
 }  // namespace aof

@@ -17,10 +17,10 @@ void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& mode
   models.resize(problem.tasks.size());
   for (std::size_t i = 0; i < problem.tasks.size(); ++i) {
     const auto& task = problem.tasks[i];
-    double model[10];
+    double model[14];
     TexelModel& out = models[i];
     out.flags =
-        mathd::aofFitTexel(task.rMin, task.rMax, task.r0, problem.extendedModel ? 1 : 0, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
+        mathd::aofFitTexel(task.rMin, task.rMax, task.r0, problem.extendedModel ? (problem.secondDrift ? 2 : 1) : 0, model, &out.omegaRms, problem.fineIndex.data() + task.neighbourBegin,
                            problem.fineWeight.data() + task.neighbourBegin, task.neighbourEnd - task.neighbourBegin,
                            problem.radialCount, problem.points->data(), problem.coverage->data());
     out.a = model[0];
@@ -29,6 +29,8 @@ void fitTexelsReference(const FitProblem& problem, std::vector<TexelModel>& mode
     std::copy(model + 3, model + 6, out.C0);
     std::copy(model + 6, model + 9, out.C1);
     out.d = model[9];
+    out.e = model[10];
+    std::copy(model + 11, model + 14, out.C2);
   }
 }
 

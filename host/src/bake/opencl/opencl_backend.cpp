@@ -412,7 +412,7 @@ class OpenClBackend final : public BakeBackend {
     fitKernel_.setArg(5, pointBuffer);
     fitKernel_.setArg(6, coverageBuffer);
     fitKernel_.setArg(7, fitBuffer);
-    fitKernel_.setArg(8, static_cast<cl_uint>(problem.extendedModel ? 1u : 0u));
+    fitKernel_.setArg(8, static_cast<cl_uint>(problem.extendedModel ? (problem.secondDrift ? 2u : 1u) : 0u));
     runtime().queue.enqueueNDRangeKernel(fitKernel_, cl::NullRange, cl::NDRange(roundUp(taskCount, AOF_LOCAL_SIZE)),
                                          cl::NDRange(AOF_LOCAL_SIZE));
     runtime().queue.enqueueReadBuffer(fitBuffer, CL_TRUE, 0, taskCount * sizeof(AofTexelFit), fits.data());
@@ -429,6 +429,10 @@ class OpenClBackend final : public BakeBackend {
       models[i].C1[1] = f.C1y;
       models[i].C1[2] = f.C1z;
       models[i].d = f.d;
+      models[i].e = f.e;
+      models[i].C2[0] = f.C2x;
+      models[i].C2[1] = f.C2y;
+      models[i].C2[2] = f.C2z;
       models[i].omegaRms = f.omegaRms;
       models[i].flags = f.flags;
     }
