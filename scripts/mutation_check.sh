@@ -27,13 +27,16 @@ fi
 # name, file, exact text (occurs once), replacement: tab-separated (the texts hold '|')
 mutations=$(cat <<'LIST'
 A0 taken as a closed occluder's	host/src/bake/bake.cpp	const double A0 = std::clamp(centreCoverage[0] / kFourPi, 0.0, 1.0);	const double A0 = 1.0;
-C0 fit skipped (C0 = o)	kernels/aof_math.h	flags |= aofFitDirection(model + 3, extendedModel, r0, AOF_SAMPLE_PASS);	model[3] = model[4] = model[5] = model[6] = model[7] = model[8] = AOF_R(0.0);
+C0 fit skipped (C0 = o) [13b]	kernels/aof_math.h	flags |= aofFitDirection(direction, extendedModel, r0, AOF_SAMPLE_PASS);	for (int i = 0; i < 9; ++i) direction[i] = AOF_R(0.0);
 direction drift ignored at run time	kernels/aof_runtime.h	aof_real g = aofCentreDrift(rc, r0, driftScale);	aof_real g = AOF_R(0.0);
 drift of version 4 everywhere [13]	kernels/aof_runtime.h	if (driftScale > AOF_R(0.0)) {	if (driftScale > AOF_R(2.0)) {
 reader drops the drift scale [13]	host/src/field/field_io.cpp	field.centreDriftScale = version >= 5 ? in.getAt<float>(136) : 0.0f;	field.centreDriftScale = 0.0f;
+second drift ignored at run time [13b]	kernels/aof_runtime.h	aof_real g2 = aofCentreDrift(rc, r0, AOF_R(AOF_CENTRE_DRIFT_FAR_SCALE));	aof_real g2 = AOF_R(0.0);
+reader drops the near scale [13b]	host/src/field/field_io.cpp	field.omegaNearScale = version >= 6 ? in.getAt<float>(140) : 0.0f;	field.omegaNearScale = 0.0f;
+second drift in one-line fits [13b]	host/src/bake/bake.cpp	problem.secondDrift = settings.sampling.supersampling > 1;	problem.secondDrift = true;
 GL runtime drops the drift scale [13]	runtime_gl/src/renderer.cpp	glUniform1f(location(program, "centreDriftScale"), field.centreDriftScale);	;
 narrow filter drops own fine texels [13]	host/src/bake/low_pass_filter.cpp	inReach[k] = angle <= 3.0 * sigma || directionToTexel(fine.centreDirection[f], size) == texel;	inReach[k] = angle <= 3.0 * sigma;
-radial d / r term ignored at run time	kernels/aof_runtime.h	aof_real q = (a * rc + b) * rc + c + (rc > AOF_R(0.0) ? d / rc : AOF_R(0.0));	aof_real q = (a * rc + b) * rc + c;
+radial near terms ignored at run time [13b]	kernels/aof_runtime.h	aof_real q = (a * rc + b) * rc + c + (d + e * v) * v;	aof_real q = (a * rc + b) * rc + c;
 low-pass filter twice as wide	host/src/bake/low_pass_filter.cpp	const double sigma = settings.sampling.filterWidth * texelAngle;	const double sigma = 2.0 * settings.sampling.filterWidth * texelAngle;
 Omega fit unweighted by sensitivity	kernels/aof_math.h	aof_real slope = fmax(AOF_R(1.0) - Omega / AOF_TWO_PI, AOF_R(1.0) / AOF_PI);	aof_real slope = AOF_R(1.0);
 radial samples forget the hull	host/src/bake/radial_samples.cpp	radii[k] = r0 + nearest * std::pow(farthest / nearest, fraction);	radii[k] = nearest * std::pow(farthest / nearest, fraction);

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -102,6 +103,26 @@ TEST(Bake, NarrowFilterKeepsEachTexelsOwnFineTexels) {
   settings.sampling.filterWidth = 0.1f;
   const Field field = bakeField(mesh, settings, *makeOpenClBackend(""));
   for (const float value : field.abcr0) ASSERT_TRUE(std::isfinite(value));
+}
+
+// The direction model's second drift (C2, format version 6) only where a stored texel has
+// several fine texels: fitted to one radial line, its nine unknowns fit the samples and miss
+// between them (the bunny's 64-face field with one fine texel per stored texel: contact MAE
+// 0.0115 with it, 0.0036 without; docs/BAKE.md, "A second drift"). draft has one fine texel.
+TEST(Bake, SecondDriftOnlyWhereFineTexelsConditionIt) {
+  const Mesh mesh = loadMesh(test::sharedMesh("suzanne.obj"));
+  auto backend = makeOpenClBackend("");
+  BakeSettings oneLine = bakePreset("draft"), fourLines = bakePreset("draft");
+  ASSERT_EQ(oneLine.sampling.supersampling, 1u);
+  fourLines.sampling.supersampling = 2;
+  auto largestC2 = [&](const BakeSettings& settings) {
+    const Field field = bakeField(mesh, settings, *backend);
+    float largest = 0.0f;
+    for (const float value : field.C2) largest = std::max(largest, std::fabs(value));
+    return largest;
+  };
+  EXPECT_EQ(largestC2(oneLine), 0.0f);
+  EXPECT_GT(largestC2(fourLines), 0.01f);
 }
 
 TEST(Bake, RejectsAbsurdSettings) {

@@ -41,7 +41,7 @@ constexpr float kCentreDriftFarScale = 0.3f;
 constexpr float kOmegaNearScale = 0.05f;
 
 // Values per stored texel: a, b, c, r0 (plane 0), C0 (plane 1), C1 (plane 2), d (plane 3),
-// e (plane 4).
+// e (plane 4), C2 (plane 5).
 constexpr int kTexelValues = 15;
 
 // One layer of a layered sheet (docs/BAKE.md, "Layers"): its mid-plane's height along the
