@@ -117,11 +117,15 @@ void runInfo(const std::string& fieldPath, bool json) {
   std::printf("  radii         r0 %.3f..%.3f, fade from r_near %.3g to r_far %.3g (bounding radii)\n", r0Min, r0Max,
               field.rNear, field.rFar);
   std::printf("  inside hull   A0 %.4f, p %.3g\n", field.A0, field.p);
+  // The second drift (format version 6) is fitted only where a texel has several fine texels.
+  std::size_t secondDriftTexels = 0;
+  for (std::size_t t = 0; t < field.texelCount(); ++t)
+    secondDriftTexels += field.C2[3 * t] != 0.0f || field.C2[3 * t + 1] != 0.0f || field.C2[3 * t + 2] != 0.0f;
   if (field.sheetNormal != glm::vec3(0.0f) || !field.layers.empty())
     std::printf("  direction     one centre per texel (a sheet's: METHOD.md's model)\n");
-  else if (field.centreDriftScale > 0.0f && (field.fileVersion == 0 || field.fileVersion >= 6))
-    std::printf("  direction     the centre drifts within %.3g and within %.3g bounding radii of the hull\n",
-                field.centreDriftScale, kCentreDriftFarScale);
+  else if (field.centreDriftScale > 0.0f && secondDriftTexels > 0)
+    std::printf("  direction     the centre drifts within %.3g and within %.3g bounding radii of the hull (%zu texels)\n",
+                field.centreDriftScale, kCentreDriftFarScale, secondDriftTexels);
   else if (field.centreDriftScale > 0.0f)
     std::printf("  direction     the centre drifts within %.3g bounding radii of the hull\n", field.centreDriftScale);
   else
