@@ -94,11 +94,13 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   // texel quantisation and the low-pass filter add the rest. The Omega fit weighs samples by
   // how much they move A (aofOmegaSensitivity), so the nearest samples, Omega close to 2 pi,
   // count less: that lowered the mean and raised the maximum (at 1.02 radii, tilted).
-  // Measured on PoCL: max 0.0242, mean 0.00265 (mean AO 0.139), most of the maximum at 1.02 radii.
+  // Measured on PoCL: max 0.0174, mean 0.00216 (mean AO 0.139; format version 5's model: max
+  // 0.0242, mean 0.00265), most of the maximum at 1.02 radii.
   const ErrorSummary bar = barSet(FieldEvaluator(field), radius, centre);
   std::printf("sphere, issue 13's bar set (1.1-2 radii, %zu receivers, mean AO %.4f): max error %.4f, mean %.5f\n",
               bar.points, bar.meanAo, bar.maxError, bar.meanError);
-  // Measured on PoCL: max 0.0071, mean 0.00141 (mean AO 0.138); the bar: 0.01 and 0.002.
+  // Measured on PoCL: max 0.0097, mean 0.00127 (mean AO 0.138; format version 5's model: max
+  // 0.0071, mean 0.00141); the bar: 0.01 and 0.002.
   EXPECT_LT(bar.maxError, 0.01);
   EXPECT_LT(bar.meanError, 0.002);
   EXPECT_LT(fp32.maxError, 0.025);
