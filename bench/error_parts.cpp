@@ -13,6 +13,7 @@
 #include <aof/field_evaluator.h>
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
+#include "bench_main.h"
 #include "util/kernel_math.h"
 #include <aof/mesh.h>
 #include "util/parallel.h"
@@ -114,11 +115,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const aof::Error& error) {
-    std::fprintf(stderr, "error_parts: %s\n", error.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return benchMain("error_parts", run, argc, argv); }

@@ -15,6 +15,7 @@
 #include <aof/field_io.h>
 #include <aof/ground_truth.h>
 #include <aof/mesh.h>
+#include "bench_main.h"
 #include "util/parallel.h"
 
 #include <algorithm>
@@ -92,11 +93,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const aof::Error& error) {
-    std::fprintf(stderr, "ground_streaks: %s\n", error.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return benchMain("ground_streaks", run, argc, argv); }

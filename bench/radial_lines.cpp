@@ -16,6 +16,7 @@
 #include <aof/mesh.h>
 #include <aof/receiver_sets.h>
 
+#include "bench_main.h"
 #include "bake/radial_samples.h"
 #include "util/parallel.h"
 
@@ -95,11 +96,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const aof::Error& error) {
-    std::fprintf(stderr, "radial_lines: %s\n", error.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return benchMain("radial_lines", run, argc, argv); }
