@@ -296,7 +296,8 @@ AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, aof_re
 
 /* Levenberg-Marquardt on sum w s(Omega) (Omega - 1/q)^2 from theta (valid, its objective in
  * *objective), keeping q >= 1/(2 pi) on [tMin, 1]. Three terms (d, e held at 0), or, with
- * nearTerms, all five with q(tMin) kept where theta has it, c following the others (its
+ * nearTerms 1, d as well (e held), with 2 all five, q(tMin) kept where theta has it, c
+ * following the others (its
  * Jacobian column 0, the rest's shifted by their value at tMin): the fit usually presses
  * against Omega(rMin) <= 2 pi there (the nearest samples see nearly a hemisphere), where every
  * free step would leave the valid set, and a switch on whether it does would make the field
@@ -362,9 +363,9 @@ AOF_FN aof_real aofQuadraticCancellation(const aof_real* theta, aof_real tMin, a
 /* Fits theta = (a, b, c, d, e) in t = r / rScale. Linear start of (a, b, c) on 1/Omega (weights
  * Omega^4 turn its residuals into Omega residuals to first order), then Levenberg-Marquardt
  * on sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1] (aofRefineOmega): first with
- * d = e = 0 (METHOD.md's 1 / (a r^2 + b r + c)), then, with extendedModel, with the near terms
- * free from there, so that the five terms start from the three's optimum (a linear start with
- * them lands in poor minima). t0 = r0 / rScale, kt = AOF_OMEGA_NEAR_SCALE / rScale.
+ * d = e = 0 (METHOD.md's 1 / (a r^2 + b r + c)), then, with extendedModel, with d free from
+ * there, then d and e, so that the five terms start from the three's optimum (a linear start
+ * with them lands in poor minima). t0 = r0 / rScale, kt = AOF_OMEGA_NEAR_SCALE / rScale.
  * Returns AOF_FIT_* flags. */
 AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real kt, int extendedModel, aof_real* theta,
                            aof_real* rms, AOF_SAMPLE_ARGS) {
@@ -441,11 +442,9 @@ AOF_FN void aofDriftWeights(aof_real r, aof_real r0, int blocks, aof_real* g) {
 }
 
 /* The direction model's centre at sample point x (points[s..s+3]) less x: C0 + C1 g + C2 g' - x,
- * the vector Upsilon~ normalises. */
-AOF_FN void aofModelCentreOffset(const aof_real* direction, int blocks, aof_real r0, AOF_GLOBAL const aof_real* points,
+ * the vector Upsilon~ normalises; g the point's aofDriftWeights. */
+AOF_FN void aofModelCentreOffset(const aof_real* direction, const aof_real* g, AOF_GLOBAL const aof_real* points,
                                  aof_u32 s, aof_real* d) {
-  aof_real g[3];
-  aofDriftWeights(points[s + 3u], r0, blocks, g);
   for (int i = 0; i < 3; ++i)
     d[i] = direction[i] + g[1] * direction[3 + i] + g[2] * direction[6 + i] - points[s + (aof_u32)i];
 }
@@ -461,8 +460,10 @@ AOF_FN aof_real aofDirectionObjective(const aof_real* direction, int blocks, aof
     aof_real ux = coverage[s + 1u], uy = coverage[s + 2u], uz = coverage[s + 3u];
     aof_real ulen = sqrt(ux * ux + uy * uy + uz * uz);
     if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0)) {
+      aof_real g[3];
+      aofDriftWeights(points[s + 3u], r0, blocks, g);
       aof_real d[3];
-      aofModelCentreOffset(direction, blocks, r0, points, s, d);
+      aofModelCentreOffset(direction, g, points, s, d);
       aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       aof_real cosine = dlen > AOF_R(0.0) ? (ux * d[0] + uy * d[1] + uz * d[2]) / (ulen * dlen) : AOF_R(0.0);
       sum += w * AOF_R(2.0) * (AOF_R(1.0) - cosine); /* |Upsilon~ - Upsilon|^2 */
@@ -502,7 +503,7 @@ AOF_FN void aofRefineDirection(aof_real* direction, int blocks, aof_real r0, AOF
       aof_real g[3];
       aofDriftWeights(points[s + 3u], r0, blocks, g);
       aof_real d[3];
-      aofModelCentreOffset(direction, blocks, r0, points, s, d);
+      aofModelCentreOffset(direction, g, points, s, d);
       aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0) && dlen > AOF_R(1.0e-6)) {
         for (int i = 0; i < 3; ++i) {
