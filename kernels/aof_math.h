@@ -183,11 +183,12 @@ AOF_FN int aofDampedStep(const aof_real* jtj, const aof_real* rhs, aof_real mu, 
   return aofSolveSpd(damped, rhs, step, n);
 }
 
-/* Adds one weighted residual's Gauss-Newton terms: jtj += w jac jac^T, jtr += w jac r. */
+/* Adds one weighted residual's Gauss-Newton terms: jtj += w jac jac^T (its lower triangle,
+ * all that aofSolveSpd reads), jtr += w jac r. */
 AOF_FN void aofAccumulateNormal(aof_real* jtj, aof_real* jtr, const aof_real* jac, aof_real w, aof_real residual,
                                 int n) {
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) jtj[n * i + j] += w * jac[i] * jac[j];
+    for (int j = 0; j <= i; ++j) jtj[n * i + j] += w * jac[i] * jac[j];
     jtr[i] += w * jac[i] * residual;
   }
 }
@@ -198,7 +199,7 @@ AOF_FN int aofAcceptIfBetter(aof_real* params, const aof_real* candidate, int n,
                              aof_real* objective) {
   if (!(candidateObjective < *objective)) return 0;
   for (int i = 0; i < n; ++i) params[i] = candidate[i];
-  const int improved = *objective - candidateObjective > AOF_R(1.0e-7) * *objective ? 1 : -1;
+  const int improved = *objective - candidateObjective > AOF_R(1.0e-5) * *objective ? 1 : -1;
   *objective = candidateObjective;
   return improved;
 }
@@ -296,8 +297,7 @@ AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, aof_re
 
 /* Levenberg-Marquardt on sum w s(Omega) (Omega - 1/q)^2 from theta (valid, its objective in
  * *objective), keeping q >= 1/(2 pi) on [tMin, 1]. Three terms (d, e held at 0), or, with
- * nearTerms 1, d as well (e held), with 2 all five, q(tMin) kept where theta has it, c
- * following the others (its
+ * nearTerms, all five, q(tMin) kept where theta has it, c following the others (its
  * Jacobian column 0, the rest's shifted by their value at tMin): the fit usually presses
  * against Omega(rMin) <= 2 pi there (the nearest samples see nearly a hemisphere), where every
  * free step would leave the valid set, and a switch on whether it does would make the field
@@ -322,7 +322,7 @@ AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real
       aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
       aof_real jac[5] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, nearTerms ? AOF_R(0.0) : -inv2,
                          nearTerms ? -(v - vPin) * inv2 : AOF_R(0.0),
-                         nearTerms > 1 ? -(v * v - vPin * vPin) * inv2 : AOF_R(0.0)};
+                         nearTerms ? -(v * v - vPin * vPin) * inv2 : AOF_R(0.0)};
       aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 5);
     }
     aof_real step[5];
@@ -363,9 +363,9 @@ AOF_FN aof_real aofQuadraticCancellation(const aof_real* theta, aof_real tMin, a
 /* Fits theta = (a, b, c, d, e) in t = r / rScale. Linear start of (a, b, c) on 1/Omega (weights
  * Omega^4 turn its residuals into Omega residuals to first order), then Levenberg-Marquardt
  * on sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1] (aofRefineOmega): first with
- * d = e = 0 (METHOD.md's 1 / (a r^2 + b r + c)), then, with extendedModel, with d free from
- * there, then d and e, so that the five terms start from the three's optimum (a linear start
- * with them lands in poor minima). t0 = r0 / rScale, kt = AOF_OMEGA_NEAR_SCALE / rScale.
+ * d = e = 0 (METHOD.md's 1 / (a r^2 + b r + c)), then, with extendedModel, with d and e free
+ * from there, so that the five terms start from the three's optimum (a linear start with them
+ * lands in poor minima; a pass with d alone between the two changed no error measured). t0 = r0 / rScale, kt = AOF_OMEGA_NEAR_SCALE / rScale.
  * Returns AOF_FIT_* flags. */
 AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real kt, int extendedModel, aof_real* theta,
                            aof_real* rms, AOF_SAMPLE_ARGS) {
@@ -422,7 +422,6 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real
     aof_real threeTerms[5] = {theta[0], theta[1], theta[2], theta[3], theta[4]};
     aof_real threeTermObjective = objective;
     aofRefineOmega(rScale, tMin, t0, kt, 1, theta, &objective, AOF_SAMPLE_PASS);
-    aofRefineOmega(rScale, tMin, t0, kt, 2, theta, &objective, AOF_SAMPLE_PASS);
     if (!(fabs(theta[3]) <= AOF_D_MAX && fabs(theta[4]) <= AOF_D_MAX) ||
         aofQuadraticCancellation(theta, tMin, t0, kt) > AOF_Q_CANCELLATION) {
       for (int i = 0; i < 5; ++i) theta[i] = threeTerms[i];
@@ -511,15 +510,23 @@ AOF_FN void aofRefineDirection(aof_real* direction, int blocks, aof_real r0, AOF
           d[i] /= dlen;
         }
         /* Residual vector Upsilon_i - d, d = normalize(C0 + g C1 + g' C2 - x): d(d)/dC0 =
-         * (I - d d^T) / |C0 + g C1 + g' C2 - x|, g and g' times that for C1 and C2. */
-        for (int k = 0; k < 3; ++k) {
-          aof_real jac[9];
+         * P / |C0 + g C1 + g' C2 - x| with the projector P = I - d d^T, g and g' times that for
+         * C1 and C2. P is symmetric and idempotent, so the Gauss-Newton terms are
+         * w g_a g_b P / |..|^2 (block a, b) and w g_a P (Upsilon_i - d) / |..|: the lower
+         * triangle, which is all aofSolveSpd reads. */
+        aof_real residual[3] = {u[0] - d[0], u[1] - d[1], u[2] - d[2]};
+        aof_real along = d[0] * residual[0] + d[1] * residual[1] + d[2] * residual[2];
+        aof_real inverseLength = AOF_R(1.0) / dlen;
+        for (int a = 0; a < blocks; ++a) {
+          aof_real ga = w * g[a] * inverseLength;
           for (int i = 0; i < 3; ++i) {
-            jac[i] = ((i == k ? AOF_R(1.0) : AOF_R(0.0)) - d[k] * d[i]) / dlen;
-            jac[i + 3] = g[1] * jac[i];
-            jac[i + 6] = g[2] * jac[i];
+            jtr[3 * a + i] += ga * (residual[i] - d[i] * along);
+            for (int b = 0; b <= a; ++b) {
+              aof_real gab = ga * g[b] * inverseLength;
+              for (int j = 0; j < 3; ++j)
+                jtj[n * (3 * a + i) + 3 * b + j] += gab * ((i == j ? AOF_R(1.0) : AOF_R(0.0)) - d[i] * d[j]);
+            }
           }
-          aofAccumulateNormal(jtj, jtr, jac, w, u[k] - d[k], n);
         }
       }
     }
