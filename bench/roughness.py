@@ -33,7 +33,7 @@ def main():
             sweep.bake(args.aof, args.mesh, "opencl", args.flags, field, cache)  # fills the kernel caches
             for _ in range(args.runs):
                 walls.append(sweep.bake(args.aof, args.mesh, "opencl", args.flags, field, cache)[1])
-    line = "flags [%s]  roughness %.4f" % (" ".join(args.flags), roughness)
+    line = "flags [%s]  roughness %.5f" % (" ".join(args.flags), roughness)
     if walls:
         line += "  %s warm %.3f s (median of %d)" % (os.path.basename(args.mesh), statistics.median(walls), len(walls))
     print(line)

@@ -194,12 +194,12 @@ AOF_FN void aofAccumulateNormal(aof_real* jtj, aof_real* jtr, const aof_real* ja
 }
 
 /* Takes the candidate when it lowers the objective: returns 1 (improved), -1 (improved by
- * less than 1e-7 relative: converged) or 0 (rejected). */
+ * less than 1e-6 relative: converged) or 0 (rejected). */
 AOF_FN int aofAcceptIfBetter(aof_real* params, const aof_real* candidate, int n, aof_real candidateObjective,
                              aof_real* objective) {
   if (!(candidateObjective < *objective)) return 0;
   for (int i = 0; i < n; ++i) params[i] = candidate[i];
-  const int improved = *objective - candidateObjective > AOF_R(1.0e-5) * *objective ? 1 : -1;
+  const int improved = *objective - candidateObjective > AOF_R(1.0e-6) * *objective ? 1 : -1;
   *objective = candidateObjective;
   return improved;
 }

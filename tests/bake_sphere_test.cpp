@@ -83,9 +83,9 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   EXPECT_EQ(stats.emptyTexels, 0u);
   EXPECT_NEAR(field.A0, 1.0, 1e-3) << "the centre of a closed sphere sees it all around";
 
+  const FieldEvaluator halfField(decodeField(encodeField(field, PayloadFormat::Float16), "fp16"));
   const ErrorSummary fp32 = compareWithAnalytic(FieldEvaluator(field), radius, centre);
-  const ErrorSummary fp16 = compareWithAnalytic(
-      FieldEvaluator(decodeField(encodeField(field, PayloadFormat::Float16), "fp16")), radius, centre);
+  const ErrorSummary fp16 = compareWithAnalytic(halfField, radius, centre);
   std::printf(
       "sphere, %zu receivers (mean analytic AO %.4f): fp32 max error %.4f, mean %.5f; fp16 max %.4f, mean %.5f\n",
       fp32.points, fp32.meanAo, fp32.maxError, fp32.meanError, fp16.maxError, fp16.meanError);
@@ -94,15 +94,20 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
   // texel quantisation and the low-pass filter add the rest. The Omega fit weighs samples by
   // how much they move A (aofOmegaSensitivity), so the nearest samples, Omega close to 2 pi,
   // count less: that lowered the mean and raised the maximum (at 1.02 radii, tilted).
-  // Measured on PoCL: max 0.0174, mean 0.00216 (mean AO 0.139; format version 5's model: max
-  // 0.0242, mean 0.00265), most of the maximum at 1.02 radii.
-  const ErrorSummary bar = barSet(FieldEvaluator(field), radius, centre);
-  std::printf("sphere, issue 13's bar set (1.1-2 radii, %zu receivers, mean AO %.4f): max error %.4f, mean %.5f\n",
-              bar.points, bar.meanAo, bar.maxError, bar.meanError);
-  // Measured on PoCL: max 0.0097, mean 0.00127 (mean AO 0.138; format version 5's model: max
-  // 0.0071, mean 0.00141); the bar: 0.01 and 0.002.
-  EXPECT_LT(bar.maxError, 0.01);
-  EXPECT_LT(bar.meanError, 0.002);
+  // Measured on PoCL: max 0.0186, mean 0.00216 (mean AO 0.139; face 16 with a 48 depth cube:
+  // max 0.0174; format version 5's model: max 0.0242, mean 0.00265), most of the maximum at
+  // 1.02 radii.
+  // The bar holds for the payload `aof bake` writes (fp16) as for the field baked.
+  for (const auto& [name, evaluator] : {std::pair{"fp32", FieldEvaluator(field)}, std::pair{"fp16", halfField}}) {
+    const ErrorSummary bar = barSet(evaluator, radius, centre);
+    std::printf("sphere, issue 13's bar set (1.1-2 radii, %zu receivers, mean AO %.4f), %s: max error %.4f, mean %.5f\n",
+                bar.points, bar.meanAo, name, bar.maxError, bar.meanError);
+    // Measured on PoCL: max 0.0095, mean 0.00127 (mean AO 0.138; face 16 with a 48 depth cube:
+    // max 0.0097, mean 0.00127; format version 5's model: max 0.0071, mean 0.00141); the bar:
+    // 0.01 and 0.002.
+    EXPECT_LT(bar.maxError, 0.01) << name;
+    EXPECT_LT(bar.meanError, 0.002) << name;
+  }
   EXPECT_LT(fp32.maxError, 0.025);
   EXPECT_LT(fp32.meanError, 0.004);
   EXPECT_LT(std::fabs(fp16.meanError - fp32.meanError), 0.002);
@@ -113,9 +118,10 @@ TEST(BakeSphere, OpenClBakeMatchesTheAnalyticSphereAtDefaultSettings) {
 // errors averaged over scattered receivers miss. The unit sphere's default field on a 161 x 161
 // grid of the plane 1.3 below its centre, facing up; roughness is 1000 x the RMS of the
 // discrete Laplacian of (field - exact) where the exact AO is at least 0.02. The sweep keeps
-// settings above 0.05 off its front. Measured on PoCL: 0.0414 (one fine texel with this
-// filter, whose direction fits the texel's own radial line leaves free: 0.241; the previous
-// default, one fine texel with filter 0.5: 0.043).
+// settings above 0.05 off its front; issue 13 asks for no rougher than the default it was filed
+// against (0.0448 by bench/roughness.py on that build). Measured on PoCL: 0.0441 (face 20
+// with a 48 depth cube and filter 0.25: 0.061; face 16 with those: 0.0438; one fine
+// texel, whose direction fits the texel's own radial line leaves free: 0.241).
 TEST(BakeSphere, DefaultFieldIsSmoothOnTheGround) {
   const Mesh sphere = loadMesh("builtin:sphere");
   auto backend = makeOpenClBackend("");
@@ -143,7 +149,7 @@ TEST(BakeSphere, DefaultFieldIsSmoothOnTheGround) {
   ASSERT_GT(count, 10000u);
   const double roughness = 1000.0 * std::sqrt(sum / count);
   std::printf("sphere default field, roughness on the ground 1.3 below: %.4f over %zu grid points\n", roughness, count);
-  EXPECT_LT(roughness, 0.05);
+  EXPECT_LT(roughness, 0.046);
 }
 
 }  // namespace

@@ -123,6 +123,15 @@ TEST(Cli, PresetsAndExplicitOverrides) {
   EXPECT_GT(report["meshTriangles"].get<int>(), 1000);
   const auto info = nlohmann::json::parse(runAof("info --json " + dir.path("t.aof")).out);
   EXPECT_EQ(info["faceSize"], 6);
+  // The payload is fp16 unless fp32 is asked for (docs/BAKE.md, "Payload").
+  EXPECT_EQ(info["payload"], "fp16");
+  EXPECT_EQ(report["settings"]["fp16"], true);
+  ASSERT_EQ(runAof("bake builtin:torus -o " + dir.path("t32.aof") + " --preset draft --face-size 6 --payload fp32 -q")
+                .exitCode,
+            0);
+  EXPECT_EQ(nlohmann::json::parse(runAof("info --json " + dir.path("t32.aof")).out)["payload"], "fp32");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --payload fp8"), 1, "--payload");
+  expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --payload fp32 --fp16"), 1, "excludes");
   expectOneLineError(runAof("bake builtin:box -o " + dir.path("x.aof") + " --preset fastest"), 1, "--preset");
   // BakeSettings{} (what scenes and the library use) is the default preset.
   const BakeSettings defaults, named = bakePreset("default");
@@ -130,6 +139,7 @@ TEST(Cli, PresetsAndExplicitOverrides) {
   EXPECT_EQ(defaults.sampling.supersampling, named.sampling.supersampling);
   EXPECT_EQ(defaults.sampling.radialSamples, named.sampling.radialSamples);
   EXPECT_EQ(defaults.sampling.coverageFaceSize, named.sampling.coverageFaceSize);
+  EXPECT_EQ(defaults.sampling.filterWidth, named.sampling.filterWidth);
   EXPECT_EQ(defaults.sampling.simplifyTriangles, named.sampling.simplifyTriangles);
   EXPECT_THROW(bakePreset("fastest"), Error);
 }

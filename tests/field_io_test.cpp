@@ -311,6 +311,25 @@ TEST(FieldFormat, Fp16RoundTripIsWithinHalfPrecision) {
   EXPECT_THROW(encodeField(field, PayloadFormat::Float16), Error);
 }
 
+// `aof bake`'s default payload: fp16, and fp32 (saying why) for a field fp16 cannot hold,
+// whose values then come back exactly.
+TEST(FieldFormat, CompactWriterFallsBackToFp32ForValuesBeyondFp16) {
+  test::TempDir dir;
+  Field field = goldenField();
+  std::string fallback;
+  EXPECT_EQ(writeFieldCompact(dir.path("small.aof"), field, &fallback), PayloadFormat::Float16);
+  EXPECT_EQ(fallback, "");
+  PayloadFormat format = PayloadFormat::Float32;
+  readField(dir.path("small.aof"), &format);
+  EXPECT_EQ(format, PayloadFormat::Float16);
+  field.abcr0[2] = 1e6f;  // beyond fp16's range
+  EXPECT_EQ(writeFieldCompact(dir.path("wide.aof"), field, &fallback), PayloadFormat::Float32);
+  EXPECT_NE(fallback.find("not representable in fp16"), std::string::npos) << fallback;
+  const Field decoded = readField(dir.path("wide.aof"), &format);
+  EXPECT_EQ(format, PayloadFormat::Float32);
+  EXPECT_EQ(decoded.abcr0, field.abcr0);
+}
+
 TEST(FieldFormat, RejectsEveryTruncation) {
   const auto bytes = encodeField(goldenField(), PayloadFormat::Float32);
   for (std::size_t size = 0; size < bytes.size(); ++size) {

@@ -119,8 +119,11 @@ TEST_P(KernelVsReference, FieldsAgree) {
   // drift (nine direction unknowns, whose C1 and C2 columns nearly coincide far out): spot max
   // 9.4e-3, mean 6.4e-5 (a few texels stopping elsewhere), the other meshes 6e-6 or less; with
   // the work-group layout's coverage (KernelVsReference.WorkGroupLayout) beetle's max 1.2e-2.
-  EXPECT_LT(maxDifference, 2e-2);
-  EXPECT_LT(meanDifference / count, 1e-4);
+  // With the direction fit's normal equations built from the projector (one rounding per term
+  // where three outer products summed) and Levenberg-Marquardt stopping at a relative gain of
+  // 1e-6: max 4.9e-4 (beetle, work-group layout), mean 8e-6 or less.
+  EXPECT_LT(maxDifference, 1e-2);
+  EXPECT_LT(meanDifference / count, 3e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedMeshes, KernelVsReference,

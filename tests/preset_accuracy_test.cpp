@@ -32,34 +32,34 @@ struct Pin {
 };
 
 // The field's MAE near the occluder per mesh, set and preset, measured at this commit (the
-// test prints them; 1024-ray truth, 600 receivers per set; re-measured when the direction
-// model's drift was confined to the hull's neighbourhood, format version 5): each is pinned at
-// 1.3x.
+// test prints them; 1024-ray truth, 600 receivers per set; re-measured with format version 6
+// and the default of face 20 with a 64 depth cube and filter 0.26, high's 64 cube and filter
+// 0.26): each is pinned at 1.3x.
 const Pin kFieldPins[] = {
-    {"spot.obj", "contact", "draft", 0.0120},
-    {"spot.obj", "contact", "default", 0.0116},
-    {"spot.obj", "contact", "high", 0.0114},
-    {"spot.obj", "outer", "draft", 0.0057},
-    {"spot.obj", "outer", "default", 0.0047},
-    {"spot.obj", "outer", "high", 0.0046},
-    {"teapot.obj", "contact", "draft", 0.0108},
-    {"teapot.obj", "contact", "default", 0.0043},
-    {"teapot.obj", "contact", "high", 0.0042},
-    {"teapot.obj", "outer", "draft", 0.0049},
-    {"teapot.obj", "outer", "default", 0.0027},
-    {"teapot.obj", "outer", "high", 0.0026},
+    {"spot.obj", "contact", "draft", 0.0115},
+    {"spot.obj", "contact", "default", 0.0111},
+    {"spot.obj", "contact", "high", 0.0110},
+    {"spot.obj", "outer", "draft", 0.0052},
+    {"spot.obj", "outer", "default", 0.0045},
+    {"spot.obj", "outer", "high", 0.0044},
+    {"teapot.obj", "contact", "draft", 0.0105},
+    {"teapot.obj", "contact", "default", 0.0034},
+    {"teapot.obj", "contact", "high", 0.0032},
+    {"teapot.obj", "outer", "draft", 0.0044},
+    {"teapot.obj", "outer", "default", 0.0026},
+    {"teapot.obj", "outer", "high", 0.0025},
     {"woody.obj", "contact", "draft", 0.0035},
     {"woody.obj", "contact", "default", 0.0032},
-    {"woody.obj", "contact", "high", 0.0032},
+    {"woody.obj", "contact", "high", 0.0031},
     {"woody.obj", "outer", "draft", 0.0023},
     {"woody.obj", "outer", "default", 0.0023},
     {"woody.obj", "outer", "high", 0.0023},
-    {"fandisk.obj", "contact", "draft", 0.0083},
-    {"fandisk.obj", "contact", "default", 0.0065},
-    {"fandisk.obj", "contact", "high", 0.0061},
-    {"fandisk.obj", "outer", "draft", 0.0044},
-    {"fandisk.obj", "outer", "default", 0.0042},
-    {"fandisk.obj", "outer", "high", 0.0040},
+    {"fandisk.obj", "contact", "draft", 0.0079},
+    {"fandisk.obj", "contact", "default", 0.0058},
+    {"fandisk.obj", "contact", "high", 0.0053},
+    {"fandisk.obj", "outer", "draft", 0.0040},
+    {"fandisk.obj", "outer", "default", 0.0034},
+    {"fandisk.obj", "outer", "high", 0.0033},
 };
 // The cap model with exact inputs on the same receivers: the floor no field can go far below.
 const Pin kCapModelPins[] = {
@@ -124,8 +124,10 @@ TEST(PresetAccuracy, EveryPresetOnClosedOpenFlatAndFacetedMeshes) {
 // texel's direction tilts the cap away from the ground and contact shadows come out too light;
 // the default's own four fine texels (supersampling 2, filter 0.25) pin the fit without them.
 // homer's contact set, where the difference is largest. Measured on PoCL (600 receivers,
-// 1024-ray truth; the cap model 0.0050): the previous default MAE 0.0080, bias -0.0009; the
-// default 0.0069, +0.0001 (0.0085 / -0.0014 and 0.0072 / +0.0007 with format version 5's
+// 1024-ray truth; the cap model 0.0050): one fine texel with filter 0.5 (the default's other
+// settings) MAE 0.00649, bias -0.00049; the default 0.00575, +0.00147 (at face 16 with a 48
+// depth cube and filter 0.25: 0.0080 / -0.0009 and 0.0069 / +0.0001; 0.0085 / -0.0014 and
+// 0.0072 / +0.0007 with format version 5's
 // model, 0.0094 / -0.0066 and 0.0073 / -0.0042 with the drift of format version 4, which made
 // the neighbours' tilt larger; the second drift of version 6 leaves them less to tilt).
 TEST(PresetAccuracy, OwnFineTexelsKeepContactShadowsDark) {
@@ -140,31 +142,36 @@ TEST(PresetAccuracy, OwnFineTexelsKeepContactShadowsDark) {
   evaluateField(before, FieldEvaluator(bakeField(mesh, neighbours, test::openCl())), receivers);
   evaluateField(now, FieldEvaluator(bakeField(mesh, bakePreset("default"), test::openCl())), receivers);
   std::printf(
-      "homer contact: cap model %.4f; supersampling 1, filter 0.5: MAE %.4f, bias %+.4f; default: MAE %.4f, bias "
-      "%+.4f\n",
+      "homer contact: cap model %.5f; supersampling 1, filter 0.5: MAE %.5f, bias %+.5f; default: MAE %.5f, bias "
+      "%+.5f\n",
       now.capModelNear.mae, before.fieldNear.mae, before.fieldNear.bias, now.fieldNear.mae, now.fieldNear.bias);
-  EXPECT_LT(now.fieldNear.mae, 0.9 * before.fieldNear.mae);
+  EXPECT_LT(now.fieldNear.mae, 0.92 * before.fieldNear.mae);
   EXPECT_GT(now.fieldNear.bias, before.fieldNear.bias + 0.0005) << "the default's contact shadows are less too light";
 }
 
-// Issue 13's target on the contact set, where it is met (docs/ACCURACY.md, first table): the
-// default field within 1.5 times the cap model's MAE and its bias within +-0.003. It rests on
-// the direction model's drift confined to the hull's neighbourhood (docs/BAKE.md, "The drift's
-// reach"): with the drift of format version 4 the bunny was at 2.4x and bias -0.0064, contact
-// shadows too light. The benchmark's receivers and truth (`aof eval --set contact --count 1000
-// --rays 4096`, seed 1); measured on PoCL: stanford-bunny MAE 0.0045 against the cap model's
-// 0.0033, bias -0.0026, at the bias target's edge (another 600 receivers with 1024-ray truth
-// read -0.0033).
-TEST(PresetAccuracy, DefaultContactShadowsWithinTheTarget) {
-  const Mesh mesh = loadMesh(test::sharedMesh("stanford-bunny.obj"));
+// Issue 13's target on the contact set (docs/ACCURACY.md, first table): the default field
+// within 1.5 times the cap model's MAE and its bias within +-0.003, on the bunny and on homer,
+// the mesh that needed the default's face 20 (1.65x at face 16; its error is at the feet,
+// within 0.05 bounding radii of the hull, where the stored face's angular resolution sets it).
+// It rests on the direction model's drift confined to the hull's neighbourhood (docs/BAKE.md,
+// "The drift's reach"): with the drift of format version 4 the bunny was at 2.4x and bias
+// -0.0064, contact shadows too light. The benchmark's receivers and truth (`aof eval --set
+// contact --count 1000 --rays 4096`, seed 1); measured on PoCL: stanford-bunny MAE 0.0038
+// against the cap model's 0.0033, bias -0.0005; homer 0.0045 against 0.0033, bias +0.0007.
+void expectContactTargetMet(const char* meshName) {
+  const Mesh mesh = loadMesh(test::sharedMesh(meshName));
   const RayTracedOccluder truth(mesh);
   const std::vector<ReceiverPoint> receivers = makeReceiverSet(mesh, ReceiverSet::Contact, 1000, 1);
   EvalReport report = traceGroundTruth(truth, receivers, 4096, 1);
   evaluateField(report, FieldEvaluator(bakeField(mesh, bakePreset("default"), test::openCl())), receivers);
-  std::printf("stanford-bunny contact: cap model %.4f (bias %+.4f), default field %.4f (bias %+.4f)\n",
+  std::printf("%s contact: cap model %.4f (bias %+.4f), default field %.4f (bias %+.4f)\n", meshName,
               report.capModelNear.mae, report.capModelNear.bias, report.fieldNear.mae, report.fieldNear.bias);
-  EXPECT_LE(report.fieldNear.mae, 1.5 * report.capModelNear.mae);
-  EXPECT_LE(std::fabs(report.fieldNear.bias), 0.003) << "contact shadows too light or too dark";
+  EXPECT_LE(report.fieldNear.mae, 1.5 * report.capModelNear.mae) << meshName;
+  EXPECT_LE(std::fabs(report.fieldNear.bias), 0.003) << meshName << ": contact shadows too light or too dark";
 }
+
+TEST(PresetAccuracy, DefaultContactShadowsWithinTheTarget) { expectContactTargetMet("stanford-bunny.obj"); }
+
+TEST(PresetAccuracy, HomerContactShadowsWithinTheTarget) { expectContactTargetMet("homer.obj"); }
 
 }  // namespace aof

@@ -45,7 +45,13 @@ class BakeOptions {
                          ->default_str(given.text)
                          ->type_name(typeName(info.kind));
     });
-    command.add_flag("--fp16", bake.fp16, "Store the payload as 16-bit floats");
+    payloadOption_ = command.add_option("--payload", bake.payload,
+                                        "Field payload: fp16 (the default: half the size; a field with a value "
+                                        "fp16 cannot hold is written fp32, with a warning) or fp32")
+                         ->check(CLI::IsMember({"fp16", "fp32"}))
+                         ->capture_default_str();
+    fp16Option_ = command.add_flag("--fp16", "Same as --payload fp16, and an error where fp16 cannot hold a value")
+                      ->excludes(payloadOption_);
     command.add_flag("--json", bake.json, "Print the bake's statistics as JSON on stdout");
     command.add_flag("--simplification-error", bake.measureSimplification,
                      "Measure what the simplification did to occlusion near the occluder (ray traced, ~0.1 s; "
@@ -86,6 +92,8 @@ class BakeOptions {
   void resolve() {
     bake_.settings = bakePreset(preset_);
     bake_.settingsGiven = presetOption_->count() > 0;
+    bake_.payloadChosen = payloadOption_->count() > 0 || fp16Option_->count() > 0;
+    if (fp16Option_->count() > 0) bake_.payload = "fp16";
     std::size_t index = 0;
     forEachBakeSetting(bake_.settings, [&](const BakeSettingInfo& info, auto& member) {
       const Given& given = given_[index++];
@@ -155,6 +163,8 @@ class BakeOptions {
 
   BakeCommand& bake_;
   CLI::Option* presetOption_ = nullptr;
+  CLI::Option* payloadOption_ = nullptr;
+  CLI::Option* fp16Option_ = nullptr;
   std::string preset_ = "default";
   std::array<Given, kBakeSettingCount> given_{};
 };

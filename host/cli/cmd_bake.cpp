@@ -136,7 +136,7 @@ std::string missedTargets(const SceneBakeReport& report, double maxError) {
 void runSceneBake(const BakeCommand& command) {
   if (!command.output.empty())
     fail(ErrorKind::Usage, "-o: a scene bake writes its fields to the cache (--cache), not to one file");
-  if (command.settingsGiven || command.fp16)
+  if (command.settingsGiven || command.payloadChosen)
     fail(ErrorKind::Usage, "bake settings come from the scene's objects[i].bake (docs/SCENES.md), not the command line");
   Scene scene = loadScene(command.mesh);
   applyGroundOption(scene, command.noGround);
@@ -222,6 +222,21 @@ void runSceneBake(const BakeCommand& command) {
       fail(ErrorKind::TargetMissed, missed);
 }
 
+// Writes the field in the payload asked for and returns the one written: fp16 by default, and
+// fp32, with a warning, for a field holding a value fp16 cannot (unless fp16 was asked for by
+// name, where that is the error encodeField gives).
+PayloadFormat writeBakedField(const BakeCommand& command, const Field& field) {
+  const PayloadFormat asked = command.payload == "fp32" ? PayloadFormat::Float32 : PayloadFormat::Float16;
+  if (asked == PayloadFormat::Float32 || command.payloadChosen) {
+    writeField(command.output, field, asked);
+    return asked;
+  }
+  std::string fallback;
+  const PayloadFormat written = writeFieldCompact(command.output, field, &fallback);
+  if (!fallback.empty()) logWarning("wrote " + command.output + " as fp32: " + fallback);
+  return written;
+}
+
 }  // namespace
 
 void runBake(const BakeCommand& command) {
@@ -253,7 +268,7 @@ void runBake(const BakeCommand& command) {
     field = bakeField(mesh, command.settings, *backend, &stats, std::ref(progress));
   }
   const auto writeStart = Clock::now();
-  writeField(command.output, field, command.fp16 ? PayloadFormat::Float16 : PayloadFormat::Float32);
+  const PayloadFormat payload = writeBakedField(command, field);
   const double writeSeconds = since(writeStart);
   const std::uint64_t fileBytes = std::filesystem::file_size(command.output);
   logInfo(bakeSummary(command.mesh, command.output, stats, fileBytes));
@@ -309,7 +324,7 @@ void runBake(const BakeCommand& command) {
                         {"samplePoints", stats.levels[l].samplePoints},
                         {"aChange", statsJson(levelErrors[l])}});
     nlohmann::ordered_json settingsReport = bakeSettingsJson(s);
-    settingsReport["fp16"] = command.fp16;
+    settingsReport["fp16"] = payload == PayloadFormat::Float16;
     const nlohmann::json report = {
         {"mesh", command.mesh},
         {"output", command.output},

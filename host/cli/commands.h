@@ -13,7 +13,12 @@ namespace aof {
 struct BakeCommand {
   std::string mesh, output, device, backend = "opencl", preset = "default";
   BakeSettings settings;
-  bool fp16 = false, json = false;
+  // The field file's payload: fp16 unless asked otherwise (half the size; docs/BAKE.md,
+  // "Payload"). payloadChosen: --payload or --fp16 given, so a value fp16 cannot hold is an
+  // error rather than a fallback to fp32.
+  std::string payload = "fp16";
+  bool payloadChosen = false;
+  bool json = false;
   bool measureSimplification = false;  // mesh bakes: what simplification did to A (scene bakes always)
   // A scene file instead of a mesh (docs/BATCH.md).
   bool settingsGiven = false;

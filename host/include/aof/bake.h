@@ -19,7 +19,7 @@ namespace aof {
 struct FieldFrame;
 
 struct BakeSettings {
-  std::uint32_t faceSize = 16;  // stored cube map face
+  std::uint32_t faceSize = 20;  // stored cube map face
   BakeParameters sampling;      // supersampling, radial samples, depth cube, filter
   float rFar = 8.0f;            // field's outer radius, bounding radii
   float rNear = 6.0f;           // fade starts, bounding radii

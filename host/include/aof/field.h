@@ -21,9 +21,9 @@ struct BakeParameters {
   // Defaults are the `default` preset (aof/presets.h).
   std::uint32_t supersampling = 2;      // fine texels per stored texel, per axis
   std::uint32_t radialSamples = 6;      // sample points per fine texel
-  std::uint32_t coverageFaceSize = 48;  // depth-cube face size at each sample point
+  std::uint32_t coverageFaceSize = 64;  // depth-cube face size at each sample point
   float nearestDistance = 0.02f;        // first sample's distance outside the hull (bounding radii)
-  float filterWidth = 0.25f;            // Gaussian sigma of the low-pass filter, in stored texels
+  float filterWidth = 0.26f;            // Gaussian sigma of the low-pass filter, in stored texels
   std::uint32_t simplifyTriangles = 1000;  // occluder decimated to at most this many triangles (0: not)
   Simplifier simplifier = Simplifier::MeshOptimizer;  // which decimater, when simplifyTriangles > 0
   // Level of detail by distance: sample points far from the occluder see coarser versions

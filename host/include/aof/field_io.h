@@ -31,6 +31,9 @@ Field decodeField(const std::vector<std::uint8_t>& bytes, const std::string& nam
 
 // Writes atomically: a temporary file beside the target, then rename.
 void writeField(const std::string& path, const Field& field, PayloadFormat format);
+// Writes fp16 where it holds every payload value, else fp32 (`aof bake`'s default payload);
+// returns the format written and, where it fell back, why (encodeField's message) in *fallback.
+PayloadFormat writeFieldCompact(const std::string& path, const Field& field, std::string* fallback = nullptr);
 Field readField(const std::string& path, PayloadFormat* format = nullptr);
 
 }  // namespace aof

@@ -42,7 +42,7 @@ struct BakeSettingInfo {
 // numbers here: lod 1 is on, simplifier 1 is meshoptimizer (Simplifier), simplify 0xFFFFFFFF
 // is auto.
 #define AOF_BAKE_SETTINGS(X)                                                                              \
-  X(faceSize, faceSize, Count, 1, 256, false, true, 16, 8, 16, 24, "Stored cube-map face size")          \
+  X(faceSize, faceSize, Count, 1, 256, false, true, 16, 8, 20, 24, "Stored cube-map face size")          \
   X(rFar, rFar, Real, 1.5, 1000, false, true, 60, 8, 8, 8, "Field's outer radius r_far, bounding radii") \
   X(rNear, rNear, Real, 1, 1000, false, true, 56, 6, 6, 6, "Fade start r_near, bounding radii (at most rFar)") \
   X(insideExponent, p, Real, 0, 100, true, true, 68, 2, 2, 2, "Inside-hull blend exponent p (METHOD.md)")  \
@@ -53,11 +53,11 @@ struct BakeSettingInfo {
     "Fine texels per stored texel, per axis")                                                             \
   X(radialSamples, sampling.radialSamples, Count, 3, 64, false, true, 76, 6, 6, 8, "Sample points per fine texel") \
   /* draft: 16 left the drafts rough (sphere roughness 0.067 against 0.033) */                          \
-  X(depthCube, sampling.coverageFaceSize, Count, 4, 64, false, true, 80, 24, 48, 48,                      \
+  X(depthCube, sampling.coverageFaceSize, Count, 4, 64, false, true, 80, 24, 64, 64,                      \
     "Depth-cube face size at each sample point")                                                          \
   X(nearest, sampling.nearestDistance, Real, 1e-4, 0.5, false, true, 84, 0.02, 0.02, 0.02,                \
     "First sample's distance outside the hull, bounding radii")                                           \
-  X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, 88, 0.5, 0.25, 0.35,                      \
+  X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, 88, 0.5, 0.26, 0.26,                      \
     "Low-pass Gaussian sigma, stored texels")                                                             \
   X(simplify, sampling.simplifyTriangles, Triangles, 0, 1e9, false, true, 112, 500, 1000, 1000,           \
     "Decimate the occluder first: to at most this many triangles (0: no), or 'auto': until the surface "  \

@@ -395,6 +395,21 @@ void writeField(const std::string& path, const Field& field, PayloadFormat forma
   writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
 }
 
+PayloadFormat writeFieldCompact(const std::string& path, const Field& field, std::string* fallback) {
+  std::vector<std::uint8_t> bytes;
+  PayloadFormat format = PayloadFormat::Float16;
+  try {
+    bytes = encodeField(field, format);
+  } catch (const Error& error) {
+    if (error.kind() != ErrorKind::Usage) throw;  // only "not representable in fp16" falls back
+    if (fallback) *fallback = error.what();
+    format = PayloadFormat::Float32;
+    bytes = encodeField(field, format);
+  }
+  writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+  return format;
+}
+
 Field readField(const std::string& path, PayloadFormat* format) {
   std::error_code error;
   const auto size = std::filesystem::file_size(path, error);
