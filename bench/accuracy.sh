@@ -14,8 +14,8 @@ sets=${AOF_SETS:-ground shell}
 count=${AOF_COUNT:-2000}
 rays=${AOF_RAYS:-256}
 mkdir -p "$fields"
-echo "| mesh | points | near / all | mean AO (near) | (1) cap model MAE | (1) p95 | (2) field MAE | (2) bias | (2) p95 | (2) max | (3) bake adds (MAE) | field / cap model | ground-truth noise |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "| mesh | points | near / all | mean AO (near) | (1) cap model MAE | (1) bias | (1) p95 | (2) field MAE | (2) bias | (2) p95 | (2) max | (3) bake adds (MAE) | field / cap model | ground-truth noise |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for mesh in "$meshes"/*.obj; do
   name=$(basename "$mesh" .obj)
   # shellcheck disable=SC2086
@@ -26,8 +26,8 @@ for mesh in "$meshes"/*.obj; do
 import json, sys
 r = json.load(sys.stdin)
 m, f = r["capModel"]["near"], r["field"]["near"]
-print("| %s | %s | %d / %d | %.3f | %.4f | %.4f | %.4f | %+.4f | %.4f | %.3f | %+.4f | %.2f | %.4f |" % (
-    sys.argv[1], sys.argv[2], m["points"], r["capModel"]["all"]["points"], m["meanReferenceAo"], m["mae"], m["p95"],
+print("| %s | %s | %d / %d | %.3f | %.4f | %+.4f | %.4f | %.4f | %+.4f | %.4f | %.3f | %+.4f | %.2f | %.4f |" % (
+    sys.argv[1], sys.argv[2], m["points"], r["capModel"]["all"]["points"], m["meanReferenceAo"], m["mae"], m["bias"], m["p95"],
     f["mae"], f["bias"], f["p95"], f["max"], f["mae"] - m["mae"], r["fieldToCapModelMaeNear"], r["groundTruthNoiseNear"]))' "$name" "$set"
   done
 done

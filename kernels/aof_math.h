@@ -295,13 +295,35 @@ AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, aof_re
   return sum;
 }
 
+/* aofRefineOmega's Gauss-Newton normal equations at theta (lower triangle of jtj): 1/q's
+ * derivatives, with nearTerms the near terms' too, each column less its value at tPin. */
+AOF_FN void aofOmegaNormalEquations(const aof_real* theta, aof_real inverseScale, aof_real t0, aof_real kt,
+                                    int nearTerms, aof_real tPin, aof_real vPin, aof_real* jtj, aof_real* jtr,
+                                    AOF_SAMPLE_ARGS) {
+  for (int i = 0; i < 25; ++i) jtj[i] = AOF_R(0.0);
+  for (int i = 0; i < 5; ++i) jtr[i] = AOF_R(0.0);
+  AOF_FOR_EACH_SAMPLE(s, w) {
+    aof_real t = points[s + 3u] * inverseScale;
+    aof_real v = aofNearVariable(t, t0, kt);
+    aof_real q = aofQuadratic(theta, t, t0, kt);
+    aof_real inverse = AOF_R(1.0) / q;
+    aof_real residual = coverage[s] - inverse;
+    aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
+    aof_real jac[5] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, nearTerms ? AOF_R(0.0) : -inv2,
+                       nearTerms ? -(v - vPin) * inv2 : AOF_R(0.0),
+                       nearTerms ? -(v * v - vPin * vPin) * inv2 : AOF_R(0.0)};
+    aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 5);
+  }
+}
+
 /* Levenberg-Marquardt on sum w s(Omega) (Omega - 1/q)^2 from theta (valid, its objective in
  * *objective), keeping q >= 1/(2 pi) on [tMin, 1]. Three terms (d, e held at 0), or, with
  * nearTerms, all five, q(tMin) kept where theta has it, c following the others (its
  * Jacobian column 0, the rest's shifted by their value at tMin): the fit usually presses
  * against Omega(rMin) <= 2 pi there (the nearest samples see nearly a hemisphere), where every
  * free step would leave the valid set, and a switch on whether it does would make the field
- * jump with rounding. A step that leaves the valid set is halved back towards it. */
+ * jump with rounding. A step that leaves the valid set is halved back towards it. A rejected
+ * step leaves theta, so the normal equations are kept and only the damping changes. */
 AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real kt, int nearTerms, aof_real* theta,
                            aof_real* objective, AOF_SAMPLE_ARGS) {
   aof_real inverseScale = AOF_R(1.0) / rScale;
@@ -309,22 +331,11 @@ AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real
   aof_real vPin = aofNearVariable(tMin, t0, kt);
   aof_real qPin = aofQuadratic(theta, tMin, t0, kt);
   aof_real mu = AOF_R(1.0e-3);
+  aof_real jtj[25];
+  aof_real jtr[5];
+  int stale = 1;
   for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
-    aof_real jtj[25];
-    aof_real jtr[5] = {AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0), AOF_R(0.0)};
-    for (int i = 0; i < 25; ++i) jtj[i] = AOF_R(0.0);
-    AOF_FOR_EACH_SAMPLE(s, w) {
-      aof_real t = points[s + 3u] * inverseScale;
-      aof_real v = aofNearVariable(t, t0, kt);
-      aof_real q = aofQuadratic(theta, t, t0, kt);
-      aof_real inverse = AOF_R(1.0) / q;
-      aof_real residual = coverage[s] - inverse;
-      aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
-      aof_real jac[5] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, nearTerms ? AOF_R(0.0) : -inv2,
-                         nearTerms ? -(v - vPin) * inv2 : AOF_R(0.0),
-                         nearTerms ? -(v * v - vPin * vPin) * inv2 : AOF_R(0.0)};
-      aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 5);
-    }
+    if (stale) aofOmegaNormalEquations(theta, inverseScale, t0, kt, nearTerms, tPin, vPin, jtj, jtr, AOF_SAMPLE_PASS);
     aof_real step[5];
     int accepted = 0;
     if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 5)) {
@@ -341,6 +352,7 @@ AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real
         for (int i = 0; i < 5; ++i) step[i] *= AOF_R(0.5);
       }
     }
+    stale = accepted != 0;
     if (!aofAdaptDamping(accepted, &mu)) break;
   }
 }
@@ -485,51 +497,61 @@ AOF_FN int aofClampLength(aof_real* v, aof_real limit) {
   return 1;
 }
 
-/* Levenberg-Marquardt on the angular objective over the first `blocks` centres, from
- * direction (the rest held at 0). */
-AOF_FN void aofRefineDirection(aof_real* direction, int blocks, aof_real r0, AOF_SAMPLE_ARGS) {
+/* aofRefineDirection's Gauss-Newton normal equations at `direction` (lower triangle of jtj,
+ * n = 3 blocks unknowns). */
+AOF_FN void aofDirectionNormalEquations(const aof_real* direction, int blocks, aof_real r0, aof_real* jtj, aof_real* jtr,
+                                        AOF_SAMPLE_ARGS) {
   int n = 3 * blocks;
-  aof_real objective = aofDirectionObjective(direction, blocks, r0, AOF_SAMPLE_PASS);
-  aof_real mu = AOF_R(1.0e-3);
-  for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
-    aof_real jtj[81];
-    aof_real jtr[9];
-    for (int i = 0; i < 81; ++i) jtj[i] = AOF_R(0.0);
-    for (int i = 0; i < 9; ++i) jtr[i] = AOF_R(0.0);
-    AOF_FOR_EACH_SAMPLE(s, w) {
-      aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
-      aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-      aof_real g[3];
-      aofDriftWeights(points[s + 3u], r0, blocks, g);
-      aof_real d[3];
-      aofModelCentreOffset(direction, g, points, s, d);
-      aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0) && dlen > AOF_R(1.0e-6)) {
+  for (int i = 0; i < 81; ++i) jtj[i] = AOF_R(0.0);
+  for (int i = 0; i < 9; ++i) jtr[i] = AOF_R(0.0);
+  AOF_FOR_EACH_SAMPLE(s, w) {
+    aof_real u[3] = {coverage[s + 1u], coverage[s + 2u], coverage[s + 3u]};
+    aof_real ulen = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    aof_real g[3];
+    aofDriftWeights(points[s + 3u], r0, blocks, g);
+    aof_real d[3];
+    aofModelCentreOffset(direction, g, points, s, d);
+    aof_real dlen = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (coverage[s] > AOF_R(0.0) && ulen > AOF_R(0.0) && dlen > AOF_R(1.0e-6)) {
+      for (int i = 0; i < 3; ++i) {
+        u[i] /= ulen;
+        d[i] /= dlen;
+      }
+      /* Residual vector Upsilon_i - d, d = normalize(C0 + g C1 + g' C2 - x): d(d)/dC0 =
+       * P / |C0 + g C1 + g' C2 - x| with the projector P = I - d d^T, g and g' times that for
+       * C1 and C2. P is symmetric and idempotent, so the Gauss-Newton terms are
+       * w g_a g_b P / |..|^2 (block a, b) and w g_a P (Upsilon_i - d) / |..|: the lower
+       * triangle, which is all aofSolveSpd reads. */
+      aof_real residual[3] = {u[0] - d[0], u[1] - d[1], u[2] - d[2]};
+      aof_real along = d[0] * residual[0] + d[1] * residual[1] + d[2] * residual[2];
+      aof_real inverseLength = AOF_R(1.0) / dlen;
+      for (int a = 0; a < blocks; ++a) {
+        aof_real ga = w * g[a] * inverseLength;
         for (int i = 0; i < 3; ++i) {
-          u[i] /= ulen;
-          d[i] /= dlen;
-        }
-        /* Residual vector Upsilon_i - d, d = normalize(C0 + g C1 + g' C2 - x): d(d)/dC0 =
-         * P / |C0 + g C1 + g' C2 - x| with the projector P = I - d d^T, g and g' times that for
-         * C1 and C2. P is symmetric and idempotent, so the Gauss-Newton terms are
-         * w g_a g_b P / |..|^2 (block a, b) and w g_a P (Upsilon_i - d) / |..|: the lower
-         * triangle, which is all aofSolveSpd reads. */
-        aof_real residual[3] = {u[0] - d[0], u[1] - d[1], u[2] - d[2]};
-        aof_real along = d[0] * residual[0] + d[1] * residual[1] + d[2] * residual[2];
-        aof_real inverseLength = AOF_R(1.0) / dlen;
-        for (int a = 0; a < blocks; ++a) {
-          aof_real ga = w * g[a] * inverseLength;
-          for (int i = 0; i < 3; ++i) {
-            jtr[3 * a + i] += ga * (residual[i] - d[i] * along);
-            for (int b = 0; b <= a; ++b) {
-              aof_real gab = ga * g[b] * inverseLength;
-              for (int j = 0; j < 3; ++j)
-                jtj[n * (3 * a + i) + 3 * b + j] += gab * ((i == j ? AOF_R(1.0) : AOF_R(0.0)) - d[i] * d[j]);
-            }
+          jtr[3 * a + i] += ga * (residual[i] - d[i] * along);
+          for (int b = 0; b <= a; ++b) {
+            aof_real gab = ga * g[b] * inverseLength;
+            for (int j = 0; j < 3; ++j)
+              jtj[n * (3 * a + i) + 3 * b + j] += gab * ((i == j ? AOF_R(1.0) : AOF_R(0.0)) - d[i] * d[j]);
           }
         }
       }
     }
+  }
+}
+
+/* Levenberg-Marquardt on the angular objective over the first `blocks` centres, from
+ * direction (the rest held at 0); as in aofRefineOmega, a rejected step keeps the normal
+ * equations. */
+AOF_FN void aofRefineDirection(aof_real* direction, int blocks, aof_real r0, AOF_SAMPLE_ARGS) {
+  int n = 3 * blocks;
+  aof_real objective = aofDirectionObjective(direction, blocks, r0, AOF_SAMPLE_PASS);
+  aof_real mu = AOF_R(1.0e-3);
+  aof_real jtj[81];
+  aof_real jtr[9];
+  int stale = 1;
+  for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
+    if (stale) aofDirectionNormalEquations(direction, blocks, r0, jtj, jtr, AOF_SAMPLE_PASS);
     aof_real scale = (jtj[0] + jtj[n + 1] + jtj[2 * n + 2]) / AOF_R(3.0) + AOF_R(1.0e-20);
     aof_real step[9];
     int accepted = 0;
@@ -539,6 +561,7 @@ AOF_FN void aofRefineDirection(aof_real* direction, int blocks, aof_real r0, AOF
       accepted = aofAcceptIfBetter(direction, candidate, n, aofDirectionObjective(candidate, blocks, r0, AOF_SAMPLE_PASS),
                                    &objective);
     }
+    stale = accepted != 0;
     if (!aofAdaptDamping(accepted, &mu)) break;
   }
 }

@@ -166,8 +166,9 @@ Field bakeField(const Mesh& mesh, const BakeSettings& settings, BakeBackend& bac
 
   // 5. Low-pass footprints of the stored texels.
   std::vector<LowPassFootprint> footprints(storedCount);
-  for (std::uint32_t t = 0; t < storedCount; ++t)
-    footprints[t] = lowPassFootprint(t, settings, fine, fineSize, frame.sheetNormal);
+  parallelFor(storedCount, [&](std::size_t t) {
+    footprints[t] = lowPassFootprint(static_cast<std::uint32_t>(t), settings, fine, fineSize, frame.sheetNormal);
+  });
 
   stats.tableSeconds = secondsSince(tableStart);
 
