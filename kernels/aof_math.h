@@ -296,10 +296,11 @@ AOF_FN aof_real aofOmegaObjective(const aof_real* theta, aof_real rScale, aof_re
 }
 
 /* aofRefineOmega's Gauss-Newton normal equations at theta (lower triangle of jtj): 1/q's
- * derivatives, with nearTerms the near terms' too, each column less its value at tPin. */
+ * derivatives, with nearTerms the near terms' too, each column less its value at tPin; with
+ * holdA none for a. */
 AOF_FN void aofOmegaNormalEquations(const aof_real* theta, aof_real inverseScale, aof_real t0, aof_real kt,
-                                    int nearTerms, aof_real tPin, aof_real vPin, aof_real* jtj, aof_real* jtr,
-                                    AOF_SAMPLE_ARGS) {
+                                    int nearTerms, int holdA, aof_real tPin, aof_real vPin, aof_real* jtj,
+                                    aof_real* jtr, AOF_SAMPLE_ARGS) {
   for (int i = 0; i < 25; ++i) jtj[i] = AOF_R(0.0);
   for (int i = 0; i < 5; ++i) jtr[i] = AOF_R(0.0);
   AOF_FOR_EACH_SAMPLE(s, w) {
@@ -309,7 +310,8 @@ AOF_FN void aofOmegaNormalEquations(const aof_real* theta, aof_real inverseScale
     aof_real inverse = AOF_R(1.0) / q;
     aof_real residual = coverage[s] - inverse;
     aof_real inv2 = inverse * inverse; /* d(1/q)/dtheta = -phi / q^2 */
-    aof_real jac[5] = {-(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2, nearTerms ? AOF_R(0.0) : -inv2,
+    aof_real jac[5] = {holdA ? AOF_R(0.0) : -(t * t - tPin * tPin) * inv2, -(t - tPin) * inv2,
+                       nearTerms ? AOF_R(0.0) : -inv2,
                        nearTerms ? -(v - vPin) * inv2 : AOF_R(0.0),
                        nearTerms ? -(v * v - vPin * vPin) * inv2 : AOF_R(0.0)};
     aofAccumulateNormal(jtj, jtr, jac, w * aofOmegaSensitivity(coverage[s]), residual, 5);
@@ -323,9 +325,10 @@ AOF_FN void aofOmegaNormalEquations(const aof_real* theta, aof_real inverseScale
  * against Omega(rMin) <= 2 pi there (the nearest samples see nearly a hemisphere), where every
  * free step would leave the valid set, and a switch on whether it does would make the field
  * jump with rounding. A step that leaves the valid set is halved back towards it. A rejected
- * step leaves theta, so the normal equations are kept and only the damping changes. */
-AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real kt, int nearTerms, aof_real* theta,
-                           aof_real* objective, AOF_SAMPLE_ARGS) {
+ * step leaves theta, so the normal equations are kept and only the damping changes. holdA
+ * keeps a as it is. */
+AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real kt, int nearTerms, int holdA,
+                           aof_real* theta, aof_real* objective, AOF_SAMPLE_ARGS) {
   aof_real inverseScale = AOF_R(1.0) / rScale;
   aof_real tPin = nearTerms ? tMin : AOF_R(0.0);
   aof_real vPin = aofNearVariable(tMin, t0, kt);
@@ -335,7 +338,8 @@ AOF_FN void aofRefineOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real
   aof_real jtr[5];
   int stale = 1;
   for (int iteration = 0; iteration < AOF_FIT_ITERATIONS; ++iteration) {
-    if (stale) aofOmegaNormalEquations(theta, inverseScale, t0, kt, nearTerms, tPin, vPin, jtj, jtr, AOF_SAMPLE_PASS);
+    if (stale)
+      aofOmegaNormalEquations(theta, inverseScale, t0, kt, nearTerms, holdA, tPin, vPin, jtj, jtr, AOF_SAMPLE_PASS);
     aof_real step[5];
     int accepted = 0;
     if (aofDampedStep(jtj, jtr, mu, AOF_R(1.0e-12), step, 5)) {
@@ -370,6 +374,20 @@ AOF_FN aof_real aofQuadraticCancellation(const aof_real* theta, aof_real tMin, a
     worst = fmax(worst, q > AOF_R(0.0) ? terms / q : AOF_R(1.0e30));
   }
   return worst;
+}
+
+/* Whether the near terms can be stored: |d|, |e| within AOF_D_MAX and q's terms cancelling no
+ * more than AOF_Q_CANCELLATION-fold (which fp16 cannot hold). */
+AOF_FN int aofNearTermsStorable(const aof_real* theta, aof_real tMin, aof_real t0, aof_real kt) {
+  return fabs(theta[3]) <= AOF_D_MAX && fabs(theta[4]) <= AOF_D_MAX &&
+         aofQuadraticCancellation(theta, tMin, t0, kt) <= AOF_Q_CANCELLATION;
+}
+
+/* x rounded to 11 significant bits, as fp16 stores a normal number (ties to even). */
+AOF_FN aof_real aofHalfPrecision(aof_real x) {
+  int exponent;
+  aof_real mantissa = frexp(x, &exponent);
+  return ldexp(rint(mantissa * AOF_R(2048.0)) / AOF_R(2048.0), exponent);
 }
 
 /* Fits theta = (a, b, c, d, e) in t = r / rScale. Linear start of (a, b, c) on 1/Omega (weights
@@ -427,17 +445,35 @@ AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real
     if (theta[2] < AOF_Q_FLOOR) theta[2] = AOF_Q_FLOOR;
   }
   aof_real objective = aofOmegaObjective(theta, rScale, t0, kt, AOF_SAMPLE_PASS);
-  aofRefineOmega(rScale, tMin, t0, kt, 0, theta, &objective, AOF_SAMPLE_PASS);
+  aofRefineOmega(rScale, tMin, t0, kt, 0, 0, theta, &objective, AOF_SAMPLE_PASS);
   /* The near terms are kept unless d or e is beyond AOF_D_MAX or the terms cancel beyond
    * AOF_Q_CANCELLATION (which fp16 cannot hold). */
   if (extendedModel) {
     aof_real threeTerms[5] = {theta[0], theta[1], theta[2], theta[3], theta[4]};
     aof_real threeTermObjective = objective;
-    aofRefineOmega(rScale, tMin, t0, kt, 1, theta, &objective, AOF_SAMPLE_PASS);
-    if (!(fabs(theta[3]) <= AOF_D_MAX && fabs(theta[4]) <= AOF_D_MAX) ||
-        aofQuadraticCancellation(theta, tMin, t0, kt) > AOF_Q_CANCELLATION) {
+    aofRefineOmega(rScale, tMin, t0, kt, 1, 0, theta, &objective, AOF_SAMPLE_PASS);
+    if (!aofNearTermsStorable(theta, tMin, t0, kt)) {
       for (int i = 0; i < 5; ++i) theta[i] = threeTerms[i];
       objective = threeTermObjective;
+    }
+  }
+  /* fp16 files hold a to 11 significant bits, and a r^2 is the term whose rounding moves
+   * Omega most: rounded alone, it made the sphere's fp16 field measurably rougher (the others'
+   * rounding did not; docs/BAKE.md, "Payload"). So a is rounded to what fp16 holds and the
+   * other terms are refitted around it, q(rMin) kept; where that would leave the valid set or
+   * what fp16 can hold, a stays as fitted. */
+  if (theta[0] != AOF_R(0.0)) {
+    aof_real rounded[5] = {theta[0], theta[1], theta[2], theta[3], theta[4]};
+    rounded[0] = aofHalfPrecision(theta[0] / (rScale * rScale)) * (rScale * rScale);
+    rounded[2] -= (rounded[0] - theta[0]) * tMin * tMin;
+    int nearTerms = rounded[3] != AOF_R(0.0) || rounded[4] != AOF_R(0.0);
+    if (aofQuadraticValid(rounded, tMin, t0, kt)) {
+      aof_real roundedObjective = aofOmegaObjective(rounded, rScale, t0, kt, AOF_SAMPLE_PASS);
+      aofRefineOmega(rScale, tMin, t0, kt, nearTerms, 1, rounded, &roundedObjective, AOF_SAMPLE_PASS);
+      if (!nearTerms || aofNearTermsStorable(rounded, tMin, t0, kt)) {
+        for (int i = 0; i < 5; ++i) theta[i] = rounded[i];
+        objective = roundedObjective;
+      }
     }
   }
   *rms = sqrt(objective / weightSum);

@@ -9,6 +9,7 @@
 #include <aof/receiver_sets.h>
 #include "bake/low_pass_filter.h"
 
+#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -123,6 +124,25 @@ TEST(Bake, SecondDriftOnlyWhereFineTexelsConditionIt) {
   };
   EXPECT_EQ(largestC2(oneLine), 0.0f);
   EXPECT_GT(largestC2(fourLines), 0.01f);
+}
+
+// The radial model's a (the r^2 term, the one whose fp16 rounding made fields rougher) comes out
+// of the fit already at fp16's precision, the other terms refitted around it, in both precisions
+// (kernels/aof_math.h, aofFitOmega): an fp16 file holds it exactly.
+TEST(Bake, FarTermFitsAtHalfPrecision) {
+  const Mesh mesh = loadMesh(test::sharedMesh("spot.obj"));
+  const BakeSettings settings = bakePreset("draft");
+  for (const bool reference : {false, true}) {
+    const auto backend = reference ? makeReferenceBackend() : makeOpenClBackend("");
+    const Field field = bakeField(mesh, settings, *backend);
+    std::size_t exact = 0, texels = field.abcr0.size() / 4;
+    for (std::size_t t = 0; t < texels; ++t) {
+      const float a = field.abcr0[4 * t];
+      exact += glm::unpackHalf1x16(glm::packHalf1x16(a)) == a;
+    }
+    std::printf("%zu of %zu texels' a exact in fp16\n", exact, texels);
+    EXPECT_GE(exact, texels * 95 / 100);
+  }
 }
 
 TEST(Bake, RejectsAbsurdSettings) {

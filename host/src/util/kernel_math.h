@@ -15,7 +15,10 @@ using std::acos;
 using std::atan2;
 using std::fabs;
 using std::floor;
+using std::frexp;
+using std::ldexp;
 using std::pow;
+using std::rint;
 using std::sqrt;
 }  // namespace kernel_builtins
 
