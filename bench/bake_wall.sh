@@ -6,7 +6,9 @@
 # binary, the two run alternately, so that both see the same machine load (an earlier build's
 # `aof`, say: it must take the same flags, so pass EXTRA= to drop what it lacks). The field
 # bake alone: a binary that also bakes self-occlusion by default (issue 18) gets --no-self.
-# Usage: bench/bake_wall.sh [MESH] [AOF] [OTHER_AOF]   (RUNS=9, EXTRA="--lod on")
+# OWN_DEFAULTS=1 gives no settings instead: each binary bakes at its own defaults (issue 13's
+# bound, the default no slower than the build it was filed against, 0ef9a07).
+# Usage: bench/bake_wall.sh [MESH] [AOF] [OTHER_AOF]   (RUNS=9, EXTRA="--lod on", OWN_DEFAULTS)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mesh=${1:-../shared/meshes/stanford-bunny.obj}
@@ -17,6 +19,7 @@ extra=${EXTRA---lod on}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 flags=(--face-size 16 --supersampling 1 --radial-samples 6 --depth-cube 24 --simplify 1000 $extra)
+[ -n "${OWN_DEFAULTS:-}" ] && flags=()
 own=()
 for aof in "${binaries[@]}"; do
   if "$aof" bake --help 2>/dev/null | grep -q -- --no-self; then own+=(--no-self); else own+=(""); fi

@@ -51,10 +51,12 @@ def main():
     lines = []
     if default:
         # Issue 13: the default may spend time on accuracy, but be no slower than the 1.0-1.4 s of
-        # its day. Issue 12's 0.35 s holds at issue 12's settings, given explicitly:
-        # bench/bake_wall.sh (docs/benchmarks/bake_wall.txt), not this preset.
-        lines.append(["default preset, stanford-bunny.obj, process wall, warm", "<= 1.0 s", "%.3f s" % default["warm_s"],
-                      "met" if default["warm_s"] <= 1.0 else "not met"])
+        # its day; against that build itself, alternated on one machine: OWN_DEFAULTS=1
+        # bench/bake_wall.sh (docs/benchmarks/bake_wall_default.txt). Issue 12's 0.35 s holds at
+        # issue 12's settings, given explicitly: bench/bake_wall.sh (docs/benchmarks/bake_wall.txt).
+        lines.append(["default preset, stanford-bunny.obj, process wall, warm",
+                      "<= 1.4 s (issue 13: no slower than the 1.0-1.4 s of its day)", "%.3f s" % default["warm_s"],
+                      "met" if default["warm_s"] <= 1.4 else "not met"])
     if default and embree:
         ratio = embree["coverage_s"] / default["coverage_s"]
         lines.append(["coverage: Embree peer on the full mesh / OpenCL, bunny, default settings", ">= 3x",

@@ -103,13 +103,26 @@ def machine_description(aof):
     return "%s, %d logical cores, %s\n%s" % (cpu, os.cpu_count(), platform.platform(), devices.strip())
 
 
+_FIELD_ONLY = {}
+
+
+def field_only_flags(aof):
+    """["--no-self"] where this aof bakes self-occlusion by default (issue 18), [] for an older
+    build (bench/roughness.py --aof OLD_AOF: issue 13's bar is the build it was filed against)."""
+    if aof not in _FIELD_ONLY:
+        help_text, _ = run([aof, "bake", "--help"])
+        _FIELD_ONLY[aof] = ["--no-self"] if "--no-self" in help_text else []
+    return _FIELD_ONLY[aof]
+
+
 def bake(aof, mesh, sampler, options, field, cache_dir):
     # Both kernel caches, PoCL's and the project's binary cache, in cache_dir: an empty one
     # is a cold start.
     env = dict(os.environ, POCL_CACHE_DIR=cache_dir, AOF_KERNEL_CACHE_DIR=os.path.join(cache_dir, "kernels"))
     # The field bake alone: aof bake also bakes self-occlusion by default (issue 18, timed by
     # bench/self_occlusion.sh).
-    out, wall = run([aof, "bake", mesh, "-o", field, "--sampler", sampler, "--no-self", "--json", "-q"] + options, env)
+    out, wall = run([aof, "bake", mesh, "-o", field, "--sampler", sampler, "--json", "-q"] + field_only_flags(aof) + options,
+                    env)
     return json.loads(out), wall
 
 

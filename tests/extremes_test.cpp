@@ -354,7 +354,8 @@ TEST(Extremes, FitsWithParallelDirectionsAndNoise) {
 }
 
 // fp16 storage: A from an fp16 field stays within a bound of the fp32 one over shell points.
-// Measured max 4.0e-3 (beetle; spot 1.3e-3), mean 9e-5: fits whose radial terms would cancel
+// Measured max 2.1e-3 (beetle; spot 9.4e-4), mean 7e-5 or less (4.0e-3, 1.3e-3 and 9e-5 before
+// the fit rounded a to fp16's precision, aofFitOmega): fits whose radial terms would cancel
 // more than fp16 holds keep three terms (AOF_Q_CANCELLATION; without it beetle's max was
 // 1.2e-2); bound 5e-3, a fifth of the bake's own error against ground truth. woody is a sheet:
 // its region's edges are fp32 in either payload, so its A over it does not move (max 2.4e-4;

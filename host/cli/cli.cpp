@@ -46,8 +46,9 @@ class BakeOptions {
                          ->type_name(typeName(info.kind));
     });
     payloadOption_ = command.add_option("--payload", bake.payload,
-                                        "Field payload: fp16 (the default: half the size; a field with a value "
-                                        "fp16 cannot hold is written fp32, with a warning) or fp32")
+                                        "Field payload: fp16 (half the size) or fp32. Not given: fp16, or fp32 "
+                                        "with a warning for a field holding a value fp16 cannot; given fp16: "
+                                        "that is an error")
                          ->check(CLI::IsMember({"fp16", "fp32"}))
                          ->capture_default_str();
     fp16Option_ = command.add_flag("--fp16", "Same as --payload fp16, and an error where fp16 cannot hold a value")
