@@ -395,7 +395,8 @@ AOF_FN aof_real aofHalfPrecision(aof_real x) {
  * on sum w (Omega - 1/q)^2, keeping q >= 1/(2 pi) on [tMin, 1] (aofRefineOmega): first with
  * d = e = 0 (METHOD.md's 1 / (a r^2 + b r + c)), then, with extendedModel, with d and e free
  * from there, so that the five terms start from the three's optimum (a linear start with them
- * lands in poor minima; a pass with d alone between the two changed no error measured). t0 = r0 / rScale, kt = AOF_OMEGA_NEAR_SCALE / rScale.
+ * lands in poor minima; a pass with d alone between the two changed no error measured).
+ * t0 = r0 / rScale, kt = AOF_OMEGA_NEAR_SCALE / rScale.
  * Returns AOF_FIT_* flags. */
 AOF_FN aof_u32 aofFitOmega(aof_real rScale, aof_real tMin, aof_real t0, aof_real kt, int extendedModel, aof_real* theta,
                            aof_real* rms, AOF_SAMPLE_ARGS) {
