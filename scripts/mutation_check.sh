@@ -71,6 +71,9 @@ self-occlusion reference forgets the receiver	host/src/scene/scene_ground_truth.
 edge-on triangles not dropped	kernels/coverage.cl	#define AOF_EDGE_ON 1.0e-5f	#define AOF_EDGE_ON 0.0f
 Embree self-occlusion rays start on the surface	host/src/bake/cpu/embree_backend.cpp	      rays.tnear[k] = normal ? 1e-6f : 0.0f;	      rays.tnear[k] = 0.0f;
 filter width left out of the cache key	host/src/bake/bake_settings_table.h	X(filterWidth, sampling.filterWidth, Real, 0, 4, false, true, 88,	X(filterWidth, sampling.filterWidth, Real, 0, 4, false, false, 88,
+a not at fp16's precision [13c]	kernels/aof_math.h	    rounded[0] = aofHalfPrecision(theta[0] / (rScale * rScale)) * (rScale * rScale);	    rounded[0] = theta[0];
+direction fit's normal equations never updated [13c]	kernels/aof_math.h	    if (stale) aofDirectionNormalEquations(direction, blocks, r0, jtj, jtr, AOF_SAMPLE_PASS);	    if (iteration == 0) aofDirectionNormalEquations(direction, blocks, r0, jtj, jtr, AOF_SAMPLE_PASS);
+default payload without the fp32 fallback [13c]	host/src/field/field_io.cpp	    if (fallback) *fallback = error.what();	    throw;
 instances lose their shared field	host/src/scene/prepared_scene.cpp	    for (const std::size_t k : planned.objects) prepared.fields[k] = field;	    prepared.fields[planned.objects.front()] = field;
 LIST
 )
