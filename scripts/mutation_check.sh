@@ -74,6 +74,7 @@ filter width left out of the cache key	host/src/bake/bake_settings_table.h	X(fil
 a not at fp16's precision [13c]	kernels/aof_math.h	    rounded[0] = aofHalfPrecision(theta[0] / (rScale * rScale)) * (rScale * rScale);	    rounded[0] = theta[0];
 direction fit's normal equations never updated [13c]	kernels/aof_math.h	    if (stale) aofDirectionNormalEquations(direction, blocks, r0, jtj, jtr, AOF_SAMPLE_PASS);	    if (iteration == 0) aofDirectionNormalEquations(direction, blocks, r0, jtj, jtr, AOF_SAMPLE_PASS);
 default payload without the fp32 fallback [13c]	host/src/field/field_io.cpp	    if (fallback) *fallback = error.what();	    throw;
+--max-error counts hidden receivers [13d]	host/src/scene/scene_receivers.cpp	      if (e.reference == 1.0 && e.referenceCheck == 1.0) continue;	      ;
 instances lose their shared field	host/src/scene/prepared_scene.cpp	    for (const std::size_t k : planned.objects) prepared.fields[k] = field;	    prepared.fields[planned.objects.front()] = field;
 LIST
 )

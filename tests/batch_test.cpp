@@ -212,7 +212,7 @@ TEST(Batch, MaxErrorPicksTheCheapestPresetThatMeetsIt) {
 // Where a preset's fixed triangle count is most of its error, the same preset simplified only
 // as far as its depth cube resolves meets a target the preset misses, at less cost than the
 // next preset. On the teapot's ground (the scene's receivers within 3 bounding radii): draft
-// 0.0064, draft auto 0.0042 (1332 triangles), default 0.0040, the cap model's own error 0.0029.
+// 0.0065, draft auto 0.0041 (1698 triangles), default 0.0027, the cap model's own error 0.0029.
 TEST(Batch, MaxErrorTakesTheAutoSimplifiedStepWhenItIsEnough) {
   test::TempDir dir;
   const Scene scene = parseScene(R"({"objects": [{"name": "teapot", "mesh": ")" + test::sharedMesh("teapot.obj") +
@@ -276,6 +276,44 @@ TEST(Batch, EstimateReceiversAreTheScenesNearTheOccluder) {
   EXPECT_EQ(ground, 300u) << "the whole disc lies on the 20 x 20 ground";
   EXPECT_GT(onNear, 10u);
   EXPECT_LT(onNear, 300u) << "only the part of the box within reach";
+}
+
+// Receivers no camera outside the occluder can see (the ground under a box that rests on it,
+// the part of a ball sunk into the box) are left out of the estimate: every ray from them hits
+// the box, and the field's error there, which no render shows, would otherwise dominate it.
+TEST(Batch, EstimateLeavesOutReceiversEnclosedByTheOccluder) {
+  test::TempDir dir;
+  Scene scene = parseScene(R"({"ground": {"height": 0.0, "size": 20}, "objects": [
+      {"name": "box", "mesh": "builtin:box", "translation": [0, 0.5, 0], "receives": false},
+      {"name": "ball", "mesh": "builtin:sphere", "translation": [0.6, 0.5, 0.2], "scale": 0.3, "casts": false}]})",
+                           dir.path("scene.json"));
+  const ScenePlan plan = planScene(scene, "opencl");
+  ASSERT_EQ(plan.fields.size(), 1u);
+  const std::vector<ReceiverPoint> receivers =
+      sceneReceiversNear(scene, plan.meshes, plan.reach, plan.fields[0].objects, kEstimateReceivers, 7);
+  // Which receivers the box encloses, from its extent alone: in its mesh coordinates (where
+  // receivers are given) on or inside [-0.5, 0.5]^3, the ground at its bottom face.
+  std::size_t enclosed = 0;
+  for (const ReceiverPoint& r : receivers) {
+    const glm::dvec3& p = r.position;
+    if (std::fabs(p.x) < 0.5 && std::fabs(p.y) <= 0.5 + 1e-12 && std::fabs(p.z) < 0.5) ++enclosed;
+  }
+  ASSERT_GT(enclosed, 20u) << "the footprint and the sunk part of the ball hold receivers";
+
+  const Mesh& box = plan.meshes[0];
+  const Field field = bakeField(box, bakePreset("draft"), test::openCl());
+  FieldErrorEstimator estimator(box, receivers);
+  const FieldErrorEstimate estimate = estimator.estimate(field);
+  EXPECT_EQ(estimate.hidden, enclosed) << "exactly the receivers inside the box or under it";
+  EXPECT_EQ(estimate.receivers + estimate.hidden, receivers.size());
+
+  // The same field over every receiver, hidden ones included: what the estimate was before.
+  EvalReport all = traceGroundTruth(RayTracedOccluder(box), receivers, FieldErrorEstimator::kRays, 7);
+  evaluateField(all, FieldEvaluator(field), receivers);
+  std::printf("box: estimate %.4f on %zu near receivers (%zu hidden left out); with them %.4f on %zu\n",
+              estimate.field.mae, estimate.field.count, estimate.hidden, all.fieldNear.mae, all.fieldNear.count);
+  EXPECT_EQ(all.fieldNear.count, estimate.field.count + estimate.hidden) << "every hidden receiver has A = 1";
+  EXPECT_LT(estimate.field.mae, 0.5 * all.fieldNear.mae) << "the hidden receivers would dominate the estimate";
 }
 
 // A missed target is a one-line error with exit status 5 after the work is done: the field

@@ -108,7 +108,11 @@ std::string estimateNote(const SceneBakeItem& item) {
                   "%.4f, ray noise %.4f)",
                   item.preset.c_str(), e.field.mae, e.field.count, e.field.meanReference, e.capModel.mae,
                   e.groundTruthNoise);
-  return note;
+  std::string text = note;
+  if (e.hidden > 0)
+    text += ", " + std::to_string(e.hidden) + (e.hidden == 1 ? " hidden receiver" : " hidden receivers") +
+            " left out (enclosed by it)";
+  return text;
 }
 
 // The fields whose estimate misses --max-error, as one line; empty when all meet it.
@@ -192,6 +196,7 @@ void runSceneBake(const BakeCommand& command) {
                        {"targetMet", item.targetMet},
                        {"estimate",
                         {{"receivers", item.estimate.receivers},
+                         {"hiddenReceivers", item.estimate.hidden},
                          {"field", statsJson(item.estimate.field)},
                          {"capModel", statsJson(item.estimate.capModel)},
                          {"groundTruthNoise", item.estimate.groundTruthNoise}}},

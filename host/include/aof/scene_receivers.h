@@ -33,7 +33,11 @@ std::vector<ReceiverPoint> sceneReceiversNear(const Scene& scene, const SceneMes
 
 // A field's error on receivers, beside what the method's cap model itself makes there.
 struct FieldErrorEstimate {
-  std::size_t receivers = 0;  // all of them; the statistics are over the near ones
+  std::size_t receivers = 0;  // all of them but the hidden; the statistics are over the near ones
+  // Receivers every ground-truth ray from which hits the occluder (inside it, or on the ground
+  // under a face that rests on it): no camera outside the occluder sees them, so they are left
+  // out of the statistics; counted here.
+  std::size_t hidden = 0;
   ErrorStats field;           // the field against ray-traced ground truth, where A >= 0.02
   ErrorStats capModel;        // the cap model with exact Omega and Upsilon: no bake does better
   double groundTruthNoise = -1;  // the ground truth's own Monte Carlo error there
@@ -41,8 +45,9 @@ struct FieldErrorEstimate {
 
 // Evaluates fields of one mesh (which must outlive it) at fixed receivers: the ground truth
 // (1024 rays each, and a second 1024 for its noise) and the cap model (exact Omega and
-// Upsilon from 4096 rays) are traced once, on the first call; every field is then compared
-// with them at the same points.
+// Upsilon from 4096 rays) are traced once, on the first call, and the hidden receivers
+// (FieldErrorEstimate::hidden) dropped; every field is then compared with them at the same
+// points.
 class FieldErrorEstimator {
  public:
   FieldErrorEstimator(const Mesh& mesh, std::vector<ReceiverPoint> receivers);
@@ -58,6 +63,7 @@ class FieldErrorEstimator {
   const Mesh& mesh_;
   std::vector<ReceiverPoint> receivers_;
   std::unique_ptr<EvalReport> traced_;  // the ground truth and cap model, once
+  std::size_t hidden_ = 0;
 };
 
 }  // namespace aof

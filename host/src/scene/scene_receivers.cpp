@@ -94,6 +94,21 @@ EvalReport& FieldErrorEstimator::traced() {
   if (!traced_) {
     const RayTracedOccluder occluder(mesh_);
     traced_ = std::make_unique<EvalReport>(traceGroundTruth(occluder, receivers_, kRays, 7));
+    // Both ray sets fully blocked: the receiver is enclosed, and an error there is one no
+    // render shows (the ground under a box resting on it took a draft field's estimate from
+    // 0.0118 to 0.0563: Batch.EstimateLeavesOutReceiversEnclosedByTheOccluder).
+    std::vector<ReceiverPoint> seen;
+    std::vector<PointEvaluation> seenPoints;
+    for (std::size_t i = 0; i < receivers_.size(); ++i) {
+      const PointEvaluation& e = traced_->points[i];
+      if (e.reference == 1.0 && e.referenceCheck == 1.0) continue;
+      seen.push_back(receivers_[i]);
+      seenPoints.push_back(e);
+    }
+    hidden_ = receivers_.size() - seen.size();
+    receivers_ = std::move(seen);
+    traced_->points = std::move(seenPoints);
+    summarise(*traced_);
   }
   return *traced_;
 }
@@ -102,6 +117,7 @@ FieldErrorEstimate FieldErrorEstimator::floor() {
   const EvalReport& report = traced();
   FieldErrorEstimate estimate;
   estimate.receivers = receivers_.size();
+  estimate.hidden = hidden_;
   estimate.capModel = report.capModelNear;
   estimate.groundTruthNoise = report.groundTruthNoiseNear;
   return estimate;
