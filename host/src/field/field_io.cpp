@@ -396,18 +396,15 @@ void writeField(const std::string& path, const Field& field, PayloadFormat forma
 }
 
 PayloadFormat writeFieldCompact(const std::string& path, const Field& field, std::string* fallback) {
-  std::vector<std::uint8_t> bytes;
-  PayloadFormat format = PayloadFormat::Float16;
   try {
-    bytes = encodeField(field, format);
+    writeField(path, field, PayloadFormat::Float16);  // encodes before it writes anything
+    return PayloadFormat::Float16;
   } catch (const Error& error) {
     if (error.kind() != ErrorKind::Usage) throw;  // only "not representable in fp16" falls back
     if (fallback) *fallback = error.what();
-    format = PayloadFormat::Float32;
-    bytes = encodeField(field, format);
   }
-  writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
-  return format;
+  writeField(path, field, PayloadFormat::Float32);
+  return PayloadFormat::Float32;
 }
 
 Field readField(const std::string& path, PayloadFormat* format) {
